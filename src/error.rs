@@ -7,7 +7,12 @@ use thiserror::Error;
 pub enum Error {
     /// Input that does not parse or is out of range: `what` names the file/field, `msg` says what was expected.
     #[error("{what}: {msg}")]
-    Input { what: String, msg: String },
+    Input {
+        /// What was wrong: file, line, field.
+        what: String,
+        /// What was expected.
+        msg: String,
+    },
     /// An I/O failure on a named path.
     #[error("{path}: {source}")]
     Io {
@@ -29,3 +34,15 @@ impl Error {
 
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Turns a TOML error into an [`Error::Input`] naming the file, the line and the field.
+pub fn toml_error(file: &str, text: &str, e: toml::de::Error) -> Error {
+    let line = e
+        .span()
+        .map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+    let msg = e.message().trim().to_string();
+    match line {
+        Some(l) => Error::input(format!("{file}:{l}"), msg),
+        None => Error::input(file.to_string(), msg),
+    }
+}

@@ -4,6 +4,10 @@
 //! the screen; the `gui` feature adds the renderer and the workbench on top of it.
 //! See ARCHITECTURE.md for the map.
 
+pub mod dynamics;
 pub mod error;
+pub mod model;
+pub mod spatial;
+pub mod urdf;
 
 pub use error::{Error, Result};

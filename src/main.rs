@@ -1,6 +1,9 @@
 //! The `halfstep` command line: the workbench with no arguments, headless subcommands otherwise.
 
+mod cli;
+
 use clap::{Parser, Subcommand};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -15,13 +18,50 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
-enum Cmd {}
+enum Cmd {
+    /// Write the model as URDF (the plain rigid-body tree; joint names carry the paper's numbers).
+    ExportUrdf {
+        /// Output file (stdout if absent).
+        #[arg(short, long)]
+        o: Option<PathBuf>,
+    },
+    /// Read one JSON state {q, v, a|tau} on stdin; print tau, a, com, root_wrench, zmp as JSON.
+    Dynamics,
+    /// Print the joints, link masses, total mass, standing height and CoM.
+    Model {
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Time the core algorithms (median ns per call).
+    Bench {
+        /// One JSON line.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn run(cmd: Cmd) -> cli::CliResult {
+    match cmd {
+        Cmd::ExportUrdf { o } => cli::core::export_urdf(o.as_deref()),
+        Cmd::Dynamics => cli::core::dynamics_cmd(),
+        Cmd::Model { json } => cli::core::model_cmd(json),
+        Cmd::Bench { json } => cli::bench::bench_cmd(json, None),
+    }
+}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.cmd {
-        None => {
-            eprintln!("halfstep: the workbench is not built yet");
+    let Some(cmd) = cli.cmd else {
+        eprintln!(
+            "halfstep: the workbench is not built yet; headless commands: export-urdf, dynamics, model, bench"
+        );
+        return ExitCode::from(2);
+    };
+    match run(cmd) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("halfstep: {e:#}");
             ExitCode::from(2)
         }
     }

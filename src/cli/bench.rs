@@ -1,0 +1,82 @@
+//! `halfstep bench [--json]`: median ns per call of the core algorithms on the paper's model.
+
+use super::CliResult;
+use halfstep::dynamics::{self, Data, JointSet};
+use halfstep::model::{self, NJ};
+use serde_json::json;
+use std::hint::black_box;
+use std::time::Instant;
+
+/// Median over `reps` loops of `n` calls, ns per call.
+fn time(n: usize, reps: usize, mut f: impl FnMut()) -> f64 {
+    for _ in 0..n / 10 {
+        f();
+    }
+    let mut v: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..n {
+                f();
+            }
+            t.elapsed().as_nanos() as f64 / n as f64
+        })
+        .collect();
+    v.sort_by(f64::total_cmp);
+    v[reps / 2]
+}
+
+/// Runs the timings; `sample` is timed by the caller-supplied closure when the simulation exists.
+pub fn bench_cmd(json_out: bool, sample_ns: Option<f64>) -> CliResult {
+    let m = model::paper_humanoid().with_actuators(|_| model::Actuator::None)?;
+    let mut d = Data::new(&m);
+    let mut s = 0x9E3779B97F4A7C15u64;
+    let mut rnd = || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let q: Vec<f64> = (0..NJ).map(|_| rnd()).collect();
+    let v: Vec<f64> = (0..NJ).map(|_| rnd()).collect();
+    let a: Vec<f64> = (0..NJ).map(|_| rnd()).collect();
+    let tau: Vec<f64> = (0..NJ).map(|_| rnd()).collect();
+    let (n, reps) = (20_000, 15);
+    let rnea = time(n, reps, || {
+        black_box(dynamics::rnea(&m, &mut d, black_box(&q), &v, &a));
+    });
+    let aba = time(n, reps, || {
+        black_box(dynamics::aba(
+            &m,
+            &mut d,
+            black_box(&q),
+            &v,
+            &tau,
+            JointSet::EMPTY,
+        ));
+    });
+    let crba = time(n, reps, || {
+        black_box(dynamics::crba(&m, &mut d, black_box(&q)));
+    });
+    let fk = time(n, reps, || {
+        dynamics::forward_kinematics_va(&m, &mut d, black_box(&q), &v, &a);
+        black_box(&d.a);
+    });
+    let com = time(n, reps, || {
+        black_box(dynamics::center_of_mass(&m, &mut d, black_box(&q)));
+    });
+    let zmp = time(n, reps, || {
+        black_box(dynamics::zmp(&m, &mut d, black_box(&q), &v, &a));
+    });
+    let out = json!({
+        "rnea_ns": rnea, "aba_ns": aba, "crba_ns": crba, "forward_kinematics_ns": fk,
+        "com_ns": com, "zmp_ns": zmp, "sample_ns": sample_ns,
+    });
+    if json_out {
+        println!("{out}");
+    } else {
+        for (k, val) in out.as_object().into_iter().flatten() {
+            println!("{k:<24} {val}");
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,183 @@
+//! `export-urdf`, `dynamics`, `model`.
+
+use super::CliResult;
+use anyhow::{Context, bail};
+use halfstep::dynamics::{self, Data, JointSet};
+use halfstep::model::{self, Actuator, Model, NJ};
+use serde_json::{Value, json};
+use std::io::Read;
+use std::path::Path;
+
+/// The plain rigid-body tree: no actuators, no armature, no damping.
+pub fn plain_model() -> Model {
+    model::paper_humanoid()
+        .with_actuators(|_| Actuator::None)
+        .expect("plain model")
+}
+
+/// Writes a file atomically (temp file in the same directory, then rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .with_context(|| format!("{}: not a file path", path.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", path.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+/// `halfstep export-urdf [-o FILE]`.
+pub fn export_urdf(out: Option<&Path>) -> CliResult {
+    let text = halfstep::urdf::to_urdf(&plain_model(), "halfstep_humanoid54");
+    match out {
+        Some(p) => write_atomic(p, text.as_bytes()),
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}
+
+fn read_vec(v: &Value, key: &str) -> CliResult<Option<Vec<f64>>> {
+    let Some(x) = v.get(key) else { return Ok(None) };
+    let Some(arr) = x.as_array() else {
+        bail!("field `{key}`: expected an array of {NJ} numbers")
+    };
+    if arr.len() != NJ {
+        bail!(
+            "field `{key}`: expected {NJ} numbers (paper joint order 1..{NJ}), got {}",
+            arr.len()
+        );
+    }
+    let mut out = Vec::with_capacity(NJ);
+    for (i, e) in arr.iter().enumerate() {
+        match e.as_f64() {
+            Some(f) if f.is_finite() => out.push(f),
+            _ => bail!(
+                "field `{key}`[{i}] (joint {}): expected a finite number, got {e}",
+                i + 1
+            ),
+        }
+    }
+    Ok(Some(out))
+}
+
+/// `halfstep dynamics`: one JSON state on stdin, inverse and forward dynamics on stdout.
+pub fn dynamics_cmd() -> CliResult {
+    let mut input = String::new();
+    std::io::stdin()
+        .read_to_string(&mut input)
+        .context("cannot read stdin")?;
+    let v: Value = serde_json::from_str(&input).map_err(|e| {
+        anyhow::anyhow!(
+            "stdin: invalid JSON at line {} column {}: {e}",
+            e.line(),
+            e.column()
+        )
+    })?;
+    if !v.is_object() {
+        bail!("stdin: expected a JSON object with `q`, `v` and `a` or `tau`");
+    }
+    if let Some(obj) = v.as_object() {
+        for k in obj.keys() {
+            if !["q", "v", "a", "tau"].contains(&k.as_str()) {
+                bail!("field `{k}`: unknown (expected q, v, and a or tau)");
+            }
+        }
+    }
+    let q = read_vec(&v, "q")?.context("field `q`: missing (54 joint angles, rad)")?;
+    let qd = read_vec(&v, "v")?.context("field `v`: missing (54 joint velocities, rad/s)")?;
+    let a_in = read_vec(&v, "a")?;
+    let tau_in = read_vec(&v, "tau")?;
+    let m = plain_model();
+    let mut d = Data::new(&m);
+    let (tau, a) = match (a_in, tau_in) {
+        (Some(a), None) => (dynamics::rnea(&m, &mut d, &q, &qd, &a).to_vec(), a),
+        (None, Some(t)) => {
+            let a = dynamics::aba(&m, &mut d, &q, &qd, &t, JointSet::EMPTY).to_vec();
+            (t, a)
+        }
+        (Some(_), Some(_)) => bail!("fields `a` and `tau`: give one of them, not both"),
+        (None, None) => bail!("field `a` or `tau`: missing (54 numbers)"),
+    };
+    // Forward dynamics of the torques and the reaction wrench at the accelerations used.
+    let a_fd = dynamics::aba(&m, &mut d, &q, &qd, &tau, JointSet::EMPTY).to_vec();
+    dynamics::rnea(&m, &mut d, &q, &qd, &a);
+    let w = d.root_wrench;
+    let zmp = dynamics::zmp_from_wrench(&w);
+    let com = dynamics::center_of_mass(&m, &mut d, &q);
+    let out = json!({
+        "tau": tau,
+        "a": a_fd,
+        "com": com.to_array(),
+        "root_wrench": {"force": w.f.to_array(), "torque": w.n.to_array()},
+        "zmp": zmp,
+    });
+    println!("{out}");
+    Ok(())
+}
+
+/// `halfstep model [--json]`.
+pub fn model_cmd(json_out: bool) -> CliResult {
+    let m = plain_model();
+    let mut d = Data::new(&m);
+    let com = dynamics::center_of_mass(&m, &mut d, &vec![0.0; NJ]);
+    let height = m.standing_height_m();
+    let axis = |a: halfstep::spatial::Axis| match a {
+        halfstep::spatial::Axis::X => "x",
+        halfstep::spatial::Axis::Y => "y",
+        halfstep::spatial::Axis::Z => "z",
+    };
+    if json_out {
+        let joints: Vec<Value> = m
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                json!({
+                    "number": j.number, "name": j.name, "axis": axis(j.axis),
+                    "parent": j.parent.map(|p| p + 1), "link": m.links[i].name,
+                    "link_mass_kg": m.links[i].inertia.mass_kg,
+                    "limits_deg": [j.limits_rad.0.to_degrees(), j.limits_rad.1.to_degrees()],
+                })
+            })
+            .collect();
+        println!(
+            "{}",
+            json!({"joints": joints, "total_mass_kg": m.total_mass_kg, "standing_height_m": height, "com_m": com.to_array()})
+        );
+    } else {
+        println!(
+            "{:>3}  {:<22} {:>4} {:>6}  {:<16} {:>8}",
+            "#", "joint", "axis", "parent", "link", "mass kg"
+        );
+        for (i, j) in m.joints.iter().enumerate() {
+            let parent = j
+                .parent
+                .map(|p| (p + 1).to_string())
+                .unwrap_or_else(|| "ground".into());
+            println!(
+                "{:>3}  {:<22} {:>4} {:>6}  {:<16} {:>8.3}",
+                j.number,
+                j.name,
+                axis(j.axis),
+                parent,
+                m.links[i].name,
+                m.links[i].inertia.mass_kg
+            );
+        }
+        println!(
+            "total mass {:.3} kg, standing height {:.3} m, CoM ({:.4}, {:.4}, {:.4}) m",
+            m.total_mass_kg, height, com.x, com.y, com.z
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,7 @@
+//! Subcommand implementations of the `halfstep` binary (the library never prints).
+
+pub mod bench;
+pub mod core;
+
+/// A CLI failure: printed as one line `halfstep: …`, exit code 2.
+pub type CliResult<T = ()> = anyhow::Result<T>;

@@ -1,0 +1,664 @@
+//! Rigid-body algorithms over a [`Model`] and a reusable [`Data`] workspace (Featherstone, RBDA
+//! 2008; Pinocchio's conventions): forward kinematics, RNEA, ABA with held joints, CRBA, centre of
+//! mass, the ZMP from the ground reaction, and the support polygon.
+//!
+//! The base is the ground (fixed, world frame). Gravity enters as a base acceleration `−g`, so the
+//! wrench that RNEA finds at the root is the ground reaction. Motions and forces of link `i` are
+//! in link `i`'s frame; the root wrench is in the world frame about the world origin (on the
+//! ground). No function here allocates.
+
+use crate::model::Model;
+use crate::spatial::{Abi, Force, M3, Motion, Se3, V3};
+
+/// A set of joints by index (0-based), as a bit mask; the humanoid has 54 < 64 joints.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct JointSet(pub u64);
+
+impl JointSet {
+    /// The empty set.
+    pub const EMPTY: JointSet = JointSet(0);
+    /// Joints with indices `0..n`.
+    pub fn first(n: usize) -> JointSet {
+        JointSet(if n >= 64 { u64::MAX } else { (1u64 << n) - 1 })
+    }
+    /// Set from indices.
+    pub fn from_indices(ix: &[usize]) -> JointSet {
+        JointSet(ix.iter().fold(0, |m, &i| m | (1u64 << i)))
+    }
+    /// Membership.
+    #[inline(always)]
+    pub fn contains(self, i: usize) -> bool {
+        (self.0 >> i) & 1 == 1
+    }
+    /// Number of members.
+    pub fn len(self) -> usize {
+        self.0.count_ones() as usize
+    }
+    /// True when empty.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+}
+
+/// Maximum number of vertices of a support polygon.
+pub const MAX_POLY: usize = 16;
+
+/// A convex polygon on the ground (counter-clockwise), stored inline.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Polygon {
+    /// Vertices (x, y), m; only the first `len` are used.
+    pub pts: [[f64; 2]; MAX_POLY],
+    /// Number of vertices.
+    pub len: usize,
+}
+
+impl Default for Polygon {
+    fn default() -> Self {
+        Polygon {
+            pts: [[0.0; 2]; MAX_POLY],
+            len: 0,
+        }
+    }
+}
+
+impl Polygon {
+    /// The vertices in use.
+    pub fn points(&self) -> &[[f64; 2]] {
+        &self.pts[..self.len]
+    }
+    /// Signed distance from `p` to the polygon's boundary: positive inside (the margin), negative
+    /// outside, m. An empty polygon gives −∞.
+    pub fn signed_distance(&self, p: [f64; 2]) -> f64 {
+        let n = self.len;
+        if n < 3 {
+            return f64::NEG_INFINITY;
+        }
+        let mut inside = true;
+        let mut dmin = f64::INFINITY;
+        for k in 0..n {
+            let a = self.pts[k];
+            let b = self.pts[(k + 1) % n];
+            let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+            let (wx, wy) = (p[0] - a[0], p[1] - a[1]);
+            let len2 = ex * ex + ey * ey;
+            if ex * wy - ey * wx < 0.0 {
+                inside = false;
+            }
+            let t = if len2 > 0.0 {
+                ((wx * ex + wy * ey) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let (dx, dy) = (wx - t * ex, wy - t * ey);
+            dmin = dmin.min((dx * dx + dy * dy).sqrt());
+        }
+        if inside { dmin } else { -dmin }
+    }
+    /// Convex hull (Andrew's monotone chain) of `pts`, counter-clockwise; at most `MAX_POLY` kept.
+    pub fn convex_hull(pts: &mut [[f64; 2]]) -> Polygon {
+        pts.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+        let mut hull = Polygon::default();
+        let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+            (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+        };
+        let mut h: [[f64; 2]; 2 * MAX_POLY + 2] = [[0.0; 2]; 2 * MAX_POLY + 2];
+        let mut k = 0usize;
+        let n = pts.len().min(MAX_POLY);
+        for &p in pts.iter().take(n) {
+            while k >= 2 && cross(h[k - 2], h[k - 1], p) <= 1e-15 {
+                k -= 1;
+            }
+            h[k] = p;
+            k += 1;
+        }
+        let lower = k + 1;
+        for &p in pts.iter().take(n).rev().skip(1) {
+            while k >= lower && cross(h[k - 2], h[k - 1], p) <= 1e-15 {
+                k -= 1;
+            }
+            h[k] = p;
+            k += 1;
+        }
+        let len = k.saturating_sub(1).min(MAX_POLY);
+        hull.pts[..len].copy_from_slice(&h[..len]);
+        hull.len = len;
+        hull
+    }
+}
+
+/// The reusable workspace of the algorithms: one per thread of work, allocated once.
+#[derive(Clone, Debug)]
+pub struct Data {
+    /// Pose of link i in its parent's frame.
+    pub li_m_i: Vec<Se3>,
+    /// Pose of link i in the world.
+    pub o_m_i: Vec<Se3>,
+    /// Spatial velocity of link i (link frame).
+    pub v: Vec<Motion>,
+    /// Spatial acceleration of link i (link frame), gravity included as base acceleration −g.
+    pub a: Vec<Motion>,
+    /// Net spatial force on link i, then the force transmitted by joint i (link frame).
+    pub f: Vec<Force>,
+    /// Joint torques from [`rnea`], N·m.
+    pub tau: Vec<f64>,
+    /// Joint accelerations from [`aba`], rad/s².
+    pub qdd: Vec<f64>,
+    /// Ground reaction wrench on the tree: world frame, about the world origin.
+    pub root_wrench: Force,
+    /// Joint-space inertia matrix from [`crba`], row-major n×n, armature included.
+    pub mass_matrix: Vec<f64>,
+    /// Centre of mass, m (world) from [`center_of_mass`].
+    pub com: V3,
+    /// Velocity of the centre of mass, m/s (world), from [`center_of_mass_velocity`].
+    pub com_vel: V3,
+    ia: Vec<Abi>,
+    pa: Vec<Force>,
+    c: Vec<Motion>,
+    uf: Vec<Force>,
+    dinv: Vec<f64>,
+    uu: Vec<f64>,
+    crb: Vec<(f64, V3, M3)>,
+    sw: Vec<Motion>,
+    abi0: Vec<Abi>,
+}
+
+impl Data {
+    /// Allocates a workspace for `model`.
+    pub fn new(model: &Model) -> Data {
+        let n = model.nv();
+        Data {
+            li_m_i: vec![Se3::IDENTITY; n],
+            o_m_i: vec![Se3::IDENTITY; n],
+            v: vec![Motion::ZERO; n],
+            a: vec![Motion::ZERO; n],
+            f: vec![Force::ZERO; n],
+            tau: vec![0.0; n],
+            qdd: vec![0.0; n],
+            root_wrench: Force::ZERO,
+            mass_matrix: vec![0.0; n * n],
+            com: V3::ZERO,
+            com_vel: V3::ZERO,
+            ia: vec![Abi::default(); n],
+            pa: vec![Force::ZERO; n],
+            c: vec![Motion::ZERO; n],
+            uf: vec![Force::ZERO; n],
+            dinv: vec![0.0; n],
+            uu: vec![0.0; n],
+            crb: vec![(0.0, V3::ZERO, M3::ZERO); n],
+            sw: vec![Motion::ZERO; n],
+            abi0: model
+                .links
+                .iter()
+                .map(|l| Abi::from_inertia(&l.inertia))
+                .collect(),
+        }
+    }
+}
+
+#[inline(always)]
+fn joint_transform(model: &Model, i: usize, q: f64) -> Se3 {
+    let j = &model.joints[i];
+    let (s, c) = q.sin_cos();
+    if model.placement_rot_identity[i] {
+        Se3 {
+            r: j.axis.rot(s, c),
+            p: j.placement.p,
+        }
+    } else {
+        Se3 {
+            r: j.axis.post_mul(&j.placement.r, s, c),
+            p: j.placement.p,
+        }
+    }
+}
+
+#[inline(always)]
+fn base_acc(model: &Model) -> Motion {
+    Motion {
+        lin: -model.gravity,
+        ang: V3::ZERO,
+    }
+}
+
+/// Link poses (`li_m_i`, `o_m_i`) at configuration `q` (rad).
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
+    for i in 0..model.nv() {
+        let x = joint_transform(model, i, q[i]);
+        data.li_m_i[i] = x;
+        data.o_m_i[i] = match model.joints[i].parent {
+            Some(p) => data.o_m_i[p].compose(&x),
+            None => x,
+        };
+    }
+}
+
+/// Link poses, spatial velocities and accelerations (gravity excluded: `a` is the true
+/// acceleration) at `(q, v, a)`.
+pub fn forward_kinematics_va(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
+    for i in 0..model.nv() {
+        let j = &model.joints[i];
+        let x = joint_transform(model, i, q[i]);
+        data.li_m_i[i] = x;
+        let k = j.axis.index();
+        let (op, vp, ap) = match j.parent {
+            Some(p) => (
+                data.o_m_i[p].compose(&x),
+                x.act_inv_motion(&data.v[p]),
+                x.act_inv_motion(&data.a[p]),
+            ),
+            None => (x, Motion::ZERO, Motion::ZERO),
+        };
+        data.o_m_i[i] = op;
+        let mut v = vp;
+        set_ang(&mut v, k, qd[i]);
+        let mut a = ap + v.cross_axis(j.axis, qd[i]);
+        set_ang(&mut a, k, qdd[i]);
+        data.v[i] = v;
+        data.a[i] = a;
+    }
+}
+
+#[inline(always)]
+fn set_ang(m: &mut Motion, k: usize, x: f64) {
+    match k {
+        0 => m.ang.x += x,
+        1 => m.ang.y += x,
+        _ => m.ang.z += x,
+    }
+}
+
+#[inline(always)]
+fn n_axis(f: &Force, k: usize) -> f64 {
+    f.n.get(k)
+}
+
+/// Recursive Newton–Euler: the joint torques `τ = M(q)a + armature·a + h(q, v)` (into
+/// `data.tau`, N·m) and the ground reaction wrench (`data.root_wrench`, world frame about the
+/// world origin). Back-EMF damping is not included (the simulation adds it).
+pub fn rnea<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> &'a [f64] {
+    let n = model.nv();
+    let a0 = base_acc(model);
+    for i in 0..n {
+        let j = &model.joints[i];
+        let x = joint_transform(model, i, q[i]);
+        data.li_m_i[i] = x;
+        let k = j.axis.index();
+        let (vp, ap) = match j.parent {
+            Some(p) => (x.act_inv_motion(&data.v[p]), x.act_inv_motion(&data.a[p])),
+            None => (Motion::ZERO, x.act_inv_motion(&a0)),
+        };
+        let mut v = vp;
+        set_ang(&mut v, k, qd[i]);
+        let mut a = ap + v.cross_axis(j.axis, qd[i]);
+        set_ang(&mut a, k, qdd[i]);
+        data.v[i] = v;
+        data.a[i] = a;
+        data.f[i] = if model.massless[i] {
+            Force::ZERO
+        } else {
+            let inertia = &model.links[i].inertia;
+            inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v))
+        };
+    }
+    let mut root = Force::ZERO;
+    for i in (0..n).rev() {
+        let j = &model.joints[i];
+        let f = data.f[i];
+        data.tau[i] = n_axis(&f, j.axis.index()) + model.armature_kgm2[i] * qdd[i];
+        let fp = data.li_m_i[i].act_force(&f);
+        match j.parent {
+            Some(p) => data.f[p] += fp,
+            None => root += fp,
+        }
+    }
+    data.root_wrench = root;
+    &data.tau
+}
+
+/// Articulated-body algorithm: joint accelerations (into `data.qdd`, rad/s²) for torques `tau`
+/// (N·m), with armature. Joints in `held` are held: their acceleration is zero and their reaction
+/// is whatever it takes (exact hybrid dynamics, not a stiff spring); their velocity must be zero.
+pub fn aba<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    held: JointSet,
+) -> &'a [f64] {
+    let n = model.nv();
+    // Held joints whose ancestors are all held: nothing above them needs their articulated inertia.
+    let mut held_root = JointSet::EMPTY;
+    for i in 0..n {
+        let j = &model.joints[i];
+        let x = joint_transform(model, i, q[i]);
+        data.li_m_i[i] = x;
+        let vp = match j.parent {
+            Some(p) => x.act_inv_motion(&data.v[p]),
+            None => Motion::ZERO,
+        };
+        if held.contains(i) && j.parent.is_none_or(|p| held_root.contains(p)) {
+            held_root.0 |= 1 << i;
+        }
+        let mut v = vp;
+        set_ang(&mut v, j.axis.index(), qd[i]);
+        data.v[i] = v;
+        data.c[i] = v.cross_axis(j.axis, qd[i]);
+        data.ia[i] = data.abi0[i];
+        data.pa[i] = if model.massless[i] {
+            Force::ZERO
+        } else {
+            let inertia = &model.links[i].inertia;
+            v.cross_force(&inertia.mul_motion(&v))
+        };
+    }
+    for i in (0..n).rev() {
+        if held_root.contains(i) {
+            continue;
+        }
+        let j = &model.joints[i];
+        let k = j.axis.index();
+        let parent_needs = j.parent.is_some_and(|p| !held_root.contains(p));
+        if held.contains(i) {
+            if parent_needs {
+                let ia = data.ia[i];
+                let pa = data.pa[i] + ia.mul_motion(&data.c[i]);
+                let x = data.li_m_i[i];
+                let p = j.parent.unwrap_or(0);
+                data.ia[p].add_assign(&ia.transformed(&x));
+                data.pa[p] += x.act_force(&pa);
+            }
+            continue;
+        }
+        let ia = data.ia[i];
+        let u = ia.col_axis(j.axis);
+        let d = n_axis(&u, k) + model.armature_kgm2[i];
+        let dinv = 1.0 / d;
+        let uu = tau[i] - n_axis(&data.pa[i], k);
+        data.uf[i] = u;
+        data.dinv[i] = dinv;
+        data.uu[i] = uu;
+        if parent_needs {
+            let mut ia2 = ia;
+            ia2.sub_rank1(&u, dinv);
+            let pa = data.pa[i] + ia2.mul_motion(&data.c[i]) + u * (uu * dinv);
+            let x = data.li_m_i[i];
+            let p = j.parent.unwrap_or(0);
+            data.ia[p].add_assign(&ia2.transformed(&x));
+            data.pa[p] += x.act_force(&pa);
+        }
+    }
+    let a0 = base_acc(model);
+    for i in 0..n {
+        let j = &model.joints[i];
+        let x = data.li_m_i[i];
+        let ap = match j.parent {
+            Some(p) => x.act_inv_motion(&data.a[p]),
+            None => x.act_inv_motion(&a0),
+        };
+        let mut a = ap + data.c[i];
+        if held.contains(i) {
+            data.qdd[i] = 0.0;
+        } else {
+            let u = &data.uf[i];
+            let qdd = (data.uu[i] - (u.f.dot(a.lin) + u.n.dot(a.ang))) * data.dinv[i];
+            data.qdd[i] = qdd;
+            set_ang(&mut a, j.axis.index(), qdd);
+        }
+        data.a[i] = a;
+    }
+    &data.qdd
+}
+
+/// Composite-rigid-body algorithm: the joint-space inertia matrix M(q) + diag(armature) into
+/// `data.mass_matrix` (row-major, symmetric, both triangles filled). Computed in the world frame.
+pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
+    let n = model.nv();
+    forward_kinematics(model, data, q);
+    for i in 0..n {
+        let o = &data.o_m_i[i];
+        let w = o.r.col(model.joints[i].axis.index());
+        data.sw[i] = Motion {
+            lin: o.p.cross(w),
+            ang: w,
+        };
+        data.crb[i] = if model.massless[i] {
+            (0.0, V3::ZERO, M3::ZERO)
+        } else {
+            let inr = &model.links[i].inertia;
+            let m = inr.mass_kg;
+            let c = o.point(inr.com_m);
+            let ic = o.r.mul(&inr.i_com).mul(&o.r.transpose());
+            let cx = M3::skew(c);
+            (m, c * m, ic.sub(&cx.mul(&cx).scale(m)))
+        };
+    }
+    for i in (0..n).rev() {
+        if let Some(p) = model.joints[i].parent {
+            let (m, h, io) = data.crb[i];
+            let e = &mut data.crb[p];
+            e.0 += m;
+            e.1 += h;
+            e.2 = e.2.add(&io);
+        }
+    }
+    for i in 0..n {
+        let (m, h, io) = data.crb[i];
+        let s = data.sw[i];
+        let f = Force {
+            f: s.lin * m - h.cross(s.ang),
+            n: io.mul_v(s.ang) + h.cross(s.lin),
+        };
+        data.mass_matrix[i * n + i] = s.dot_force(&f) + model.armature_kgm2[i];
+        let mut j = model.joints[i].parent;
+        while let Some(jj) = j {
+            let x = data.sw[jj].dot_force(&f);
+            data.mass_matrix[i * n + jj] = x;
+            data.mass_matrix[jj * n + i] = x;
+            j = model.joints[jj].parent;
+        }
+        // Entries between i and non-ancestors are zero.
+        for jj in 0..i {
+            if !is_ancestor(model, jj, i) {
+                data.mass_matrix[i * n + jj] = 0.0;
+                data.mass_matrix[jj * n + i] = 0.0;
+            }
+        }
+    }
+    &data.mass_matrix
+}
+
+fn is_ancestor(model: &Model, a: usize, i: usize) -> bool {
+    let mut j = model.joints[i].parent;
+    while let Some(p) = j {
+        if p == a {
+            return true;
+        }
+        if p < a {
+            return false;
+        }
+        j = model.joints[p].parent;
+    }
+    false
+}
+
+/// Centre of mass at `q` (world, m), into `data.com`; also updates the link poses.
+pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> V3 {
+    forward_kinematics(model, data, q);
+    let mut s = V3::ZERO;
+    for i in 0..model.nv() {
+        if !model.massless[i] {
+            let inr = &model.links[i].inertia;
+            s += data.o_m_i[i].point(inr.com_m) * inr.mass_kg;
+        }
+    }
+    data.com = s * (1.0 / model.total_mass_kg);
+    data.com
+}
+
+/// Centre of mass and its velocity (world, m and m/s), into `data.com` and `data.com_vel`.
+pub fn center_of_mass_velocity(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> (V3, V3) {
+    let n = model.nv();
+    let mut s = V3::ZERO;
+    let mut sv = V3::ZERO;
+    for i in 0..n {
+        let j = &model.joints[i];
+        let x = joint_transform(model, i, q[i]);
+        data.li_m_i[i] = x;
+        let (op, vp) = match j.parent {
+            Some(p) => (data.o_m_i[p].compose(&x), x.act_inv_motion(&data.v[p])),
+            None => (x, Motion::ZERO),
+        };
+        data.o_m_i[i] = op;
+        let mut v = vp;
+        set_ang(&mut v, j.axis.index(), qd[i]);
+        data.v[i] = v;
+        if !model.massless[i] {
+            let inr = &model.links[i].inertia;
+            s += op.point(inr.com_m) * inr.mass_kg;
+            // velocity of the CoM point: R (v_lin + w × c)
+            sv += op.r.mul_v(v.lin + v.ang.cross(inr.com_m)) * inr.mass_kg;
+        }
+    }
+    let im = 1.0 / model.total_mass_kg;
+    data.com = s * im;
+    data.com_vel = sv * im;
+    (data.com, data.com_vel)
+}
+
+/// The ZMP on the ground from a ground reaction wrench (world frame, about the world origin):
+/// `p_x = −n_y/f_z`, `p_y = n_x/f_z` (all inertial terms included). `None` when `f_z ≤ 0`.
+#[inline]
+pub fn zmp_from_wrench(w: &Force) -> Option<[f64; 2]> {
+    if w.f.z > 1e-9 {
+        Some([-w.n.y / w.f.z, w.n.x / w.f.z])
+    } else {
+        None
+    }
+}
+
+/// The ZMP at `(q, v, a)`: the ground reaction from the momentum rate of every link (the same
+/// wrench as [`rnea`]'s root, without the backward pass); into `data.root_wrench`.
+pub fn zmp(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) -> Option<[f64; 2]> {
+    let a0 = base_acc(model);
+    let mut root = Force::ZERO;
+    for i in 0..model.nv() {
+        let j = &model.joints[i];
+        let x = joint_transform(model, i, q[i]);
+        let k = j.axis.index();
+        let (op, vp, ap) = match j.parent {
+            Some(p) => (
+                data.o_m_i[p].compose(&x),
+                x.act_inv_motion(&data.v[p]),
+                x.act_inv_motion(&data.a[p]),
+            ),
+            None => (x, Motion::ZERO, x.act_inv_motion(&a0)),
+        };
+        data.li_m_i[i] = x;
+        data.o_m_i[i] = op;
+        let mut v = vp;
+        set_ang(&mut v, k, qd[i]);
+        let mut a = ap + v.cross_axis(j.axis, qd[i]);
+        set_ang(&mut a, k, qdd[i]);
+        data.v[i] = v;
+        data.a[i] = a;
+        if !model.massless[i] {
+            let inertia = &model.links[i].inertia;
+            let f = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
+            root += op.act_force(&f);
+        }
+    }
+    data.root_wrench = root;
+    zmp_from_wrench(&root)
+}
+
+/// The support polygon: convex hull of the soles of `links` (world, projected on the ground),
+/// from the poses in `data.o_m_i`.
+pub fn support_polygon(model: &Model, data: &Data, links: &[usize]) -> Polygon {
+    let mut pts = [[0.0; 2]; MAX_POLY];
+    let mut k = 0;
+    for &l in links {
+        for p in &model.links[l].sole_m {
+            if k < MAX_POLY {
+                let w = data.o_m_i[l].point(*p);
+                pts[k] = [w.x, w.y];
+                k += 1;
+            }
+        }
+    }
+    Polygon::convex_hull(&mut pts[..k])
+}
+
+/// Total mechanical energy (kinetic incl. armature + gravitational potential), J, at `(q, v)`.
+pub fn energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> f64 {
+    center_of_mass_velocity(model, data, q, qd);
+    let mut e = 0.0;
+    for i in 0..model.nv() {
+        if !model.massless[i] {
+            e += model.links[i].inertia.kinetic_energy(&data.v[i]);
+        }
+        e += 0.5 * model.armature_kgm2[i] * qd[i] * qd[i];
+    }
+    e - model.total_mass_kg * model.gravity.dot(data.com)
+}
+
+/// Forward dynamics by CRBA and a dense Cholesky factorisation (`M a = τ − h`): the same answer as
+/// [`aba`] with no held joints, by another route (a cross-check; ABA is faster). Into `data.qdd`.
+pub fn forward_dynamics_crba<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> &'a [f64] {
+    let n = model.nv();
+    for i in 0..n {
+        data.qdd[i] = 0.0;
+    }
+    let zero_acc = std::mem::take(&mut data.qdd);
+    rnea(model, data, q, qd, &zero_acc);
+    data.qdd = zero_acc;
+    for i in 0..n {
+        data.qdd[i] = tau[i] - data.tau[i];
+    }
+    crba(model, data, q);
+    let m = &mut data.mass_matrix;
+    // In-place Cholesky M = L Lᵀ (lower triangle).
+    for j in 0..n {
+        let mut s = m[j * n + j];
+        for k in 0..j {
+            s -= m[j * n + k] * m[j * n + k];
+        }
+        let l = s.max(f64::MIN_POSITIVE).sqrt();
+        m[j * n + j] = l;
+        for i in j + 1..n {
+            let mut s = m[i * n + j];
+            for k in 0..j {
+                s -= m[i * n + k] * m[j * n + k];
+            }
+            m[i * n + j] = s / l;
+        }
+    }
+    let b = &mut data.qdd;
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= m[i * n + k] * b[k];
+        }
+        b[i] = s / m[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= m[k * n + i] * b[k];
+        }
+        b[i] = s / m[i * n + i];
+    }
+    &data.qdd
+}

@@ -1,0 +1,751 @@
+//! Small fixed-size linear algebra and Featherstone spatial algebra (Pinocchio conventions).
+//!
+//! A motion is `(lin, ang)`, a force `(f, n)`; an [`Se3`] `(r, p)` maps coordinates of frame B to
+//! frame A: `x_A = r x_B + p`. `act` moves a quantity from B to A, `act_inv` from A to B.
+//! Everything is `f64`, `Copy`, and allocation-free.
+
+use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
+
+/// A 3-vector.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct V3 {
+    /// x component.
+    pub x: f64,
+    /// y component.
+    pub y: f64,
+    /// z component.
+    pub z: f64,
+}
+
+impl V3 {
+    /// The zero vector.
+    pub const ZERO: V3 = V3 {
+        x: 0.0,
+        y: 0.0,
+        z: 0.0,
+    };
+    /// A vector from components.
+    #[inline(always)]
+    pub const fn new(x: f64, y: f64, z: f64) -> V3 {
+        V3 { x, y, z }
+    }
+    /// Dot product.
+    #[inline(always)]
+    pub fn dot(self, o: V3) -> f64 {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    /// Cross product `self × o`.
+    #[inline(always)]
+    pub fn cross(self, o: V3) -> V3 {
+        V3::new(
+            self.y * o.z - self.z * o.y,
+            self.z * o.x - self.x * o.z,
+            self.x * o.y - self.y * o.x,
+        )
+    }
+    /// Euclidean norm.
+    #[inline(always)]
+    pub fn norm(self) -> f64 {
+        self.dot(self).sqrt()
+    }
+    /// Component `k` (0 = x, 1 = y, 2 = z).
+    #[inline(always)]
+    pub fn get(self, k: usize) -> f64 {
+        match k {
+            0 => self.x,
+            1 => self.y,
+            _ => self.z,
+        }
+    }
+    /// As an array.
+    #[inline(always)]
+    pub fn to_array(self) -> [f64; 3] {
+        [self.x, self.y, self.z]
+    }
+    /// From an array.
+    #[inline(always)]
+    pub fn from_array(a: [f64; 3]) -> V3 {
+        V3::new(a[0], a[1], a[2])
+    }
+    /// True when every component is finite.
+    pub fn is_finite(self) -> bool {
+        self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
+    }
+}
+
+impl Add for V3 {
+    type Output = V3;
+    #[inline(always)]
+    fn add(self, o: V3) -> V3 {
+        V3::new(self.x + o.x, self.y + o.y, self.z + o.z)
+    }
+}
+impl Sub for V3 {
+    type Output = V3;
+    #[inline(always)]
+    fn sub(self, o: V3) -> V3 {
+        V3::new(self.x - o.x, self.y - o.y, self.z - o.z)
+    }
+}
+impl Neg for V3 {
+    type Output = V3;
+    #[inline(always)]
+    fn neg(self) -> V3 {
+        V3::new(-self.x, -self.y, -self.z)
+    }
+}
+impl Mul<f64> for V3 {
+    type Output = V3;
+    #[inline(always)]
+    fn mul(self, s: f64) -> V3 {
+        V3::new(self.x * s, self.y * s, self.z * s)
+    }
+}
+impl AddAssign for V3 {
+    #[inline(always)]
+    fn add_assign(&mut self, o: V3) {
+        *self = *self + o;
+    }
+}
+impl SubAssign for V3 {
+    #[inline(always)]
+    fn sub_assign(&mut self, o: V3) {
+        *self = *self - o;
+    }
+}
+
+/// A 3×3 matrix, row-major: `m[row][col]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct M3 {
+    /// Rows.
+    pub m: [[f64; 3]; 3],
+}
+
+impl Default for M3 {
+    fn default() -> Self {
+        M3::ZERO
+    }
+}
+
+impl M3 {
+    /// The identity.
+    pub const IDENTITY: M3 = M3 {
+        m: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    };
+    /// The zero matrix.
+    pub const ZERO: M3 = M3 { m: [[0.0; 3]; 3] };
+    /// Diagonal matrix.
+    pub fn diag(d: V3) -> M3 {
+        M3 {
+            m: [[d.x, 0.0, 0.0], [0.0, d.y, 0.0], [0.0, 0.0, d.z]],
+        }
+    }
+    /// The skew matrix `[v]×` with `[v]× w = v × w`.
+    #[inline(always)]
+    pub fn skew(v: V3) -> M3 {
+        M3 {
+            m: [[0.0, -v.z, v.y], [v.z, 0.0, -v.x], [-v.y, v.x, 0.0]],
+        }
+    }
+    /// Column `k`.
+    #[inline(always)]
+    pub fn col(&self, k: usize) -> V3 {
+        V3::new(self.m[0][k], self.m[1][k], self.m[2][k])
+    }
+    /// Row `k`.
+    #[inline(always)]
+    pub fn row(&self, k: usize) -> V3 {
+        V3::new(self.m[k][0], self.m[k][1], self.m[k][2])
+    }
+    /// `self · v`.
+    #[inline(always)]
+    pub fn mul_v(&self, v: V3) -> V3 {
+        let m = &self.m;
+        V3::new(
+            m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+            m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z,
+        )
+    }
+    /// `selfᵀ · v`.
+    #[inline(always)]
+    pub fn tr_mul_v(&self, v: V3) -> V3 {
+        let m = &self.m;
+        V3::new(
+            m[0][0] * v.x + m[1][0] * v.y + m[2][0] * v.z,
+            m[0][1] * v.x + m[1][1] * v.y + m[2][1] * v.z,
+            m[0][2] * v.x + m[1][2] * v.y + m[2][2] * v.z,
+        )
+    }
+    /// `self · o`.
+    #[inline(always)]
+    pub fn mul(&self, o: &M3) -> M3 {
+        let mut r = [[0.0; 3]; 3];
+        for (i, ri) in r.iter_mut().enumerate() {
+            for (j, rij) in ri.iter_mut().enumerate() {
+                *rij =
+                    self.m[i][0] * o.m[0][j] + self.m[i][1] * o.m[1][j] + self.m[i][2] * o.m[2][j];
+            }
+        }
+        M3 { m: r }
+    }
+    /// Transpose.
+    #[inline(always)]
+    pub fn transpose(&self) -> M3 {
+        let m = &self.m;
+        M3 {
+            m: [
+                [m[0][0], m[1][0], m[2][0]],
+                [m[0][1], m[1][1], m[2][1]],
+                [m[0][2], m[1][2], m[2][2]],
+            ],
+        }
+    }
+    /// Element-wise sum.
+    #[inline(always)]
+    pub fn add(&self, o: &M3) -> M3 {
+        let mut r = *self;
+        for i in 0..3 {
+            for j in 0..3 {
+                r.m[i][j] += o.m[i][j];
+            }
+        }
+        r
+    }
+    /// Element-wise difference.
+    #[inline(always)]
+    pub fn sub(&self, o: &M3) -> M3 {
+        let mut r = *self;
+        for i in 0..3 {
+            for j in 0..3 {
+                r.m[i][j] -= o.m[i][j];
+            }
+        }
+        r
+    }
+    /// Scaled copy.
+    #[inline(always)]
+    pub fn scale(&self, s: f64) -> M3 {
+        let mut r = *self;
+        for row in r.m.iter_mut() {
+            for x in row.iter_mut() {
+                *x *= s;
+            }
+        }
+        r
+    }
+    /// Rotation about a unit axis by `angle_rad` (Rodrigues).
+    pub fn rotation(axis: V3, angle_rad: f64) -> M3 {
+        let (s, c) = angle_rad.sin_cos();
+        let k = M3::skew(axis);
+        let k2 = k.mul(&k);
+        M3::IDENTITY.add(&k.scale(s)).add(&k2.scale(1.0 - c))
+    }
+}
+
+/// A coordinate axis of a revolute joint, in the joint's frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    /// Roll (about x).
+    X,
+    /// Pitch (about y).
+    Y,
+    /// Yaw (about z).
+    Z,
+}
+
+impl Axis {
+    /// Index 0, 1, 2.
+    #[inline(always)]
+    pub fn index(self) -> usize {
+        self as usize
+    }
+    /// Unit vector.
+    pub fn unit(self) -> V3 {
+        match self {
+            Axis::X => V3::new(1.0, 0.0, 0.0),
+            Axis::Y => V3::new(0.0, 1.0, 0.0),
+            Axis::Z => V3::new(0.0, 0.0, 1.0),
+        }
+    }
+    /// The rotation matrix about this axis for given sine and cosine.
+    #[inline(always)]
+    pub fn rot(self, s: f64, c: f64) -> M3 {
+        match self {
+            Axis::X => M3 {
+                m: [[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]],
+            },
+            Axis::Y => M3 {
+                m: [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]],
+            },
+            Axis::Z => M3 {
+                m: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]],
+            },
+        }
+    }
+    /// `r · rot(axis, s, c)`, exploiting that only two columns mix.
+    #[inline(always)]
+    pub fn post_mul(self, r: &M3, s: f64, c: f64) -> M3 {
+        let mut o = *r;
+        let (i, j) = match self {
+            Axis::X => (1, 2),
+            Axis::Y => (2, 0),
+            Axis::Z => (0, 1),
+        };
+        // Rot about axis k: col_i' = c col_i + s col_j, col_j' = -s col_i + c col_j (cyclic i, j).
+        for row in 0..3 {
+            let a = r.m[row][i];
+            let b = r.m[row][j];
+            o.m[row][i] = c * a + s * b;
+            o.m[row][j] = -s * a + c * b;
+        }
+        o
+    }
+}
+
+/// A rigid transform: `x_A = r x_B + p`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Se3 {
+    /// Rotation (B's axes expressed in A).
+    pub r: M3,
+    /// Translation (B's origin in A), metres.
+    pub p: V3,
+}
+
+impl Default for Se3 {
+    fn default() -> Self {
+        Se3::IDENTITY
+    }
+}
+
+impl Se3 {
+    /// The identity.
+    pub const IDENTITY: Se3 = Se3 {
+        r: M3::IDENTITY,
+        p: V3::ZERO,
+    };
+    /// A pure translation.
+    pub fn translation(p: V3) -> Se3 {
+        Se3 { r: M3::IDENTITY, p }
+    }
+    /// Composition `self ∘ o` (apply `o` first).
+    #[inline(always)]
+    pub fn compose(&self, o: &Se3) -> Se3 {
+        Se3 {
+            r: self.r.mul(&o.r),
+            p: self.r.mul_v(o.p) + self.p,
+        }
+    }
+    /// Inverse transform.
+    pub fn inverse(&self) -> Se3 {
+        let rt = self.r.transpose();
+        Se3 {
+            r: rt,
+            p: -rt.mul_v(self.p),
+        }
+    }
+    /// Transform a point from B to A.
+    #[inline(always)]
+    pub fn point(&self, x: V3) -> V3 {
+        self.r.mul_v(x) + self.p
+    }
+    /// Motion from B to A.
+    #[inline(always)]
+    pub fn act_motion(&self, m: &Motion) -> Motion {
+        let ang = self.r.mul_v(m.ang);
+        Motion {
+            lin: self.r.mul_v(m.lin) + self.p.cross(ang),
+            ang,
+        }
+    }
+    /// Motion from A to B.
+    #[inline(always)]
+    pub fn act_inv_motion(&self, m: &Motion) -> Motion {
+        Motion {
+            lin: self.r.tr_mul_v(m.lin - self.p.cross(m.ang)),
+            ang: self.r.tr_mul_v(m.ang),
+        }
+    }
+    /// Force from B to A.
+    #[inline(always)]
+    pub fn act_force(&self, f: &Force) -> Force {
+        let ff = self.r.mul_v(f.f);
+        Force {
+            f: ff,
+            n: self.r.mul_v(f.n) + self.p.cross(ff),
+        }
+    }
+    /// Force from A to B.
+    #[inline(always)]
+    pub fn act_inv_force(&self, f: &Force) -> Force {
+        Force {
+            f: self.r.tr_mul_v(f.f),
+            n: self.r.tr_mul_v(f.n - self.p.cross(f.f)),
+        }
+    }
+}
+
+/// A spatial motion vector (twist or spatial acceleration): linear part at the frame origin, angular part.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Motion {
+    /// Linear velocity of the point at the frame origin, m/s (or m/s²).
+    pub lin: V3,
+    /// Angular velocity, rad/s (or rad/s²).
+    pub ang: V3,
+}
+
+impl Motion {
+    /// Zero motion.
+    pub const ZERO: Motion = Motion {
+        lin: V3::ZERO,
+        ang: V3::ZERO,
+    };
+    /// Spatial cross product `self × m` (motion on motion).
+    #[inline(always)]
+    pub fn cross_motion(&self, m: &Motion) -> Motion {
+        Motion {
+            lin: self.ang.cross(m.lin) + self.lin.cross(m.ang),
+            ang: self.ang.cross(m.ang),
+        }
+    }
+    /// Spatial cross product `self ×* f` (motion on force).
+    #[inline(always)]
+    pub fn cross_force(&self, f: &Force) -> Force {
+        Force {
+            f: self.ang.cross(f.f),
+            n: self.ang.cross(f.n) + self.lin.cross(f.f),
+        }
+    }
+    /// `self × (axis unit · qd)`: the cross product with a revolute joint's motion, cheap.
+    #[inline(always)]
+    pub fn cross_axis(&self, axis: Axis, qd: f64) -> Motion {
+        // m = (0, e_k qd): lin = ang(self) x 0 + lin(self) x e_k qd ; ang = ang(self) x e_k qd
+        let e = axis.unit() * qd;
+        Motion {
+            lin: self.lin.cross(e),
+            ang: self.ang.cross(e),
+        }
+    }
+    /// Dot with a force (power).
+    #[inline(always)]
+    pub fn dot_force(&self, f: &Force) -> f64 {
+        self.lin.dot(f.f) + self.ang.dot(f.n)
+    }
+}
+
+impl Add for Motion {
+    type Output = Motion;
+    #[inline(always)]
+    fn add(self, o: Motion) -> Motion {
+        Motion {
+            lin: self.lin + o.lin,
+            ang: self.ang + o.ang,
+        }
+    }
+}
+impl Sub for Motion {
+    type Output = Motion;
+    #[inline(always)]
+    fn sub(self, o: Motion) -> Motion {
+        Motion {
+            lin: self.lin - o.lin,
+            ang: self.ang - o.ang,
+        }
+    }
+}
+impl Mul<f64> for Motion {
+    type Output = Motion;
+    #[inline(always)]
+    fn mul(self, s: f64) -> Motion {
+        Motion {
+            lin: self.lin * s,
+            ang: self.ang * s,
+        }
+    }
+}
+
+/// A spatial force (wrench): force and moment about the frame origin.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Force {
+    /// Force, N.
+    pub f: V3,
+    /// Moment about the frame origin, N·m.
+    pub n: V3,
+}
+
+impl Force {
+    /// Zero force.
+    pub const ZERO: Force = Force {
+        f: V3::ZERO,
+        n: V3::ZERO,
+    };
+}
+
+impl Add for Force {
+    type Output = Force;
+    #[inline(always)]
+    fn add(self, o: Force) -> Force {
+        Force {
+            f: self.f + o.f,
+            n: self.n + o.n,
+        }
+    }
+}
+impl Sub for Force {
+    type Output = Force;
+    #[inline(always)]
+    fn sub(self, o: Force) -> Force {
+        Force {
+            f: self.f - o.f,
+            n: self.n - o.n,
+        }
+    }
+}
+impl AddAssign for Force {
+    #[inline(always)]
+    fn add_assign(&mut self, o: Force) {
+        self.f += o.f;
+        self.n += o.n;
+    }
+}
+impl Mul<f64> for Force {
+    type Output = Force;
+    #[inline(always)]
+    fn mul(self, s: f64) -> Force {
+        Force {
+            f: self.f * s,
+            n: self.n * s,
+        }
+    }
+}
+
+/// Rigid-body spatial inertia: mass, centre of mass, rotational inertia about the CoM (body frame).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Inertia {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Centre of mass in the body frame, m.
+    pub com_m: V3,
+    /// Rotational inertia about the CoM, body axes, kg·m² (symmetric).
+    pub i_com: M3,
+}
+
+impl Inertia {
+    /// A massless, zero inertia (fictitious link).
+    pub const ZERO: Inertia = Inertia {
+        mass_kg: 0.0,
+        com_m: V3::ZERO,
+        i_com: M3::ZERO,
+    };
+    /// `I · v`: the momentum of a body moving with twist `v`.
+    #[inline(always)]
+    pub fn mul_motion(&self, v: &Motion) -> Force {
+        let f = (v.lin - self.com_m.cross(v.ang)) * self.mass_kg;
+        Force {
+            f,
+            n: self.i_com.mul_v(v.ang) + self.com_m.cross(f),
+        }
+    }
+    /// Kinetic energy `½ vᵀ I v`, J.
+    pub fn kinetic_energy(&self, v: &Motion) -> f64 {
+        0.5 * v.dot_force(&self.mul_motion(v))
+    }
+    /// Rotational inertia about the frame origin.
+    pub fn i_origin(&self) -> M3 {
+        let c = M3::skew(self.com_m);
+        self.i_com.sub(&c.mul(&c).scale(self.mass_kg))
+    }
+    /// The same body seen in frame A, given `x` mapping body coordinates to A.
+    pub fn transformed(&self, x: &Se3) -> Inertia {
+        Inertia {
+            mass_kg: self.mass_kg,
+            com_m: x.point(self.com_m),
+            i_com: x.r.mul(&self.i_com).mul(&x.r.transpose()),
+        }
+    }
+    /// Sum of two inertias expressed in the same frame.
+    pub fn plus(&self, o: &Inertia) -> Inertia {
+        let m = self.mass_kg + o.mass_kg;
+        if m <= 0.0 {
+            return Inertia {
+                mass_kg: 0.0,
+                com_m: V3::ZERO,
+                i_com: self.i_com.add(&o.i_com),
+            };
+        }
+        let c = (self.com_m * self.mass_kg + o.com_m * o.mass_kg) * (1.0 / m);
+        let shift = |i: &Inertia| {
+            let d = M3::skew(i.com_m - c);
+            i.i_com.sub(&d.mul(&d).scale(i.mass_kg))
+        };
+        Inertia {
+            mass_kg: m,
+            com_m: c,
+            i_com: shift(self).add(&shift(o)),
+        }
+    }
+}
+
+/// A symmetric 6×6 (articulated-body) inertia in blocks: `f = a·lin + b·ang`, `n = bᵀ·lin + c·ang`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Abi {
+    /// Linear–linear block (symmetric).
+    pub a: M3,
+    /// Linear–angular block.
+    pub b: M3,
+    /// Angular–angular block (symmetric).
+    pub c: M3,
+}
+
+impl Abi {
+    /// From a rigid-body inertia.
+    #[inline(always)]
+    pub fn from_inertia(i: &Inertia) -> Abi {
+        let m = i.mass_kg;
+        let cx = M3::skew(i.com_m);
+        Abi {
+            a: M3::diag(V3::new(m, m, m)),
+            b: cx.scale(-m),
+            c: i.i_com.sub(&cx.mul(&cx).scale(m)),
+        }
+    }
+    /// `self · v`.
+    #[inline(always)]
+    pub fn mul_motion(&self, v: &Motion) -> Force {
+        Force {
+            f: self.a.mul_v(v.lin) + self.b.mul_v(v.ang),
+            n: self.b.tr_mul_v(v.lin) + self.c.mul_v(v.ang),
+        }
+    }
+    /// Column of `self` for a unit angular motion about `axis` (i.e. `self · S` for a revolute joint).
+    #[inline(always)]
+    pub fn col_axis(&self, axis: Axis) -> Force {
+        let k = axis.index();
+        Force {
+            f: self.b.col(k),
+            n: self.c.col(k),
+        }
+    }
+    /// `self -= u uᵀ / d` where `u` is a force-like column.
+    #[inline(always)]
+    pub fn sub_rank1(&mut self, u: &Force, inv_d: f64) {
+        let f = u.f.to_array();
+        let n = u.n.to_array();
+        for i in 0..3 {
+            for j in 0..3 {
+                self.a.m[i][j] -= f[i] * f[j] * inv_d;
+                self.b.m[i][j] -= f[i] * n[j] * inv_d;
+                self.c.m[i][j] -= n[i] * n[j] * inv_d;
+            }
+        }
+    }
+    /// Element-wise sum in place.
+    #[inline(always)]
+    pub fn add_assign(&mut self, o: &Abi) {
+        self.a = self.a.add(&o.a);
+        self.b = self.b.add(&o.b);
+        self.c = self.c.add(&o.c);
+    }
+    /// Express in the parent frame A: `X* I X⁻¹` for `x` mapping this (child) frame B to A.
+    #[inline(always)]
+    pub fn transformed(&self, x: &Se3) -> Abi {
+        let r = &x.r;
+        let rt = r.transpose();
+        let a = r.mul(&self.a).mul(&rt);
+        let b = r.mul(&self.b).mul(&rt);
+        let c = r.mul(&self.c).mul(&rt);
+        Abi::translated(a, b, c, x.p)
+    }
+    /// Shift blocks already rotated into A's axes by the translation `p` (B's origin in A).
+    #[inline(always)]
+    fn translated(a: M3, b: M3, c: M3, p: V3) -> Abi {
+        if p == V3::ZERO {
+            return Abi { a, b, c };
+        }
+        // a' = a ; b' = b - a P ; c' = c + P b - bᵀ P - P a P   (P = [p]×)
+        let pm = M3::skew(p);
+        let ap = a.mul(&pm);
+        let b2 = b.sub(&ap);
+        let pb = pm.mul(&b);
+        let pap = pm.mul(&ap);
+        let mut c2 = c;
+        for i in 0..3 {
+            for j in 0..3 {
+                c2.m[i][j] += pb.m[i][j] + pb.m[j][i] - pap.m[i][j];
+            }
+        }
+        Abi { a, b: b2, c: c2 }
+    }
+}
+
+/// Sine and cosine.
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    x.sin_cos()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn x() -> Se3 {
+        Se3 {
+            r: M3::rotation(V3::new(0.3, -0.5, 0.8) * (1.0 / 0.9899494936611666), 0.7),
+            p: V3::new(0.1, -0.2, 0.35),
+        }
+    }
+
+    #[test]
+    fn post_mul_matches_rotation() {
+        let r = M3::rotation(V3::new(0.0, 0.6, 0.8), 0.4);
+        for ax in [Axis::X, Axis::Y, Axis::Z] {
+            let (s, c) = 0.9f64.sin_cos();
+            let a = ax.post_mul(&r, s, c);
+            let b = r.mul(&M3::rotation(ax.unit(), 0.9));
+            for i in 0..3 {
+                for j in 0..3 {
+                    assert!((a.m[i][j] - b.m[i][j]).abs() < 1e-15);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn force_motion_duality_and_abi_transform() {
+        let x = x();
+        let v = Motion {
+            lin: V3::new(0.3, 1.0, -0.2),
+            ang: V3::new(-0.7, 0.1, 0.4),
+        };
+        let f = Force {
+            f: V3::new(2.0, -1.0, 0.5),
+            n: V3::new(0.2, 0.3, -0.9),
+        };
+        // power is frame-invariant
+        let p1 = v.dot_force(&f);
+        let p2 = x.act_motion(&v).dot_force(&x.act_force(&f));
+        assert!((p1 - p2).abs() < 1e-12);
+        // inverse
+        let back = x.act_inv_motion(&x.act_motion(&v));
+        assert!((back.lin - v.lin).norm() < 1e-14 && (back.ang - v.ang).norm() < 1e-14);
+        // ABI transform equals transforming the rigid inertia
+        let i = Inertia {
+            mass_kg: 2.5,
+            com_m: V3::new(0.05, -0.02, 0.2),
+            i_com: M3::diag(V3::new(0.1, 0.2, 0.05)),
+        };
+        let ab = Abi::from_inertia(&i).transformed(&x);
+        let it = Abi::from_inertia(&i.transformed(&x));
+        let va = x.act_motion(&v);
+        let f1 = ab.mul_motion(&va);
+        let f2 = it.mul_motion(&va);
+        let f3 = x.act_force(&i.mul_motion(&v));
+        assert!((f1.f - f2.f).norm() < 1e-12 && (f1.n - f2.n).norm() < 1e-12);
+        assert!((f1.f - f3.f).norm() < 1e-12 && (f1.n - f3.n).norm() < 1e-12);
+        // rigid inertia product equals the 6x6 form
+        let g1 = i.mul_motion(&v);
+        let g2 = Abi::from_inertia(&i).mul_motion(&v);
+        assert!((g1.f - g2.f).norm() < 1e-13 && (g1.n - g2.n).norm() < 1e-13);
+    }
+}
