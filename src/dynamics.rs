@@ -8,7 +8,7 @@
 //! ground). No function here allocates.
 
 use crate::model::Model;
-use crate::spatial::{Abi, Force, M3, Motion, Se3, V3};
+use crate::spatial::{Abi, Force, M3, Motion, Se3, V3, sin_cos};
 
 /// A set of joints by index (0-based), as a bit mask; the humanoid has 54 < 64 joints.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -129,7 +129,8 @@ impl Polygon {
 /// The reusable workspace of the algorithms: one per thread of work, allocated once.
 #[derive(Clone, Debug)]
 pub struct Data {
-    /// Pose of link i in its parent's frame.
+    /// Pose of link i in its parent's frame (filled by [`forward_kinematics_va`] only; the other
+    /// algorithms work from the joint angles' sines and cosines).
     pub li_m_i: Vec<Se3>,
     /// Pose of link i in the world.
     pub o_m_i: Vec<Se3>,
@@ -160,6 +161,7 @@ pub struct Data {
     crb: Vec<(f64, V3, M3)>,
     sw: Vec<Motion>,
     abi0: Vec<Abi>,
+    sc: Vec<(f64, f64)>,
 }
 
 impl Data {
@@ -191,24 +193,99 @@ impl Data {
                 .iter()
                 .map(|l| Abi::from_inertia(&l.inertia))
                 .collect(),
+            sc: vec![(0.0, 1.0); n],
         }
     }
 }
 
 #[inline(always)]
-fn joint_transform(model: &Model, i: usize, q: f64) -> Se3 {
-    let j = &model.joints[i];
-    let (s, c) = q.sin_cos();
+fn joint_transform(model: &Model, i: usize, sc: (f64, f64)) -> Se3 {
+    let (s, c) = sc;
     if model.placement_rot_identity[i] {
         Se3 {
-            r: j.axis.rot(s, c),
-            p: j.placement.p,
+            r: model.axes[i].rot(s, c),
+            p: model.offsets[i],
         }
     } else {
         Se3 {
-            r: j.axis.post_mul(&j.placement.r, s, c),
-            p: j.placement.p,
+            r: model.axes[i].post_mul(&model.joints[i].placement.r, s, c),
+            p: model.offsets[i],
         }
+    }
+}
+
+/// World pose of link i from its parent's world pose: `o_m_p ∘ li_m_i`, cheap for coordinate axes.
+#[inline(always)]
+fn compose_joint(model: &Model, i: usize, sc: (f64, f64), parent: &Se3) -> Se3 {
+    if model.placement_rot_identity[i] {
+        let r = model.axes[i].post_mul(&parent.r, sc.0, sc.1);
+        let p = if model.placement_zero[i] {
+            parent.p
+        } else {
+            parent.r.mul_v(model.offsets[i]) + parent.p
+        };
+        Se3 { r, p }
+    } else {
+        parent.compose(&joint_transform(model, i, sc))
+    }
+}
+
+/// Motion from the parent's frame into link i's frame (`li_m_i⁻¹`), exploiting coordinate axes,
+/// identity placement rotations and zero-length placements.
+#[inline(always)]
+fn x_inv_motion(model: &Model, i: usize, sc: (f64, f64), m: &Motion) -> Motion {
+    let lin = if model.placement_zero[i] {
+        m.lin
+    } else {
+        m.lin - model.offsets[i].cross(m.ang)
+    };
+    if model.placement_rot_identity[i] {
+        Motion {
+            lin: model.axes[i].rot_tr_mul(sc.0, sc.1, lin),
+            ang: model.axes[i].rot_tr_mul(sc.0, sc.1, m.ang),
+        }
+    } else {
+        let r = model.axes[i].post_mul(&model.joints[i].placement.r, sc.0, sc.1);
+        Motion {
+            lin: r.tr_mul_v(lin),
+            ang: r.tr_mul_v(m.ang),
+        }
+    }
+}
+
+/// Force from link i's frame into the parent's frame (`li_m_i`).
+#[inline(always)]
+fn x_force(model: &Model, i: usize, sc: (f64, f64), f: &Force) -> Force {
+    let (ff, nn) = if model.placement_rot_identity[i] {
+        (
+            model.axes[i].rot_mul(sc.0, sc.1, f.f),
+            model.axes[i].rot_mul(sc.0, sc.1, f.n),
+        )
+    } else {
+        let r = model.axes[i].post_mul(&model.joints[i].placement.r, sc.0, sc.1);
+        (r.mul_v(f.f), r.mul_v(f.n))
+    };
+    if model.placement_zero[i] {
+        Force { f: ff, n: nn }
+    } else {
+        Force {
+            f: ff,
+            n: nn + model.offsets[i].cross(ff),
+        }
+    }
+}
+
+/// Articulated inertia from link i's frame into the parent's frame.
+#[inline(always)]
+fn x_abi(model: &Model, i: usize, sc: (f64, f64), ia: &Abi) -> Abi {
+    if model.placement_rot_identity[i] {
+        let (s, c) = sc;
+        let a = model.axes[i].conj(s, c, &ia.a);
+        let b = model.axes[i].conj(s, c, &ia.b);
+        let cc = model.axes[i].conj(s, c, &ia.c);
+        Abi::translated(a, b, cc, model.offsets[i])
+    } else {
+        ia.transformed(&joint_transform(model, i, sc))
     }
 }
 
@@ -220,14 +297,14 @@ fn base_acc(model: &Model) -> Motion {
     }
 }
 
-/// Link poses (`li_m_i`, `o_m_i`) at configuration `q` (rad).
+/// Link poses in the world (`o_m_i`) at configuration `q` (rad).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 0..model.nv() {
-        let x = joint_transform(model, i, q[i]);
-        data.li_m_i[i] = x;
-        data.o_m_i[i] = match model.joints[i].parent {
-            Some(p) => data.o_m_i[p].compose(&x),
-            None => x,
+        let sc = sin_cos(q[i]);
+        data.sc[i] = sc;
+        data.o_m_i[i] = match model.parents[i] {
+            Some(p) => compose_joint(model, i, sc, &data.o_m_i[p]),
+            None => joint_transform(model, i, sc),
         };
     }
 }
@@ -236,22 +313,22 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
 /// acceleration) at `(q, v, a)`.
 pub fn forward_kinematics_va(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
     for i in 0..model.nv() {
-        let j = &model.joints[i];
-        let x = joint_transform(model, i, q[i]);
+        let sc = sin_cos(q[i]);
+        let x = joint_transform(model, i, sc);
         data.li_m_i[i] = x;
-        let k = j.axis.index();
-        let (op, vp, ap) = match j.parent {
+        let k = model.axes[i].index();
+        let (op, vp, ap) = match model.parents[i] {
             Some(p) => (
-                data.o_m_i[p].compose(&x),
-                x.act_inv_motion(&data.v[p]),
-                x.act_inv_motion(&data.a[p]),
+                compose_joint(model, i, sc, &data.o_m_i[p]),
+                x_inv_motion(model, i, sc, &data.v[p]),
+                x_inv_motion(model, i, sc, &data.a[p]),
             ),
             None => (x, Motion::ZERO, Motion::ZERO),
         };
         data.o_m_i[i] = op;
         let mut v = vp;
         set_ang(&mut v, k, qd[i]);
-        let mut a = ap + v.cross_axis(j.axis, qd[i]);
+        let mut a = ap + v.cross_axis(model.axes[i], qd[i]);
         set_ang(&mut a, k, qdd[i]);
         data.v[i] = v;
         data.a[i] = a;
@@ -285,17 +362,19 @@ pub fn rnea<'a>(
     let n = model.nv();
     let a0 = base_acc(model);
     for i in 0..n {
-        let j = &model.joints[i];
-        let x = joint_transform(model, i, q[i]);
-        data.li_m_i[i] = x;
-        let k = j.axis.index();
-        let (vp, ap) = match j.parent {
-            Some(p) => (x.act_inv_motion(&data.v[p]), x.act_inv_motion(&data.a[p])),
-            None => (Motion::ZERO, x.act_inv_motion(&a0)),
+        let sc = sin_cos(q[i]);
+        data.sc[i] = sc;
+        let k = model.axes[i].index();
+        let (vp, ap) = match model.parents[i] {
+            Some(p) => (
+                x_inv_motion(model, i, sc, &data.v[p]),
+                x_inv_motion(model, i, sc, &data.a[p]),
+            ),
+            None => (Motion::ZERO, x_inv_motion(model, i, sc, &a0)),
         };
         let mut v = vp;
         set_ang(&mut v, k, qd[i]);
-        let mut a = ap + v.cross_axis(j.axis, qd[i]);
+        let mut a = ap + v.cross_axis(model.axes[i], qd[i]);
         set_ang(&mut a, k, qdd[i]);
         data.v[i] = v;
         data.a[i] = a;
@@ -308,11 +387,10 @@ pub fn rnea<'a>(
     }
     let mut root = Force::ZERO;
     for i in (0..n).rev() {
-        let j = &model.joints[i];
         let f = data.f[i];
-        data.tau[i] = n_axis(&f, j.axis.index()) + model.armature_kgm2[i] * qdd[i];
-        let fp = data.li_m_i[i].act_force(&f);
-        match j.parent {
+        data.tau[i] = n_axis(&f, model.axes[i].index()) + model.armature_kgm2[i] * qdd[i];
+        let fp = x_force(model, i, data.sc[i], &f);
+        match model.parents[i] {
             Some(p) => data.f[p] += fp,
             None => root += fp,
         }
@@ -336,20 +414,19 @@ pub fn aba<'a>(
     // Held joints whose ancestors are all held: nothing above them needs their articulated inertia.
     let mut held_root = JointSet::EMPTY;
     for i in 0..n {
-        let j = &model.joints[i];
-        let x = joint_transform(model, i, q[i]);
-        data.li_m_i[i] = x;
-        let vp = match j.parent {
-            Some(p) => x.act_inv_motion(&data.v[p]),
+        let sc = sin_cos(q[i]);
+        data.sc[i] = sc;
+        let vp = match model.parents[i] {
+            Some(p) => x_inv_motion(model, i, sc, &data.v[p]),
             None => Motion::ZERO,
         };
-        if held.contains(i) && j.parent.is_none_or(|p| held_root.contains(p)) {
+        if held.contains(i) && model.parents[i].is_none_or(|p| held_root.contains(p)) {
             held_root.0 |= 1 << i;
         }
         let mut v = vp;
-        set_ang(&mut v, j.axis.index(), qd[i]);
+        set_ang(&mut v, model.axes[i].index(), qd[i]);
         data.v[i] = v;
-        data.c[i] = v.cross_axis(j.axis, qd[i]);
+        data.c[i] = v.cross_axis(model.axes[i], qd[i]);
         data.ia[i] = data.abi0[i];
         data.pa[i] = if model.massless[i] {
             Force::ZERO
@@ -362,22 +439,22 @@ pub fn aba<'a>(
         if held_root.contains(i) {
             continue;
         }
-        let j = &model.joints[i];
-        let k = j.axis.index();
-        let parent_needs = j.parent.is_some_and(|p| !held_root.contains(p));
+        let k = model.axes[i].index();
+        let parent_needs = model.parents[i].is_some_and(|p| !held_root.contains(p));
         if held.contains(i) {
             if parent_needs {
                 let ia = data.ia[i];
                 let pa = data.pa[i] + ia.mul_motion(&data.c[i]);
-                let x = data.li_m_i[i];
-                let p = j.parent.unwrap_or(0);
-                data.ia[p].add_assign(&ia.transformed(&x));
-                data.pa[p] += x.act_force(&pa);
+                let p = model.parents[i].unwrap_or(0);
+                let sc = data.sc[i];
+                let t = x_abi(model, i, sc, &ia);
+                data.ia[p].add_assign(&t);
+                data.pa[p] += x_force(model, i, sc, &pa);
             }
             continue;
         }
         let ia = data.ia[i];
-        let u = ia.col_axis(j.axis);
+        let u = ia.col_axis(model.axes[i]);
         let d = n_axis(&u, k) + model.armature_kgm2[i];
         let dinv = 1.0 / d;
         let uu = tau[i] - n_axis(&data.pa[i], k);
@@ -388,19 +465,19 @@ pub fn aba<'a>(
             let mut ia2 = ia;
             ia2.sub_rank1(&u, dinv);
             let pa = data.pa[i] + ia2.mul_motion(&data.c[i]) + u * (uu * dinv);
-            let x = data.li_m_i[i];
-            let p = j.parent.unwrap_or(0);
-            data.ia[p].add_assign(&ia2.transformed(&x));
-            data.pa[p] += x.act_force(&pa);
+            let p = model.parents[i].unwrap_or(0);
+            let sc = data.sc[i];
+            let t = x_abi(model, i, sc, &ia2);
+            data.ia[p].add_assign(&t);
+            data.pa[p] += x_force(model, i, sc, &pa);
         }
     }
     let a0 = base_acc(model);
     for i in 0..n {
-        let j = &model.joints[i];
-        let x = data.li_m_i[i];
-        let ap = match j.parent {
-            Some(p) => x.act_inv_motion(&data.a[p]),
-            None => x.act_inv_motion(&a0),
+        let sc = data.sc[i];
+        let ap = match model.parents[i] {
+            Some(p) => x_inv_motion(model, i, sc, &data.a[p]),
+            None => x_inv_motion(model, i, sc, &a0),
         };
         let mut a = ap + data.c[i];
         if held.contains(i) {
@@ -409,7 +486,7 @@ pub fn aba<'a>(
             let u = &data.uf[i];
             let qdd = (data.uu[i] - (u.f.dot(a.lin) + u.n.dot(a.ang))) * data.dinv[i];
             data.qdd[i] = qdd;
-            set_ang(&mut a, j.axis.index(), qdd);
+            set_ang(&mut a, model.axes[i].index(), qdd);
         }
         data.a[i] = a;
     }
@@ -421,9 +498,10 @@ pub fn aba<'a>(
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
     let n = model.nv();
     forward_kinematics(model, data, q);
+    data.mass_matrix.fill(0.0);
     for i in 0..n {
         let o = &data.o_m_i[i];
-        let w = o.r.col(model.joints[i].axis.index());
+        let w = o.r.col(model.axes[i].index());
         data.sw[i] = Motion {
             lin: o.p.cross(w),
             ang: w,
@@ -440,7 +518,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
         };
     }
     for i in (0..n).rev() {
-        if let Some(p) = model.joints[i].parent {
+        if let Some(p) = model.parents[i] {
             let (m, h, io) = data.crb[i];
             let e = &mut data.crb[p];
             e.0 += m;
@@ -456,36 +534,15 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
             n: io.mul_v(s.ang) + h.cross(s.lin),
         };
         data.mass_matrix[i * n + i] = s.dot_force(&f) + model.armature_kgm2[i];
-        let mut j = model.joints[i].parent;
+        let mut j = model.parents[i];
         while let Some(jj) = j {
             let x = data.sw[jj].dot_force(&f);
             data.mass_matrix[i * n + jj] = x;
             data.mass_matrix[jj * n + i] = x;
-            j = model.joints[jj].parent;
-        }
-        // Entries between i and non-ancestors are zero.
-        for jj in 0..i {
-            if !is_ancestor(model, jj, i) {
-                data.mass_matrix[i * n + jj] = 0.0;
-                data.mass_matrix[jj * n + i] = 0.0;
-            }
+            j = model.parents[jj];
         }
     }
     &data.mass_matrix
-}
-
-fn is_ancestor(model: &Model, a: usize, i: usize) -> bool {
-    let mut j = model.joints[i].parent;
-    while let Some(p) = j {
-        if p == a {
-            return true;
-        }
-        if p < a {
-            return false;
-        }
-        j = model.joints[p].parent;
-    }
-    false
 }
 
 /// Centre of mass at `q` (world, m), into `data.com`; also updates the link poses.
@@ -508,16 +565,17 @@ pub fn center_of_mass_velocity(model: &Model, data: &mut Data, q: &[f64], qd: &[
     let mut s = V3::ZERO;
     let mut sv = V3::ZERO;
     for i in 0..n {
-        let j = &model.joints[i];
-        let x = joint_transform(model, i, q[i]);
-        data.li_m_i[i] = x;
-        let (op, vp) = match j.parent {
-            Some(p) => (data.o_m_i[p].compose(&x), x.act_inv_motion(&data.v[p])),
-            None => (x, Motion::ZERO),
+        let sc = sin_cos(q[i]);
+        let (op, vp) = match model.parents[i] {
+            Some(p) => (
+                compose_joint(model, i, sc, &data.o_m_i[p]),
+                x_inv_motion(model, i, sc, &data.v[p]),
+            ),
+            None => (joint_transform(model, i, sc), Motion::ZERO),
         };
         data.o_m_i[i] = op;
         let mut v = vp;
-        set_ang(&mut v, j.axis.index(), qd[i]);
+        set_ang(&mut v, model.axes[i].index(), qd[i]);
         data.v[i] = v;
         if !model.massless[i] {
             let inr = &model.links[i].inertia;
@@ -549,22 +607,24 @@ pub fn zmp(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) -
     let a0 = base_acc(model);
     let mut root = Force::ZERO;
     for i in 0..model.nv() {
-        let j = &model.joints[i];
-        let x = joint_transform(model, i, q[i]);
-        let k = j.axis.index();
-        let (op, vp, ap) = match j.parent {
+        let sc = sin_cos(q[i]);
+        let k = model.axes[i].index();
+        let (op, vp, ap) = match model.parents[i] {
             Some(p) => (
-                data.o_m_i[p].compose(&x),
-                x.act_inv_motion(&data.v[p]),
-                x.act_inv_motion(&data.a[p]),
+                compose_joint(model, i, sc, &data.o_m_i[p]),
+                x_inv_motion(model, i, sc, &data.v[p]),
+                x_inv_motion(model, i, sc, &data.a[p]),
             ),
-            None => (x, Motion::ZERO, x.act_inv_motion(&a0)),
+            None => (
+                joint_transform(model, i, sc),
+                Motion::ZERO,
+                x_inv_motion(model, i, sc, &a0),
+            ),
         };
-        data.li_m_i[i] = x;
         data.o_m_i[i] = op;
         let mut v = vp;
         set_ang(&mut v, k, qd[i]);
-        let mut a = ap + v.cross_axis(j.axis, qd[i]);
+        let mut a = ap + v.cross_axis(model.axes[i], qd[i]);
         set_ang(&mut a, k, qdd[i]);
         data.v[i] = v;
         data.a[i] = a;

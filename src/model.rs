@@ -199,10 +199,18 @@ pub struct Model {
     pub gain: Vec<f64>,
     /// Children of each link.
     pub children: Vec<Vec<usize>>,
+    /// Parent of each joint (compact copy of `joints[i].parent` for the algorithms).
+    pub parents: Vec<Option<usize>>,
+    /// Axis of each joint (compact copy).
+    pub axes: Vec<Axis>,
+    /// Placement translation of each joint (compact copy), m.
+    pub offsets: Vec<V3>,
     /// `true` where the link has no mass.
     pub massless: Vec<bool>,
     /// `true` where the joint placement has an identity rotation.
     pub placement_rot_identity: Vec<bool>,
+    /// `true` where the joint placement has zero translation (joints inside a multi-DOF joint).
+    pub placement_zero: Vec<bool>,
     /// Index of the support foot body (link 6) and the support toes (link 3).
     pub support_foot: [usize; 2],
     /// Index of the swing foot body (link 24) and the swing toes (link 27).
@@ -253,7 +261,11 @@ impl Model {
                 .iter()
                 .map(|j| j.placement.r == M3::IDENTITY)
                 .collect(),
+            placement_zero: joints.iter().map(|j| j.placement.p == V3::ZERO).collect(),
             children,
+            parents: joints.iter().map(|j| j.parent).collect(),
+            axes: joints.iter().map(|j| j.axis).collect(),
+            offsets: joints.iter().map(|j| j.placement.p).collect(),
             support_foot,
             swing_foot,
             total_mass_kg,

@@ -46,8 +46,12 @@ fn random_state(rng: &mut Rng, m: &Model) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 
 #[test]
 fn aba_inverts_rnea() {
+    // With actuators (armature N²J_r on every powered joint, as the simulation runs) the error is
+    // at round-off: ~5e-12. The bare tree (no armature) has cond(M) ~ 1e7: its light toe and
+    // foot-yaw modes amplify the round-off of the large root torques (|τ₁| ~ 10² N·m), so its floor
+    // is ~1e-9 for ABA and for CRBA + Cholesky alike (see `crba_cholesky_agrees_with_aba`).
     let mut rng = Rng(0x1234_5678);
-    for m in [model::paper_humanoid(), motor_model()] {
+    for (m, tol) in [(motor_model(), 1e-9), (model::paper_humanoid(), 5e-9)] {
         let mut d = Data::new(&m);
         for _ in 0..20 {
             let (q, v, a) = random_state(&mut rng, &m);
@@ -58,7 +62,7 @@ fn aba_inverts_rnea() {
                 .zip(a2)
                 .map(|(x, y)| (x - y).abs())
                 .fold(0.0, f64::max);
-            assert!(err < 1e-9, "|aba(rnea(a)) - a| = {err:e}");
+            assert!(err < tol, "|aba(rnea(a)) - a| = {err:e}");
         }
     }
 }

@@ -7,8 +7,8 @@ use serde_json::json;
 use std::hint::black_box;
 use std::time::Instant;
 
-/// Median over `reps` loops of `n` calls, ns per call.
-fn time(n: usize, reps: usize, mut f: impl FnMut()) -> f64 {
+/// Median and minimum over `reps` loops of `n` calls, ns per call.
+fn time(n: usize, reps: usize, mut f: impl FnMut()) -> (f64, f64) {
     for _ in 0..n / 10 {
         f();
     }
@@ -22,7 +22,7 @@ fn time(n: usize, reps: usize, mut f: impl FnMut()) -> f64 {
         })
         .collect();
     v.sort_by(f64::total_cmp);
-    v[reps / 2]
+    (v[reps / 2], v[0])
 }
 
 /// Runs the timings; `sample` is timed by the caller-supplied closure when the simulation exists.
@@ -68,8 +68,10 @@ pub fn bench_cmd(json_out: bool, sample_ns: Option<f64>) -> CliResult {
         black_box(dynamics::zmp(&m, &mut d, black_box(&q), &v, &a));
     });
     let out = json!({
-        "rnea_ns": rnea, "aba_ns": aba, "crba_ns": crba, "forward_kinematics_ns": fk,
-        "com_ns": com, "zmp_ns": zmp, "sample_ns": sample_ns,
+        "rnea_ns": rnea.0, "aba_ns": aba.0, "crba_ns": crba.0, "forward_kinematics_ns": fk.0,
+        "com_ns": com.0, "zmp_ns": zmp.0, "sample_ns": sample_ns,
+        "rnea_min_ns": rnea.1, "aba_min_ns": aba.1, "crba_min_ns": crba.1, "forward_kinematics_min_ns": fk.1,
+        "com_min_ns": com.1, "zmp_min_ns": zmp.1,
     });
     if json_out {
         println!("{out}");

@@ -1,0 +1,201 @@
+#!/usr/bin/env python3
+"""Cross-check halfstep's rigid-body dynamics against Pinocchio on halfstep's own URDF export.
+
+Usage: check_pinocchio.py [BINARY] [--n 200] [--seed 0] [--rtol 1e-8] [--urdf PATH] [--json OUT]
+  BINARY  path to the halfstep binary (default target/release/halfstep)
+
+Needs Python with `pin` (Pinocchio >= 3) and numpy, e.g. /work/pinvenv/bin/python.
+
+Compared per random state (q uniform in +-0.6 rad clipped to the URDF limits, v and a uniform in [-1, 1]):
+  RNEA tau; ABA accelerations from a random tau; CRBA through M a + nle = tau (M, nle from Pinocchio,
+  tau from halfstep's RNEA); CoM; root wrench (ground reaction, world frame, about the world origin);
+  ZMP (p_x = -n_y/f_z, p_y = n_x/f_z). Also |aba(rnea(a)) - a| inside Pinocchio and inside halfstep,
+  and cond(M) for a few states.
+Each difference is judged relative to the magnitude of the reference (max(1, |ref|_inf)); the script
+exits 1 when any relative difference exceeds --rtol (ABA accelerations use --rtol-aba, since they carry
+cond(M) ~ 1e6-1e7 of round-off).
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pinocchio as pin
+
+
+def run_dyn(binary, q, v, a=None, tau=None):
+    state = {"q": list(map(float, q)), "v": list(map(float, v))}
+    if a is not None:
+        state["a"] = list(map(float, a))
+    else:
+        state["tau"] = list(map(float, tau))
+    p = subprocess.run([binary, "dynamics"], input=json.dumps(state), capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"halfstep dynamics failed (rc {p.returncode}): {p.stderr.strip()}")
+    return json.loads(p.stdout)
+
+
+def pin_root_wrench(model, data, q, v, a):
+    """Ground reaction on the tree (world frame, about the world origin) from RNEA forces.
+
+    data.f[1] is joint 1's spatial force in its own frame; joint 1's parent is the universe, so
+    liMi[1] is its world placement (oMi is not refreshed by rnea)."""
+    pin.rnea(model, data, q, v, a)
+    f = data.liMi[1].act(data.f[1])
+    return np.array(f.linear), np.array(f.angular)
+
+
+def zmp_of(force, torque):
+    """None when f_z <= 1e-9 (the tree would lift off: no ZMP), as halfstep's zmp_from_wrench."""
+    if force[2] <= 1e-9:
+        return None
+    return np.array([-torque[1] / force[2], torque[0] / force[2]])
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("binary", nargs="?", default="target/release/halfstep")
+    ap.add_argument("--n", type=int, default=200, help="random states (default 200)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--rtol", type=float, default=1e-8, help="relative threshold (default 1e-8)")
+    ap.add_argument("--rtol-aba", type=float, default=1e-6,
+                    help="relative threshold for ABA accelerations (ill-conditioned M; default 1e-6)")
+    ap.add_argument("--urdf", default=None, help="where to write the exported URDF (default: temp file)")
+    ap.add_argument("--json", default=None, help="write the summary as JSON here")
+    args = ap.parse_args()
+
+    binary = os.path.abspath(args.binary)
+    if not os.access(binary, os.X_OK):
+        sys.exit(f"no executable at {binary} (build with cargo build --release)")
+    urdf = args.urdf or os.path.join(tempfile.mkdtemp(prefix="halfstep_pin_"), "halfstep.urdf")
+    subprocess.run([binary, "export-urdf", "-o", urdf], check=True)
+
+    model = pin.buildModelFromUrdf(urdf)
+    data = model.createData()
+    nq = 54
+    failures = []
+    print(f"pinocchio {pin.__version__}; URDF {urdf}")
+    print(f"model: nq={model.nq} nv={model.nv} njoints={model.njoints} gravity={np.array(model.gravity.linear)}")
+    if model.nq != nq or model.nv != nq:
+        sys.exit(f"FAIL: nq={model.nq}, nv={model.nv}, expected {nq}")
+
+    # Joint order and names: Pinocchio's joints 1..54 must be the URDF's revolute joints jNN_ in paper order.
+    names = list(model.names)[1:]
+    bad = [(i + 1, n) for i, n in enumerate(names) if not n.startswith(f"j{i + 1:02d}_")]
+    if bad:
+        failures.append(f"joint order: {bad[:5]}")
+    urdf_joints = [j.get("name") for j in ET.parse(urdf).getroot().iter("joint") if j.get("type") != "fixed"]
+    if urdf_joints != names:
+        failures.append("joint names differ between URDF and Pinocchio model")
+    if any(model.joints[i].shortname() not in ("JointModelRX", "JointModelRY", "JointModelRZ",
+                                                "JointModelRevoluteUnaligned") for i in range(1, model.njoints)):
+        failures.append("non-revolute joint in Pinocchio model")
+    if any(model.idx_qs[i] != i - 1 for i in range(1, model.njoints)):
+        failures.append("idx_q != joint number - 1")
+    print(f"joint order/names: {'OK' if not bad and urdf_joints == names else 'MISMATCH'} "
+          f"({names[0]} .. {names[-1]})")
+
+    # Total mass (Pinocchio) vs the mass halfstep's RNEA implies: static f_z = m g at any q.
+    mass_pin = sum(model.inertias[i].mass for i in range(1, model.njoints))
+    mass_urdf = sum(float(m.get("value")) for m in ET.parse(urdf).getroot().iter("mass"))
+
+    rng = np.random.default_rng(args.seed)
+    lo = np.maximum(model.lowerPositionLimit, -0.6)
+    hi = np.minimum(model.upperPositionLimit, 0.6)
+    swap = lo > hi  # a limit range that lies outside +-0.6: sample inside the limits
+    lo[swap], hi[swap] = model.lowerPositionLimit[swap], model.upperPositionLimit[swap]
+
+    keys = ["tau_rnea", "a_aba", "M_a_plus_nle", "com", "root_force", "root_torque", "zmp",
+            "aba_rnea_pin", "aba_rnea_halfstep"]
+    worst = {k: [0.0, 0.0] for k in keys}  # abs, rel
+    conds = []
+    mass_hs = None
+    n_liftoff = 0
+
+    def upd(k, x, ref):
+        x, ref = np.atleast_1d(np.asarray(x, float)), np.atleast_1d(np.asarray(ref, float))
+        d = float(np.max(np.abs(x - ref)))
+        r = d / max(1.0, float(np.max(np.abs(ref))))
+        worst[k][0] = max(worst[k][0], d)
+        worst[k][1] = max(worst[k][1], r)
+
+    for s in range(args.n):
+        q = rng.uniform(lo, hi)
+        v = rng.uniform(-1, 1, nq)
+        a = rng.uniform(-1, 1, nq)
+        tau_r = rng.uniform(-1, 1, nq) * 10.0
+        if s == 0:
+            q, v, a = np.zeros(nq), np.zeros(nq), np.zeros(nq)  # standing, static: f_z = m g
+
+        # Inverse dynamics and everything that goes with it (halfstep: tau, com, wrench, zmp at a).
+        hs = run_dyn(binary, q, v, a=a)
+        tau_p = pin.rnea(model, data, q, v, a).copy()
+        upd("tau_rnea", hs["tau"], tau_p)
+
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        nle = pin.nonLinearEffects(model, data, q, v).copy()
+        upd("M_a_plus_nle", M @ a + nle, np.array(hs["tau"]))  # halfstep tau vs Pinocchio's M and nle
+        if s < 10:
+            conds.append(float(np.linalg.cond(M)))
+
+        upd("com", hs["com"], pin.centerOfMass(model, data, q))
+        f_p, n_p = pin_root_wrench(model, data, q, v, a)
+        upd("root_force", hs["root_wrench"]["force"], f_p)
+        upd("root_torque", hs["root_wrench"]["torque"], n_p)
+        z_p = zmp_of(f_p, n_p)
+        if (hs["zmp"] is None) != (z_p is None):
+            failures.append(f"state {s}: zmp null mismatch ({hs['zmp']} vs {z_p})")
+        elif z_p is not None:
+            upd("zmp", hs["zmp"], z_p)
+        else:
+            n_liftoff += 1
+        if s == 0:
+            mass_hs = hs["root_wrench"]["force"][2] / 9.81
+        # halfstep's own aba(rnea(a)): its `a` output here is ABA of its RNEA tau.
+        upd("aba_rnea_halfstep", hs["a"], a)
+
+        # Forward dynamics from a random tau.
+        hs2 = run_dyn(binary, q, v, tau=tau_r)
+        a_p = pin.aba(model, data, q, v, tau_r).copy()
+        upd("a_aba", hs2["a"], a_p)
+        upd("aba_rnea_pin", pin.aba(model, data, q, v, pin.rnea(model, data, q, v, a)), a)
+
+    # Summary.
+    thr = {k: args.rtol for k in keys}
+    thr["a_aba"] = thr["aba_rnea_pin"] = thr["aba_rnea_halfstep"] = args.rtol_aba
+    print(f"\nmass: Pinocchio {mass_pin:.12f} kg, URDF sum {mass_urdf:.12f} kg, "
+          f"halfstep static f_z/g {mass_hs:.12f} kg")
+    upd_mass = abs(mass_pin - mass_hs) / mass_pin
+    if upd_mass > args.rtol:
+        failures.append(f"mass differs: {mass_pin} vs {mass_hs}")
+    print(f"cond(M) over {len(conds)} states: min {min(conds):.3e}, median {np.median(conds):.3e}, "
+          f"max {max(conds):.3e}")
+    print(f"ZMP: {n_liftoff} of {args.n} states have f_z <= 0 (no ZMP, null in both)")
+    print(f"\n{args.n} states, seed {args.seed}; rel = abs / max(1, |ref|_inf)")
+    print(f"{'quantity':<22} {'max abs diff':>14} {'max rel diff':>14} {'threshold':>10}  result")
+    for k in keys:
+        ok = worst[k][1] <= thr[k]
+        if not ok:
+            failures.append(f"{k}: rel {worst[k][1]:.3e} > {thr[k]:.0e}")
+        print(f"{k:<22} {worst[k][0]:>14.3e} {worst[k][1]:>14.3e} {thr[k]:>10.0e}  {'ok' if ok else 'FAIL'}")
+    print(f"{'mass':<22} {abs(mass_pin - mass_hs):>14.3e} {upd_mass:>14.3e} {args.rtol:>10.0e}  "
+          f"{'ok' if upd_mass <= args.rtol else 'FAIL'}")
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump({"n": args.n, "seed": args.seed, "mass_pin": mass_pin, "mass_halfstep": mass_hs, "zmp_null_states": n_liftoff,
+                       "cond_M": conds, "max_abs": {k: worst[k][0] for k in keys},
+                       "max_rel": {k: worst[k][1] for k in keys}, "failures": failures}, fh, indent=1)
+    if failures:
+        print("\nFAIL:\n  " + "\n  ".join(failures))
+        return 1
+    print("\nall checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
