@@ -40,6 +40,7 @@ URDF="$WORK/halfstep.urdf"
 "$HS" export-urdf -o "$URDF"
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
 echo "halfstep: $HS"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "pinocchio: $CPP/bench_native $URDF $PIN_N $PIN_REPS"
 : > "$WORK/halfstep_bench.jsonl"
 # Interleave: halfstep, pinocchio, halfstep, halfstep, so drift on a shared box shows up in both.
@@ -51,22 +52,29 @@ for _ in $(seq 2 "$HS_RUNS"); do "$HS" bench --json | tee -a "$WORK/halfstep_ben
 import json, sys
 pin = json.loads([l for l in open(sys.argv[1]) if l.startswith("{")][-1])
 hs_runs = [json.loads(l) for l in open(sys.argv[2]) if l.strip()]
-def hs(k):  # best (lowest) median over the runs, and all of them
-    xs = [r[k] for r in hs_runs]
-    return min(xs), xs
+def hs(k, stat=""):  # best over the halfstep runs of the median ("") or of the min ("_min")
+    xs = [r.get(f"{k}{stat}_ns") for r in hs_runs]
+    return None if None in xs else min(xs)
+def pbest(keys):  # best Pinocchio variant (by median): label, median, min
+    lab, k = min(keys, key=lambda t: pin[f"{t[1]}_ns"])
+    return lab, pin[f"{k}_ns"], pin[f"{k}_min_ns"]
 rows = [
-    ("rnea", min([("rnea", pin["rnea_ns"])], key=lambda t: t[1]), "rnea_ns"),
-    ("aba", min([("LOCAL", pin["aba_ns"]), ("WORLD", pin["aba_world_ns"])], key=lambda t: t[1]), "aba_ns"),
-    ("crba", min([("LOCAL", pin["crba_ns"]), ("WORLD", pin["crba_world_ns"])], key=lambda t: t[1]), "crba_ns"),
-    ("forward kinematics (q,v,a)", ("", pin["fk_ns"]), "forward_kinematics_ns"),
-    ("center of mass", ("", pin["com_ns"]), "com_ns"),
+    ("rnea", pbest([("", "rnea")]), "rnea"),
+    ("aba", pbest([("LOCAL", "aba"), ("WORLD", "aba_world")]), "aba"),
+    ("crba", pbest([("LOCAL", "crba"), ("WORLD", "crba_world")]), "crba"),
+    ("forward kinematics (q,v,a)", pbest([("", "fk")]), "forward_kinematics"),
+    ("center of mass", pbest([("", "com")]), "com"),
 ]
-print(f"\n{'function':<28} {'pinocchio ns':>14} {'halfstep ns (best; all runs)':>36} {'pin/halfstep':>13}")
-for name, (var, p), k in rows:
-    h, xs = hs(k)
-    lab = f"{p:.0f}" + (f" {var}" if var not in ("", "rnea") else "")
-    print(f"{name:<28} {lab:>14} {h:>10.0f} ({', '.join(f'{x:.0f}' for x in xs)}){'':>2} {p / h:>12.2f}x")
-print(f"(pinocchio medians of {pin['reps']} x {pin['N']} calls; also: aba LOCAL {pin['aba_ns']:.0f}, "
-      f"WORLD {pin['aba_world_ns']:.0f}; crba LOCAL {pin['crba_ns']:.0f}, WORLD {pin['crba_world_ns']:.0f}; "
-      f"halfstep zmp {hs('zmp_ns')[0]:.0f} ns)")
+print(f"\nns per call, median (min); halfstep: best of {len(hs_runs)} runs; ratio = pinocchio / halfstep")
+print(f"{'function':<27} {'pin variant':>11} {'pinocchio':>17} {'halfstep':>17} {'ratio med':>9} {'ratio min':>9}")
+for name, (var, pm, pmin), k in rows:
+    hm, hmin = hs(k), hs(k, "_min")
+    rmin = f"{pmin / hmin:.2f}" if hmin else "-"
+    hmin_s = f"({hmin:.0f})" if hmin else ""
+    print(f"{name:<27} {var:>11} {pm:>9.0f} ({pmin:>5.0f}) {hm:>9.0f} {hmin_s:>7} {pm / hm:>9.2f} {rmin:>9}")
+runs = ", ".join(f"{r['rnea_ns']:.0f}" for r in hs_runs)
+print(f"Pinocchio: aba LOCAL {pin['aba_ns']:.0f} / WORLD {pin['aba_world_ns']:.0f}, crba LOCAL "
+      f"{pin['crba_ns']:.0f} / WORLD {pin['crba_world_ns']:.0f} ns. halfstep: zmp {hs('zmp'):.0f} ns, "
+      f"rnea median per run {runs}")
 EOF
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg) (on $(nproc) cores; above ~$(nproc) the timings are contended)"

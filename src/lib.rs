@@ -6,7 +6,9 @@
 
 pub mod dynamics;
 pub mod error;
+pub mod gait;
 pub mod model;
+pub mod scenario;
 pub mod spatial;
 pub mod urdf;
 

@@ -33,6 +33,17 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Solve the reference half-step (semi-inverse method) and summarise it.
+    Reference {
+        /// Scenario file (default: the built-in paper scenario).
+        scenario: Option<PathBuf>,
+        /// Write every sample as CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// JSON summary.
+        #[arg(long)]
+        json: bool,
+    },
     /// Time the core algorithms (median ns per call).
     Bench {
         /// One JSON line.
@@ -46,6 +57,11 @@ fn run(cmd: Cmd) -> cli::CliResult {
         Cmd::ExportUrdf { o } => cli::core::export_urdf(o.as_deref()),
         Cmd::Dynamics => cli::core::dynamics_cmd(),
         Cmd::Model { json } => cli::core::model_cmd(json),
+        Cmd::Reference {
+            scenario,
+            csv,
+            json,
+        } => cli::experiment::reference_cmd(scenario.as_deref(), csv.as_deref(), json),
         Cmd::Bench { json } => cli::bench::bench_cmd(json, None),
     }
 }

@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod core;
+pub mod experiment;
 
 /// A CLI failure: printed as one line `halfstep: …`, exit code 2.
 pub type CliResult<T = ()> = anyhow::Result<T>;

@@ -1,0 +1,568 @@
+//! The reference half-step by the semi-inverse method (PAPER-NOTES "Half-step and reference
+//! motion"): legs prescribed by C2 splines through the scenario's keyframes, the ZMP prescribed,
+//! and the two compensating trunk joints computed so that the ZMP follows its reference; then
+//! u_ref from inverse dynamics.
+//!
+//! At each instant the moment of the ground reaction about the prescribed ZMP p has no horizontal
+//! component: `n_O − p × f` has zero x and y. The root wrench is affine in the accelerations, and
+//! a unit acceleration of compensating joint k changes it by `I_k S_k` (the world-frame composite
+//! inertia of k's subtree times its motion axis), so the two conditions are a 2×2 linear system
+//! in the two trunk accelerations. They are integrated with RK4 over each sample. The trunk is an
+//! inverted pendulum, so the initial trunk state is found by shooting: (q, v) of the two joints at
+//! t = 0 such that the half-step is periodic for the next, mirrored half-step — pitch returns to
+//! its initial angle and rate, roll to minus them — solved by Newton with a finite-difference
+//! Jacobian (the map is nearly affine; 2–3 iterations).
+
+use crate::dynamics::{self, Data, JointSet, Polygon};
+use crate::error::{Error, Result};
+use crate::model::{Model, NJ};
+use crate::scenario::Scenario;
+use crate::spatial::{Force, M3, Motion, V3};
+
+/// A natural cubic spline (C2) through knots.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spline {
+    t: Vec<f64>,
+    y: Vec<f64>,
+    m: Vec<f64>,
+}
+
+impl Spline {
+    /// Through `(t[k], y[k])`; `t` strictly increasing, at least two knots.
+    pub fn new(t: &[f64], y: &[f64]) -> Spline {
+        let n = t.len();
+        let mut m = vec![0.0; n];
+        if n > 2 {
+            // Tridiagonal system for the second derivatives, natural ends (m0 = mn = 0).
+            let mut c = vec![0.0; n];
+            let mut d = vec![0.0; n];
+            for i in 1..n - 1 {
+                let h0 = t[i] - t[i - 1];
+                let h1 = t[i + 1] - t[i];
+                let a = h0 / 6.0;
+                let b = (h0 + h1) / 3.0;
+                let cc = h1 / 6.0;
+                let r = (y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0;
+                let denom = b - a * c[i - 1];
+                c[i] = cc / denom;
+                d[i] = (r - a * d[i - 1]) / denom;
+            }
+            for i in (1..n - 1).rev() {
+                m[i] = d[i] - c[i] * m[i + 1];
+            }
+        }
+        Spline {
+            t: t.to_vec(),
+            y: y.to_vec(),
+            m,
+        }
+    }
+
+    /// Value, first and second derivative at `x` (clamped to the knot range).
+    #[inline]
+    pub fn eval(&self, x: f64) -> (f64, f64, f64) {
+        let n = self.t.len();
+        let x = x.clamp(self.t[0], self.t[n - 1]);
+        let mut k = self.t.partition_point(|&tk| tk <= x).saturating_sub(1);
+        if k >= n - 1 {
+            k = n - 2;
+        }
+        let (t0, t1) = (self.t[k], self.t[k + 1]);
+        let h = t1 - t0;
+        let (a, b) = ((t1 - x) / h, (x - t0) / h);
+        let (m0, m1) = (self.m[k], self.m[k + 1]);
+        let (y0, y1) = (self.y[k], self.y[k + 1]);
+        let y = a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+        let dy = (y1 - y0) / h + (-(3.0 * a * a - 1.0) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
+        let ddy = a * m0 + b * m1;
+        (y, dy, ddy)
+    }
+}
+
+/// The prescribed motion: splines of the prescribed joints and of the ZMP reference.
+#[derive(Clone, Debug)]
+pub struct Prescription {
+    /// (joint index, spline of its angle in rad).
+    pub joints: Vec<(usize, Spline)>,
+    /// ZMP reference x and y, m.
+    pub zmp: [Spline; 2],
+    /// Indices of the two compensating joints.
+    pub comp: [usize; 2],
+    /// Massive links in the subtree of each compensating joint.
+    subtree: [Vec<usize>; 2],
+    /// True when both subtrees hold the same bodies (the usual case: 28 and 30 on one point).
+    same_subtree: bool,
+}
+
+impl Prescription {
+    /// From a scenario and its model; checks limits and the ZMP path against the sole.
+    pub fn new(sc: &Scenario, model: &Model) -> Result<Prescription> {
+        let g = &sc.gait;
+        let mut joints = Vec::new();
+        for (k, v) in &g.joints_deg {
+            let num: usize = k
+                .parse()
+                .map_err(|_| Error::input("gait.joints_deg", format!("bad key {k}")))?;
+            let rad: Vec<f64> = v.iter().map(|d| d.to_radians()).collect();
+            joints.push((num - 1, Spline::new(&g.times_s, &rad)));
+        }
+        let z = &sc.zmp_reference;
+        let zmp = [
+            Spline::new(&z.times_s, &z.x_m),
+            Spline::new(&z.times_s, &z.y_m),
+        ];
+        let comp = [g.compensating[0] - 1, g.compensating[1] - 1];
+        let subtree = comp.map(|c| {
+            let mut out = Vec::new();
+            let mut stack = vec![c];
+            while let Some(i) = stack.pop() {
+                if !model.massless[i] {
+                    out.push(i);
+                }
+                stack.extend(model.children[i].iter().copied());
+            }
+            out
+        });
+        let same_subtree = {
+            let (mut a, mut b) = (subtree[0].clone(), subtree[1].clone());
+            a.sort_unstable();
+            b.sort_unstable();
+            a == b
+        };
+        let p = Prescription {
+            joints,
+            zmp,
+            comp,
+            subtree,
+            same_subtree,
+        };
+        p.check(sc, model)?;
+        Ok(p)
+    }
+
+    fn check(&self, sc: &Scenario, model: &Model) -> Result<()> {
+        let n = sc.samples();
+        let dt = sc.timing.sample_s;
+        for (j, s) in &self.joints {
+            let (lo, hi) = model.joints[*j].limits_rad;
+            for i in 0..=n {
+                let t = i as f64 * dt;
+                let q = s.eval(t).0;
+                if q < lo || q > hi {
+                    return Err(Error::input(
+                        format!("gait.joints_deg.\"{}\"", j + 1),
+                        format!(
+                            "joint {} at t = {t:.3} s is {:.1} deg, outside its limits [{:.0}, {:.0}] deg",
+                            j + 1,
+                            q.to_degrees(),
+                            lo.to_degrees(),
+                            hi.to_degrees()
+                        ),
+                    ));
+                }
+            }
+        }
+        let sole = standing_sole(model);
+        for i in 0..=n {
+            let t = i as f64 * dt;
+            let p = [self.zmp[0].eval(t).0, self.zmp[1].eval(t).0];
+            let d = sole.signed_distance(p);
+            if d < sc.zmp_reference.margin_m {
+                return Err(Error::input(
+                    "zmp_reference",
+                    format!(
+                        "at t = {t:.3} s the ZMP reference ({:.1}, {:.1}) mm is {:.1} mm inside the sole, less than the margin {:.1} mm",
+                        p[0] * 1e3,
+                        p[1] * 1e3,
+                        d * 1e3,
+                        sc.zmp_reference.margin_m * 1e3
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Prescribed q, v, a at time `t` into the given arrays (compensating joints untouched; every
+    /// other joint 0).
+    pub fn fill(&self, t: f64, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        for (j, s) in &self.joints {
+            let (y, dy, ddy) = s.eval(t);
+            q[*j] = y;
+            v[*j] = dy;
+            a[*j] = ddy;
+        }
+    }
+
+    /// The ZMP reference at `t`, m.
+    pub fn zmp_ref(&self, t: f64) -> [f64; 2] {
+        [self.zmp[0].eval(t).0, self.zmp[1].eval(t).0]
+    }
+}
+
+/// The support sole (convex hull of the support foot body and toes) at q = 0.
+pub fn standing_sole(model: &Model) -> Polygon {
+    let mut d = Data::new(model);
+    dynamics::forward_kinematics(model, &mut d, &vec![0.0; model.nv()]);
+    dynamics::support_polygon(model, &d, &model.support_foot)
+}
+
+/// The reference half-step: every sample's state, controls and ZMP.
+#[derive(Clone, Debug)]
+pub struct Reference {
+    /// Sample time, s.
+    pub dt: f64,
+    /// Number of samples + 1 (t = 0 … T).
+    pub len: usize,
+    /// Joint angles, rad, `len × 54` row-major.
+    pub q: Vec<f64>,
+    /// Joint velocities, rad/s.
+    pub v: Vec<f64>,
+    /// Joint accelerations, rad/s².
+    pub a: Vec<f64>,
+    /// Joint torques of the reference motion (inverse dynamics with armature), N·m.
+    pub tau: Vec<f64>,
+    /// Reference control input u_ref (V for a DC motor), 0 on held joints (1–6).
+    pub u: Vec<f64>,
+    /// Prescribed ZMP, m.
+    pub zmp_ref: Vec<[f64; 2]>,
+    /// ZMP of the reference motion recomputed by [`dynamics::zmp`] from (q, v, a), m.
+    pub zmp: Vec<[f64; 2]>,
+    /// Centre of mass, m.
+    pub com: Vec<V3>,
+    /// Newton iterations the shooting took.
+    pub shooting_iterations: usize,
+}
+
+impl Reference {
+    /// Row `i` of a `len × 54` array.
+    pub fn row(x: &[f64], i: usize) -> &[f64] {
+        &x[i * NJ..(i + 1) * NJ]
+    }
+    /// Time of sample `i`, s.
+    pub fn time(&self, i: usize) -> f64 {
+        i as f64 * self.dt
+    }
+    /// Largest distance between the recomputed and the prescribed ZMP, m.
+    pub fn max_zmp_mismatch_m(&self) -> f64 {
+        self.zmp
+            .iter()
+            .zip(&self.zmp_ref)
+            .map(|(a, b)| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt())
+            .fold(0.0, f64::max)
+    }
+    /// Range (min, max) of joint `j`'s angle over the half-step, rad.
+    pub fn range(&self, j: usize) -> (f64, f64) {
+        (0..self.len)
+            .map(|i| self.q[i * NJ + j])
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x), hi.max(x))
+            })
+    }
+}
+
+/// Work buffers of the semi-inverse solver.
+struct Solver<'a> {
+    model: &'a Model,
+    p: &'a Prescription,
+    data: Data,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+}
+
+impl Solver<'_> {
+    /// The compensating accelerations at time t for compensating state (qc, vc).
+    fn accel(&mut self, t: f64, qc: [f64; 2], vc: [f64; 2]) -> Result<[f64; 2]> {
+        let (m, p) = (self.model, self.p);
+        p.fill(t, &mut self.q, &mut self.v, &mut self.a);
+        for k in 0..2 {
+            self.q[p.comp[k]] = qc[k];
+            self.v[p.comp[k]] = vc[k];
+            self.a[p.comp[k]] = 0.0;
+        }
+        dynamics::zmp(m, &mut self.data, &self.q, &self.v, &self.a);
+        let w0 = self.data.root_wrench;
+        let zr = p.zmp_ref(t);
+        let moment = |w: &Force| [w.n.x - zr[1] * w.f.z, w.n.y + zr[0] * w.f.z];
+        let b0 = moment(&w0);
+        // World-frame composite inertia (mass, first moment, inertia about the origin) of each
+        // compensating joint's subtree; computed once when the two subtrees hold the same bodies.
+        let mut cols = [[0.0; 2]; 2];
+        let mut crb = (0.0, V3::ZERO, M3::ZERO);
+        for k in 0..2 {
+            if k == 0 || !p.same_subtree {
+                crb = (0.0, V3::ZERO, M3::ZERO);
+                for &l in &p.subtree[k] {
+                    let inr = &m.links[l].inertia;
+                    let ol = &self.data.o_m_i[l];
+                    let cw = ol.point(inr.com_m);
+                    let ic = ol.r.mul(&inr.i_com).mul(&ol.r.transpose());
+                    let cx = M3::skew(cw);
+                    crb.0 += inr.mass_kg;
+                    crb.1 += cw * inr.mass_kg;
+                    crb.2 = crb.2.add(&ic.sub(&cx.mul(&cx).scale(inr.mass_kg)));
+                }
+            }
+            let c = p.comp[k];
+            let o = &self.data.o_m_i[c];
+            let w = o.r.col(m.axes[c].index());
+            let s = Motion {
+                lin: o.p.cross(w),
+                ang: w,
+            };
+            let (mass, h, io) = crb;
+            let f = Force {
+                f: s.lin * mass - h.cross(s.ang),
+                n: io.mul_v(s.ang) + h.cross(s.lin),
+            };
+            cols[k] = moment(&f);
+        }
+        let det = cols[0][0] * cols[1][1] - cols[1][0] * cols[0][1];
+        if !(det.abs() > 1e-9) || !det.is_finite() {
+            return Err(Error::input(
+                "gait.compensating",
+                format!(
+                    "at t = {t:.3} s the compensating joints cannot move the ZMP (singular system)"
+                ),
+            ));
+        }
+        let a0 = (-b0[0] * cols[1][1] + b0[1] * cols[1][0]) / det;
+        let a1 = (-b0[1] * cols[0][0] + b0[0] * cols[0][1]) / det;
+        if !(a0.is_finite() && a1.is_finite()) {
+            return Err(Error::input(
+                "gait",
+                format!("semi-inverse solver diverged at t = {t:.3} s"),
+            ));
+        }
+        Ok([a0, a1])
+    }
+
+    /// Integrates the compensating joints over the half-step with RK4; calls `visit(i, qc, vc)`
+    /// at every sample.
+    fn run(
+        &mut self,
+        n: usize,
+        dt: f64,
+        x0: [f64; 4],
+        mut visit: impl FnMut(usize, [f64; 2], [f64; 2]),
+    ) -> Result<[f64; 4]> {
+        let (mut qc, mut vc) = ([x0[0], x0[1]], [x0[2], x0[3]]);
+        for i in 0..n {
+            visit(i, qc, vc);
+            let t = i as f64 * dt;
+            let add = |x: [f64; 2], d: [f64; 2], h: f64| [x[0] + h * d[0], x[1] + h * d[1]];
+            let k1v = self.accel(t, qc, vc)?;
+            let k1q = vc;
+            let k2q = add(vc, k1v, dt / 2.0);
+            let k2v = self.accel(t + dt / 2.0, add(qc, k1q, dt / 2.0), k2q)?;
+            let k3q = add(vc, k2v, dt / 2.0);
+            let k3v = self.accel(t + dt / 2.0, add(qc, k2q, dt / 2.0), k3q)?;
+            let k4q = add(vc, k3v, dt);
+            let k4v = self.accel(t + dt, add(qc, k3q, dt), k4q)?;
+            for k in 0..2 {
+                qc[k] += dt / 6.0 * (k1q[k] + 2.0 * k2q[k] + 2.0 * k3q[k] + k4q[k]);
+                vc[k] += dt / 6.0 * (k1v[k] + 2.0 * k2v[k] + 2.0 * k3v[k] + k4v[k]);
+            }
+            if qc.iter().any(|x| x.abs() > 1.5) {
+                return Err(Error::input(
+                    "gait",
+                    format!(
+                        "the trunk falls over at t = {:.3} s (compensating joint beyond 86 deg)",
+                        t + dt
+                    ),
+                ));
+            }
+        }
+        visit(n, qc, vc);
+        Ok([qc[0], qc[1], vc[0], vc[1]])
+    }
+}
+
+/// Solves the reference half-step of a scenario.
+pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
+    let p = Prescription::new(sc, model)?;
+    let n = sc.samples();
+    let dt = sc.timing.sample_s;
+    let mut s = Solver {
+        model,
+        p: &p,
+        data: Data::new(model),
+        q: vec![0.0; NJ],
+        v: vec![0.0; NJ],
+        a: vec![0.0; NJ],
+    };
+    // Periodicity residual of the mirrored gait: pitch (k = 0) periodic, roll (k = 1) antiperiodic.
+    let residual =
+        |x0: [f64; 4], xt: [f64; 4]| [xt[0] - x0[0], xt[1] + x0[1], xt[2] - x0[2], xt[3] + x0[3]];
+    // The Jacobian comes from runs on a grid twice as coarse (half the cost; the map is nearly
+    // affine, so chord iterations on the fine grid still converge fast).
+    let (nc, dtc) = if n % 2 == 0 {
+        (n / 2, 2.0 * dt)
+    } else {
+        (n, dt)
+    };
+    let mut x = [0.0; 4];
+    let mut r = residual(x, s.run(n, dt, x, |_, _, _| {})?);
+    let mut jac = [[0.0; 4]; 4];
+    let mut iterations = 0;
+    let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    const TOL_RAD: f64 = 1e-9;
+    while norm(&r) > TOL_RAD {
+        iterations += 1;
+        if iterations > 12 {
+            return Err(Error::input(
+                "gait",
+                format!(
+                    "the semi-inverse shooting did not converge (periodicity residual {:.2e})",
+                    norm(&r)
+                ),
+            ));
+        }
+        if iterations == 1 || iterations == 2 || iterations % 4 == 0 {
+            let rc = residual(x, s.run(nc, dtc, x, |_, _, _| {})?);
+            for k in 0..4 {
+                let mut xp = x;
+                let h = 1e-6;
+                xp[k] += h;
+                let rp = residual(xp, s.run(nc, dtc, xp, |_, _, _| {})?);
+                for i in 0..4 {
+                    jac[i][k] = (rp[i] - rc[i]) / h;
+                }
+            }
+        }
+        let dx = solve4(jac, r).ok_or_else(|| {
+            Error::input("gait", "the semi-inverse shooting has a singular Jacobian")
+        })?;
+        for k in 0..4 {
+            x[k] -= dx[k];
+        }
+        r = residual(x, s.run(n, dt, x, |_, _, _| {})?);
+    }
+    // Final pass: record every sample.
+    let len = n + 1;
+    let mut qs = vec![0.0; len * NJ];
+    let mut vs = vec![0.0; len * NJ];
+    let comp = p.comp;
+    s.run(n, dt, x, |i, qc, vc| {
+        for k in 0..2 {
+            qs[i * NJ + comp[k]] = qc[k];
+            vs[i * NJ + comp[k]] = vc[k];
+        }
+    })?;
+    let mut out = Reference {
+        dt,
+        len,
+        q: qs,
+        v: vs,
+        a: vec![0.0; len * NJ],
+        tau: vec![0.0; len * NJ],
+        u: vec![0.0; len * NJ],
+        zmp_ref: Vec::with_capacity(len),
+        zmp: Vec::with_capacity(len),
+        com: Vec::with_capacity(len),
+        shooting_iterations: iterations,
+    };
+    let mut d = Data::new(model);
+    let held = JointSet::first(6);
+    for i in 0..len {
+        let t = i as f64 * dt;
+        let row = i * NJ..(i + 1) * NJ;
+        let (mut q, mut v, mut a) = (vec![0.0; NJ], vec![0.0; NJ], vec![0.0; NJ]);
+        p.fill(t, &mut q, &mut v, &mut a);
+        for k in 0..2 {
+            q[comp[k]] = out.q[i * NJ + comp[k]];
+            v[comp[k]] = out.v[i * NJ + comp[k]];
+        }
+        let ac = s.accel(t, [q[comp[0]], q[comp[1]]], [v[comp[0]], v[comp[1]]])?;
+        a[comp[0]] = ac[0];
+        a[comp[1]] = ac[1];
+        let z = dynamics::zmp(model, &mut d, &q, &v, &a).ok_or_else(|| {
+            Error::input(
+                "gait",
+                format!("the reference loses ground contact at t = {t:.3} s"),
+            )
+        })?;
+        let tau = dynamics::rnea(model, &mut d, &q, &v, &a).to_vec();
+        for j in 0..NJ {
+            out.u[i * NJ + j] = if held.contains(j) || model.gain[j] == 0.0 {
+                0.0
+            } else {
+                (tau[j] + model.damping_nms[j] * v[j]) / model.gain[j]
+            };
+        }
+        out.q[row.clone()].copy_from_slice(&q);
+        out.v[row.clone()].copy_from_slice(&v);
+        out.a[row.clone()].copy_from_slice(&a);
+        out.tau[row].copy_from_slice(&tau);
+        out.zmp_ref.push(p.zmp_ref(t));
+        out.zmp.push(z);
+        out.com.push(dynamics::center_of_mass(model, &mut d, &q));
+    }
+    Ok(out)
+}
+
+/// Solves a 4×4 linear system by Gaussian elimination with partial pivoting.
+fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4]) -> Option<[f64; 4]> {
+    for c in 0..4 {
+        let piv = (c..4).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        if a[piv][c].abs() < 1e-300 {
+            return None;
+        }
+        a.swap(c, piv);
+        b.swap(c, piv);
+        for r in c + 1..4 {
+            let f = a[r][c] / a[c][c];
+            for k in c..4 {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = [0.0; 4];
+    for c in (0..4).rev() {
+        let s: f64 = (c + 1..4).map(|k| a[c][k] * x[k]).sum();
+        x[c] = (b[c] - s) / a[c][c];
+    }
+    Some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spline_interpolates_and_is_c2() {
+        let t = [0.0, 0.1, 0.25, 0.4, 0.5];
+        let y = [0.0, 0.3, -0.1, 0.2, 0.0];
+        let s = Spline::new(&t, &y);
+        for k in 0..5 {
+            assert!((s.eval(t[k]).0 - y[k]).abs() < 1e-14);
+        }
+        for &tk in &t[1..4] {
+            let (l, r) = (s.eval(tk - 1e-9), s.eval(tk + 1e-9));
+            assert!((l.1 - r.1).abs() < 1e-6 && (l.2 - r.2).abs() < 1e-5);
+        }
+        // derivative by finite differences
+        let (y0, d0, dd0) = s.eval(0.3);
+        let h = 1e-6;
+        assert!(((s.eval(0.3 + h).0 - s.eval(0.3 - h).0) / (2.0 * h) - d0).abs() < 1e-7);
+        assert!(((s.eval(0.3 + h).0 - 2.0 * y0 + s.eval(0.3 - h).0) / (h * h) - dd0).abs() < 1e-2);
+    }
+
+    #[test]
+    fn solve4_solves() {
+        let a = [
+            [4.0, 1.0, 0.0, 2.0],
+            [1.0, 3.0, 1.0, 0.0],
+            [0.0, 1.0, 5.0, 1.0],
+            [2.0, 0.0, 1.0, 6.0],
+        ];
+        let x = [1.0, -2.0, 0.5, 3.0];
+        let b = [0, 1, 2, 3].map(|i| (0..4).map(|k| a[i][k] * x[k]).sum::<f64>());
+        let y = solve4(a, b).unwrap();
+        for k in 0..4 {
+            assert!((x[k] - y[k]).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,562 @@
+//! The scenario: the one source of truth for a run (TOML, serde, unknown fields refused).
+//!
+//! Every field is documented here with its unit; the shipped scenarios in `scenarios/` say why
+//! each reconstructed value (PAPER-NOTES.md) was chosen. The paper scenario is built into the
+//! binary ([`Scenario::paper`]), so `halfstep` runs with no file.
+
+use crate::error::{Error, Result};
+use crate::model::{self, Actuator, BodyTable, Model, NJ};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The built-in paper scenario with the PID local regulator.
+pub const PAPER_PID_TOML: &str = include_str!("../scenarios/paper-pid.toml");
+/// The built-in paper scenario with the fuzzy local regulator.
+pub const PAPER_FUZZY_TOML: &str = include_str!("../scenarios/paper-fuzzy.toml");
+
+/// A whole scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Short name, shown in outputs.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Body size and parameters.
+    pub body: Body,
+    /// Drive of every powered joint (joints 1–3 are never powered).
+    pub actuator: Actuator,
+    /// Half-step timing.
+    pub timing: Timing,
+    /// The forward-simulation integrator.
+    pub integrator: Integrator,
+    /// The prescribed leg motion and the semi-inverse solver.
+    pub gait: Gait,
+    /// The prescribed ZMP path (the lost Fig. 2).
+    pub zmp_reference: ZmpReference,
+    /// Initial joint offsets.
+    pub perturbation: Perturbation,
+    /// The regulators (Eqs. 1–6, Tables 1–2).
+    pub control: Control,
+    /// Directory that relative paths in the scenario are resolved against (not serialised).
+    #[serde(skip)]
+    pub base_dir: Option<PathBuf>,
+}
+
+/// Body size.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// Body mass, kg.
+    pub mass_kg: f64,
+    /// Stature, m.
+    pub height_m: f64,
+    /// Body-parameter file (relative to the scenario); absent: the built-in de Leva table.
+    #[serde(default)]
+    pub file: Option<String>,
+}
+
+/// Half-step timing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Timing {
+    /// Duration of the half-step (single support), s.
+    pub duration_s: f64,
+    /// Control sample time t_i − t_(i−1), s.
+    pub sample_s: f64,
+    /// Integrator steps per control sample.
+    pub substeps: usize,
+}
+
+/// Integration scheme.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Classical fourth-order Runge–Kutta (control input held over the sample).
+    Rk4,
+    /// Semi-implicit (symplectic) Euler.
+    SemiImplicitEuler,
+}
+
+/// The integrator.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Integrator {
+    /// Scheme.
+    pub method: Method,
+}
+
+/// The prescribed leg motion: joint keyframes splined with C2 cubic splines.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gait {
+    /// Keyframe times, s, increasing, from 0 to the half-step's duration.
+    pub times_s: Vec<f64>,
+    /// Joint angle keyframes in degrees by paper joint number (as a string key); joints not
+    /// listed are held at 0 (the trunk and arms, except the compensating joints).
+    pub joints_deg: BTreeMap<String, Vec<f64>>,
+    /// The two trunk joints whose accelerations the semi-inverse method solves for (pitch
+    /// compensates ZMP-x, roll compensates ZMP-y).
+    pub compensating: [usize; 2],
+}
+
+/// The prescribed ZMP path, as knots splined with C2 cubic splines.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ZmpReference {
+    /// Knot times, s.
+    pub times_s: Vec<f64>,
+    /// ZMP x at the knots, m (world: origin under the support ankle).
+    pub x_m: Vec<f64>,
+    /// ZMP y at the knots, m.
+    pub y_m: Vec<f64>,
+    /// Least distance the path must keep from the sole's edge, m.
+    pub margin_m: f64,
+}
+
+/// The perturbation: offsets added to the reference joint angles at t = 0.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Perturbation {
+    /// Offsets in degrees by paper joint number.
+    pub offsets_deg: BTreeMap<String, f64>,
+}
+
+/// Which local regulator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LocalKind {
+    /// PID of Eq. 4 with the schedule of Table 2.
+    Pid,
+    /// Mamdani fuzzy regulator of Eqs. 5–6 scaled by k_fuzzy.
+    Fuzzy,
+}
+
+/// One scheduled gain (a row of Table 1 or 2): within [min, max], changed by `inc` or `dec` per
+/// sample.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Schedule {
+    /// Paper joint numbers the row applies to.
+    pub joints: Vec<usize>,
+    /// Least value.
+    pub min: f64,
+    /// Greatest value.
+    pub max: f64,
+    /// Change per sample while growing.
+    pub inc: f64,
+    /// Change per sample while shrinking.
+    pub dec: f64,
+    /// Value at t = 0.
+    pub initial: f64,
+}
+
+/// A PID whose three gains are scheduled.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScheduledPid {
+    /// Proportional gain rows.
+    pub kp: Vec<Schedule>,
+    /// Integral gain rows.
+    pub ki: Vec<Schedule>,
+    /// Derivative gain rows.
+    pub kd: Vec<Schedule>,
+}
+
+/// A copy of a support-leg joint's correction onto its swing-leg twin.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Twin {
+    /// Support-leg joint (paper number).
+    pub from: usize,
+    /// Swing-leg joint that receives the same correction.
+    pub to: usize,
+    /// Factor applied (+1 or −1, by the axis conventions).
+    pub sign: f64,
+}
+
+/// The fuzzy local regulator.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FuzzyConfig {
+    /// A MATLAB .fis or fuzzylite .fll file (relative to the scenario; `builtin:paper` for the
+    /// built-in default). Ignored when `inline` is given.
+    #[serde(default)]
+    pub file: Option<String>,
+    /// The system inline, in the engine's serde form.
+    #[serde(default)]
+    pub inline: Option<toml::Value>,
+    /// Scale of the fuzzy input 1 (joint error): input₁ = scale · Δq (Δq in rad).
+    pub error_scale: f64,
+    /// Scale of input 2 (error change per sample): input₂ = scale · (Δq(tᵢ) − Δq(tᵢ₋₁)).
+    pub error_change_scale: f64,
+    /// Scale of the output: Δu = k_fuzzy · output_scale · output (Eq. 6).
+    pub output_scale: f64,
+    /// The k_fuzzy schedule (grows inside the zone, shrinks outside).
+    pub k_fuzzy: Schedule,
+}
+
+/// The regulators of Eqs. 1–6.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Control {
+    /// The local regulator used by `halfstep run` (`compare` runs both).
+    pub local: LocalKind,
+    /// Half-width of the zone around the ZMP reference, mm.
+    pub zone_mm: f64,
+    /// Joints compensating the ZMP deviation in x (Eq. 2).
+    pub zmp_x_joints: Vec<usize>,
+    /// Joints compensating the ZMP deviation in y (Eq. 3).
+    pub zmp_y_joints: Vec<usize>,
+    /// Sign of Δu_ZMP at each compensating joint, by paper number (absent: +1).
+    pub zmp_signs: BTreeMap<String, f64>,
+    /// Table 1: the ZMP PID gains (Δu per mm of ZMP deviation).
+    pub zmp_pid: ScheduledPid,
+    /// Joints with a local regulator.
+    pub local_joints: Vec<usize>,
+    /// Table 2: the local PID gains (Δu per rad of joint error).
+    pub local_pid: ScheduledPid,
+    /// The fuzzy regulator.
+    pub fuzzy: FuzzyConfig,
+    /// Support-leg corrections copied to the swing leg.
+    pub twins: Vec<Twin>,
+}
+
+impl Scenario {
+    /// Parses a scenario; `name` (a file name) appears in error messages with the line.
+    pub fn from_toml(text: &str, name: &str) -> Result<Scenario> {
+        let s: Scenario =
+            toml::from_str(text).map_err(|e| crate::error::toml_error(name, text, e))?;
+        s.validate().map_err(|e| match e {
+            Error::Input { what, msg } => Error::input(format!("{name}: {what}"), msg),
+            other => other,
+        })?;
+        Ok(s)
+    }
+
+    /// Reads a scenario file.
+    pub fn load(path: &Path) -> Result<Scenario> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            source: e,
+        })?;
+        let mut s = Scenario::from_toml(&text, &path.display().to_string())?;
+        s.base_dir = path.parent().map(Path::to_path_buf);
+        Ok(s)
+    }
+
+    /// The built-in paper scenario (PID local regulator).
+    pub fn paper() -> Scenario {
+        Scenario::from_toml(PAPER_PID_TOML, "scenarios/paper-pid.toml")
+            .expect("built-in scenario is valid")
+    }
+
+    /// The built-in paper scenario with the fuzzy local regulator.
+    pub fn paper_fuzzy() -> Scenario {
+        Scenario::from_toml(PAPER_FUZZY_TOML, "scenarios/paper-fuzzy.toml")
+            .expect("built-in scenario is valid")
+    }
+
+    /// As TOML text.
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// A stable 64-bit FNV-1a hash of the scenario's canonical TOML, as 16 hex digits.
+    pub fn hash(&self) -> String {
+        let mut h: u64 = 0xcbf29ce484222325;
+        for b in self.to_toml().bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x100000001b3);
+        }
+        format!("{h:016x}")
+    }
+
+    /// Resolves a path given in the scenario against its directory.
+    pub fn resolve(&self, p: &str) -> PathBuf {
+        let pb = PathBuf::from(p);
+        match (&self.base_dir, pb.is_absolute()) {
+            (Some(d), false) => d.join(pb),
+            _ => pb,
+        }
+    }
+
+    /// Builds the model (body file, size, actuators).
+    pub fn build_model(&self) -> Result<Model> {
+        let table = match &self.body.file {
+            Some(f) => BodyTable::load(&self.resolve(f))?,
+            None => BodyTable::default_table(),
+        };
+        let act = self.actuator;
+        model::build_humanoid(&table, self.body.mass_kg, self.body.height_m, &|_| act)
+    }
+
+    /// Number of control samples in the half-step.
+    pub fn samples(&self) -> usize {
+        (self.timing.duration_s / self.timing.sample_s).round() as usize
+    }
+
+    fn validate(&self) -> Result<()> {
+        let pos = |v: f64, what: &str| -> Result<()> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::input(
+                    what,
+                    format!("expected a positive number, got {v}"),
+                ))
+            }
+        };
+        pos(self.timing.duration_s, "timing.duration_s")?;
+        pos(self.timing.sample_s, "timing.sample_s")?;
+        if self.timing.duration_s > 5.0 {
+            return Err(Error::input(
+                "timing.duration_s",
+                "a half-step longer than 5 s is not a half-step",
+            ));
+        }
+        if self.timing.sample_s > self.timing.duration_s / 10.0 {
+            return Err(Error::input(
+                "timing.sample_s",
+                "expected at least 10 samples per half-step",
+            ));
+        }
+        if self.timing.substeps == 0 || self.timing.substeps > 100 {
+            return Err(Error::input("timing.substeps", "expected 1..=100"));
+        }
+        self.actuator.validate("actuator")?;
+        let joint = |j: usize, what: &str| -> Result<()> {
+            if (1..=NJ).contains(&j) {
+                Ok(())
+            } else {
+                Err(Error::input(
+                    what,
+                    format!("joint number {j} is not in 1..=54"),
+                ))
+            }
+        };
+        let key = |k: &str, what: &str| -> Result<usize> {
+            let j: usize = k.parse().map_err(|_| {
+                Error::input(
+                    format!("{what}.\"{k}\""),
+                    "keys are paper joint numbers 1..=54",
+                )
+            })?;
+            joint(j, &format!("{what}.\"{k}\""))?;
+            Ok(j)
+        };
+        let g = &self.gait;
+        increasing(&g.times_s, "gait.times_s")?;
+        for (k, v) in &g.joints_deg {
+            let j = key(k, "gait.joints_deg")?;
+            if v.len() != g.times_s.len() {
+                return Err(Error::input(
+                    format!("gait.joints_deg.\"{k}\""),
+                    format!(
+                        "expected {} values (one per keyframe time), got {}",
+                        g.times_s.len(),
+                        v.len()
+                    ),
+                ));
+            }
+            if j <= 6 {
+                return Err(Error::input(
+                    format!("gait.joints_deg.\"{k}\""),
+                    "joints 1-6 are held (support foot flat) and stay at 0",
+                ));
+            }
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(Error::input(
+                    format!("gait.joints_deg.\"{k}\""),
+                    "non-finite value",
+                ));
+            }
+        }
+        for &c in &g.compensating {
+            joint(c, "gait.compensating")?;
+            if !(28..=48).contains(&c) {
+                return Err(Error::input(
+                    "gait.compensating",
+                    format!("joint {c}: compensating joints must be trunk joints 28..=48"),
+                ));
+            }
+            if g.joints_deg.contains_key(&c.to_string()) {
+                return Err(Error::input(
+                    "gait.compensating",
+                    format!("joint {c} is also prescribed in gait.joints_deg"),
+                ));
+            }
+        }
+        if (g.times_s.first().copied().unwrap_or(1.0)).abs() > 1e-12
+            || (g.times_s.last().copied().unwrap_or(0.0) - self.timing.duration_s).abs() > 1e-9
+        {
+            return Err(Error::input(
+                "gait.times_s",
+                "must start at 0 and end at timing.duration_s",
+            ));
+        }
+        let z = &self.zmp_reference;
+        increasing(&z.times_s, "zmp_reference.times_s")?;
+        if z.x_m.len() != z.times_s.len() || z.y_m.len() != z.times_s.len() {
+            return Err(Error::input(
+                "zmp_reference",
+                "x_m and y_m need one value per knot time",
+            ));
+        }
+        if !(z.margin_m.is_finite() && z.margin_m >= 0.0) {
+            return Err(Error::input(
+                "zmp_reference.margin_m",
+                "expected a non-negative number",
+            ));
+        }
+        for (k, v) in &self.perturbation.offsets_deg {
+            key(k, "perturbation.offsets_deg")?;
+            if !(v.is_finite() && v.abs() <= 45.0) {
+                return Err(Error::input(
+                    format!("perturbation.offsets_deg.\"{k}\""),
+                    format!("expected |offset| <= 45 deg, got {v}"),
+                ));
+            }
+        }
+        let c = &self.control;
+        if !(c.zone_mm.is_finite() && c.zone_mm > 0.0) {
+            return Err(Error::input(
+                "control.zone_mm",
+                format!("expected a zone half-width > 0 mm, got {}", c.zone_mm),
+            ));
+        }
+        for (list, what) in [
+            (&c.zmp_x_joints, "control.zmp_x_joints"),
+            (&c.zmp_y_joints, "control.zmp_y_joints"),
+            (&c.local_joints, "control.local_joints"),
+        ] {
+            for &j in list {
+                joint(j, what)?;
+                if j <= 3 {
+                    return Err(Error::input(
+                        what,
+                        format!("joint {j} is an unactuated ground-contact joint"),
+                    ));
+                }
+            }
+        }
+        for k in c.zmp_signs.keys() {
+            key(k, "control.zmp_signs")?;
+        }
+        for (pid, what) in [
+            (&c.zmp_pid, "control.zmp_pid"),
+            (&c.local_pid, "control.local_pid"),
+        ] {
+            for (rows, g) in [(&pid.kp, "kp"), (&pid.ki, "ki"), (&pid.kd, "kd")] {
+                for (i, r) in rows.iter().enumerate() {
+                    schedule_ok(r, &format!("{what}.{g}[{i}]"))?;
+                }
+            }
+        }
+        schedule_ok(&c.fuzzy.k_fuzzy, "control.fuzzy.k_fuzzy")?;
+        for (v, w) in [
+            (c.fuzzy.error_scale, "error_scale"),
+            (c.fuzzy.error_change_scale, "error_change_scale"),
+            (c.fuzzy.output_scale, "output_scale"),
+        ] {
+            if !v.is_finite() {
+                return Err(Error::input(
+                    format!("control.fuzzy.{w}"),
+                    "expected a finite number",
+                ));
+            }
+        }
+        for (i, t) in c.twins.iter().enumerate() {
+            joint(t.from, &format!("control.twins[{i}].from"))?;
+            joint(t.to, &format!("control.twins[{i}].to"))?;
+        }
+        Ok(())
+    }
+}
+
+fn increasing(t: &[f64], what: &str) -> Result<()> {
+    if t.len() < 2 {
+        return Err(Error::input(what, "expected at least two times"));
+    }
+    for w in t.windows(2) {
+        if !(w[1] > w[0]) || !w[0].is_finite() || !w[1].is_finite() {
+            return Err(Error::input(
+                what,
+                format!("times must increase strictly ({} then {})", w[0], w[1]),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn schedule_ok(r: &Schedule, what: &str) -> Result<()> {
+    for (v, f) in [
+        (r.min, "min"),
+        (r.max, "max"),
+        (r.inc, "inc"),
+        (r.dec, "dec"),
+        (r.initial, "initial"),
+    ] {
+        if !v.is_finite() {
+            return Err(Error::input(
+                format!("{what}.{f}"),
+                "expected a finite number",
+            ));
+        }
+    }
+    if r.min > r.max {
+        return Err(Error::input(
+            what,
+            format!("min {} is above max {}", r.min, r.max),
+        ));
+    }
+    if r.inc < 0.0 || r.dec < 0.0 {
+        return Err(Error::input(what, "inc and dec are magnitudes (>= 0)"));
+    }
+    if r.initial < r.min || r.initial > r.max {
+        return Err(Error::input(
+            format!("{what}.initial"),
+            format!("expected within [{}, {}]", r.min, r.max),
+        ));
+    }
+    for &j in &r.joints {
+        if !(1..=NJ).contains(&j) {
+            return Err(Error::input(
+                format!("{what}.joints"),
+                format!("joint number {j} is not in 1..=54"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_scenarios_parse_and_round_trip() {
+        let s = Scenario::paper();
+        let again = Scenario::from_toml(&s.to_toml(), "round-trip").unwrap();
+        assert_eq!(s, again);
+        assert_eq!(s.hash(), again.hash());
+        let f = Scenario::paper_fuzzy();
+        assert_eq!(f.control.local, LocalKind::Fuzzy);
+        assert_ne!(s.hash(), f.hash());
+    }
+
+    #[test]
+    fn errors_name_file_line_and_field() {
+        let bad = PAPER_PID_TOML.replace("zone_mm = 5.0", "zone_mm = 0.0");
+        let e = Scenario::from_toml(&bad, "x.toml").unwrap_err().to_string();
+        assert!(e.contains("x.toml") && e.contains("control.zone_mm"), "{e}");
+        let bad = PAPER_PID_TOML.replace("sample_s = ", "sampel_s = ");
+        let e = Scenario::from_toml(&bad, "x.toml").unwrap_err().to_string();
+        assert!(e.contains("x.toml:") && e.contains("sampel_s"), "{e}");
+        let bad = PAPER_PID_TOML.replace("\"9\" = 5.0", "\"99\" = 5.0");
+        let e = Scenario::from_toml(&bad, "x.toml").unwrap_err().to_string();
+        assert!(e.contains("perturbation.offsets_deg.\"99\""), "{e}");
+    }
+}

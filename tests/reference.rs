@@ -1,0 +1,139 @@
+//! Acceptance of the reference half-step (semi-inverse method) on the shipped paper scenario.
+
+use halfstep::dynamics::{self, Data};
+use halfstep::gait;
+use halfstep::model::{NJ, Shape};
+use halfstep::scenario::Scenario;
+
+fn load(name: &str) -> Scenario {
+    Scenario::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenarios")
+            .join(name),
+    )
+    .unwrap()
+}
+
+#[test]
+fn zmp_follows_the_prescription_and_trunk_stays_upright() {
+    let sc = load("paper-pid.toml");
+    let m = sc.build_model().unwrap();
+    let r = gait::reference(&sc, &m).unwrap();
+    assert_eq!(r.len, sc.samples() + 1);
+    // Recompute the ZMP with the core's own function from (q, v, a) at every sample.
+    let mut d = Data::new(&m);
+    for i in 0..r.len {
+        let z = dynamics::zmp(
+            &m,
+            &mut d,
+            gait::Reference::row(&r.q, i),
+            gait::Reference::row(&r.v, i),
+            gait::Reference::row(&r.a, i),
+        )
+        .unwrap();
+        let e = ((z[0] - r.zmp_ref[i][0]).powi(2) + (z[1] - r.zmp_ref[i][1]).powi(2)).sqrt();
+        assert!(e < 1e-4, "sample {i}: ZMP mismatch {:.4} mm", e * 1e3);
+    }
+    for j in 28..=48 {
+        let (lo, hi) = r.range(j - 1);
+        assert!(
+            lo > -15f64.to_radians() && hi < 15f64.to_radians(),
+            "trunk joint {j} range {:.1}..{:.1} deg",
+            lo.to_degrees(),
+            hi.to_degrees()
+        );
+    }
+    // Periodic for the mirrored next half-step: lumbar pitch returns, roll mirrors.
+    let last = r.len - 1;
+    assert!((r.q[27] - r.q[last * NJ + 27]).abs() < 1e-8);
+    assert!((r.q[29] + r.q[last * NJ + 29]).abs() < 1e-8);
+}
+
+#[test]
+fn swing_foot_clears_the_ground_and_lands_ahead() {
+    let sc = load("paper-pid.toml");
+    let m = sc.build_model().unwrap();
+    let r = gait::reference(&sc, &m).unwrap();
+    let mut d = Data::new(&m);
+    let mut lowest_mid = f64::INFINITY;
+    let mut lowest = f64::INFINITY;
+    for i in 0..r.len {
+        dynamics::forward_kinematics(&m, &mut d, gait::Reference::row(&r.q, i));
+        for &l in &m.swing_foot {
+            let o = d.o_m_i[l];
+            let mut pts: Vec<_> = m.links[l].sole_m.iter().map(|p| o.point(*p)).collect();
+            if let Some(Shape::Box { center_m, half_m }) = m.links[l].shape {
+                for sx in [-1.0, 1.0] {
+                    for sy in [-1.0, 1.0] {
+                        for sz in [-1.0, 1.0] {
+                            pts.push(o.point(
+                                center_m
+                                    + halfstep::spatial::V3::new(
+                                        sx * half_m.x,
+                                        sy * half_m.y,
+                                        sz * half_m.z,
+                                    ),
+                            ));
+                        }
+                    }
+                }
+            }
+            for p in pts {
+                lowest = lowest.min(p.z);
+                if i > r.len / 5 && i < 4 * r.len / 5 {
+                    lowest_mid = lowest_mid.min(p.z);
+                }
+            }
+        }
+        // The support foot stays flat on the ground.
+        for p in &m.links[m.support_foot[0]].sole_m {
+            assert!(d.o_m_i[m.support_foot[0]].point(*p).z.abs() < 1e-12);
+        }
+    }
+    assert!(
+        lowest > -1e-6,
+        "swing foot goes {:.2} mm into the ground",
+        -lowest * 1e3
+    );
+    assert!(
+        lowest_mid > 0.01,
+        "mid-swing clearance only {:.1} mm",
+        lowest_mid * 1e3
+    );
+    dynamics::forward_kinematics(&m, &mut d, gait::Reference::row(&r.q, 0));
+    let start = d.o_m_i[m.swing_foot[0]].p;
+    dynamics::forward_kinematics(&m, &mut d, gait::Reference::row(&r.q, r.len - 1));
+    let end = d.o_m_i[m.swing_foot[0]].p;
+    assert!(
+        start.x < -0.15 && end.x > 0.2,
+        "swing ankle from {:.3} to {:.3} m",
+        start.x,
+        end.x
+    );
+}
+
+#[test]
+fn infeasible_prescriptions_are_reported() {
+    let base = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-pid.toml"),
+    )
+    .unwrap();
+    // ZMP outside the sole.
+    let bad = base.replace("margin_m = 0.02", "margin_m = 0.08");
+    let sc = Scenario::from_toml(&bad, "bad.toml").unwrap();
+    let e = gait::reference(&sc, &sc.build_model().unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("zmp_reference") && e.contains("t = "), "{e}");
+    // A keyframe beyond the joint limits.
+    let bad = base.replace("\"19\" = [43.730,", "\"19\" = [170.0,");
+    assert_ne!(bad, base);
+    let sc = Scenario::from_toml(&bad, "bad.toml").unwrap();
+    let e = gait::reference(&sc, &sc.build_model().unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("joint 19") && e.contains("limits") && e.contains("t = 0.000 s"),
+        "{e}"
+    );
+}
