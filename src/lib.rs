@@ -4,6 +4,7 @@
 //! the screen; the `gui` feature adds the renderer and the workbench on top of it.
 //! See ARCHITECTURE.md for the map.
 
+pub mod control;
 pub mod dynamics;
 pub mod error;
 pub mod gait;

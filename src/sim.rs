@@ -1,0 +1,662 @@
+//! The stepwise simulation of the perturbed half-step (Eq. 1): `u = u_ref + Δu_ZMP + Δu_local`
+//! at every sample, forward dynamics with the actuators and the held support foot, and a
+//! [`Recording`] of every sample.
+//!
+//! Per sample tᵢ: the ZMP measured at tᵢ (the ground reaction under the control of the previous
+//! sample, as a force plate reads it) gives ΔZMP; the regulators update; u is held over the sample
+//! while the integrator advances (RK4 or semi-implicit Euler, `substeps` steps); the new ZMP and
+//! the balance state are evaluated. While the ZMP is strictly inside the sole, joints 1–6 are held
+//! exactly (hybrid ABA). When it reaches the edge, the ground joint whose axis runs along that
+//! edge (1: roll, 2: pitch) is freed about a pivot on the edge: the run reports "balance lost at
+//! t = …" and goes on until the foot has tipped 20° ("fell") or the half-step ends. A non-finite
+//! or runaway state stops the run with "diverged at t = …".
+
+use crate::control::{LocalPid, ScheduledGain, ZmpRegulator, apply_twins};
+use crate::dynamics::{self, Data, JointSet, Polygon};
+use crate::error::{Error, Result};
+use crate::fuzzy::{Evaluator, Fis};
+use crate::gait::{self, Reference};
+use crate::model::{Model, NJ};
+use crate::scenario::{LocalKind, Method, Scenario};
+use crate::spatial::V3;
+use std::sync::Arc;
+
+/// The balance state at a sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Balance {
+    /// The support foot is flat and held; the ZMP is inside the sole.
+    Kept,
+    /// The foot tips about an edge since `since_s` (freed ground joint index).
+    Tipping {
+        /// When the ZMP reached the edge, s.
+        since_s: f64,
+        /// The freed ground joint (0: roll, 1: pitch).
+        joint: usize,
+    },
+    /// The foot has tipped beyond 20°: the fall is evident.
+    Fallen {
+        /// When balance was lost, s.
+        lost_s: f64,
+        /// When the tilt passed 20°, s.
+        at_s: f64,
+    },
+    /// The state became non-finite or ran away.
+    Diverged {
+        /// When, s.
+        at_s: f64,
+    },
+}
+
+/// The local regulator in use.
+#[derive(Clone, Debug)]
+pub enum LocalRegulator {
+    /// PID of Eq. 4 with Table 2's schedule.
+    Pid(LocalPid),
+    /// Fuzzy regulator of Eqs. 5–6.
+    Fuzzy(FuzzyLocal),
+}
+
+/// The fuzzy local regulator: `Δu = k_fuzzy · scale · fis(e, e − e_prev)` (Eqs. 5–6).
+#[derive(Clone, Debug)]
+pub struct FuzzyLocal {
+    /// The compiled system.
+    pub eval: Evaluator,
+    /// Regulated joint indices.
+    pub joints: Vec<usize>,
+    /// Previous error per regulated joint, rad.
+    pub prev: Vec<f64>,
+    /// Whether `prev` is set.
+    pub started: bool,
+    /// k_fuzzy and its schedule.
+    pub k_fuzzy: ScheduledGain,
+    /// Input and output scales.
+    pub scales: [f64; 3],
+    /// The last crisp outputs (before k_fuzzy and the scale), per regulated joint.
+    pub last_output: Vec<f64>,
+}
+
+impl FuzzyLocal {
+    fn update(&mut self, err: &[f64], inside: bool, du: &mut [f64; NJ]) -> Result<()> {
+        self.k_fuzzy.step(inside);
+        for (k, &j) in self.joints.iter().enumerate() {
+            let e = err[j];
+            let de = if self.started { e - self.prev[k] } else { 0.0 };
+            self.prev[k] = e;
+            let out = self.eval.eval1(&[self.scales[0] * e, self.scales[1] * de])?;
+            self.last_output[k] = out;
+            du[j] += self.k_fuzzy.value * self.scales[2] * out;
+        }
+        self.started = true;
+        Ok(())
+    }
+}
+
+/// Loads the scenario's fuzzy system.
+pub fn load_fis(sc: &Scenario) -> Result<Fis> {
+    let f = &sc.control.fuzzy;
+    if let Some(v) = &f.inline {
+        let fis: Fis = v.clone().try_into().map_err(|e: toml::de::Error| Error::input("control.fuzzy.inline", e.message().to_string()))?;
+        fis.validate()?;
+        return Ok(fis);
+    }
+    match f.file.as_deref() {
+        None | Some("builtin:paper-regulator") => Ok(Fis::paper_default()),
+        Some(p) => Fis::load(sc.resolve(p)),
+    }
+}
+
+/// Names of the scheduled gains recorded per sample, in order.
+pub fn gain_names(sc: &Scenario) -> Vec<String> {
+    let c = &sc.control;
+    let mut v = Vec::new();
+    for &j in c.zmp_x_joints.iter().chain(&c.zmp_y_joints) {
+        for g in ["kp", "ki", "kd"] {
+            v.push(format!("{g}_zmp_{j}"));
+        }
+    }
+    for &j in &c.local_joints {
+        for g in ["kp", "ki", "kd"] {
+            v.push(format!("{g}_local_{j}"));
+        }
+    }
+    v.push("k_fuzzy".into());
+    v
+}
+
+/// Every sample of a run.
+#[derive(Clone, Debug, Default)]
+pub struct Recording {
+    /// Sample time, s.
+    pub dt: f64,
+    /// Time of each sample, s.
+    pub t: Vec<f64>,
+    /// Joint angles, rad (`len × 54`).
+    pub q: Vec<f64>,
+    /// Joint velocities, rad/s.
+    pub v: Vec<f64>,
+    /// Reference joint angles, rad.
+    pub q_ref: Vec<f64>,
+    /// Reference control, per joint.
+    pub u_ref: Vec<f64>,
+    /// ZMP correction Δu_ZMP per joint (twins included).
+    pub du_zmp: Vec<f64>,
+    /// Local correction Δu_local per joint (twins included).
+    pub du_local: Vec<f64>,
+    /// Scheduled gains and k_fuzzy (`len × gain_names.len()`).
+    pub gains: Vec<f64>,
+    /// Names of the gains.
+    pub gain_names: Vec<String>,
+    /// Measured ZMP, m.
+    pub zmp: Vec<[f64; 2]>,
+    /// ZMP reference, m.
+    pub zmp_ref: Vec<[f64; 2]>,
+    /// Centre of mass, m.
+    pub com: Vec<V3>,
+    /// Support polygon.
+    pub support: Vec<Polygon>,
+    /// Balance state.
+    pub balance: Vec<Balance>,
+}
+
+impl Recording {
+    /// Number of recorded samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+    /// True when nothing is recorded.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+    /// Row `i` of a per-joint array.
+    pub fn row(x: &[f64], i: usize) -> &[f64] {
+        &x[i * NJ..(i + 1) * NJ]
+    }
+    fn truncate(&mut self, n: usize) {
+        let g = self.gain_names.len();
+        self.t.truncate(n);
+        for x in [&mut self.q, &mut self.v, &mut self.q_ref, &mut self.u_ref, &mut self.du_zmp, &mut self.du_local] {
+            x.truncate(n * NJ);
+        }
+        self.gains.truncate(n * g);
+        self.zmp.truncate(n);
+        self.zmp_ref.truncate(n);
+        self.com.truncate(n);
+        self.support.truncate(n);
+        self.balance.truncate(n);
+    }
+}
+
+/// The state that a snapshot holds (everything but the recording).
+#[derive(Clone, Debug)]
+struct State {
+    i: usize,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    zmp_reg: ZmpRegulator,
+    local: LocalRegulator,
+    balance: Balance,
+    zmp_meas: [f64; 2],
+    pivot: Option<V3>,
+    stopped: bool,
+}
+
+/// A cheap copy of a simulation at a sample, to fork from.
+#[derive(Clone, Debug)]
+pub struct Snapshot {
+    state: State,
+    rec_len: usize,
+}
+
+impl Snapshot {
+    /// The sample index it was taken at.
+    pub fn sample(&self) -> usize {
+        self.state.i
+    }
+}
+
+/// The stepwise simulation.
+pub struct Simulation {
+    /// The scenario it runs.
+    pub scenario: Scenario,
+    base_model: Model,
+    model: Model,
+    /// The reference half-step (shared between forks and between the two regulators).
+    pub reference: Arc<Reference>,
+    data: Data,
+    st: State,
+    /// Every sample so far.
+    pub recording: Recording,
+    n: usize,
+    k: [Vec<f64>; 8],
+    tmp_q: Vec<f64>,
+    tmp_v: Vec<f64>,
+    tau: Vec<f64>,
+    u: [f64; NJ],
+    sole: Polygon,
+}
+
+const FALL_TILT_RAD: f64 = 20.0 * std::f64::consts::PI / 180.0;
+
+impl Simulation {
+    /// Builds the model and the reference, and starts the perturbed run with the scenario's
+    /// local regulator.
+    pub fn new(sc: &Scenario) -> Result<Simulation> {
+        let model = sc.build_model()?;
+        let reference = Arc::new(gait::reference(sc, &model)?);
+        Simulation::with_reference(sc, model, reference, sc.control.local)
+    }
+
+    /// Starts a run on a given model and reference with the chosen local regulator.
+    pub fn with_reference(sc: &Scenario, model: Model, reference: Arc<Reference>, local: LocalKind) -> Result<Simulation> {
+        let n = sc.samples();
+        if reference.len != n + 1 {
+            return Err(Error::input("reference", "does not match the scenario's timing"));
+        }
+        let mut q = Reference::row(&reference.q, 0).to_vec();
+        for (k, off) in &sc.perturbation.offsets_deg {
+            let j: usize = k.parse().map_err(|_| Error::input("perturbation", "bad key"))?;
+            q[j - 1] += off.to_radians();
+            let (lo, hi) = model.joints[j - 1].limits_rad;
+            if q[j - 1] < lo || q[j - 1] > hi {
+                return Err(Error::input(format!("perturbation.offsets_deg.\"{k}\""), format!("joint {j} starts at {:.1} deg, beyond its limits [{:.0}, {:.0}] deg", q[j - 1].to_degrees(), lo.to_degrees(), hi.to_degrees())));
+            }
+        }
+        let v = Reference::row(&reference.v, 0).to_vec();
+        let local = match local {
+            LocalKind::Pid => LocalRegulator::Pid(LocalPid::new(&sc.control)?),
+            LocalKind::Fuzzy => {
+                let f = &sc.control.fuzzy;
+                let eval = load_fis(sc)?.compile()?;
+                let m = sc.control.local_joints.len();
+                LocalRegulator::Fuzzy(FuzzyLocal {
+                    eval,
+                    joints: sc.control.local_joints.iter().map(|j| j - 1).collect(),
+                    prev: vec![0.0; m],
+                    started: false,
+                    k_fuzzy: ScheduledGain::new(&f.k_fuzzy),
+                    scales: [f.error_scale, f.error_change_scale, f.output_scale],
+                    last_output: vec![0.0; m],
+                })
+            }
+        };
+        let gain_names = gain_names(sc);
+        let cap = n + 1;
+        let recording = Recording {
+            dt: sc.timing.sample_s,
+            t: Vec::with_capacity(cap),
+            q: Vec::with_capacity(cap * NJ),
+            v: Vec::with_capacity(cap * NJ),
+            q_ref: Vec::with_capacity(cap * NJ),
+            u_ref: Vec::with_capacity(cap * NJ),
+            du_zmp: Vec::with_capacity(cap * NJ),
+            du_local: Vec::with_capacity(cap * NJ),
+            gains: Vec::with_capacity(cap * gain_names.len()),
+            gain_names,
+            zmp: Vec::with_capacity(cap),
+            zmp_ref: Vec::with_capacity(cap),
+            com: Vec::with_capacity(cap),
+            support: Vec::with_capacity(cap),
+            balance: Vec::with_capacity(cap),
+        };
+        let sole = gait::standing_sole(&model);
+        let data = Data::new(&model);
+        let mut sim = Simulation {
+            scenario: sc.clone(),
+            base_model: model.clone(),
+            model,
+            reference,
+            data,
+            st: State { i: 0, q, v, zmp_reg: ZmpRegulator::new(&sc.control)?, local, balance: Balance::Kept, zmp_meas: [0.0; 2], pivot: None, stopped: false },
+            recording,
+            n,
+            k: std::array::from_fn(|_| vec![0.0; NJ]),
+            tmp_q: vec![0.0; NJ],
+            tmp_v: vec![0.0; NJ],
+            tau: vec![0.0; NJ],
+            u: [0.0; NJ],
+            sole,
+        };
+        // The ZMP at t = 0 under the reference control.
+        sim.u.copy_from_slice(Reference::row(&sim.reference.u, 0));
+        sim.st.zmp_meas = sim.measure_zmp()?;
+        Ok(sim)
+    }
+
+    /// The held joints in the current balance state.
+    fn held(&self) -> JointSet {
+        match self.st.balance {
+            Balance::Tipping { joint, .. } => JointSet(JointSet::first(6).0 & !(1u64 << joint)),
+            _ => JointSet::first(6),
+        }
+    }
+
+    /// Joint torques for input `u` at velocity `v` into `self.tau`.
+    fn torques(model: &Model, u: &[f64; NJ], v: &[f64], tau: &mut [f64]) {
+        for j in 0..NJ {
+            tau[j] = model.gain[j] * u[j] - model.damping_nms[j] * v[j];
+        }
+    }
+
+    fn measure_zmp(&mut self) -> Result<[f64; 2]> {
+        let held = self.held();
+        Self::torques(&self.model, &self.u, &self.st.v, &mut self.tau);
+        let a = dynamics::aba(&self.model, &mut self.data, &self.st.q, &self.st.v, &self.tau, held).to_vec();
+        dynamics::zmp(&self.model, &mut self.data, &self.st.q, &self.st.v, &a).ok_or_else(|| Error::input("simulation", format!("the foot leaves the ground at t = {:.3} s", self.time())))
+    }
+
+    /// Current time, s.
+    pub fn time(&self) -> f64 {
+        self.st.i as f64 * self.scenario.timing.sample_s
+    }
+    /// Current sample index.
+    pub fn sample(&self) -> usize {
+        self.st.i
+    }
+    /// True when the half-step is over or the run stopped.
+    pub fn done(&self) -> bool {
+        self.st.stopped || self.st.i > self.n
+    }
+    /// The current balance state.
+    pub fn balance(&self) -> Balance {
+        self.st.balance
+    }
+    /// The model in use (re-pivoted while the foot tips).
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Records sample i's control and state, then integrates to sample i + 1.
+    pub fn step(&mut self) -> Result<()> {
+        if self.done() {
+            return Ok(());
+        }
+        let i = self.st.i;
+        let t = self.time();
+        let r = Arc::clone(&self.reference);
+        let q_ref = Reference::row(&r.q, i);
+        let zr = r.zmp_ref[i];
+        let dev_mm = [(zr[0] - self.st.zmp_meas[0]) * 1e3, (zr[1] - self.st.zmp_meas[1]) * 1e3];
+        let zone = self.scenario.control.zone_mm;
+        let inside = dev_mm[0].abs() <= zone && dev_mm[1].abs() <= zone;
+        let mut du_zmp = [0.0; NJ];
+        let mut du_loc = [0.0; NJ];
+        let mut err = [0.0; NJ];
+        for j in 0..NJ {
+            err[j] = q_ref[j] - self.st.q[j];
+        }
+        self.st.zmp_reg.update(dev_mm, &mut du_zmp);
+        match &mut self.st.local {
+            LocalRegulator::Pid(p) => p.update(&err, inside, &mut du_loc),
+            LocalRegulator::Fuzzy(f) => f.update(&err, inside, &mut du_loc)?,
+        }
+        apply_twins(&self.scenario.control.twins, &mut du_zmp);
+        apply_twins(&self.scenario.control.twins, &mut du_loc);
+        let u_ref = Reference::row(&r.u, i);
+        for j in 0..NJ {
+            self.u[j] = u_ref[j] + du_zmp[j] + du_loc[j];
+        }
+        self.record(t, q_ref, u_ref, &du_zmp, &du_loc);
+        if i == self.n {
+            self.st.i += 1;
+            return Ok(());
+        }
+        let sub = self.scenario.timing.substeps;
+        let h = self.scenario.timing.sample_s / sub as f64;
+        for _ in 0..sub {
+            self.integrate(h);
+        }
+        self.st.i += 1;
+        let t1 = self.time();
+        let finite = self.st.q.iter().chain(&self.st.v).all(|x| x.is_finite() && x.abs() < 1e4);
+        if !finite {
+            self.st.balance = Balance::Diverged { at_s: t1 };
+            self.st.stopped = true;
+            return Ok(());
+        }
+        self.update_balance(t1)?;
+        Ok(())
+    }
+
+    fn update_balance(&mut self, t1: f64) -> Result<()> {
+        match self.measure_zmp() {
+            Ok(z) => self.st.zmp_meas = z,
+            Err(_) => {
+                self.st.balance = Balance::Diverged { at_s: t1 };
+                self.st.stopped = true;
+                return Ok(());
+            }
+        }
+        match self.st.balance {
+            Balance::Kept => {
+                let margin = self.sole.signed_distance(self.st.zmp_meas);
+                if margin <= 0.0 {
+                    // Tip about the nearest edge: free the ground joint along it, pivot on the edge.
+                    let (pivot, joint) = nearest_edge(&self.sole, self.st.zmp_meas);
+                    self.model = self.base_model.with_ground_pivot(V3::new(pivot[0], pivot[1], 0.0))?;
+                    self.st.pivot = Some(V3::new(pivot[0], pivot[1], 0.0));
+                    self.st.balance = Balance::Tipping { since_s: t1, joint };
+                }
+            }
+            Balance::Tipping { since_s, joint } => {
+                if self.st.q[joint].abs() > FALL_TILT_RAD {
+                    self.st.balance = Balance::Fallen { lost_s: since_s, at_s: t1 };
+                    self.st.stopped = true;
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn record(&mut self, t: f64, q_ref: &[f64], u_ref: &[f64], du_zmp: &[f64; NJ], du_loc: &[f64; NJ]) {
+        let rec = &mut self.recording;
+        rec.t.push(t);
+        rec.q.extend_from_slice(&self.st.q);
+        rec.v.extend_from_slice(&self.st.v);
+        rec.q_ref.extend_from_slice(q_ref);
+        rec.u_ref.extend_from_slice(u_ref);
+        rec.du_zmp.extend_from_slice(du_zmp);
+        rec.du_local.extend_from_slice(du_loc);
+        for z in &self.st.zmp_reg.joints {
+            rec.gains.extend_from_slice(&[z.gains.kp.value, z.gains.ki.value, z.gains.kd.value]);
+        }
+        match &self.st.local {
+            LocalRegulator::Pid(p) => {
+                for (_, g, _) in &p.joints {
+                    rec.gains.extend_from_slice(&[g.kp.value, g.ki.value, g.kd.value]);
+                }
+                rec.gains.push(f64::NAN);
+            }
+            LocalRegulator::Fuzzy(f) => {
+                for _ in &f.joints {
+                    rec.gains.extend_from_slice(&[f64::NAN; 3]);
+                }
+                rec.gains.push(f.k_fuzzy.value);
+            }
+        }
+        rec.zmp.push(self.st.zmp_meas);
+        rec.zmp_ref.push(self.reference.zmp_ref[self.st.i]);
+        rec.com.push(dynamics::center_of_mass(&self.model, &mut self.data, &self.st.q));
+        let support = match self.st.balance {
+            Balance::Kept => self.sole,
+            _ => dynamics::support_polygon(&self.model, &self.data, &self.model.support_foot),
+        };
+        rec.support.push(support);
+        rec.balance.push(self.st.balance);
+    }
+
+    /// One integrator step of length h with `self.u` held.
+    fn integrate(&mut self, h: f64) {
+        let held = self.held();
+        let m = &self.model;
+        match self.scenario.integrator.method {
+            Method::SemiImplicitEuler => {
+                Self::torques(m, &self.u, &self.st.v, &mut self.tau);
+                let a = dynamics::aba(m, &mut self.data, &self.st.q, &self.st.v, &self.tau, held);
+                for j in 0..NJ {
+                    self.st.v[j] += h * a[j];
+                    self.st.q[j] += h * self.st.v[j];
+                }
+            }
+            Method::Rk4 => {
+                let (q0, v0) = (&self.st.q, &self.st.v);
+                let [k1q, k1v, k2q, k2v, k3q, k3v, k4q, k4v] = &mut self.k;
+                // stage 1
+                k1q.copy_from_slice(v0);
+                Self::torques(m, &self.u, v0, &mut self.tau);
+                k1v.copy_from_slice(dynamics::aba(m, &mut self.data, q0, v0, &self.tau, held));
+                // stage 2
+                for j in 0..NJ {
+                    self.tmp_q[j] = q0[j] + 0.5 * h * k1q[j];
+                    self.tmp_v[j] = v0[j] + 0.5 * h * k1v[j];
+                }
+                k2q.copy_from_slice(&self.tmp_v);
+                Self::torques(m, &self.u, &self.tmp_v, &mut self.tau);
+                k2v.copy_from_slice(dynamics::aba(m, &mut self.data, &self.tmp_q, &self.tmp_v, &self.tau, held));
+                // stage 3
+                for j in 0..NJ {
+                    self.tmp_q[j] = q0[j] + 0.5 * h * k2q[j];
+                    self.tmp_v[j] = v0[j] + 0.5 * h * k2v[j];
+                }
+                k3q.copy_from_slice(&self.tmp_v);
+                Self::torques(m, &self.u, &self.tmp_v, &mut self.tau);
+                k3v.copy_from_slice(dynamics::aba(m, &mut self.data, &self.tmp_q, &self.tmp_v, &self.tau, held));
+                // stage 4
+                for j in 0..NJ {
+                    self.tmp_q[j] = q0[j] + h * k3q[j];
+                    self.tmp_v[j] = v0[j] + h * k3v[j];
+                }
+                k4q.copy_from_slice(&self.tmp_v);
+                Self::torques(m, &self.u, &self.tmp_v, &mut self.tau);
+                k4v.copy_from_slice(dynamics::aba(m, &mut self.data, &self.tmp_q, &self.tmp_v, &self.tau, held));
+                for j in 0..NJ {
+                    self.st.q[j] += h / 6.0 * (k1q[j] + 2.0 * k2q[j] + 2.0 * k3q[j] + k4q[j]);
+                    self.st.v[j] += h / 6.0 * (k1v[j] + 2.0 * k2v[j] + 2.0 * k3v[j] + k4v[j]);
+                }
+            }
+        }
+        // Held joints stay exactly where they are.
+        for j in 0..6 {
+            if held.contains(j) {
+                self.st.v[j] = 0.0;
+            }
+        }
+    }
+
+    /// Steps until time `t` (s) is reached or the run stops.
+    pub fn run_to(&mut self, t: f64) -> Result<()> {
+        let target = (t / self.scenario.timing.sample_s).round() as usize;
+        while !self.done() && self.st.i <= target.min(self.n) {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Runs the whole half-step.
+    pub fn run(&mut self) -> Result<()> {
+        while !self.done() {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// A copy of the current state (the recording is kept up to here on restore).
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot { state: self.st.clone(), rec_len: self.recording.len() }
+    }
+
+    /// Returns to a snapshot: the state is restored and the recording cut back to it.
+    pub fn restore(&mut self, s: &Snapshot) -> Result<()> {
+        if s.state.pivot != self.st.pivot {
+            self.model = match s.state.pivot {
+                Some(p) => self.base_model.with_ground_pivot(p)?,
+                None => self.base_model.clone(),
+            };
+        }
+        self.st = s.state.clone();
+        self.recording.truncate(s.rec_len);
+        Ok(())
+    }
+
+    /// Replaces the scenario's control parameters from the current sample on (live tuning):
+    /// the regulators are rebuilt with the new gains, keeping their integrator and history state
+    /// where the structure matches.
+    pub fn retune(&mut self, sc: &Scenario) -> Result<()> {
+        let mut zmp_reg = ZmpRegulator::new(&sc.control)?;
+        for (new, old) in zmp_reg.joints.iter_mut().zip(&self.st.zmp_reg.joints) {
+            if new.joint == old.joint {
+                new.state = old.state;
+            }
+        }
+        let local = match sc.control.local {
+            LocalKind::Pid => {
+                let mut p = LocalPid::new(&sc.control)?;
+                if let LocalRegulator::Pid(old) = &self.st.local {
+                    for (n, o) in p.joints.iter_mut().zip(&old.joints) {
+                        if n.0 == o.0 {
+                            n.2 = o.2;
+                        }
+                    }
+                }
+                LocalRegulator::Pid(p)
+            }
+            LocalKind::Fuzzy => {
+                let f = &sc.control.fuzzy;
+                let m = sc.control.local_joints.len();
+                let (prev, started) = match &self.st.local {
+                    LocalRegulator::Fuzzy(o) if o.prev.len() == m => (o.prev.clone(), o.started),
+                    _ => (vec![0.0; m], false),
+                };
+                LocalRegulator::Fuzzy(FuzzyLocal {
+                    eval: load_fis(sc)?.compile()?,
+                    joints: sc.control.local_joints.iter().map(|j| j - 1).collect(),
+                    prev,
+                    started,
+                    k_fuzzy: ScheduledGain::new(&f.k_fuzzy),
+                    scales: [f.error_scale, f.error_change_scale, f.output_scale],
+                    last_output: vec![0.0; m],
+                })
+            }
+        };
+        self.st.zmp_reg = zmp_reg;
+        self.st.local = local;
+        self.scenario.control = sc.control.clone();
+        self.recording.gain_names = gain_names(sc);
+        Ok(())
+    }
+
+    /// The outcome in words: "balance kept", "balance lost at t = 0.31 s", "diverged at t = …".
+    pub fn outcome(&self) -> String {
+        outcome_text(self.st.balance)
+    }
+}
+
+/// The outcome of a balance state in words.
+pub fn outcome_text(b: Balance) -> String {
+    match b {
+        Balance::Kept => "balance kept".into(),
+        Balance::Tipping { since_s, .. } => format!("balance lost at t = {since_s:.3} s"),
+        Balance::Fallen { lost_s, at_s } => format!("balance lost at t = {lost_s:.3} s; fell (foot tilted 20 deg at t = {at_s:.3} s)"),
+        Balance::Diverged { at_s } => format!("diverged at t = {at_s:.3} s"),
+    }
+}
+
+/// The point on the polygon's boundary nearest to `p`, and the ground joint whose axis runs along
+/// that edge (0: x-directed edge → roll joint 1, 1: y-directed edge → pitch joint 2).
+fn nearest_edge(poly: &Polygon, p: [f64; 2]) -> ([f64; 2], usize) {
+    let n = poly.len;
+    let mut best = (f64::INFINITY, [0.0; 2], 0);
+    for k in 0..n {
+        let a = poly.pts[k];
+        let b = poly.pts[(k + 1) % n];
+        let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+        let len2 = ex * ex + ey * ey;
+        let t = if len2 > 0.0 { (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        let c = [a[0] + t * ex, a[1] + t * ey];
+        let d = (c[0] - p[0]).hypot(c[1] - p[1]);
+        if d < best.0 {
+            best = (d, c, if ex.abs() >= ey.abs() { 0 } else { 1 });
+        }
+    }
+    (best.1, best.2)
+}
