@@ -8,6 +8,13 @@ pub enum Error {
     /// Input that does not parse or is out of range: `what` names the file/field, `msg` says what was expected.
     #[error("{what}: {msg}")]
     Input { what: String, msg: String },
+    /// A text file that does not parse: `file`, 1-based `line` (0: the file as a whole), what was wrong.
+    #[error("{file}:{line}: {msg}")]
+    Parse {
+        file: String,
+        line: usize,
+        msg: String,
+    },
     /// An I/O failure on a named path.
     #[error("{path}: {source}")]
     Io {
@@ -22,6 +29,17 @@ impl Error {
     pub fn input(what: impl Into<String>, msg: impl Into<String>) -> Self {
         Error::Input {
             what: what.into(),
+            msg: msg.into(),
+        }
+    }
+}
+
+impl Error {
+    /// Shorthand for [`Error::Parse`].
+    pub fn parse(file: impl Into<String>, line: usize, msg: impl Into<String>) -> Self {
+        Error::Parse {
+            file: file.into(),
+            line,
             msg: msg.into(),
         }
     }

@@ -5,5 +5,6 @@
 //! See ARCHITECTURE.md for the map.
 
 pub mod error;
+pub mod fuzzy;
 
 pub use error::{Error, Result};

@@ -1,0 +1,134 @@
+//! The `halfstep fis ...` subcommands, as library functions (main.rs only dispatches).
+
+use super::Fis;
+use crate::{Error, Result};
+use clap::Subcommand;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// `halfstep fis <command>`: evaluate, plot and convert fuzzy systems (.fis, .fll, .toml, .json).
+#[derive(Debug, Subcommand)]
+pub enum FisCmd {
+    /// Print the crisp output(s) for the given inputs, one per line (inputs are clamped to their ranges).
+    #[command(allow_negative_numbers = true)]
+    Eval {
+        /// System file (.fis, .fll, .toml or .json).
+        file: PathBuf,
+        /// One value per input, in the file's input order.
+        #[arg(required = true)]
+        inputs: Vec<f64>,
+    },
+    /// Write the transfer surface over the first two inputs as CSV (`in1,in2,out...`);
+    /// further inputs are held at the midpoints of their ranges.
+    Surface {
+        /// System file.
+        file: PathBuf,
+        /// Points per input axis, range ends included.
+        #[arg(long, default_value_t = 101)]
+        n: usize,
+        /// CSV file to write.
+        #[arg(long)]
+        csv: PathBuf,
+    },
+    /// Convert between formats, chosen by the extensions (.fis, .fll, .toml, .json).
+    Convert {
+        /// Source file.
+        input: PathBuf,
+        /// Destination file.
+        output: PathBuf,
+    },
+}
+
+/// Runs one `fis` subcommand, writing any report to `out`.
+pub fn run(cmd: &FisCmd, out: &mut dyn Write) -> Result<()> {
+    let io = |e: std::io::Error| Error::Io {
+        path: "<stdout>".into(),
+        source: e,
+    };
+    match cmd {
+        FisCmd::Eval { file, inputs } => {
+            for y in eval_file(file, inputs)? {
+                writeln!(out, "{y}").map_err(io)?;
+            }
+            Ok(())
+        }
+        FisCmd::Surface { file, n, csv } => surface_csv(file, *n, csv),
+        FisCmd::Convert { input, output } => Fis::load(input)?.save(output),
+    }
+}
+
+/// The crisp outputs of the system in `file` for `inputs`.
+pub fn eval_file(file: &Path, inputs: &[f64]) -> Result<Vec<f64>> {
+    let fis = Fis::load(file)?;
+    let mut ev = fis.compile()?;
+    if inputs.len() != ev.n_inputs() {
+        return Err(Error::input(
+            file.display().to_string(),
+            format!(
+                "the system takes {} inputs ({}), got {}",
+                ev.n_inputs(),
+                fis.inputs
+                    .iter()
+                    .map(|v| v.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                inputs.len()
+            ),
+        ));
+    }
+    let mut y = vec![0.0; ev.n_outputs()];
+    ev.eval(inputs, &mut y)?;
+    Ok(y)
+}
+
+/// The surface CSV text: header `in1name,in2name,out1name[,...]`, then one row per
+/// point, `in2` outer, `in1` inner.
+pub fn surface_text(fis: &Fis, n: usize) -> Result<String> {
+    if fis.inputs.len() < 2 {
+        return Err(Error::input(
+            &fis.name,
+            "a surface needs a system with at least two inputs",
+        ));
+    }
+    if n < 2 {
+        return Err(Error::input(
+            "--n",
+            format!("needs at least 2 points, got {n}"),
+        ));
+    }
+    let mut ev = fis.compile()?;
+    let base: Vec<f64> = fis
+        .inputs
+        .iter()
+        .map(|v| 0.5 * (v.range[0] + v.range[1]))
+        .collect();
+    let surfaces: Vec<_> = (0..ev.n_outputs())
+        .map(|o| ev.surface(0, 1, o, n, &base))
+        .collect::<Result<_>>()?;
+    let mut s = format!("{},{}", fis.inputs[0].name, fis.inputs[1].name);
+    for o in &fis.outputs {
+        s.push(',');
+        s.push_str(&o.name);
+    }
+    s.push('\n');
+    let (xs, ys) = (&surfaces[0].xs, &surfaces[0].ys);
+    for (j, y) in ys.iter().enumerate() {
+        for (i, x) in xs.iter().enumerate() {
+            s.push_str(&format!("{x},{y}"));
+            for sf in &surfaces {
+                s.push_str(&format!(",{}", sf.z[j * xs.len() + i]));
+            }
+            s.push('\n');
+        }
+    }
+    Ok(s)
+}
+
+/// Writes [`surface_text`] of the system in `file` to `csv`.
+pub fn surface_csv(file: &Path, n: usize, csv: &Path) -> Result<()> {
+    let text = surface_text(&Fis::load(file)?, n)?;
+    std::fs::write(csv, text).map_err(|source| Error::Io {
+        path: csv.display().to_string(),
+        source,
+    })
+}

@@ -1,0 +1,661 @@
+//! MATLAB Fuzzy Logic Toolbox `.fis` text files (`readfis`/`writefis` format):
+//! `[System]`, `[InputN]`, `[OutputN]`, `[Rules]`.
+//!
+//! Numbers are written in Rust's shortest round-trip form, so write-then-read is exact.
+//! MATLAB keeps the output resolution outside the file (an `evalfis` option); a
+//! resolution other than 101 is written as an extra `NumSamplePoints=` line in `[System]`,
+//! which this reader understands.
+
+use super::{
+    AggMethod, AndMethod, Connective, DEFAULT_RESOLUTION, Defuzz, Fis, FisType, ImpMethod, Mf,
+    MfKind, OrMethod, Rule, Variable,
+};
+use crate::{Error, Result};
+use std::fmt::Write;
+
+fn fmt_nums(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| format!("{x}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The system as `.fis` text.
+pub fn to_fis_string(fis: &Fis) -> String {
+    let mut s = String::new();
+    let kind = match fis.kind {
+        FisType::Mamdani => "mamdani",
+        FisType::Sugeno => "sugeno",
+    };
+    let _ = writeln!(s, "[System]");
+    let _ = writeln!(s, "Name='{}'", fis.name);
+    let _ = writeln!(s, "Type='{kind}'");
+    let _ = writeln!(s, "Version=2.0");
+    let _ = writeln!(s, "NumInputs={}", fis.inputs.len());
+    let _ = writeln!(s, "NumOutputs={}", fis.outputs.len());
+    let _ = writeln!(s, "NumRules={}", fis.rules.len());
+    let _ = writeln!(s, "AndMethod='{}'", and_name(fis.and_method));
+    let _ = writeln!(s, "OrMethod='{}'", or_name(fis.or_method));
+    let _ = writeln!(s, "ImpMethod='{}'", imp_name(fis.imp_method));
+    let _ = writeln!(s, "AggMethod='{}'", agg_name(fis.agg_method));
+    let _ = writeln!(s, "DefuzzMethod='{}'", defuzz_name(fis.defuzz_method));
+    if fis.resolution != DEFAULT_RESOLUTION {
+        let _ = writeln!(s, "NumSamplePoints={}", fis.resolution);
+    }
+    for (sect, vars) in [("Input", &fis.inputs), ("Output", &fis.outputs)] {
+        for (i, v) in vars.iter().enumerate() {
+            let _ = writeln!(s, "\n[{sect}{}]", i + 1);
+            let _ = writeln!(s, "Name='{}'", v.name);
+            let _ = writeln!(s, "Range=[{}]", fmt_nums(&v.range));
+            let _ = writeln!(s, "NumMFs={}", v.mfs.len());
+            for (k, mf) in v.mfs.iter().enumerate() {
+                let _ = writeln!(
+                    s,
+                    "MF{}='{}':'{}',[{}]",
+                    k + 1,
+                    mf.name,
+                    mf.kind.name(),
+                    fmt_nums(&mf.params)
+                );
+            }
+        }
+    }
+    let _ = writeln!(s, "\n[Rules]");
+    for r in &fis.rules {
+        let ante: Vec<String> = r.antecedent.iter().map(|i| i.to_string()).collect();
+        let cons: Vec<String> = r.consequent.iter().map(|i| i.to_string()).collect();
+        let c = match r.connective {
+            Connective::And => 1,
+            Connective::Or => 2,
+        };
+        let _ = writeln!(
+            s,
+            "{}, {} ({}) : {c}",
+            ante.join(" "),
+            cons.join(" "),
+            r.weight
+        );
+    }
+    s
+}
+
+pub(crate) fn and_name(m: AndMethod) -> &'static str {
+    match m {
+        AndMethod::Min => "min",
+        AndMethod::Prod => "prod",
+    }
+}
+pub(crate) fn or_name(m: OrMethod) -> &'static str {
+    match m {
+        OrMethod::Max => "max",
+        OrMethod::Probor => "probor",
+    }
+}
+pub(crate) fn imp_name(m: ImpMethod) -> &'static str {
+    match m {
+        ImpMethod::Min => "min",
+        ImpMethod::Prod => "prod",
+    }
+}
+pub(crate) fn agg_name(m: AggMethod) -> &'static str {
+    match m {
+        AggMethod::Max => "max",
+        AggMethod::Sum => "sum",
+        AggMethod::Probor => "probor",
+    }
+}
+pub(crate) fn defuzz_name(m: Defuzz) -> &'static str {
+    match m {
+        Defuzz::Centroid => "centroid",
+        Defuzz::Bisector => "bisector",
+        Defuzz::Mom => "mom",
+        Defuzz::Som => "som",
+        Defuzz::Lom => "lom",
+        Defuzz::Wtaver => "wtaver",
+        Defuzz::Wtsum => "wtsum",
+    }
+}
+
+#[derive(PartialEq, Clone, Copy)]
+enum Section {
+    None,
+    System,
+    Input(usize),
+    Output(usize),
+    Rules,
+}
+
+#[derive(Default)]
+struct VarDraft {
+    name: Option<String>,
+    range: Option<[f64; 2]>,
+    num_mfs: Option<(usize, usize)>,
+    mfs: Vec<(usize, Mf, usize)>,
+    line: usize,
+}
+
+/// Parses `.fis` text; `file` names the source in errors (`file:line: what was wrong`).
+/// The result is not yet [`Fis::validate`]d beyond what the format itself implies
+/// (counts, MF indices in rules).
+pub fn from_fis_str(text: &str, file: &str) -> Result<Fis> {
+    let perr = |line: usize, msg: String| Error::parse(file, line, msg);
+    let mut sect = Section::None;
+    let mut name = None;
+    let mut kind = None;
+    let (mut n_in, mut n_out, mut n_rules) = (None, None, None);
+    let mut and_m = None;
+    let mut or_m = None;
+    let mut imp_m = None;
+    let mut agg_m = None;
+    let mut def_m = None;
+    let mut resolution = DEFAULT_RESOLUTION;
+    let mut inputs: Vec<VarDraft> = Vec::new();
+    let mut outputs: Vec<VarDraft> = Vec::new();
+    let mut rule_lines: Vec<(usize, &str)> = Vec::new();
+    let mut seen_system = false;
+
+    for (li, raw) in text.lines().enumerate() {
+        let ln = li + 1;
+        let line = raw.trim();
+        if line.is_empty() || line.starts_with('%') || line.starts_with('#') {
+            continue;
+        }
+        if line.starts_with('[') {
+            let Some(h) = line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) else {
+                return Err(perr(ln, format!("bad section header '{line}'")));
+            };
+            sect = match h {
+                "System" => {
+                    seen_system = true;
+                    Section::System
+                }
+                "Rules" => Section::Rules,
+                _ => {
+                    let (list, num) = if let Some(n) = h.strip_prefix("Input") {
+                        (&mut inputs, n)
+                    } else if let Some(n) = h.strip_prefix("Output") {
+                        (&mut outputs, n)
+                    } else {
+                        return Err(perr(ln, format!("unknown section [{h}]")));
+                    };
+                    let k: usize = num
+                        .parse()
+                        .ok()
+                        .filter(|&k| k >= 1)
+                        .ok_or_else(|| perr(ln, format!("bad section number in [{h}]")))?;
+                    if k != list.len() + 1 {
+                        return Err(perr(
+                            ln,
+                            format!(
+                                "section [{h}] out of order (expected number {})",
+                                list.len() + 1
+                            ),
+                        ));
+                    }
+                    list.push(VarDraft {
+                        line: ln,
+                        ..Default::default()
+                    });
+                    if h.starts_with("Input") {
+                        Section::Input(k - 1)
+                    } else {
+                        Section::Output(k - 1)
+                    }
+                }
+            };
+            continue;
+        }
+        if sect == Section::Rules {
+            rule_lines.push((ln, line));
+            continue;
+        }
+        let Some((key, val)) = line.split_once('=') else {
+            return Err(perr(ln, format!("expected Key=Value, got '{line}'")));
+        };
+        let (key, val) = (key.trim(), val.trim());
+        match sect {
+            Section::None => {
+                return Err(perr(ln, "content before the [System] section".into()));
+            }
+            Section::System => {
+                let q = || {
+                    unquote(val).ok_or_else(|| {
+                        perr(ln, format!("{key}: expected a quoted string, got {val}"))
+                    })
+                };
+                let count = || {
+                    val.parse::<usize>()
+                        .map_err(|_| perr(ln, format!("{key}: expected a count, got '{val}'")))
+                };
+                let unsupported = |v: &str| perr(ln, format!("unsupported {key} '{v}'"));
+                match key {
+                    "Name" => name = Some(q()?.to_string()),
+                    "Type" => {
+                        kind = Some(match q()? {
+                            "mamdani" => FisType::Mamdani,
+                            "sugeno" => FisType::Sugeno,
+                            v => return Err(unsupported(v)),
+                        })
+                    }
+                    "Version" => {}
+                    "NumInputs" => n_in = Some(count()?),
+                    "NumOutputs" => n_out = Some(count()?),
+                    "NumRules" => n_rules = Some(count()?),
+                    "NumSamplePoints" => resolution = count()?,
+                    "AndMethod" => {
+                        and_m = Some(match q()? {
+                            "min" => AndMethod::Min,
+                            "prod" => AndMethod::Prod,
+                            v => return Err(unsupported(v)),
+                        })
+                    }
+                    "OrMethod" => {
+                        or_m = Some(match q()? {
+                            "max" => OrMethod::Max,
+                            "probor" => OrMethod::Probor,
+                            v => return Err(unsupported(v)),
+                        })
+                    }
+                    "ImpMethod" => {
+                        imp_m = Some(match q()? {
+                            "min" => ImpMethod::Min,
+                            "prod" => ImpMethod::Prod,
+                            v => return Err(unsupported(v)),
+                        })
+                    }
+                    "AggMethod" => {
+                        agg_m = Some(match q()? {
+                            "max" => AggMethod::Max,
+                            "sum" => AggMethod::Sum,
+                            "probor" => AggMethod::Probor,
+                            v => return Err(unsupported(v)),
+                        })
+                    }
+                    "DefuzzMethod" => {
+                        def_m = Some(match q()? {
+                            "centroid" => Defuzz::Centroid,
+                            "bisector" => Defuzz::Bisector,
+                            "mom" => Defuzz::Mom,
+                            "som" => Defuzz::Som,
+                            "lom" => Defuzz::Lom,
+                            "wtaver" => Defuzz::Wtaver,
+                            "wtsum" => Defuzz::Wtsum,
+                            v => return Err(unsupported(v)),
+                        })
+                    }
+                    _ => return Err(perr(ln, format!("unknown [System] key '{key}'"))),
+                }
+            }
+            Section::Input(k) | Section::Output(k) => {
+                let v = if let Section::Input(_) = sect {
+                    &mut inputs[k]
+                } else {
+                    &mut outputs[k]
+                };
+                match key {
+                    "Name" => {
+                        v.name = Some(
+                            unquote(val)
+                                .ok_or_else(|| {
+                                    perr(ln, format!("Name: expected a quoted string, got {val}"))
+                                })?
+                                .to_string(),
+                        )
+                    }
+                    "Range" => {
+                        let r = bracket_nums(val).map_err(|m| perr(ln, format!("Range: {m}")))?;
+                        if r.len() != 2 {
+                            return Err(perr(
+                                ln,
+                                format!("Range needs 2 numbers, got {}", r.len()),
+                            ));
+                        }
+                        if !(r[0] < r[1]) {
+                            return Err(perr(ln, format!("empty range [{} {}]", r[0], r[1])));
+                        }
+                        v.range = Some([r[0], r[1]]);
+                    }
+                    "NumMFs" => {
+                        v.num_mfs = Some((
+                            val.parse().map_err(|_| {
+                                perr(ln, format!("NumMFs: expected a count, got '{val}'"))
+                            })?,
+                            ln,
+                        ))
+                    }
+                    _ if key.starts_with("MF") => {
+                        let idx: usize = key[2..]
+                            .parse()
+                            .map_err(|_| perr(ln, format!("bad MF key '{key}'")))?;
+                        let mf = parse_mf(val).map_err(|m| perr(ln, m))?;
+                        v.mfs.push((idx, mf, ln));
+                    }
+                    _ => return Err(perr(ln, format!("unknown key '{key}'"))),
+                }
+            }
+            Section::Rules => unreachable!("handled above"),
+        }
+    }
+    if !seen_system {
+        return Err(perr(0, "no [System] section".into()));
+    }
+    let n_in = n_in.ok_or_else(|| perr(0, "[System] lacks NumInputs".into()))?;
+    let n_out = n_out.ok_or_else(|| perr(0, "[System] lacks NumOutputs".into()))?;
+    if inputs.len() != n_in {
+        return Err(perr(
+            0,
+            format!("NumInputs={n_in} but {} [Input] sections", inputs.len()),
+        ));
+    }
+    if outputs.len() != n_out {
+        return Err(perr(
+            0,
+            format!("NumOutputs={n_out} but {} [Output] sections", outputs.len()),
+        ));
+    }
+    let finish = |drafts: Vec<VarDraft>, what: &str| -> Result<Vec<Variable>> {
+        let mut vars = Vec::new();
+        for (i, d) in drafts.into_iter().enumerate() {
+            let sect = format!("[{what}{}]", i + 1);
+            let name = d
+                .name
+                .ok_or_else(|| perr(d.line, format!("{sect} lacks Name")))?;
+            let range = d
+                .range
+                .ok_or_else(|| perr(d.line, format!("{sect} lacks Range")))?;
+            let mut mfs = Vec::new();
+            for (k, (idx, mf, ln)) in d.mfs.into_iter().enumerate() {
+                if idx != k + 1 {
+                    return Err(perr(
+                        ln,
+                        format!("MF{idx} out of order (expected MF{})", k + 1),
+                    ));
+                }
+                mfs.push(mf);
+            }
+            if let Some((n, ln)) = d.num_mfs
+                && n != mfs.len()
+            {
+                return Err(perr(ln, format!("NumMFs={n} but {} MF lines", mfs.len())));
+            }
+            vars.push(Variable { name, range, mfs });
+        }
+        Ok(vars)
+    };
+    let inputs = finish(inputs, "Input")?;
+    let outputs = finish(outputs, "Output")?;
+    let mut rules = Vec::new();
+    for (ln, line) in rule_lines {
+        let r = parse_rule(line, n_in, n_out).map_err(|m| perr(ln, m))?;
+        for (idx, vars, side) in [
+            (&r.antecedent, &inputs, "input"),
+            (&r.consequent, &outputs, "output"),
+        ] {
+            for (k, (&i, v)) in idx.iter().zip(vars).enumerate() {
+                if i.unsigned_abs() as usize > v.mfs.len() {
+                    return Err(perr(
+                        ln,
+                        format!(
+                            "rule refers to MF {} of {side} {} '{}', which has only {}",
+                            i.unsigned_abs(),
+                            k + 1,
+                            v.name,
+                            v.mfs.len()
+                        ),
+                    ));
+                }
+            }
+        }
+        rules.push(r);
+    }
+    if let Some(n) = n_rules
+        && n != rules.len()
+    {
+        return Err(perr(
+            0,
+            format!("NumRules={n} but {} rule lines", rules.len()),
+        ));
+    }
+    let kind = kind.unwrap_or_default();
+    let sugeno = kind == FisType::Sugeno;
+    Ok(Fis {
+        name: name.unwrap_or_default(),
+        kind,
+        and_method: and_m.unwrap_or_default(),
+        or_method: or_m.unwrap_or_default(),
+        imp_method: imp_m.unwrap_or(if sugeno {
+            ImpMethod::Prod
+        } else {
+            ImpMethod::Min
+        }),
+        agg_method: agg_m.unwrap_or(if sugeno {
+            AggMethod::Sum
+        } else {
+            AggMethod::Max
+        }),
+        defuzz_method: def_m.unwrap_or(if sugeno {
+            Defuzz::Wtaver
+        } else {
+            Defuzz::Centroid
+        }),
+        resolution,
+        inputs,
+        outputs,
+        rules,
+    })
+}
+
+fn unquote(v: &str) -> Option<&str> {
+    v.strip_prefix('\'')?.strip_suffix('\'')
+}
+
+fn bracket_nums(v: &str) -> std::result::Result<Vec<f64>, String> {
+    let inner = v
+        .trim()
+        .strip_prefix('[')
+        .and_then(|v| v.strip_suffix(']'))
+        .ok_or_else(|| format!("expected [numbers], got '{v}'"))?;
+    inner
+        .split(|c: char| c.is_whitespace() || c == ',')
+        .filter(|t| !t.is_empty())
+        .map(|t| {
+            t.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| format!("'{t}' is not a finite number"))
+        })
+        .collect()
+}
+
+/// `'name':'kind',[p1 p2 ...]`
+fn parse_mf(v: &str) -> std::result::Result<Mf, String> {
+    let bad = || format!("expected 'name':'type',[params], got '{v}'");
+    let rest = v.strip_prefix('\'').ok_or_else(bad)?;
+    let (name, rest) = rest.split_once("':'").ok_or_else(bad)?;
+    let (kind, rest) = rest.split_once("',").ok_or_else(bad)?;
+    let kind = MfKind::from_name(kind.trim())
+        .ok_or_else(|| format!("unknown membership function type '{kind}'"))?;
+    let params = bracket_nums(rest)?;
+    let mf = Mf::new(name, kind, params);
+    if let Some(n) = kind.n_params()
+        && mf.params.len() != n
+    {
+        return Err(format!(
+            "{} '{}' takes {n} parameters, got {}",
+            kind.name(),
+            mf.name,
+            mf.params.len()
+        ));
+    }
+    Ok(mf)
+}
+
+/// `a1 .. an, c1 .. cm (w) : k` with k = 1 (AND) or 2 (OR).
+fn parse_rule(line: &str, n_in: usize, n_out: usize) -> std::result::Result<Rule, String> {
+    let ints = |s: &str| -> std::result::Result<Vec<i32>, String> {
+        s.split_whitespace()
+            .map(|t| {
+                t.parse::<i32>()
+                    .map_err(|_| format!("rule: '{t}' is not an MF index"))
+            })
+            .collect()
+    };
+    let (left, conn) = line
+        .rsplit_once(':')
+        .ok_or_else(|| format!("rule '{line}': expected 'inputs, outputs (weight) : 1|2'"))?;
+    let connective = match conn.trim() {
+        "1" => Connective::And,
+        "2" => Connective::Or,
+        c => {
+            return Err(format!(
+                "rule connective must be 1 (AND) or 2 (OR), got '{c}'"
+            ));
+        }
+    };
+    let (left, w) = left
+        .split_once('(')
+        .ok_or_else(|| format!("rule '{line}': missing (weight)"))?;
+    let w = w
+        .trim()
+        .strip_suffix(')')
+        .ok_or_else(|| format!("rule '{line}': missing ')' after the weight"))?;
+    let weight: f64 = w
+        .trim()
+        .parse()
+        .map_err(|_| format!("rule weight '{w}' is not a number"))?;
+    if !(0.0..=1.0).contains(&weight) {
+        return Err(format!("rule weight {weight} is not in [0, 1]"));
+    }
+    let (antecedent, consequent) = match left.split_once(',') {
+        Some((a, c)) => (ints(a)?, ints(c)?),
+        None => {
+            let all = ints(left)?;
+            if all.len() != n_in + n_out {
+                return Err(format!(
+                    "rule has {} indices, expected {n_in} inputs + {n_out} outputs",
+                    all.len()
+                ));
+            }
+            (all[..n_in].to_vec(), all[n_in..].to_vec())
+        }
+    };
+    if antecedent.len() != n_in {
+        return Err(format!(
+            "rule has {} input indices, expected {n_in}",
+            antecedent.len()
+        ));
+    }
+    if consequent.len() != n_out {
+        return Err(format!(
+            "rule has {} output indices, expected {n_out}",
+            consequent.len()
+        ));
+    }
+    Ok(Rule {
+        antecedent,
+        consequent,
+        weight,
+        connective,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_default_round_trips_exactly() {
+        let f = Fis::paper_default();
+        let back = from_fis_str(&to_fis_string(&f), "t.fis").unwrap();
+        assert_eq!(back, f);
+    }
+
+    #[test]
+    fn shipped_asset_is_paper_default() {
+        let text = include_str!("../../assets/paper-regulator.fis");
+        let f = from_fis_str(text, "assets/paper-regulator.fis").unwrap();
+        assert_eq!(f, Fis::paper_default());
+    }
+
+    /// Regenerates `assets/paper-regulator.fis` from [`Fis::paper_default`]:
+    /// `cargo test --no-default-features --lib write_paper_asset -- --ignored`.
+    #[test]
+    #[ignore]
+    fn write_paper_asset() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/paper-regulator.fis");
+        std::fs::write(path, to_fis_string(&Fis::paper_default())).unwrap();
+    }
+
+    #[test]
+    fn every_option_round_trips() {
+        let mut f = Fis::paper_default();
+        f.and_method = AndMethod::Prod;
+        f.or_method = OrMethod::Probor;
+        f.imp_method = ImpMethod::Prod;
+        f.agg_method = AggMethod::Probor;
+        f.defuzz_method = Defuzz::Som;
+        f.resolution = 257;
+        f.rules[3].weight = 0.25;
+        f.rules[4].connective = Connective::Or;
+        f.rules[5].antecedent = vec![-2, 0];
+        f.rules[6].consequent = vec![-3];
+        f.inputs[0].mfs[0] = Mf::new("L", MfKind::Trapmf, vec![-0.2, -0.1, -0.05, 0.0]);
+        f.inputs[0].mfs[1] = Mf::new("b", MfKind::Gbellmf, vec![0.02, 2.0, -0.05]);
+        f.inputs[1].mfs[0] = Mf::new("s", MfKind::Sigmf, vec![-3000.0, -0.003]);
+        f.inputs[1].mfs[1] = Mf::new("g2", MfKind::Gauss2mf, vec![0.001, -0.003, 0.001, -0.002]);
+        f.outputs[0].mfs[0] = Mf::new("t", MfKind::Trimf, vec![-1.0, -1.0, -0.5]);
+        f.validate().unwrap();
+        let text = to_fis_string(&f);
+        assert!(text.contains("NumSamplePoints=257"));
+        assert_eq!(from_fis_str(&text, "t.fis").unwrap(), f);
+    }
+
+    #[test]
+    fn reads_a_hand_written_matlab_file() {
+        let text = "[System]\nName='tipper'\nType='mamdani'\nVersion=2.0\nNumInputs=1\n\
+            NumOutputs=1\nNumRules=2\nAndMethod='min'\nOrMethod='max'\nImpMethod='min'\n\
+            AggMethod='max'\nDefuzzMethod='centroid'\n\n[Input1]\nName='service'\n\
+            Range=[0 10]\nNumMFs=2\nMF1='poor':'gaussmf',[1.5 0]\nMF2='good':'gaussmf',[1.5 10]\n\n\
+            [Output1]\nName='tip'\nRange=[0 30]\nNumMFs=2\nMF1='cheap':'trimf',[0 5 10]\n\
+            MF2='generous':'trimf',[20 25 30]\n\n[Rules]\n1, 1 (1) : 1\n2, 2 (0.5) : 2\n";
+        let f = from_fis_str(text, "tipper.fis").unwrap();
+        assert_eq!(f.inputs[0].mfs[1], Mf::gauss("good", 1.5, 10.0));
+        assert_eq!(f.rules[1].weight, 0.5);
+        assert_eq!(f.rules[1].connective, Connective::Or);
+        assert_eq!(f.resolution, 101);
+    }
+
+    fn err_of(text: &str) -> String {
+        from_fis_str(text, "x.fis").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn malformed_files_name_the_line() {
+        let good = to_fis_string(&Fis::paper_default());
+        // A rule pointing at MF 7 of a 5-MF input: the rule's line is named.
+        let bad = good.replacen("1 1, 1 (1) : 1", "7 1, 1 (1) : 1", 1);
+        let line = good.lines().position(|l| l == "1 1, 1 (1) : 1").unwrap() + 1;
+        let e = err_of(&bad);
+        assert!(e.starts_with(&format!("x.fis:{line}:")), "{e}");
+        assert!(e.contains("MF 7"), "{e}");
+        // Empty range.
+        let e = err_of(&good.replacen("Range=[-0.1 0.1]", "Range=[0.1 0.1]", 1));
+        assert!(
+            e.starts_with("x.fis:16:") && e.contains("empty range"),
+            "{e}"
+        );
+        // Unknown MF type.
+        let e = err_of(&good.replacen("'gaussmf'", "'blobmf'", 1));
+        assert!(e.contains("x.fis:18:") && e.contains("blobmf"), "{e}");
+        // Wrong parameter count.
+        let e = err_of(&good.replacen("MF1='NB':'gaussmf',[", "MF1='NB':'gaussmf',[1 ", 1));
+        assert!(e.contains("x.fis:18:") && e.contains("parameters"), "{e}");
+        // Garbage line.
+        let e = err_of(&good.replacen("NumRules=25", "NumRules 25", 1));
+        assert!(e.starts_with("x.fis:7:"), "{e}");
+        // Count mismatch.
+        let e = err_of(&good.replacen("NumRules=25", "NumRules=24", 1));
+        assert!(e.contains("NumRules=24"), "{e}");
+        assert!(err_of("").contains("no [System]"));
+    }
+}

@@ -1,0 +1,325 @@
+//! Membership functions, with MATLAB Fuzzy Logic Toolbox names and parameter order.
+
+use serde::{Deserialize, Serialize};
+
+/// The shape of a membership function. Serde names are MATLAB's (`gaussmf`, `trimf`, ...).
+///
+/// Parameter order (the `params` of [`Mf`]) is MATLAB's:
+/// - `gaussmf` `[sigma c]`: `exp(-(x-c)^2 / (2 sigma^2))`
+/// - `gauss2mf` `[sig1 c1 sig2 c2]`: left Gaussian below `c1`, 1 between, right Gaussian above `c2`
+/// - `trimf` `[a b c]`: triangle with feet `a`, `c` and peak `b`
+/// - `trapmf` `[a b c d]`: trapezoid with feet `a`, `d` and shoulders `b`, `c`
+/// - `gbellmf` `[a b c]`: `1 / (1 + |(x-c)/a|^(2b))`
+/// - `sigmf` `[a c]`: `1 / (1 + exp(-a (x-c)))`
+/// - `dsigmf` `[a1 c1 a2 c2]`: `|sigmf(a1,c1) - sigmf(a2,c2)|`
+/// - `psigmf` `[a1 c1 a2 c2]`: `sigmf(a1,c1) * sigmf(a2,c2)`
+/// - `constant` `[k]` and `linear` `[a1 .. an k]`: Sugeno outputs only (`k`, `a·inputs + k`)
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MfKind {
+    /// MATLAB `gaussmf`, params `[sigma c]`.
+    Gaussmf,
+    /// MATLAB `gauss2mf`, params `[sig1 c1 sig2 c2]`.
+    Gauss2mf,
+    /// MATLAB `trimf`, params `[a b c]`.
+    Trimf,
+    /// MATLAB `trapmf`, params `[a b c d]`.
+    Trapmf,
+    /// MATLAB `gbellmf`, params `[a b c]` (width, slope, centre).
+    Gbellmf,
+    /// MATLAB `sigmf`, params `[a c]` (slope, inflection).
+    Sigmf,
+    /// MATLAB `dsigmf`, params `[a1 c1 a2 c2]`.
+    Dsigmf,
+    /// MATLAB `psigmf`, params `[a1 c1 a2 c2]`.
+    Psigmf,
+    /// Sugeno constant output, params `[k]`.
+    Constant,
+    /// Sugeno linear output, params `[a1 .. an k]` (one coefficient per input, then the constant).
+    Linear,
+}
+
+impl MfKind {
+    /// MATLAB's name of the kind (`"gaussmf"`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            MfKind::Gaussmf => "gaussmf",
+            MfKind::Gauss2mf => "gauss2mf",
+            MfKind::Trimf => "trimf",
+            MfKind::Trapmf => "trapmf",
+            MfKind::Gbellmf => "gbellmf",
+            MfKind::Sigmf => "sigmf",
+            MfKind::Dsigmf => "dsigmf",
+            MfKind::Psigmf => "psigmf",
+            MfKind::Constant => "constant",
+            MfKind::Linear => "linear",
+        }
+    }
+
+    /// The kind with MATLAB name `s`, if any.
+    pub fn from_name(s: &str) -> Option<Self> {
+        Some(match s {
+            "gaussmf" => MfKind::Gaussmf,
+            "gauss2mf" => MfKind::Gauss2mf,
+            "trimf" => MfKind::Trimf,
+            "trapmf" => MfKind::Trapmf,
+            "gbellmf" => MfKind::Gbellmf,
+            "sigmf" => MfKind::Sigmf,
+            "dsigmf" => MfKind::Dsigmf,
+            "psigmf" => MfKind::Psigmf,
+            "constant" => MfKind::Constant,
+            "linear" => MfKind::Linear,
+            _ => return None,
+        })
+    }
+
+    /// Number of parameters the kind takes; `None` for `linear` (one per input plus one).
+    pub fn n_params(self) -> Option<usize> {
+        Some(match self {
+            MfKind::Gaussmf | MfKind::Sigmf => 2,
+            MfKind::Trimf | MfKind::Gbellmf => 3,
+            MfKind::Gauss2mf | MfKind::Trapmf | MfKind::Dsigmf | MfKind::Psigmf => 4,
+            MfKind::Constant => 1,
+            MfKind::Linear => return None,
+        })
+    }
+
+    /// True for the Sugeno-only output kinds (`constant`, `linear`).
+    pub fn is_sugeno_output(self) -> bool {
+        matches!(self, MfKind::Constant | MfKind::Linear)
+    }
+}
+
+/// A named membership function: `kind` and its `params` in MATLAB order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Mf {
+    /// The set's name (e.g. `"NB"`).
+    pub name: String,
+    /// The shape.
+    pub kind: MfKind,
+    /// Parameters in MATLAB order (see [`MfKind`]).
+    pub params: Vec<f64>,
+}
+
+impl Mf {
+    /// A membership function from its parts.
+    pub fn new(name: impl Into<String>, kind: MfKind, params: Vec<f64>) -> Self {
+        Mf {
+            name: name.into(),
+            kind,
+            params,
+        }
+    }
+
+    /// MATLAB `gaussmf(x, [sigma c])`.
+    pub fn gauss(name: impl Into<String>, sigma: f64, c: f64) -> Self {
+        Mf::new(name, MfKind::Gaussmf, vec![sigma, c])
+    }
+
+    /// Why the parameters are unusable, if they are (wrong count, non-finite, zero width,
+    /// unordered feet). `n_inputs` sizes `linear`.
+    pub fn check(&self, n_inputs: usize) -> Option<String> {
+        let p = &self.params;
+        let want = self.kind.n_params().unwrap_or(n_inputs + 1);
+        if p.len() != want {
+            return Some(format!(
+                "{} '{}' takes {} parameters, got {}",
+                self.kind.name(),
+                self.name,
+                want,
+                p.len()
+            ));
+        }
+        if p.iter().any(|v| !v.is_finite()) {
+            return Some(format!(
+                "{} '{}' has a non-finite parameter",
+                self.kind.name(),
+                self.name
+            ));
+        }
+        let bad = match self.kind {
+            MfKind::Gaussmf => (p[0] == 0.0).then_some("sigma must not be 0"),
+            MfKind::Gauss2mf => (p[0] == 0.0 || p[2] == 0.0).then_some("sigmas must not be 0"),
+            MfKind::Gbellmf => (p[0] == 0.0).then_some("width a must not be 0"),
+            MfKind::Trimf => (!(p[0] <= p[1] && p[1] <= p[2])).then_some("needs a <= b <= c"),
+            MfKind::Trapmf => (!(p[0] <= p[1] && p[1] <= p[2] && p[2] <= p[3]))
+                .then_some("needs a <= b <= c <= d"),
+            _ => None,
+        };
+        bad.map(|m| format!("{} '{}': {m}", self.kind.name(), self.name))
+    }
+
+    /// Degree of membership of `x`, in [0, 1], as MATLAB's function of the same name computes
+    /// it. For `constant`/`linear` use [`Mf::sugeno_value`]; here they return 0.
+    /// Assumes [`Mf::check`] passed (it never panics, but may return NaN otherwise).
+    #[inline]
+    pub fn eval(&self, x: f64) -> f64 {
+        eval_kind(self.kind, &self.params, x)
+    }
+
+    /// The crisp value of a Sugeno output term for the given (clamped) inputs.
+    pub fn sugeno_value(&self, inputs: &[f64]) -> f64 {
+        match self.kind {
+            MfKind::Constant => self.params.first().copied().unwrap_or(0.0),
+            MfKind::Linear => {
+                let n = self.params.len().saturating_sub(1);
+                let lin: f64 = self.params[..n]
+                    .iter()
+                    .zip(inputs)
+                    .map(|(a, x)| a * x)
+                    .sum();
+                lin + self.params.get(n).copied().unwrap_or(0.0)
+            }
+            _ => 0.0,
+        }
+    }
+}
+
+#[inline]
+fn gauss(x: f64, sigma: f64, c: f64) -> f64 {
+    let d = x - c;
+    (-(d * d) / (2.0 * sigma * sigma)).exp()
+}
+
+#[inline]
+fn sig(x: f64, a: f64, c: f64) -> f64 {
+    1.0 / (1.0 + (-a * (x - c)).exp())
+}
+
+/// Membership of `x` for `kind` with MATLAB-order `p` (length already checked).
+#[inline]
+pub(crate) fn eval_kind(kind: MfKind, p: &[f64], x: f64) -> f64 {
+    match kind {
+        MfKind::Gaussmf => gauss(x, p[0], p[1]),
+        MfKind::Gauss2mf => {
+            let l = if x <= p[1] { gauss(x, p[0], p[1]) } else { 1.0 };
+            let r = if x <= p[3] { 1.0 } else { gauss(x, p[2], p[3]) };
+            l * r
+        }
+        MfKind::Trimf => {
+            let (a, b, c) = (p[0], p[1], p[2]);
+            // MATLAB trimf: shoulders 0, slopes only where the feet differ, 1 exactly at b.
+            if x == b {
+                1.0
+            } else if x <= a || x >= c {
+                0.0
+            } else if x < b {
+                if a != b { (x - a) / (b - a) } else { 0.0 }
+            } else if b != c {
+                (c - x) / (c - b)
+            } else {
+                0.0
+            }
+        }
+        MfKind::Trapmf => {
+            let (a, b, c, d) = (p[0], p[1], p[2], p[3]);
+            let y1 = if x >= b {
+                1.0
+            } else if x < a {
+                0.0
+            } else if a != b {
+                (x - a) / (b - a)
+            } else {
+                0.0
+            };
+            let y2 = if x <= c {
+                1.0
+            } else if x > d {
+                0.0
+            } else if c != d {
+                (d - x) / (d - c)
+            } else {
+                0.0
+            };
+            y1.min(y2)
+        }
+        MfKind::Gbellmf => {
+            let t = ((x - p[2]) / p[0]).abs();
+            1.0 / (1.0 + t.powf(2.0 * p[1]))
+        }
+        MfKind::Sigmf => sig(x, p[0], p[1]),
+        MfKind::Dsigmf => (sig(x, p[0], p[1]) - sig(x, p[2], p[3])).abs(),
+        MfKind::Psigmf => sig(x, p[0], p[1]) * sig(x, p[2], p[3]),
+        MfKind::Constant | MfKind::Linear => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn m(kind: MfKind, p: &[f64]) -> Mf {
+        Mf::new("t", kind, p.to_vec())
+    }
+    fn close(a: f64, b: f64) {
+        assert!((a - b).abs() < 1e-12, "{a} != {b}");
+    }
+
+    #[test]
+    fn gaussmf_sigma_then_centre() {
+        let g = m(MfKind::Gaussmf, &[2.0, 1.0]);
+        close(g.eval(1.0), 1.0);
+        close(g.eval(3.0), (-0.5f64).exp()); // one sigma away
+        close(g.eval(-3.0), (-2.0f64).exp()); // two sigmas away
+    }
+
+    #[test]
+    fn gauss2mf_plateau_and_tails() {
+        let g = m(MfKind::Gauss2mf, &[1.0, 0.0, 2.0, 3.0]);
+        close(g.eval(1.5), 1.0);
+        close(g.eval(-1.0), (-0.5f64).exp());
+        close(g.eval(5.0), (-0.5f64).exp());
+    }
+
+    #[test]
+    fn trimf_values_and_degenerate_feet() {
+        let t = m(MfKind::Trimf, &[0.0, 1.0, 3.0]);
+        close(t.eval(0.5), 0.5);
+        close(t.eval(2.0), 0.5);
+        close(t.eval(1.0), 1.0);
+        close(t.eval(-1.0), 0.0);
+        close(t.eval(3.0), 0.0);
+        let left = m(MfKind::Trimf, &[0.0, 0.0, 2.0]);
+        close(left.eval(0.0), 1.0);
+        close(left.eval(1.0), 0.5);
+        close(left.eval(-0.1), 0.0);
+    }
+
+    #[test]
+    fn trapmf_values() {
+        let t = m(MfKind::Trapmf, &[0.0, 1.0, 2.0, 4.0]);
+        close(t.eval(0.25), 0.25);
+        close(t.eval(1.5), 1.0);
+        close(t.eval(3.0), 0.5);
+        close(t.eval(4.0), 0.0);
+        let sq = m(MfKind::Trapmf, &[1.0, 1.0, 2.0, 2.0]);
+        close(sq.eval(1.0), 1.0);
+        close(sq.eval(2.0), 1.0);
+        close(sq.eval(2.5), 0.0);
+    }
+
+    #[test]
+    fn gbellmf_sigmf_dsig_psig() {
+        let b = m(MfKind::Gbellmf, &[2.0, 1.0, 0.0]);
+        close(b.eval(2.0), 0.5);
+        close(b.eval(4.0), 1.0 / 5.0);
+        let s = m(MfKind::Sigmf, &[2.0, 1.0]);
+        close(s.eval(1.0), 0.5);
+        close(s.eval(2.0), 1.0 / (1.0 + (-2.0f64).exp()));
+        let d = m(MfKind::Dsigmf, &[2.0, 1.0, 2.0, 1.0]);
+        close(d.eval(0.3), 0.0);
+        let p = m(MfKind::Psigmf, &[2.0, 1.0, -2.0, 1.0]);
+        close(p.eval(1.0), 0.25);
+    }
+
+    #[test]
+    fn check_rejects_bad_params() {
+        assert!(m(MfKind::Gaussmf, &[0.0, 1.0]).check(2).is_some());
+        assert!(m(MfKind::Trimf, &[1.0, 0.0, 2.0]).check(2).is_some());
+        assert!(m(MfKind::Trimf, &[0.0, 1.0]).check(2).is_some());
+        assert!(m(MfKind::Linear, &[1.0, 2.0]).check(2).is_some());
+        assert!(m(MfKind::Linear, &[1.0, 2.0, 3.0]).check(2).is_none());
+        assert!(m(MfKind::Sigmf, &[f64::NAN, 1.0]).check(1).is_some());
+    }
+}
