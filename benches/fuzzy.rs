@@ -20,7 +20,8 @@ fn bench(c: &mut Criterion) {
     let mut z = vec![0.0; 101 * 101];
     c.bench_function("fuzzy surface 101x101 paper default", |b| {
         b.iter(|| {
-            ev.surface_into(0, 1, 0, &xs, &ys, &[0.0, 0.0], &mut z).unwrap();
+            ev.surface_into(0, 1, 0, &xs, &ys, &[0.0, 0.0], &mut z)
+                .unwrap();
             black_box(z[5000])
         })
     });

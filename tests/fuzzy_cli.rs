@@ -92,7 +92,10 @@ fn surface_writes_csv() {
     assert_eq!(lines.len(), 1 + 25);
     let row: Vec<f64> = lines[1].split(',').map(|t| t.parse().unwrap()).collect();
     assert_eq!(&row[..2], &[-0.1, -0.005]);
-    assert!(row[2] < -0.5, "both inputs most negative: strongly negative output");
+    assert!(
+        row[2] < -0.5,
+        "both inputs most negative: strongly negative output"
+    );
     // The centre point (third of five on each axis) is 0.
     let mid: Vec<f64> = lines[13].split(',').map(|t| t.parse().unwrap()).collect();
     assert_eq!(&mid[..2], &[0.0, 0.0]);

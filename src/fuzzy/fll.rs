@@ -293,7 +293,7 @@ pub fn from_fll_str(text: &str, file: &str) -> Result<Fis> {
                         format!("range needs two finite numbers, got '{val}'"),
                     ));
                 }
-                if !(r[0] < r[1]) {
+                if r[0] >= r[1] {
                     return Err(perr(ln, format!("empty range {} {}", r[0], r[1])));
                 }
                 v.range = [r[0], r[1]];

@@ -310,7 +310,7 @@ pub fn from_fis_str(text: &str, file: &str) -> Result<Fis> {
                                 format!("Range needs 2 numbers, got {}", r.len()),
                             ));
                         }
-                        if !(r[0] < r[1]) {
+                        if r[0] >= r[1] {
                             return Err(perr(ln, format!("empty range [{} {}]", r[0], r[1])));
                         }
                         v.range = Some([r[0], r[1]]);

@@ -1012,19 +1012,46 @@ pub fn linspace(r: [f64; 2], n: usize) -> Vec<f64> {
     }
 }
 
+/// `(sum(mu), sum(x mu))` in four interleaved partial sums (vectorises; the summation
+/// order differs from a plain loop only in the last bits).
+#[inline]
+fn sum_and_moment(x: &[f64], mu: &[f64]) -> (f64, f64) {
+    let n = x.len().min(mu.len());
+    let (x, mu) = (&x[..n], &mu[..n]);
+    let mut s = [0.0f64; 4];
+    let mut m = [0.0f64; 4];
+    let xc = x.chunks_exact(4);
+    let mc = mu.chunks_exact(4);
+    let (xr, mr) = (xc.remainder(), mc.remainder());
+    for (xs, ms) in xc.zip(mc) {
+        for k in 0..4 {
+            s[k] += ms[k];
+            m[k] += xs[k] * ms[k];
+        }
+    }
+    let mut total = (s[0] + s[1]) + (s[2] + s[3]);
+    let mut moment = (m[0] + m[1]) + (m[2] + m[3]);
+    for (x, u) in xr.iter().zip(mr) {
+        total += u;
+        moment += x * u;
+    }
+    (total, moment)
+}
+
 /// MATLAB `defuzz(x, mf, method)` on samples `x` (ascending) with memberships `mu`.
 /// `None` when the set is empty (all `mu <= 0`), where MATLAB returns the range midpoint.
 /// Sugeno methods return `None`.
 pub fn defuzz(method: Defuzz, x: &[f64], mu: &[f64]) -> Option<f64> {
+    if method == Defuzz::Centroid {
+        let (total, m) = sum_and_moment(x, mu);
+        return (total > 0.0).then(|| m / total);
+    }
     let total: f64 = mu.iter().sum();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return None;
     }
     match method {
-        Defuzz::Centroid => {
-            let m: f64 = x.iter().zip(mu).map(|(x, m)| x * m).sum();
-            Some(m / total)
-        }
+        Defuzz::Centroid => None,
         Defuzz::Bisector => {
             let half = total / 2.0;
             let mut acc = 0.0;
