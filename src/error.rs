@@ -13,6 +13,16 @@ pub enum Error {
         /// What was expected.
         msg: String,
     },
+    /// A text file that does not parse: `file`, 1-based `line` (0: the file as a whole), what was wrong.
+    #[error("{file}:{line}: {msg}")]
+    Parse {
+        /// The file.
+        file: String,
+        /// 1-based line (0: the file as a whole).
+        line: usize,
+        /// What was wrong.
+        msg: String,
+    },
     /// An I/O failure on a named path.
     #[error("{path}: {source}")]
     Io {
@@ -27,6 +37,17 @@ impl Error {
     pub fn input(what: impl Into<String>, msg: impl Into<String>) -> Self {
         Error::Input {
             what: what.into(),
+            msg: msg.into(),
+        }
+    }
+}
+
+impl Error {
+    /// Shorthand for [`Error::Parse`].
+    pub fn parse(file: impl Into<String>, line: usize, msg: impl Into<String>) -> Self {
+        Error::Parse {
+            file: file.into(),
+            line,
             msg: msg.into(),
         }
     }

@@ -7,9 +7,11 @@
 pub mod control;
 pub mod dynamics;
 pub mod error;
+pub mod fuzzy;
 pub mod gait;
 pub mod model;
 pub mod scenario;
+pub mod sim;
 pub mod spatial;
 pub mod urdf;
 

@@ -3,6 +3,7 @@
 mod cli;
 
 use clap::{Parser, Subcommand};
+use halfstep::fuzzy::cli::FisCmd;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -44,6 +45,11 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Fuzzy inference systems: evaluate, surface, convert (.fis, .fll, .toml, .json).
+    Fis {
+        #[command(subcommand)]
+        cmd: FisCmd,
+    },
     /// Time the core algorithms (median ns per call).
     Bench {
         /// One JSON line.
@@ -62,6 +68,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
             csv,
             json,
         } => cli::experiment::reference_cmd(scenario.as_deref(), csv.as_deref(), json),
+        Cmd::Fis { cmd } => Ok(halfstep::fuzzy::cli::run(&cmd, &mut std::io::stdout())?),
         Cmd::Bench { json } => cli::bench::bench_cmd(json, None),
     }
 }
@@ -69,9 +76,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let Some(cmd) = cli.cmd else {
-        eprintln!(
-            "halfstep: the workbench is not built yet; headless commands: export-urdf, dynamics, model, bench"
-        );
+        eprintln!("halfstep: the workbench is not built yet; headless commands: export-urdf, dynamics, model, reference, fis, bench");
         return ExitCode::from(2);
     };
     match run(cmd) {
