@@ -126,6 +126,7 @@ impl ZmpRegulator {
         Ok(ZmpRegulator { joints, zone_mm: c.zone_mm })
     }
     /// One sample: `dev_mm` = ZMP reference − actual (x, y), mm; adds Δu_ZMP into `du`.
+    /// Table 1's gains are per mm of deviation (V/mm), as the paper measures the zone.
     pub fn update(&mut self, dev_mm: [f64; 2], du: &mut [f64; NJ]) {
         for z in self.joints.iter_mut() {
             let e = match z.dir {

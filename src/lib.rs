@@ -9,6 +9,7 @@ pub mod dynamics;
 pub mod error;
 pub mod fuzzy;
 pub mod gait;
+pub mod metrics;
 pub mod model;
 pub mod scenario;
 pub mod sim;

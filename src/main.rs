@@ -45,6 +45,28 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+    /// Simulate the perturbed half-step with one local regulator and print its metrics.
+    Run {
+        /// Scenario file (default: the built-in paper scenario).
+        scenario: Option<PathBuf>,
+        /// Local regulator (default: the scenario's).
+        #[arg(long)]
+        controller: Option<String>,
+        /// Write every sample as CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run both local regulators on the same scenario and check the paper's three claims.
+    Compare {
+        /// Scenario file (default: the built-in paper scenario).
+        scenario: Option<PathBuf>,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
     /// Fuzzy inference systems: evaluate, surface, convert (.fis, .fll, .toml, .json).
     Fis {
         #[command(subcommand)]
@@ -68,6 +90,8 @@ fn run(cmd: Cmd) -> cli::CliResult {
             csv,
             json,
         } => cli::experiment::reference_cmd(scenario.as_deref(), csv.as_deref(), json),
+        Cmd::Run { scenario, controller, csv, json } => cli::experiment::run_cmd(scenario.as_deref(), controller.as_deref(), csv.as_deref(), json),
+        Cmd::Compare { scenario, json } => cli::experiment::compare_cmd(scenario.as_deref(), json),
         Cmd::Fis { cmd } => Ok(halfstep::fuzzy::cli::run(&cmd, &mut std::io::stdout())?),
         Cmd::Bench { json } => cli::bench::bench_cmd(json, None),
     }

@@ -96,3 +96,152 @@ pub fn reference_cmd(path: Option<&Path>, csv: Option<&Path>, json_out: bool) ->
     }
     Ok(())
 }
+
+use halfstep::metrics::{self, Metrics};
+use halfstep::scenario::LocalKind;
+use halfstep::sim::{Recording, Simulation};
+use std::sync::Arc;
+
+/// Runs one regulator on a scenario; returns the simulation (with its recording) and metrics.
+pub fn run_one(sc: &Scenario, model: &halfstep::model::Model, reference: Arc<gait::Reference>, local: LocalKind) -> CliResult<(Simulation, Metrics)> {
+    let mut sim = Simulation::with_reference(sc, model.clone(), reference, local)?;
+    sim.run()?;
+    let perturbed: Vec<usize> = sc.perturbation.offsets_deg.keys().filter_map(|k| k.parse::<usize>().ok()).map(|j| j - 1).collect();
+    let m = metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed);
+    Ok((sim, m))
+}
+
+fn parse_local(s: Option<&str>, sc: &Scenario) -> CliResult<LocalKind> {
+    match s {
+        None => Ok(sc.control.local),
+        Some("pid") => Ok(LocalKind::Pid),
+        Some("fuzzy") => Ok(LocalKind::Fuzzy),
+        Some(o) => anyhow::bail!("--controller: expected pid or fuzzy, got `{o}`"),
+    }
+}
+
+/// Writes a recording as CSV (every sample; per joint q, q_ref, du_zmp, du_local; gains).
+pub fn recording_csv(sc: &Scenario, rec: &Recording, range: std::ops::Range<usize>) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# halfstep {} recording, scenario {} hash {}", env!("CARGO_PKG_VERSION"), sc.name, sc.hash());
+    let mut head = String::from("t_s,zmp_x_m,zmp_y_m,zmp_ref_x_m,zmp_ref_y_m,com_x_m,com_y_m,com_z_m,zmp_margin_m,balance");
+    for j in 1..=NJ {
+        let _ = write!(head, ",q{j:02}_rad,q_ref{j:02}_rad,u_ref{j:02},du_zmp{j:02},du_local{j:02}");
+    }
+    for g in &rec.gain_names {
+        let _ = write!(head, ",{g}");
+    }
+    let _ = writeln!(s, "{head}");
+    let ng = rec.gain_names.len();
+    for i in range {
+        let (z, r, c) = (rec.zmp[i], rec.zmp_ref[i], rec.com[i]);
+        let bal = match rec.balance[i] {
+            halfstep::sim::Balance::Kept => "kept",
+            halfstep::sim::Balance::Tipping { .. } => "tipping",
+            halfstep::sim::Balance::Fallen { .. } => "fallen",
+            halfstep::sim::Balance::Diverged { .. } => "diverged",
+        };
+        let _ = write!(s, "{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{bal}", rec.t[i], z[0], z[1], r[0], r[1], c.x, c.y, c.z, rec.support[i].signed_distance(z));
+        for j in 0..NJ {
+            let k = i * NJ + j;
+            let _ = write!(s, ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}", rec.q[k], rec.q_ref[k], rec.u_ref[k], rec.du_zmp[k], rec.du_local[k]);
+        }
+        for g in 0..ng {
+            let x = rec.gains[i * ng + g];
+            if x.is_nan() {
+                s.push(',');
+            } else {
+                let _ = write!(s, ",{x:.9e}");
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn metrics_json(m: &Metrics) -> serde_json::Value {
+    serde_json::to_value(m).unwrap_or_default()
+}
+
+/// `halfstep run [SCENARIO] [--controller pid|fuzzy] [--csv FILE] [--json]`.
+pub fn run_cmd(path: Option<&Path>, controller: Option<&str>, csv: Option<&Path>, json_out: bool) -> CliResult {
+    let sc = load_scenario(path)?;
+    let local = parse_local(controller, &sc)?;
+    let model = sc.build_model()?;
+    let reference = Arc::new(gait::reference(&sc, &model).context("reference motion")?);
+    let (sim, m) = run_one(&sc, &model, reference, local)?;
+    if let Some(p) = csv {
+        write_atomic(p, recording_csv(&sc, &sim.recording, 0..sim.recording.len()).as_bytes())?;
+    }
+    let name = match local {
+        LocalKind::Pid => "pid",
+        LocalKind::Fuzzy => "fuzzy",
+    };
+    if json_out {
+        let mut v = metrics_json(&m);
+        v["controller"] = json!(name);
+        v["halfstep_version"] = json!(env!("CARGO_PKG_VERSION"));
+        v["scenario"] = json!(sc.name);
+        v["scenario_hash"] = json!(sc.hash());
+        println!("{v}");
+    } else {
+        println!("{} with the {name} local regulator: {}", sc.name, m.outcome);
+        print_metrics(&[(name, &m)]);
+    }
+    Ok(())
+}
+
+fn print_metrics(cols: &[(&str, &Metrics)]) {
+    let rows: Vec<(&str, Box<dyn Fn(&Metrics) -> String>)> = vec![
+        ("outcome", Box::new(|m: &Metrics| m.outcome.clone())),
+        ("ZMP deviation max (mm)", Box::new(|m: &Metrics| format!("{:.2}", m.zmp_dev_max_mm))),
+        ("ZMP deviation RMS (mm)", Box::new(|m: &Metrics| format!("{:.2}", m.zmp_dev_rms_mm))),
+        ("  x max / RMS (mm)", Box::new(|m: &Metrics| format!("{:.2} / {:.2}", m.zmp_dev_x_max_mm, m.zmp_dev_x_rms_mm))),
+        ("  y max / RMS (mm)", Box::new(|m: &Metrics| format!("{:.2} / {:.2}", m.zmp_dev_y_max_mm, m.zmp_dev_y_rms_mm))),
+        ("time outside the zone (s)", Box::new(|m: &Metrics| format!("{:.3}", m.time_outside_zone_s))),
+        ("least ZMP margin (mm)", Box::new(|m: &Metrics| format!("{:.1}", m.zmp_margin_min_mm))),
+        ("final joint error, all (deg)", Box::new(|m: &Metrics| format!("{:.3}", m.final_joint_error_deg))),
+        ("final joint error, perturbed (deg)", Box::new(|m: &Metrics| format!("{:.3}", m.final_perturbed_joint_error_deg))),
+        ("final pelvis / head error (mm)", Box::new(|m: &Metrics| format!("{:.1} / {:.1}", m.final_pelvis_error_mm, m.final_head_error_mm))),
+        ("corrective effort (sum du^2 dt)", Box::new(|m: &Metrics| format!("{:.4}", m.effort))),
+        ("ZMP velocity RMS (mm/s)", Box::new(|m: &Metrics| format!("{:.1}", m.zmp_velocity_rms_mm_s))),
+        ("ZMP total variation (mm)", Box::new(|m: &Metrics| format!("{:.1}", m.zmp_total_variation_mm))),
+    ];
+    let mut line = format!("{:<36}", "");
+    for (n, _) in cols {
+        let _ = write!(line, "{n:>28}");
+    }
+    println!("{line}");
+    for (label, f) in rows {
+        let mut line = format!("{label:<36}");
+        for (_, m) in cols {
+            let _ = write!(line, "{:>28}", f(m));
+        }
+        println!("{line}");
+    }
+}
+
+/// `halfstep compare [SCENARIO] [--json]`.
+pub fn compare_cmd(path: Option<&Path>, json_out: bool) -> CliResult {
+    let sc = load_scenario(path)?;
+    let model = sc.build_model()?;
+    let reference = Arc::new(gait::reference(&sc, &model).context("reference motion")?);
+    let (_, pid) = run_one(&sc, &model, Arc::clone(&reference), LocalKind::Pid)?;
+    let (_, fuzzy) = run_one(&sc, &model, reference, LocalKind::Fuzzy)?;
+    let c = serde_json::to_value(metrics::claims(&pid, &fuzzy))?;
+    if json_out {
+        println!(
+            "{}",
+            json!({"halfstep_version": env!("CARGO_PKG_VERSION"), "scenario": sc.name, "scenario_hash": sc.hash(),
+                   "pid": metrics_json(&pid), "fuzzy": metrics_json(&fuzzy), "claims": c})
+        );
+    } else {
+        println!("{}: PID vs fuzzy local regulator", sc.name);
+        print_metrics(&[("pid", &pid), ("fuzzy", &fuzzy)]);
+        println!();
+        for (k, label) in [("both_balanced", "both keep balance"), ("fuzzy_closer_final_posture", "fuzzy ends closer to the reference posture"), ("fuzzy_calmer_zmp", "fuzzy's ZMP is calmer")] {
+            println!("claim: {label:<44} {}", if c[k].as_bool() == Some(true) { "holds" } else { "does NOT hold" });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,139 @@
+//! Metrics of a recorded run (issue 5): ZMP deviation, zone and margin, final posture errors,
+//! corrective effort and the ZMP's calmness.
+
+use crate::dynamics::{self, Data};
+use crate::model::{Model, NJ};
+use crate::sim::{Balance, Recording, outcome_text};
+use serde::Serialize;
+
+/// The metrics of one run. JSON keys are stable (see README).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Metrics {
+    /// The ZMP stayed inside the sole and nothing diverged.
+    pub balance_kept: bool,
+    /// "balance kept", "balance lost at t = … s", "diverged at t = … s".
+    pub outcome: String,
+    /// Largest distance between actual and reference ZMP, mm.
+    pub zmp_dev_max_mm: f64,
+    /// RMS distance between actual and reference ZMP, mm.
+    pub zmp_dev_rms_mm: f64,
+    /// Largest |ΔZMP_x|, mm.
+    pub zmp_dev_x_max_mm: f64,
+    /// Largest |ΔZMP_y|, mm.
+    pub zmp_dev_y_max_mm: f64,
+    /// RMS ΔZMP_x, mm.
+    pub zmp_dev_x_rms_mm: f64,
+    /// RMS ΔZMP_y, mm.
+    pub zmp_dev_y_rms_mm: f64,
+    /// Time the ZMP spent outside the zone, s.
+    pub time_outside_zone_s: f64,
+    /// Least signed distance of the ZMP to the sole's edge, mm (negative: outside).
+    pub zmp_margin_min_mm: f64,
+    /// Norm of q − q_ref over all joints at the end, deg.
+    pub final_joint_error_deg: f64,
+    /// Norm of q − q_ref over the perturbed joints at the end, deg.
+    pub final_perturbed_joint_error_deg: f64,
+    /// Distance of the pelvis (link 15 origin) from its reference at the end, mm.
+    pub final_pelvis_error_mm: f64,
+    /// Distance of the head (link 48 CoM) from its reference at the end, mm.
+    pub final_head_error_mm: f64,
+    /// Σ over samples and joints of (Δu_ZMP + Δu_local)² · dt.
+    pub effort: f64,
+    /// RMS of the ZMP's velocity, mm/s.
+    pub zmp_velocity_rms_mm_s: f64,
+    /// Total variation of the ZMP path (Σ |Δ ZMP| between samples), mm.
+    pub zmp_total_variation_mm: f64,
+    /// Duration simulated, s.
+    pub duration_s: f64,
+}
+
+/// Computes the metrics of `rec` on `model`; `zone_mm` the zone half-width, `perturbed` the
+/// perturbed joint indices.
+pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]) -> Metrics {
+    let n = rec.len();
+    let dt = rec.dt;
+    let (mut max, mut sum2, mut mx, my, mut sx, mut sy) = (0.0f64, 0.0, 0.0f64, 0.0f64, 0.0, 0.0);
+    let mut my = my;
+    let mut outside = 0usize;
+    let mut margin = f64::INFINITY;
+    let mut tv = 0.0;
+    let mut vel2 = 0.0;
+    let mut effort = 0.0;
+    for i in 0..n {
+        let (z, r) = (rec.zmp[i], rec.zmp_ref[i]);
+        let (dx, dy) = ((z[0] - r[0]) * 1e3, (z[1] - r[1]) * 1e3);
+        let d = dx.hypot(dy);
+        max = max.max(d);
+        sum2 += d * d;
+        mx = mx.max(dx.abs());
+        my = my.max(dy.abs());
+        sx += dx * dx;
+        sy += dy * dy;
+        if dx.abs() > zone_mm || dy.abs() > zone_mm {
+            outside += 1;
+        }
+        margin = margin.min(rec.support[i].signed_distance(z) * 1e3);
+        if i > 0 {
+            let p = rec.zmp[i - 1];
+            let step = ((z[0] - p[0]).hypot(z[1] - p[1])) * 1e3;
+            tv += step;
+            vel2 += (step / dt).powi(2);
+        }
+        for j in 0..NJ {
+            let du = rec.du_zmp[i * NJ + j] + rec.du_local[i * NJ + j];
+            effort += du * du * dt;
+        }
+    }
+    let last = n.saturating_sub(1);
+    let q = Recording::row(&rec.q, last);
+    let qr = Recording::row(&rec.q_ref, last);
+    let err_all = (0..NJ).map(|j| (q[j] - qr[j]).powi(2)).sum::<f64>().sqrt().to_degrees();
+    let err_pert = perturbed.iter().map(|&j| (q[j] - qr[j]).powi(2)).sum::<f64>().sqrt().to_degrees();
+    let mut d = Data::new(model);
+    dynamics::forward_kinematics(model, &mut d, q);
+    let (pelvis, head) = (d.o_m_i[14].p, d.o_m_i[47].point(model.links[47].inertia.com_m));
+    dynamics::forward_kinematics(model, &mut d, qr);
+    let (pelvis_r, head_r) = (d.o_m_i[14].p, d.o_m_i[47].point(model.links[47].inertia.com_m));
+    let balance = rec.balance.last().copied().unwrap_or(Balance::Kept);
+    let nf = n.max(1) as f64;
+    Metrics {
+        balance_kept: matches!(balance, Balance::Kept),
+        outcome: outcome_text(balance),
+        zmp_dev_max_mm: max,
+        zmp_dev_rms_mm: (sum2 / nf).sqrt(),
+        zmp_dev_x_max_mm: mx,
+        zmp_dev_y_max_mm: my,
+        zmp_dev_x_rms_mm: (sx / nf).sqrt(),
+        zmp_dev_y_rms_mm: (sy / nf).sqrt(),
+        time_outside_zone_s: outside as f64 * dt,
+        zmp_margin_min_mm: margin,
+        final_joint_error_deg: err_all,
+        final_perturbed_joint_error_deg: err_pert,
+        final_pelvis_error_mm: (pelvis - pelvis_r).norm() * 1e3,
+        final_head_error_mm: (head - head_r).norm() * 1e3,
+        effort,
+        zmp_velocity_rms_mm_s: (vel2 / (n.saturating_sub(1).max(1)) as f64).sqrt(),
+        zmp_total_variation_mm: tv,
+        duration_s: rec.t.last().copied().unwrap_or(0.0),
+    }
+}
+
+/// The paper's three claims (Section 3.3) checked on a PID run and a fuzzy run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Claims {
+    /// Both runs keep the ZMP inside the support polygon to the end.
+    pub both_balanced: bool,
+    /// The fuzzy run ends closer to the reference posture (norm of the joint error, all joints).
+    pub fuzzy_closer_final_posture: bool,
+    /// The fuzzy run's ZMP is calmer: smaller RMS ZMP velocity and smaller total variation.
+    pub fuzzy_calmer_zmp: bool,
+}
+
+/// Checks the claims.
+pub fn claims(pid: &Metrics, fuzzy: &Metrics) -> Claims {
+    Claims {
+        both_balanced: pid.balance_kept && fuzzy.balance_kept,
+        fuzzy_closer_final_posture: fuzzy.final_joint_error_deg < pid.final_joint_error_deg,
+        fuzzy_calmer_zmp: fuzzy.zmp_velocity_rms_mm_s < pid.zmp_velocity_rms_mm_s && fuzzy.zmp_total_variation_mm < pid.zmp_total_variation_mm,
+    }
+}

@@ -1,0 +1,119 @@
+//! The paper's experiment on the shipped scenarios: balance, the three claims, reproducibility,
+//! convergence, forking, and bad input.
+
+use halfstep::gait;
+use halfstep::metrics::{self, Metrics};
+use halfstep::scenario::{LocalKind, Scenario};
+use halfstep::sim::{Balance, Simulation};
+use std::path::Path;
+use std::sync::Arc;
+
+fn scenario(name: &str) -> Scenario {
+    Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(name)).unwrap()
+}
+
+fn run(sc: &Scenario, local: LocalKind) -> (Simulation, Metrics) {
+    let model = sc.build_model().unwrap();
+    let r = Arc::new(gait::reference(sc, &model).unwrap());
+    let mut sim = Simulation::with_reference(sc, model.clone(), r, local).unwrap();
+    sim.run().unwrap();
+    let pert: Vec<usize> = sc.perturbation.offsets_deg.keys().map(|k| k.parse::<usize>().unwrap() - 1).collect();
+    let m = metrics::metrics(&model, &sim.recording, sc.control.zone_mm, &pert);
+    (sim, m)
+}
+
+#[test]
+fn both_regulators_keep_balance_and_the_claims_hold() {
+    let pid_sc = scenario("paper-pid.toml");
+    let fuzzy_sc = scenario("paper-fuzzy.toml");
+    let (ps, pid) = run(&pid_sc, LocalKind::Pid);
+    let (fs, fuzzy) = run(&fuzzy_sc, LocalKind::Fuzzy);
+    for (name, s, m) in [("pid", &ps, &pid), ("fuzzy", &fs, &fuzzy)] {
+        assert_eq!(s.balance(), Balance::Kept, "{name}: {}", m.outcome);
+        assert!(m.balance_kept && m.zmp_margin_min_mm > 0.0, "{name}: {m:?}");
+        assert_eq!(s.recording.len(), pid_sc.samples() + 1);
+    }
+    let c = metrics::claims(&pid, &fuzzy);
+    assert!(c.both_balanced);
+    assert!(c.fuzzy_closer_final_posture, "final error pid {} fuzzy {}", pid.final_joint_error_deg, fuzzy.final_joint_error_deg);
+    assert!(c.fuzzy_calmer_zmp, "ZMP velocity pid {} fuzzy {}", pid.zmp_velocity_rms_mm_s, fuzzy.zmp_velocity_rms_mm_s);
+}
+
+#[test]
+fn recording_is_bit_identical_between_runs() {
+    let sc = scenario("paper-fuzzy.toml");
+    let (a, _) = run(&sc, LocalKind::Fuzzy);
+    let (b, _) = run(&sc, LocalKind::Fuzzy);
+    let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&a.recording.q), bits(&b.recording.q));
+    assert_eq!(bits(&a.recording.du_local), bits(&b.recording.du_local));
+    assert_eq!(a.recording.zmp, b.recording.zmp);
+}
+
+#[test]
+fn halving_the_step_changes_the_metrics_by_less_than_one_percent() {
+    for (file, local) in [("paper-pid.toml", LocalKind::Pid), ("paper-fuzzy.toml", LocalKind::Fuzzy)] {
+        let sc = scenario(file);
+        let mut fine = sc.clone();
+        fine.timing.substeps *= 2;
+        let (_, a) = run(&sc, local);
+        let (_, b) = run(&fine, local);
+        for (name, x, y) in [
+            ("zmp_dev_max_mm", a.zmp_dev_max_mm, b.zmp_dev_max_mm),
+            ("zmp_dev_rms_mm", a.zmp_dev_rms_mm, b.zmp_dev_rms_mm),
+            ("final_joint_error_deg", a.final_joint_error_deg, b.final_joint_error_deg),
+            ("final_perturbed_joint_error_deg", a.final_perturbed_joint_error_deg, b.final_perturbed_joint_error_deg),
+            ("effort", a.effort, b.effort),
+            ("zmp_velocity_rms_mm_s", a.zmp_velocity_rms_mm_s, b.zmp_velocity_rms_mm_s),
+        ] {
+            assert!((x - y).abs() <= 0.01 * x.abs().max(1e-9), "{file} {name}: {x} vs {y} at half the step");
+        }
+    }
+}
+
+#[test]
+fn snapshot_and_restore_fork_exactly() {
+    let sc = scenario("paper-pid.toml");
+    let mut sim = Simulation::new(&sc).unwrap();
+    sim.run_to(0.2).unwrap();
+    let snap = sim.snapshot();
+    sim.run().unwrap();
+    let end_a = sim.recording.q.clone();
+    sim.restore(&snap).unwrap();
+    assert_eq!(sim.recording.len(), snap.sample());
+    sim.run().unwrap();
+    assert_eq!(end_a, sim.recording.q);
+    // A fork with new gains diverges from the original after the fork point only.
+    sim.restore(&snap).unwrap();
+    let mut tuned = sc.clone();
+    tuned.control.local_pid.kp[0].max = 50.0;
+    sim.retune(&tuned).unwrap();
+    sim.run().unwrap();
+    let k = snap.sample() * 54;
+    assert_eq!(end_a[..k], sim.recording.q[..k]);
+}
+
+#[test]
+fn unstable_gains_run_to_a_reported_outcome() {
+    let mut sc = scenario("paper-pid.toml");
+    // A local PID stiffer than the ankle can bear without moving the ZMP off the sole.
+    let r = &mut sc.control.local_pid.kp[0];
+    (r.min, r.max, r.initial) = (2000.0, 2000.0, 2000.0);
+    let (s, m) = run(&sc, LocalKind::Pid);
+    assert!(!m.balance_kept);
+    assert!(m.outcome.starts_with("balance lost at t = ") || m.outcome.starts_with("diverged at t = "), "{}", m.outcome);
+    assert!(s.done());
+}
+
+#[test]
+fn bad_scenarios_are_refused_with_the_field() {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-pid.toml")).unwrap();
+    let e = Scenario::from_toml(&text.replace("zone_mm = 5.0", "zone_mm = 0.0"), "z.toml").unwrap_err().to_string();
+    assert!(e.contains("control.zone_mm"), "{e}");
+    let e = Scenario::from_toml(&text.replace("\"9\" = 5.0", "\"9\" = 60.0"), "p.toml").unwrap_err().to_string();
+    assert!(e.contains("perturbation.offsets_deg.\"9\""), "{e}");
+    // Within the 45 deg cap but beyond the joint's limits: refused when the run starts.
+    let sc = Scenario::from_toml(&text.replace("\"9\" = 5.0", "\"9\" = 40.0"), "p.toml").unwrap();
+    let e = Simulation::new(&sc).err().unwrap().to_string();
+    assert!(e.contains("joint 9") && e.contains("limits"), "{e}");
+}
