@@ -15,6 +15,12 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// No graphics adapter (GPU or software) could be found: rendering is impossible here.
+    #[error("no graphics adapter: {0}")]
+    NoAdapter(String),
+    /// The graphics device refused or failed an operation (out of memory, lost device, …).
+    #[error("graphics device: {0}")]
+    Gpu(String),
 }
 
 impl Error {
