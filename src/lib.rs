@@ -5,5 +5,8 @@
 //! See ARCHITECTURE.md for the map.
 
 pub mod error;
+#[cfg(feature = "gui")]
+pub mod render;
+pub mod scene;
 
 pub use error::{Error, Result};

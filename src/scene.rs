@@ -616,9 +616,13 @@ fn push_body(scene: &mut Scene, pose: &BodyPose, style: BodyStyle, cols: [Rgba; 
                         for i in 0..8usize {
                             for bit in [1usize, 2, 4] {
                                 if i & bit == 0 {
-                                    scene
-                                        .lines
-                                        .push(seg(corner(i), corner(i | bit), 0.0, col, w * 0.6));
+                                    scene.lines.push(seg(
+                                        corner(i),
+                                        corner(i | bit),
+                                        0.0,
+                                        col,
+                                        w * 0.6,
+                                    ));
                                 }
                             }
                         }
@@ -707,11 +711,15 @@ fn push_loop(out: &mut Vec<LineSeg>, poly: &[V2], color: Rgba, w: f32) {
 }
 
 fn push_trace(out: &mut Vec<LineSeg>, trace: &[V2], color: Rgba, w: f32) {
-    out.extend(
-        trace
-            .windows(2)
-            .map(|ab| seg([ab[0][0], ab[0][1], 0.0], [ab[1][0], ab[1][1], 0.0], 0.0, color, w)),
-    );
+    out.extend(trace.windows(2).map(|ab| {
+        seg(
+            [ab[0][0], ab[0][1], 0.0],
+            [ab[1][0], ab[1][1], 0.0],
+            0.0,
+            color,
+            w,
+        )
+    }));
 }
 
 fn seg(a: V3, b: V3, lift: f32, color: Rgba, width_px: f32) -> LineSeg {
@@ -936,7 +944,12 @@ impl FromStr for View {
 /// Parses an image size `WxH` (e.g. `1920x1080`); both at least 1. The adapter's upper limit is
 /// checked by the renderer.
 pub fn parse_size(s: &str) -> Result<(u32, u32)> {
-    let bad = || Error::input("size", format!("'{s}' is not WxH with W, H ≥ 1 (e.g. 1920x1080)"));
+    let bad = || {
+        Error::input(
+            "size",
+            format!("'{s}' is not WxH with W, H ≥ 1 (e.g. 1920x1080)"),
+        )
+    };
     let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
     let w: u32 = w.trim().parse().map_err(|_| bad())?;
     let h: u32 = h.trim().parse().map_err(|_| bad())?;
@@ -1033,7 +1046,10 @@ impl Camera {
         if self.orthographic {
             (0.1, 2.0 * ORTHO_EYE_M)
         } else {
-            ((self.distance_m * 0.02).max(0.005), self.distance_m * 20.0 + 10.0)
+            (
+                (self.distance_m * 0.02).max(0.005),
+                self.distance_m * 20.0 + 10.0,
+            )
         }
     }
 
@@ -1236,11 +1252,19 @@ mod tests {
         // Two traces of 100 points: 99 segments each, plus sole + support loops + zone circle.
         assert_eq!(s.overlay_lines.len(), 99 * 2 + 4 + 4 + ZONE_SEGMENTS);
         assert_eq!(s.overlay_markers.len(), 2 + 2);
-        let caps = (s.lines.capacity(), s.overlay_lines.capacity(), s.ground.capacity());
+        let caps = (
+            s.lines.capacity(),
+            s.overlay_lines.capacity(),
+            s.ground.capacity(),
+        );
         build_scene_into(&inp, &mut s);
         assert_eq!(
             caps,
-            (s.lines.capacity(), s.overlay_lines.capacity(), s.ground.capacity())
+            (
+                s.lines.capacity(),
+                s.overlay_lines.capacity(),
+                s.ground.capacity()
+            )
         );
         let mut stick = inp.clone();
         stick.reference_style = BodyStyle::Stick;
@@ -1277,11 +1301,23 @@ mod tests {
         let (w, h) = (800, 600);
         let px = |c: &Camera, p: V3| c.project(p, w, h).unwrap();
         let side = Camera::preset(View::Sagittal);
-        assert!(px(&side, [1.0, 0.0, 0.8])[0] > px(&side, [0.0, 0.0, 0.8])[0], "x right");
-        assert!(px(&side, [0.0, 0.0, 1.0])[1] < px(&side, [0.0, 0.0, 0.5])[1], "z up");
+        assert!(
+            px(&side, [1.0, 0.0, 0.8])[0] > px(&side, [0.0, 0.0, 0.8])[0],
+            "x right"
+        );
+        assert!(
+            px(&side, [0.0, 0.0, 1.0])[1] < px(&side, [0.0, 0.0, 0.5])[1],
+            "z up"
+        );
         let top = Camera::preset(View::Top);
-        assert!(px(&top, [1.0, 0.0, 0.0])[0] > px(&top, [0.0, 0.0, 0.0])[0], "x right");
-        assert!(px(&top, [0.0, 1.0, 0.0])[1] < px(&top, [0.0, 0.0, 0.0])[1], "y up");
+        assert!(
+            px(&top, [1.0, 0.0, 0.0])[0] > px(&top, [0.0, 0.0, 0.0])[0],
+            "x right"
+        );
+        assert!(
+            px(&top, [0.0, 1.0, 0.0])[1] < px(&top, [0.0, 0.0, 0.0])[1],
+            "y up"
+        );
         let front = Camera::preset(View::Frontal);
         assert!(px(&front, [0.0, 1.0, 0.8])[0] > px(&front, [0.0, 0.0, 0.8])[0]);
         for v in View::ALL {
