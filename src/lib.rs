@@ -11,7 +11,10 @@ pub mod fuzzy;
 pub mod gait;
 pub mod metrics;
 pub mod model;
+#[cfg(feature = "gui")]
+pub mod render;
 pub mod scenario;
+pub mod scene;
 pub mod sim;
 pub mod spatial;
 pub mod urdf;
