@@ -14,7 +14,14 @@ Discretisation:
   samples fall exactly on MATLAB's grid; "native" runs use fuzzylite's own grid.
   fuzzylite's Bisector is a two-sided sweep (not MATLAB's first cumulative point) and its
   SmallestOfMaximum/LargestOfMaximum take min/max x (MATLAB: min/max |x|); the som/lom
-  systems below have positive output ranges, where the definitions agree.
+  systems below have positive output ranges, where the definitions agree. fuzzylite's
+  MeanOfMaximum is the midpoint of the smallest and largest maximising x, not MATLAB's
+  mean of all of them (they differ when the maximum sits on two separate plateaus), and
+  fuzzylite by default skips rules whose activation is below 1e-5 (set to 0 here).
+  Last measured (21 x 21 points, resolution 101): same grid <= 2.6e-15 for centroid and
+  som; bisector 1.6e-2 (algorithm), mom 3.07 (definition), lom 0.1 = one grid step (a
+  tie broken by fuzzylite's grid rounding); skfuzzy sets + MATLAB defuzz <= 1.3e-15 on
+  every system.
 - "skf+MATLAB": the skfuzzy-built sets on MATLAB's grid, defuzzified by a numpy
   re-writing of MATLAB's defuzz.m (sampled sums; som/lom by |x|): should agree to rounding.
 - scikit-fuzzy: the same 101-point grid for the sets (skfuzzy membership functions, rule
@@ -175,7 +182,10 @@ def matlab_defuzz(x, mf, mode):
 
 def skfuzzy_eval(s, xs, ys, n=101, defuzz=None):
     name, lo, hi, omfs = s["outputs"][0]
-    grid = np.linspace(lo, hi, n)
+    # MATLAB's linspace rounding, lo + k (hi - lo) / (n - 1) (numpy's lo + k step can break
+    # exact ties between a clipped plateau and a set's flank differently)
+    grid = lo + np.arange(n) * (hi - lo) / (n - 1)
+    grid[-1] = hi
     otab = [skf_mf(k, p, grid) for _, k, p in omfs]
     res = []
     for x, y in zip(xs, ys):
@@ -276,10 +286,13 @@ def main():
             same = np.max(np.abs(fuzzylite_eval(fll_path, xs, ys, True, 101) - hs))
             native = np.max(np.abs(fuzzylite_eval(fll_path, xs, ys, False, 101) - hs))
             # both at high resolution: discretisation error vanishes
-            # (fuzzylite is pure Python: a 9 x 9 grid there)
-            hp = with_resolution(fis_path, 4001, tmp)
-            xs9, ys9, hs_hi = halfstep_surface(hp, 9, tmp)
-            hi = np.max(np.abs(fuzzylite_eval(fll_path, xs9, ys9, False, 4000) - hs_hi))
+            # (fuzzylite is pure Python: a 9 x 9 grid there; FAST=1 skips it)
+            if os.environ.get("FAST"):
+                hi = float("nan")
+            else:
+                hp = with_resolution(fis_path, 4001, tmp)
+                xs9, ys9, hs_hi = halfstep_surface(hp, 9, tmp)
+                hi = np.max(np.abs(fuzzylite_eval(fll_path, xs9, ys9, False, 4000) - hs_hi))
             sk = np.max(np.abs(skfuzzy_eval(sd, xs, ys) - hs))
             skm = np.max(np.abs(skfuzzy_eval(sd, xs, ys, defuzz=matlab_defuzz) - hs))
             span = sd["outputs"][0][2] - sd["outputs"][0][1]

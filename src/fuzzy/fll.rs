@@ -21,6 +21,10 @@
 //! `not`/`any`, parentheses, mixed `and`/`or` in one rule, several rule blocks, outputs
 //! with different aggregation or defuzzifier, disabled blocks or variables.
 //!
+//! fuzzylite's `MeanOfMaximum` is the midpoint of the extreme maximising points and its
+//! Smallest/LargestOfMaximum use `x`, not `|x|`; this engine keeps MATLAB's definitions,
+//! so a converted system can defuzzify differently in fuzzylite.
+//!
 //! Discretisation differs: this engine samples `resolution` points including both ends
 //! (MATLAB); fuzzylite integrates with the midpoint rule on `resolution` intervals.
 
