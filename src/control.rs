@@ -28,12 +28,22 @@ pub struct ScheduledGain {
 impl ScheduledGain {
     /// From a scenario row.
     pub fn new(s: &Schedule) -> ScheduledGain {
-        ScheduledGain { value: s.initial, min: s.min, max: s.max, inc: s.inc, dec: s.dec }
+        ScheduledGain {
+            value: s.initial,
+            min: s.min,
+            max: s.max,
+            inc: s.inc,
+            dec: s.dec,
+        }
     }
     /// One sample of the schedule: grow when `grow`, else shrink; clamped.
     #[inline]
     pub fn step(&mut self, grow: bool) {
-        self.value = if grow { (self.value + self.inc).min(self.max) } else { (self.value - self.dec).max(self.min) };
+        self.value = if grow {
+            (self.value + self.inc).min(self.max)
+        } else {
+            (self.value - self.dec).max(self.min)
+        };
     }
 }
 
@@ -61,7 +71,11 @@ pub struct PidState {
 
 impl PidState {
     /// A fresh state.
-    pub const NEW: PidState = PidState { sum: 0.0, prev: 0.0, started: false };
+    pub const NEW: PidState = PidState {
+        sum: 0.0,
+        prev: 0.0,
+        started: false,
+    };
     /// One sample: returns the output for error `e`.
     #[inline]
     pub fn step(&mut self, g: &PidGains, e: f64) -> f64 {
@@ -75,9 +89,21 @@ impl PidState {
 
 fn gains_for(pid: &ScheduledPid, joint: usize, what: &str) -> Result<PidGains> {
     let find = |rows: &[Schedule], g: &str| {
-        rows.iter().find(|r| r.joints.contains(&joint)).map(ScheduledGain::new).ok_or_else(|| Error::input(format!("{what}.{g}"), format!("no row covers joint {joint}")))
+        rows.iter()
+            .find(|r| r.joints.contains(&joint))
+            .map(ScheduledGain::new)
+            .ok_or_else(|| {
+                Error::input(
+                    format!("{what}.{g}"),
+                    format!("no row covers joint {joint}"),
+                )
+            })
     };
-    Ok(PidGains { kp: find(&pid.kp, "kp")?, ki: find(&pid.ki, "ki")?, kd: find(&pid.kd, "kd")? })
+    Ok(PidGains {
+        kp: find(&pid.kp, "kp")?,
+        ki: find(&pid.ki, "ki")?,
+        kd: find(&pid.kd, "kd")?,
+    })
 }
 
 /// Direction of a ZMP-compensating joint.
@@ -120,10 +146,19 @@ impl ZmpRegulator {
         for (list, dir) in [(&c.zmp_x_joints, Dir::X), (&c.zmp_y_joints, Dir::Y)] {
             for &j in list {
                 let sign = c.zmp_signs.get(&j.to_string()).copied().unwrap_or(1.0);
-                joints.push(ZmpJoint { joint: j - 1, dir, sign, gains: gains_for(&c.zmp_pid, j, "control.zmp_pid")?, state: PidState::NEW });
+                joints.push(ZmpJoint {
+                    joint: j - 1,
+                    dir,
+                    sign,
+                    gains: gains_for(&c.zmp_pid, j, "control.zmp_pid")?,
+                    state: PidState::NEW,
+                });
             }
         }
-        Ok(ZmpRegulator { joints, zone_mm: c.zone_mm })
+        Ok(ZmpRegulator {
+            joints,
+            zone_mm: c.zone_mm,
+        })
     }
     /// One sample: `dev_mm` = ZMP reference − actual (x, y), mm; adds Δu_ZMP into `du`.
     /// Table 1's gains are per mm of deviation (V/mm), as the paper measures the zone.
@@ -152,7 +187,17 @@ pub struct LocalPid {
 impl LocalPid {
     /// From the scenario's control section.
     pub fn new(c: &Control) -> Result<LocalPid> {
-        let joints = c.local_joints.iter().map(|&j| Ok((j - 1, gains_for(&c.local_pid, j, "control.local_pid")?, PidState::NEW))).collect::<Result<_>>()?;
+        let joints = c
+            .local_joints
+            .iter()
+            .map(|&j| {
+                Ok((
+                    j - 1,
+                    gains_for(&c.local_pid, j, "control.local_pid")?,
+                    PidState::NEW,
+                ))
+            })
+            .collect::<Result<_>>()?;
         Ok(LocalPid { joints })
     }
     /// One sample: `err[j]` = q_ref − q (rad); `inside` = ZMP inside the zone; adds into `du`.
@@ -184,7 +229,13 @@ mod tests {
 
     #[test]
     fn schedule_grows_and_shrinks_within_bounds() {
-        let mut g = ScheduledGain { value: 0.0, min: 0.0, max: 0.25, inc: 0.1, dec: 0.01 };
+        let mut g = ScheduledGain {
+            value: 0.0,
+            min: 0.0,
+            max: 0.25,
+            inc: 0.1,
+            dec: 0.01,
+        };
         g.step(true);
         g.step(true);
         assert!((g.value - 0.2).abs() < 1e-15);
@@ -200,8 +251,18 @@ mod tests {
 
     #[test]
     fn pid_is_eq4() {
-        let k = |v| ScheduledGain { value: v, min: v, max: v, inc: 0.0, dec: 0.0 };
-        let g = PidGains { kp: k(2.0), ki: k(0.5), kd: k(3.0) };
+        let k = |v| ScheduledGain {
+            value: v,
+            min: v,
+            max: v,
+            inc: 0.0,
+            dec: 0.0,
+        };
+        let g = PidGains {
+            kp: k(2.0),
+            ki: k(0.5),
+            kd: k(3.0),
+        };
         let mut s = PidState::NEW;
         assert_eq!(s.step(&g, 1.0), 2.0 + 0.5); // no difference at the first sample
         assert_eq!(s.step(&g, 0.5), 1.0 + 0.5 * 1.5 + 3.0 * -0.5);

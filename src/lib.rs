@@ -11,6 +11,7 @@ pub mod fuzzy;
 pub mod gait;
 pub mod metrics;
 pub mod model;
+pub mod pose;
 #[cfg(feature = "gui")]
 pub mod render;
 pub mod scenario;

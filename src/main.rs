@@ -90,7 +90,17 @@ fn run(cmd: Cmd) -> cli::CliResult {
             csv,
             json,
         } => cli::experiment::reference_cmd(scenario.as_deref(), csv.as_deref(), json),
-        Cmd::Run { scenario, controller, csv, json } => cli::experiment::run_cmd(scenario.as_deref(), controller.as_deref(), csv.as_deref(), json),
+        Cmd::Run {
+            scenario,
+            controller,
+            csv,
+            json,
+        } => cli::experiment::run_cmd(
+            scenario.as_deref(),
+            controller.as_deref(),
+            csv.as_deref(),
+            json,
+        ),
         Cmd::Compare { scenario, json } => cli::experiment::compare_cmd(scenario.as_deref(), json),
         Cmd::Fis { cmd } => Ok(halfstep::fuzzy::cli::run(&cmd, &mut std::io::stdout())?),
         Cmd::Bench { json } => cli::bench::bench_cmd(json, None),
@@ -100,7 +110,9 @@ fn run(cmd: Cmd) -> cli::CliResult {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let Some(cmd) = cli.cmd else {
-        eprintln!("halfstep: the workbench is not built yet; headless commands: export-urdf, dynamics, model, reference, fis, bench");
+        eprintln!(
+            "halfstep: the workbench is not built yet; headless commands: export-urdf, dynamics, model, reference, fis, bench"
+        );
         return ExitCode::from(2);
     };
     match run(cmd) {

@@ -87,13 +87,28 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
     let last = n.saturating_sub(1);
     let q = Recording::row(&rec.q, last);
     let qr = Recording::row(&rec.q_ref, last);
-    let err_all = (0..NJ).map(|j| (q[j] - qr[j]).powi(2)).sum::<f64>().sqrt().to_degrees();
-    let err_pert = perturbed.iter().map(|&j| (q[j] - qr[j]).powi(2)).sum::<f64>().sqrt().to_degrees();
+    let err_all = (0..NJ)
+        .map(|j| (q[j] - qr[j]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        .to_degrees();
+    let err_pert = perturbed
+        .iter()
+        .map(|&j| (q[j] - qr[j]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        .to_degrees();
     let mut d = Data::new(model);
     dynamics::forward_kinematics(model, &mut d, q);
-    let (pelvis, head) = (d.o_m_i[14].p, d.o_m_i[47].point(model.links[47].inertia.com_m));
+    let (pelvis, head) = (
+        d.o_m_i[14].p,
+        d.o_m_i[47].point(model.links[47].inertia.com_m),
+    );
     dynamics::forward_kinematics(model, &mut d, qr);
-    let (pelvis_r, head_r) = (d.o_m_i[14].p, d.o_m_i[47].point(model.links[47].inertia.com_m));
+    let (pelvis_r, head_r) = (
+        d.o_m_i[14].p,
+        d.o_m_i[47].point(model.links[47].inertia.com_m),
+    );
     let balance = rec.balance.last().copied().unwrap_or(Balance::Kept);
     let nf = n.max(1) as f64;
     Metrics {
@@ -134,6 +149,7 @@ pub fn claims(pid: &Metrics, fuzzy: &Metrics) -> Claims {
     Claims {
         both_balanced: pid.balance_kept && fuzzy.balance_kept,
         fuzzy_closer_final_posture: fuzzy.final_joint_error_deg < pid.final_joint_error_deg,
-        fuzzy_calmer_zmp: fuzzy.zmp_velocity_rms_mm_s < pid.zmp_velocity_rms_mm_s && fuzzy.zmp_total_variation_mm < pid.zmp_total_variation_mm,
+        fuzzy_calmer_zmp: fuzzy.zmp_velocity_rms_mm_s < pid.zmp_velocity_rms_mm_s
+            && fuzzy.zmp_total_variation_mm < pid.zmp_total_variation_mm,
     }
 }

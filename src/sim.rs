@@ -82,7 +82,9 @@ impl FuzzyLocal {
             let e = err[j];
             let de = if self.started { e - self.prev[k] } else { 0.0 };
             self.prev[k] = e;
-            let out = self.eval.eval1(&[self.scales[0] * e, self.scales[1] * de])?;
+            let out = self
+                .eval
+                .eval1(&[self.scales[0] * e, self.scales[1] * de])?;
             self.last_output[k] = out;
             du[j] += self.k_fuzzy.value * self.scales[2] * out;
         }
@@ -95,7 +97,9 @@ impl FuzzyLocal {
 pub fn load_fis(sc: &Scenario) -> Result<Fis> {
     let f = &sc.control.fuzzy;
     if let Some(v) = &f.inline {
-        let fis: Fis = v.clone().try_into().map_err(|e: toml::de::Error| Error::input("control.fuzzy.inline", e.message().to_string()))?;
+        let fis: Fis = v.clone().try_into().map_err(|e: toml::de::Error| {
+            Error::input("control.fuzzy.inline", e.message().to_string())
+        })?;
         fis.validate()?;
         return Ok(fis);
     }
@@ -174,7 +178,14 @@ impl Recording {
     fn truncate(&mut self, n: usize) {
         let g = self.gain_names.len();
         self.t.truncate(n);
-        for x in [&mut self.q, &mut self.v, &mut self.q_ref, &mut self.u_ref, &mut self.du_zmp, &mut self.du_local] {
+        for x in [
+            &mut self.q,
+            &mut self.v,
+            &mut self.q_ref,
+            &mut self.u_ref,
+            &mut self.du_zmp,
+            &mut self.du_local,
+        ] {
             x.truncate(n * NJ);
         }
         self.gains.truncate(n * g);
@@ -247,18 +258,36 @@ impl Simulation {
     }
 
     /// Starts a run on a given model and reference with the chosen local regulator.
-    pub fn with_reference(sc: &Scenario, model: Model, reference: Arc<Reference>, local: LocalKind) -> Result<Simulation> {
+    pub fn with_reference(
+        sc: &Scenario,
+        model: Model,
+        reference: Arc<Reference>,
+        local: LocalKind,
+    ) -> Result<Simulation> {
         let n = sc.samples();
         if reference.len != n + 1 {
-            return Err(Error::input("reference", "does not match the scenario's timing"));
+            return Err(Error::input(
+                "reference",
+                "does not match the scenario's timing",
+            ));
         }
         let mut q = Reference::row(&reference.q, 0).to_vec();
         for (k, off) in &sc.perturbation.offsets_deg {
-            let j: usize = k.parse().map_err(|_| Error::input("perturbation", "bad key"))?;
+            let j: usize = k
+                .parse()
+                .map_err(|_| Error::input("perturbation", "bad key"))?;
             q[j - 1] += off.to_radians();
             let (lo, hi) = model.joints[j - 1].limits_rad;
             if q[j - 1] < lo || q[j - 1] > hi {
-                return Err(Error::input(format!("perturbation.offsets_deg.\"{k}\""), format!("joint {j} starts at {:.1} deg, beyond its limits [{:.0}, {:.0}] deg", q[j - 1].to_degrees(), lo.to_degrees(), hi.to_degrees())));
+                return Err(Error::input(
+                    format!("perturbation.offsets_deg.\"{k}\""),
+                    format!(
+                        "joint {j} starts at {:.1} deg, beyond its limits [{:.0}, {:.0}] deg",
+                        q[j - 1].to_degrees(),
+                        lo.to_degrees(),
+                        hi.to_degrees()
+                    ),
+                ));
             }
         }
         let v = Reference::row(&reference.v, 0).to_vec();
@@ -306,7 +335,17 @@ impl Simulation {
             model,
             reference,
             data,
-            st: State { i: 0, q, v, zmp_reg: ZmpRegulator::new(&sc.control)?, local, balance: Balance::Kept, zmp_meas: [0.0; 2], pivot: None, stopped: false },
+            st: State {
+                i: 0,
+                q,
+                v,
+                zmp_reg: ZmpRegulator::new(&sc.control)?,
+                local,
+                balance: Balance::Kept,
+                zmp_meas: [0.0; 2],
+                pivot: None,
+                stopped: false,
+            },
             recording,
             n,
             k: std::array::from_fn(|_| vec![0.0; NJ]),
@@ -340,8 +379,21 @@ impl Simulation {
     fn measure_zmp(&mut self) -> Result<[f64; 2]> {
         let held = self.held();
         Self::torques(&self.model, &self.u, &self.st.v, &mut self.tau);
-        let a = dynamics::aba(&self.model, &mut self.data, &self.st.q, &self.st.v, &self.tau, held).to_vec();
-        dynamics::zmp(&self.model, &mut self.data, &self.st.q, &self.st.v, &a).ok_or_else(|| Error::input("simulation", format!("the foot leaves the ground at t = {:.3} s", self.time())))
+        let a = dynamics::aba(
+            &self.model,
+            &mut self.data,
+            &self.st.q,
+            &self.st.v,
+            &self.tau,
+            held,
+        )
+        .to_vec();
+        dynamics::zmp(&self.model, &mut self.data, &self.st.q, &self.st.v, &a).ok_or_else(|| {
+            Error::input(
+                "simulation",
+                format!("the foot leaves the ground at t = {:.3} s", self.time()),
+            )
+        })
     }
 
     /// Current time, s.
@@ -375,7 +427,10 @@ impl Simulation {
         let r = Arc::clone(&self.reference);
         let q_ref = Reference::row(&r.q, i);
         let zr = r.zmp_ref[i];
-        let dev_mm = [(zr[0] - self.st.zmp_meas[0]) * 1e3, (zr[1] - self.st.zmp_meas[1]) * 1e3];
+        let dev_mm = [
+            (zr[0] - self.st.zmp_meas[0]) * 1e3,
+            (zr[1] - self.st.zmp_meas[1]) * 1e3,
+        ];
         let zone = self.scenario.control.zone_mm;
         let inside = dev_mm[0].abs() <= zone && dev_mm[1].abs() <= zone;
         let mut du_zmp = [0.0; NJ];
@@ -407,7 +462,12 @@ impl Simulation {
         }
         self.st.i += 1;
         let t1 = self.time();
-        let finite = self.st.q.iter().chain(&self.st.v).all(|x| x.is_finite() && x.abs() < 1e4);
+        let finite = self
+            .st
+            .q
+            .iter()
+            .chain(&self.st.v)
+            .all(|x| x.is_finite() && x.abs() < 1e4);
         if !finite {
             self.st.balance = Balance::Diverged { at_s: t1 };
             self.st.stopped = true;
@@ -432,14 +492,19 @@ impl Simulation {
                 if margin <= 0.0 {
                     // Tip about the nearest edge: free the ground joint along it, pivot on the edge.
                     let (pivot, joint) = nearest_edge(&self.sole, self.st.zmp_meas);
-                    self.model = self.base_model.with_ground_pivot(V3::new(pivot[0], pivot[1], 0.0))?;
+                    self.model = self
+                        .base_model
+                        .with_ground_pivot(V3::new(pivot[0], pivot[1], 0.0))?;
                     self.st.pivot = Some(V3::new(pivot[0], pivot[1], 0.0));
                     self.st.balance = Balance::Tipping { since_s: t1, joint };
                 }
             }
             Balance::Tipping { since_s, joint } => {
                 if self.st.q[joint].abs() > FALL_TILT_RAD {
-                    self.st.balance = Balance::Fallen { lost_s: since_s, at_s: t1 };
+                    self.st.balance = Balance::Fallen {
+                        lost_s: since_s,
+                        at_s: t1,
+                    };
                     self.st.stopped = true;
                 }
             }
@@ -448,7 +513,14 @@ impl Simulation {
         Ok(())
     }
 
-    fn record(&mut self, t: f64, q_ref: &[f64], u_ref: &[f64], du_zmp: &[f64; NJ], du_loc: &[f64; NJ]) {
+    fn record(
+        &mut self,
+        t: f64,
+        q_ref: &[f64],
+        u_ref: &[f64],
+        du_zmp: &[f64; NJ],
+        du_loc: &[f64; NJ],
+    ) {
         let rec = &mut self.recording;
         rec.t.push(t);
         rec.q.extend_from_slice(&self.st.q);
@@ -458,12 +530,14 @@ impl Simulation {
         rec.du_zmp.extend_from_slice(du_zmp);
         rec.du_local.extend_from_slice(du_loc);
         for z in &self.st.zmp_reg.joints {
-            rec.gains.extend_from_slice(&[z.gains.kp.value, z.gains.ki.value, z.gains.kd.value]);
+            rec.gains
+                .extend_from_slice(&[z.gains.kp.value, z.gains.ki.value, z.gains.kd.value]);
         }
         match &self.st.local {
             LocalRegulator::Pid(p) => {
                 for (_, g, _) in &p.joints {
-                    rec.gains.extend_from_slice(&[g.kp.value, g.ki.value, g.kd.value]);
+                    rec.gains
+                        .extend_from_slice(&[g.kp.value, g.ki.value, g.kd.value]);
                 }
                 rec.gains.push(f64::NAN);
             }
@@ -476,7 +550,11 @@ impl Simulation {
         }
         rec.zmp.push(self.st.zmp_meas);
         rec.zmp_ref.push(self.reference.zmp_ref[self.st.i]);
-        rec.com.push(dynamics::center_of_mass(&self.model, &mut self.data, &self.st.q));
+        rec.com.push(dynamics::center_of_mass(
+            &self.model,
+            &mut self.data,
+            &self.st.q,
+        ));
         let support = match self.st.balance {
             Balance::Kept => self.sole,
             _ => dynamics::support_polygon(&self.model, &self.data, &self.model.support_foot),
@@ -512,7 +590,14 @@ impl Simulation {
                 }
                 k2q.copy_from_slice(&self.tmp_v);
                 Self::torques(m, &self.u, &self.tmp_v, &mut self.tau);
-                k2v.copy_from_slice(dynamics::aba(m, &mut self.data, &self.tmp_q, &self.tmp_v, &self.tau, held));
+                k2v.copy_from_slice(dynamics::aba(
+                    m,
+                    &mut self.data,
+                    &self.tmp_q,
+                    &self.tmp_v,
+                    &self.tau,
+                    held,
+                ));
                 // stage 3
                 for j in 0..NJ {
                     self.tmp_q[j] = q0[j] + 0.5 * h * k2q[j];
@@ -520,7 +605,14 @@ impl Simulation {
                 }
                 k3q.copy_from_slice(&self.tmp_v);
                 Self::torques(m, &self.u, &self.tmp_v, &mut self.tau);
-                k3v.copy_from_slice(dynamics::aba(m, &mut self.data, &self.tmp_q, &self.tmp_v, &self.tau, held));
+                k3v.copy_from_slice(dynamics::aba(
+                    m,
+                    &mut self.data,
+                    &self.tmp_q,
+                    &self.tmp_v,
+                    &self.tau,
+                    held,
+                ));
                 // stage 4
                 for j in 0..NJ {
                     self.tmp_q[j] = q0[j] + h * k3q[j];
@@ -528,7 +620,14 @@ impl Simulation {
                 }
                 k4q.copy_from_slice(&self.tmp_v);
                 Self::torques(m, &self.u, &self.tmp_v, &mut self.tau);
-                k4v.copy_from_slice(dynamics::aba(m, &mut self.data, &self.tmp_q, &self.tmp_v, &self.tau, held));
+                k4v.copy_from_slice(dynamics::aba(
+                    m,
+                    &mut self.data,
+                    &self.tmp_q,
+                    &self.tmp_v,
+                    &self.tau,
+                    held,
+                ));
                 for j in 0..NJ {
                     self.st.q[j] += h / 6.0 * (k1q[j] + 2.0 * k2q[j] + 2.0 * k3q[j] + k4q[j]);
                     self.st.v[j] += h / 6.0 * (k1v[j] + 2.0 * k2v[j] + 2.0 * k3v[j] + k4v[j]);
@@ -562,7 +661,10 @@ impl Simulation {
 
     /// A copy of the current state (the recording is kept up to here on restore).
     pub fn snapshot(&self) -> Snapshot {
-        Snapshot { state: self.st.clone(), rec_len: self.recording.len() }
+        Snapshot {
+            state: self.st.clone(),
+            rec_len: self.recording.len(),
+        }
     }
 
     /// Returns to a snapshot: the state is restored and the recording cut back to it.
@@ -636,7 +738,9 @@ pub fn outcome_text(b: Balance) -> String {
     match b {
         Balance::Kept => "balance kept".into(),
         Balance::Tipping { since_s, .. } => format!("balance lost at t = {since_s:.3} s"),
-        Balance::Fallen { lost_s, at_s } => format!("balance lost at t = {lost_s:.3} s; fell (foot tilted 20 deg at t = {at_s:.3} s)"),
+        Balance::Fallen { lost_s, at_s } => format!(
+            "balance lost at t = {lost_s:.3} s; fell (foot tilted 20 deg at t = {at_s:.3} s)"
+        ),
         Balance::Diverged { at_s } => format!("diverged at t = {at_s:.3} s"),
     }
 }
@@ -651,7 +755,11 @@ fn nearest_edge(poly: &Polygon, p: [f64; 2]) -> ([f64; 2], usize) {
         let b = poly.pts[(k + 1) % n];
         let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
         let len2 = ex * ex + ey * ey;
-        let t = if len2 > 0.0 { (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        let t = if len2 > 0.0 {
+            (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let c = [a[0] + t * ex, a[1] + t * ey];
         let d = (c[0] - p[0]).hypot(c[1] - p[1]);
         if d < best.0 {

@@ -9,7 +9,12 @@ use std::path::Path;
 use std::sync::Arc;
 
 fn scenario(name: &str) -> Scenario {
-    Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios").join(name)).unwrap()
+    Scenario::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenarios")
+            .join(name),
+    )
+    .unwrap()
 }
 
 fn run(sc: &Scenario, local: LocalKind) -> (Simulation, Metrics) {
@@ -17,7 +22,12 @@ fn run(sc: &Scenario, local: LocalKind) -> (Simulation, Metrics) {
     let r = Arc::new(gait::reference(sc, &model).unwrap());
     let mut sim = Simulation::with_reference(sc, model.clone(), r, local).unwrap();
     sim.run().unwrap();
-    let pert: Vec<usize> = sc.perturbation.offsets_deg.keys().map(|k| k.parse::<usize>().unwrap() - 1).collect();
+    let pert: Vec<usize> = sc
+        .perturbation
+        .offsets_deg
+        .keys()
+        .map(|k| k.parse::<usize>().unwrap() - 1)
+        .collect();
     let m = metrics::metrics(&model, &sim.recording, sc.control.zone_mm, &pert);
     (sim, m)
 }
@@ -35,8 +45,16 @@ fn both_regulators_keep_balance_and_the_claims_hold() {
     }
     let c = metrics::claims(&pid, &fuzzy);
     assert!(c.both_balanced);
-    assert!(c.fuzzy_closer_final_posture, "final error pid {} fuzzy {}", pid.final_joint_error_deg, fuzzy.final_joint_error_deg);
-    assert!(c.fuzzy_calmer_zmp, "ZMP velocity pid {} fuzzy {}", pid.zmp_velocity_rms_mm_s, fuzzy.zmp_velocity_rms_mm_s);
+    assert!(
+        c.fuzzy_closer_final_posture,
+        "final error pid {} fuzzy {}",
+        pid.final_joint_error_deg, fuzzy.final_joint_error_deg
+    );
+    assert!(
+        c.fuzzy_calmer_zmp,
+        "ZMP velocity pid {} fuzzy {}",
+        pid.zmp_velocity_rms_mm_s, fuzzy.zmp_velocity_rms_mm_s
+    );
 }
 
 #[test]
@@ -52,7 +70,10 @@ fn recording_is_bit_identical_between_runs() {
 
 #[test]
 fn halving_the_step_changes_the_metrics_by_less_than_one_percent() {
-    for (file, local) in [("paper-pid.toml", LocalKind::Pid), ("paper-fuzzy.toml", LocalKind::Fuzzy)] {
+    for (file, local) in [
+        ("paper-pid.toml", LocalKind::Pid),
+        ("paper-fuzzy.toml", LocalKind::Fuzzy),
+    ] {
         let sc = scenario(file);
         let mut fine = sc.clone();
         fine.timing.substeps *= 2;
@@ -61,12 +82,27 @@ fn halving_the_step_changes_the_metrics_by_less_than_one_percent() {
         for (name, x, y) in [
             ("zmp_dev_max_mm", a.zmp_dev_max_mm, b.zmp_dev_max_mm),
             ("zmp_dev_rms_mm", a.zmp_dev_rms_mm, b.zmp_dev_rms_mm),
-            ("final_joint_error_deg", a.final_joint_error_deg, b.final_joint_error_deg),
-            ("final_perturbed_joint_error_deg", a.final_perturbed_joint_error_deg, b.final_perturbed_joint_error_deg),
+            (
+                "final_joint_error_deg",
+                a.final_joint_error_deg,
+                b.final_joint_error_deg,
+            ),
+            (
+                "final_perturbed_joint_error_deg",
+                a.final_perturbed_joint_error_deg,
+                b.final_perturbed_joint_error_deg,
+            ),
             ("effort", a.effort, b.effort),
-            ("zmp_velocity_rms_mm_s", a.zmp_velocity_rms_mm_s, b.zmp_velocity_rms_mm_s),
+            (
+                "zmp_velocity_rms_mm_s",
+                a.zmp_velocity_rms_mm_s,
+                b.zmp_velocity_rms_mm_s,
+            ),
         ] {
-            assert!((x - y).abs() <= 0.01 * x.abs().max(1e-9), "{file} {name}: {x} vs {y} at half the step");
+            assert!(
+                (x - y).abs() <= 0.01 * x.abs().max(1e-9),
+                "{file} {name}: {x} vs {y} at half the step"
+            );
         }
     }
 }
@@ -101,16 +137,27 @@ fn unstable_gains_run_to_a_reported_outcome() {
     (r.min, r.max, r.initial) = (2000.0, 2000.0, 2000.0);
     let (s, m) = run(&sc, LocalKind::Pid);
     assert!(!m.balance_kept);
-    assert!(m.outcome.starts_with("balance lost at t = ") || m.outcome.starts_with("diverged at t = "), "{}", m.outcome);
+    assert!(
+        m.outcome.starts_with("balance lost at t = ") || m.outcome.starts_with("diverged at t = "),
+        "{}",
+        m.outcome
+    );
     assert!(s.done());
 }
 
 #[test]
 fn bad_scenarios_are_refused_with_the_field() {
-    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-pid.toml")).unwrap();
-    let e = Scenario::from_toml(&text.replace("zone_mm = 5.0", "zone_mm = 0.0"), "z.toml").unwrap_err().to_string();
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper-pid.toml"),
+    )
+    .unwrap();
+    let e = Scenario::from_toml(&text.replace("zone_mm = 5.0", "zone_mm = 0.0"), "z.toml")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("control.zone_mm"), "{e}");
-    let e = Scenario::from_toml(&text.replace("\"9\" = 5.0", "\"9\" = 60.0"), "p.toml").unwrap_err().to_string();
+    let e = Scenario::from_toml(&text.replace("\"9\" = 5.0", "\"9\" = 60.0"), "p.toml")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("perturbation.offsets_deg.\"9\""), "{e}");
     // Within the 45 deg cap but beyond the joint's limits: refused when the run starts.
     let sc = Scenario::from_toml(&text.replace("\"9\" = 5.0", "\"9\" = 40.0"), "p.toml").unwrap();

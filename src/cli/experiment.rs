@@ -103,10 +103,21 @@ use halfstep::sim::{Recording, Simulation};
 use std::sync::Arc;
 
 /// Runs one regulator on a scenario; returns the simulation (with its recording) and metrics.
-pub fn run_one(sc: &Scenario, model: &halfstep::model::Model, reference: Arc<gait::Reference>, local: LocalKind) -> CliResult<(Simulation, Metrics)> {
+pub fn run_one(
+    sc: &Scenario,
+    model: &halfstep::model::Model,
+    reference: Arc<gait::Reference>,
+    local: LocalKind,
+) -> CliResult<(Simulation, Metrics)> {
     let mut sim = Simulation::with_reference(sc, model.clone(), reference, local)?;
     sim.run()?;
-    let perturbed: Vec<usize> = sc.perturbation.offsets_deg.keys().filter_map(|k| k.parse::<usize>().ok()).map(|j| j - 1).collect();
+    let perturbed: Vec<usize> = sc
+        .perturbation
+        .offsets_deg
+        .keys()
+        .filter_map(|k| k.parse::<usize>().ok())
+        .map(|j| j - 1)
+        .collect();
     let m = metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed);
     Ok((sim, m))
 }
@@ -123,10 +134,21 @@ fn parse_local(s: Option<&str>, sc: &Scenario) -> CliResult<LocalKind> {
 /// Writes a recording as CSV (every sample; per joint q, q_ref, du_zmp, du_local; gains).
 pub fn recording_csv(sc: &Scenario, rec: &Recording, range: std::ops::Range<usize>) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# halfstep {} recording, scenario {} hash {}", env!("CARGO_PKG_VERSION"), sc.name, sc.hash());
-    let mut head = String::from("t_s,zmp_x_m,zmp_y_m,zmp_ref_x_m,zmp_ref_y_m,com_x_m,com_y_m,com_z_m,zmp_margin_m,balance");
+    let _ = writeln!(
+        s,
+        "# halfstep {} recording, scenario {} hash {}",
+        env!("CARGO_PKG_VERSION"),
+        sc.name,
+        sc.hash()
+    );
+    let mut head = String::from(
+        "t_s,zmp_x_m,zmp_y_m,zmp_ref_x_m,zmp_ref_y_m,com_x_m,com_y_m,com_z_m,zmp_margin_m,balance",
+    );
     for j in 1..=NJ {
-        let _ = write!(head, ",q{j:02}_rad,q_ref{j:02}_rad,u_ref{j:02},du_zmp{j:02},du_local{j:02}");
+        let _ = write!(
+            head,
+            ",q{j:02}_rad,q_ref{j:02}_rad,u_ref{j:02},du_zmp{j:02},du_local{j:02}"
+        );
     }
     for g in &rec.gain_names {
         let _ = write!(head, ",{g}");
@@ -141,10 +163,26 @@ pub fn recording_csv(sc: &Scenario, rec: &Recording, range: std::ops::Range<usiz
             halfstep::sim::Balance::Fallen { .. } => "fallen",
             halfstep::sim::Balance::Diverged { .. } => "diverged",
         };
-        let _ = write!(s, "{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{bal}", rec.t[i], z[0], z[1], r[0], r[1], c.x, c.y, c.z, rec.support[i].signed_distance(z));
+        let _ = write!(
+            s,
+            "{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{bal}",
+            rec.t[i],
+            z[0],
+            z[1],
+            r[0],
+            r[1],
+            c.x,
+            c.y,
+            c.z,
+            rec.support[i].signed_distance(z)
+        );
         for j in 0..NJ {
             let k = i * NJ + j;
-            let _ = write!(s, ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}", rec.q[k], rec.q_ref[k], rec.u_ref[k], rec.du_zmp[k], rec.du_local[k]);
+            let _ = write!(
+                s,
+                ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
+                rec.q[k], rec.q_ref[k], rec.u_ref[k], rec.du_zmp[k], rec.du_local[k]
+            );
         }
         for g in 0..ng {
             let x = rec.gains[i * ng + g];
@@ -164,14 +202,22 @@ fn metrics_json(m: &Metrics) -> serde_json::Value {
 }
 
 /// `halfstep run [SCENARIO] [--controller pid|fuzzy] [--csv FILE] [--json]`.
-pub fn run_cmd(path: Option<&Path>, controller: Option<&str>, csv: Option<&Path>, json_out: bool) -> CliResult {
+pub fn run_cmd(
+    path: Option<&Path>,
+    controller: Option<&str>,
+    csv: Option<&Path>,
+    json_out: bool,
+) -> CliResult {
     let sc = load_scenario(path)?;
     let local = parse_local(controller, &sc)?;
     let model = sc.build_model()?;
     let reference = Arc::new(gait::reference(&sc, &model).context("reference motion")?);
     let (sim, m) = run_one(&sc, &model, reference, local)?;
     if let Some(p) = csv {
-        write_atomic(p, recording_csv(&sc, &sim.recording, 0..sim.recording.len()).as_bytes())?;
+        write_atomic(
+            p,
+            recording_csv(&sc, &sim.recording, 0..sim.recording.len()).as_bytes(),
+        )?;
     }
     let name = match local {
         LocalKind::Pid => "pid",
@@ -194,18 +240,63 @@ pub fn run_cmd(path: Option<&Path>, controller: Option<&str>, csv: Option<&Path>
 fn print_metrics(cols: &[(&str, &Metrics)]) {
     let rows: Vec<(&str, Box<dyn Fn(&Metrics) -> String>)> = vec![
         ("outcome", Box::new(|m: &Metrics| m.outcome.clone())),
-        ("ZMP deviation max (mm)", Box::new(|m: &Metrics| format!("{:.2}", m.zmp_dev_max_mm))),
-        ("ZMP deviation RMS (mm)", Box::new(|m: &Metrics| format!("{:.2}", m.zmp_dev_rms_mm))),
-        ("  x max / RMS (mm)", Box::new(|m: &Metrics| format!("{:.2} / {:.2}", m.zmp_dev_x_max_mm, m.zmp_dev_x_rms_mm))),
-        ("  y max / RMS (mm)", Box::new(|m: &Metrics| format!("{:.2} / {:.2}", m.zmp_dev_y_max_mm, m.zmp_dev_y_rms_mm))),
-        ("time outside the zone (s)", Box::new(|m: &Metrics| format!("{:.3}", m.time_outside_zone_s))),
-        ("least ZMP margin (mm)", Box::new(|m: &Metrics| format!("{:.1}", m.zmp_margin_min_mm))),
-        ("final joint error, all (deg)", Box::new(|m: &Metrics| format!("{:.3}", m.final_joint_error_deg))),
-        ("final joint error, perturbed (deg)", Box::new(|m: &Metrics| format!("{:.3}", m.final_perturbed_joint_error_deg))),
-        ("final pelvis / head error (mm)", Box::new(|m: &Metrics| format!("{:.1} / {:.1}", m.final_pelvis_error_mm, m.final_head_error_mm))),
-        ("corrective effort (sum du^2 dt)", Box::new(|m: &Metrics| format!("{:.4}", m.effort))),
-        ("ZMP velocity RMS (mm/s)", Box::new(|m: &Metrics| format!("{:.1}", m.zmp_velocity_rms_mm_s))),
-        ("ZMP total variation (mm)", Box::new(|m: &Metrics| format!("{:.1}", m.zmp_total_variation_mm))),
+        (
+            "ZMP deviation max (mm)",
+            Box::new(|m: &Metrics| format!("{:.2}", m.zmp_dev_max_mm)),
+        ),
+        (
+            "ZMP deviation RMS (mm)",
+            Box::new(|m: &Metrics| format!("{:.2}", m.zmp_dev_rms_mm)),
+        ),
+        (
+            "  x max / RMS (mm)",
+            Box::new(|m: &Metrics| {
+                format!("{:.2} / {:.2}", m.zmp_dev_x_max_mm, m.zmp_dev_x_rms_mm)
+            }),
+        ),
+        (
+            "  y max / RMS (mm)",
+            Box::new(|m: &Metrics| {
+                format!("{:.2} / {:.2}", m.zmp_dev_y_max_mm, m.zmp_dev_y_rms_mm)
+            }),
+        ),
+        (
+            "time outside the zone (s)",
+            Box::new(|m: &Metrics| format!("{:.3}", m.time_outside_zone_s)),
+        ),
+        (
+            "least ZMP margin (mm)",
+            Box::new(|m: &Metrics| format!("{:.1}", m.zmp_margin_min_mm)),
+        ),
+        (
+            "final joint error, all (deg)",
+            Box::new(|m: &Metrics| format!("{:.3}", m.final_joint_error_deg)),
+        ),
+        (
+            "final joint error, perturbed (deg)",
+            Box::new(|m: &Metrics| format!("{:.3}", m.final_perturbed_joint_error_deg)),
+        ),
+        (
+            "final pelvis / head error (mm)",
+            Box::new(|m: &Metrics| {
+                format!(
+                    "{:.1} / {:.1}",
+                    m.final_pelvis_error_mm, m.final_head_error_mm
+                )
+            }),
+        ),
+        (
+            "corrective effort (sum du^2 dt)",
+            Box::new(|m: &Metrics| format!("{:.4}", m.effort)),
+        ),
+        (
+            "ZMP velocity RMS (mm/s)",
+            Box::new(|m: &Metrics| format!("{:.1}", m.zmp_velocity_rms_mm_s)),
+        ),
+        (
+            "ZMP total variation (mm)",
+            Box::new(|m: &Metrics| format!("{:.1}", m.zmp_total_variation_mm)),
+        ),
     ];
     let mut line = format!("{:<36}", "");
     for (n, _) in cols {
@@ -239,8 +330,22 @@ pub fn compare_cmd(path: Option<&Path>, json_out: bool) -> CliResult {
         println!("{}: PID vs fuzzy local regulator", sc.name);
         print_metrics(&[("pid", &pid), ("fuzzy", &fuzzy)]);
         println!();
-        for (k, label) in [("both_balanced", "both keep balance"), ("fuzzy_closer_final_posture", "fuzzy ends closer to the reference posture"), ("fuzzy_calmer_zmp", "fuzzy's ZMP is calmer")] {
-            println!("claim: {label:<44} {}", if c[k].as_bool() == Some(true) { "holds" } else { "does NOT hold" });
+        for (k, label) in [
+            ("both_balanced", "both keep balance"),
+            (
+                "fuzzy_closer_final_posture",
+                "fuzzy ends closer to the reference posture",
+            ),
+            ("fuzzy_calmer_zmp", "fuzzy's ZMP is calmer"),
+        ] {
+            println!(
+                "claim: {label:<44} {}",
+                if c[k].as_bool() == Some(true) {
+                    "holds"
+                } else {
+                    "does NOT hold"
+                }
+            );
         }
     }
     Ok(())
