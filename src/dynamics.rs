@@ -162,6 +162,7 @@ pub struct Data {
     sw: Vec<Motion>,
     abi0: Vec<Abi>,
     sc: Vec<(f64, f64)>,
+    chol: Vec<f64>,
 }
 
 impl Data {
@@ -194,6 +195,7 @@ impl Data {
                 .map(|l| Abi::from_inertia(&l.inertia))
                 .collect(),
             sc: vec![(0.0, 1.0); n],
+            chol: vec![0.0; n * n],
         }
     }
 }
@@ -416,13 +418,18 @@ pub fn aba<'a>(
     for i in 0..n {
         let sc = sin_cos(q[i]);
         data.sc[i] = sc;
+        if held.contains(i) && model.parents[i].is_none_or(|p| held_root.contains(p)) {
+            // Held with every ancestor held: at rest relative to the ground (held joints have
+            // zero velocity), and nothing above needs its articulated inertia.
+            held_root.0 |= 1 << i;
+            data.v[i] = Motion::ZERO;
+            data.c[i] = Motion::ZERO;
+            continue;
+        }
         let vp = match model.parents[i] {
             Some(p) => x_inv_motion(model, i, sc, &data.v[p]),
             None => Motion::ZERO,
         };
-        if held.contains(i) && model.parents[i].is_none_or(|p| held_root.contains(p)) {
-            held_root.0 |= 1 << i;
-        }
         let mut v = vp;
         set_ang(&mut v, model.axes[i].index(), qd[i]);
         data.v[i] = v;
@@ -498,7 +505,8 @@ pub fn aba<'a>(
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
     let n = model.nv();
     forward_kinematics(model, data, q);
-    data.mass_matrix.fill(0.0);
+    // Structural zeros (pairs that are not ancestor and descendant) are never written: they are
+    // zero since `Data::new`, and nothing else writes `mass_matrix`.
     for i in 0..n {
         let o = &data.o_m_i[i];
         let w = o.r.col(model.axes[i].index());
@@ -688,7 +696,8 @@ pub fn forward_dynamics_crba<'a>(
         data.qdd[i] = tau[i] - data.tau[i];
     }
     crba(model, data, q);
-    let m = &mut data.mass_matrix;
+    data.chol.copy_from_slice(&data.mass_matrix);
+    let m = &mut data.chol;
     // In-place Cholesky M = L Lᵀ (lower triangle).
     for j in 0..n {
         let mut s = m[j * n + j];
@@ -721,4 +730,26 @@ pub fn forward_dynamics_crba<'a>(
         b[i] = s / m[i * n + i];
     }
     &data.qdd
+}
+
+/// The ground reaction wrench (world, about the origin), the ZMP and the centre of mass right
+/// after [`aba`] at `q`: from the link velocities and accelerations that ABA left in `data`
+/// (cheaper than calling [`zmp`] again). Fills `data.o_m_i`, `data.root_wrench`, `data.com`.
+pub fn zmp_after_aba(model: &Model, data: &mut Data, q: &[f64]) -> Option<[f64; 2]> {
+    forward_kinematics(model, data, q);
+    let mut root = Force::ZERO;
+    let mut s = V3::ZERO;
+    for i in 0..model.nv() {
+        if !model.massless[i] {
+            let inertia = &model.links[i].inertia;
+            let (v, a) = (&data.v[i], &data.a[i]);
+            let f = inertia.mul_motion(a) + v.cross_force(&inertia.mul_motion(v));
+            let o = &data.o_m_i[i];
+            root += o.act_force(&f);
+            s += o.point(inertia.com_m) * inertia.mass_kg;
+        }
+    }
+    data.root_wrench = root;
+    data.com = s * (1.0 / model.total_mass_kg);
+    zmp_from_wrench(&root)
 }

@@ -103,7 +103,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
         ),
         Cmd::Compare { scenario, json } => cli::experiment::compare_cmd(scenario.as_deref(), json),
         Cmd::Fis { cmd } => Ok(halfstep::fuzzy::cli::run(&cmd, &mut std::io::stdout())?),
-        Cmd::Bench { json } => cli::bench::bench_cmd(json, None),
+        Cmd::Bench { json } => cli::bench::bench_cmd(json),
     }
 }
 

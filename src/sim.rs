@@ -244,6 +244,7 @@ pub struct Simulation {
     tau: Vec<f64>,
     u: [f64; NJ],
     sole: Polygon,
+    com: V3,
 }
 
 const FALL_TILT_RAD: f64 = 20.0 * std::f64::consts::PI / 180.0;
@@ -354,6 +355,7 @@ impl Simulation {
             tau: vec![0.0; NJ],
             u: [0.0; NJ],
             sole,
+            com: V3::ZERO,
         };
         // The ZMP at t = 0 under the reference control.
         sim.u.copy_from_slice(Reference::row(&sim.reference.u, 0));
@@ -376,19 +378,22 @@ impl Simulation {
         }
     }
 
+    /// The ZMP (and the CoM, into `self.com`) at the current state under `self.u`: ABA, then the
+    /// ground reaction from the link accelerations it found.
     fn measure_zmp(&mut self) -> Result<[f64; 2]> {
         let held = self.held();
         Self::torques(&self.model, &self.u, &self.st.v, &mut self.tau);
-        let a = dynamics::aba(
+        dynamics::aba(
             &self.model,
             &mut self.data,
             &self.st.q,
             &self.st.v,
             &self.tau,
             held,
-        )
-        .to_vec();
-        dynamics::zmp(&self.model, &mut self.data, &self.st.q, &self.st.v, &a).ok_or_else(|| {
+        );
+        let z = dynamics::zmp_after_aba(&self.model, &mut self.data, &self.st.q);
+        self.com = self.data.com;
+        z.ok_or_else(|| {
             Error::input(
                 "simulation",
                 format!("the foot leaves the ground at t = {:.3} s", self.time()),
@@ -550,11 +555,7 @@ impl Simulation {
         }
         rec.zmp.push(self.st.zmp_meas);
         rec.zmp_ref.push(self.reference.zmp_ref[self.st.i]);
-        rec.com.push(dynamics::center_of_mass(
-            &self.model,
-            &mut self.data,
-            &self.st.q,
-        ));
+        rec.com.push(self.com);
         let support = match self.st.balance {
             Balance::Kept => self.sole,
             _ => dynamics::support_polygon(&self.model, &self.data, &self.model.support_foot),

@@ -25,8 +25,26 @@ fn time(n: usize, reps: usize, mut f: impl FnMut()) -> (f64, f64) {
     (v[reps / 2], v[0])
 }
 
-/// Runs the timings; `sample` is timed by the caller-supplied closure when the simulation exists.
-pub fn bench_cmd(json_out: bool, sample_ns: Option<f64>) -> CliResult {
+/// Runs the timings. `sample_ns` is one full simulation sample (control + RK4 + ZMP + recording)
+/// of the paper scenario, the mean over whole perturbed half-steps with the PID regulator.
+pub fn bench_cmd(json_out: bool) -> CliResult {
+    let sc = halfstep::scenario::Scenario::paper();
+    let sm = sc.build_model()?;
+    let r = std::sync::Arc::new(halfstep::gait::reference(&sc, &sm)?);
+    let mut per_sample = Vec::new();
+    for _ in 0..7 {
+        let mut s = halfstep::sim::Simulation::with_reference(
+            &sc,
+            sm.clone(),
+            std::sync::Arc::clone(&r),
+            halfstep::scenario::LocalKind::Pid,
+        )?;
+        let t = Instant::now();
+        s.run()?;
+        per_sample.push(t.elapsed().as_nanos() as f64 / s.recording.len() as f64);
+    }
+    per_sample.sort_by(f64::total_cmp);
+    let sample_ns = per_sample[3];
     let m = model::paper_humanoid().with_actuators(|_| model::Actuator::None)?;
     let mut d = Data::new(&m);
     let mut s = 0x9E3779B97F4A7C15u64;
@@ -69,7 +87,7 @@ pub fn bench_cmd(json_out: bool, sample_ns: Option<f64>) -> CliResult {
     });
     let out = json!({
         "rnea_ns": rnea.0, "aba_ns": aba.0, "crba_ns": crba.0, "forward_kinematics_ns": fk.0,
-        "com_ns": com.0, "zmp_ns": zmp.0, "sample_ns": sample_ns,
+        "com_ns": com.0, "zmp_ns": zmp.0, "sample_ns": sample_ns, "sample_min_ns": per_sample[0],
         "rnea_min_ns": rnea.1, "aba_min_ns": aba.1, "crba_min_ns": crba.1, "forward_kinematics_min_ns": fk.1,
         "com_min_ns": com.1, "zmp_min_ns": zmp.1,
     });
