@@ -77,6 +77,9 @@ enum Cmd {
         /// One JSON line.
         #[arg(long)]
         json: bool,
+        /// A few calls only (a smoke test, not a measurement).
+        #[arg(long)]
+        quick: bool,
     },
 }
 
@@ -103,7 +106,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
         ),
         Cmd::Compare { scenario, json } => cli::experiment::compare_cmd(scenario.as_deref(), json),
         Cmd::Fis { cmd } => Ok(halfstep::fuzzy::cli::run(&cmd, &mut std::io::stdout())?),
-        Cmd::Bench { json } => cli::bench::bench_cmd(json),
+        Cmd::Bench { json, quick } => cli::bench::bench_cmd(json, quick),
     }
 }
 

@@ -27,12 +27,12 @@ fn time(n: usize, reps: usize, mut f: impl FnMut()) -> (f64, f64) {
 
 /// Runs the timings. `sample_ns` is one full simulation sample (control + RK4 + ZMP + recording)
 /// of the paper scenario, the mean over whole perturbed half-steps with the PID regulator.
-pub fn bench_cmd(json_out: bool) -> CliResult {
+pub fn bench_cmd(json_out: bool, quick: bool) -> CliResult {
     let sc = halfstep::scenario::Scenario::paper();
     let sm = sc.build_model()?;
     let r = std::sync::Arc::new(halfstep::gait::reference(&sc, &sm)?);
     let mut per_sample = Vec::new();
-    for _ in 0..7 {
+    for _ in 0..if quick { 1 } else { 7 } {
         let mut s = halfstep::sim::Simulation::with_reference(
             &sc,
             sm.clone(),
@@ -44,7 +44,7 @@ pub fn bench_cmd(json_out: bool) -> CliResult {
         per_sample.push(t.elapsed().as_nanos() as f64 / s.recording.len() as f64);
     }
     per_sample.sort_by(f64::total_cmp);
-    let sample_ns = per_sample[3];
+    let sample_ns = per_sample[per_sample.len() / 2];
     let m = model::paper_humanoid().with_actuators(|_| model::Actuator::None)?;
     let mut d = Data::new(&m);
     let mut s = 0x9E3779B97F4A7C15u64;
@@ -58,7 +58,7 @@ pub fn bench_cmd(json_out: bool) -> CliResult {
     let v: Vec<f64> = (0..NJ).map(|_| rnd()).collect();
     let a: Vec<f64> = (0..NJ).map(|_| rnd()).collect();
     let tau: Vec<f64> = (0..NJ).map(|_| rnd()).collect();
-    let (n, reps) = (20_000, 15);
+    let (n, reps) = if quick { (200, 3) } else { (20_000, 15) };
     let rnea = time(n, reps, || {
         black_box(dynamics::rnea(&m, &mut d, black_box(&q), &v, &a));
     });

@@ -1,0 +1,222 @@
+//! The headless command line end to end: outputs, JSON keys, and bad input (exit 2, one line).
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn halfstep(args: &[&str], stdin: Option<&str>) -> Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_halfstep"));
+    c.args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let mut child = c.spawn().unwrap();
+    if let Some(s) = stdin {
+        child.stdin.take().unwrap().write_all(s.as_bytes()).unwrap();
+    } else {
+        drop(child.stdin.take());
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    assert!(
+        o.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+fn assert_bad(o: &Output, needle: &str) {
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "stdout {}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(e.trim().lines().count(), 1, "one line expected: {e}");
+    assert!(e.contains(needle), "{e} should mention {needle}");
+    assert!(!e.contains("panicked"));
+}
+
+#[test]
+fn dynamics_round_trip_and_static_zmp() {
+    let zeros = vec![0.0; 54];
+    let state = serde_json::json!({"q": zeros, "v": zeros, "a": zeros}).to_string();
+    let v = json(&halfstep(&["dynamics"], Some(&state)));
+    for k in ["tau", "a", "com", "root_wrench", "zmp"] {
+        assert!(v.get(k).is_some(), "missing {k}");
+    }
+    let fz = v["root_wrench"]["force"][2].as_f64().unwrap();
+    assert!((fz - 75.0 * 9.81).abs() < 1e-9);
+    let (zx, cx) = (v["zmp"][0].as_f64().unwrap(), v["com"][0].as_f64().unwrap());
+    assert!((zx - cx).abs() < 1e-9);
+    // Forward dynamics of the inverse-dynamics torques gives back a = 0.
+    let tau: Vec<f64> = v["tau"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let state = serde_json::json!({"q": zeros, "v": zeros, "tau": tau}).to_string();
+    let w = json(&halfstep(&["dynamics"], Some(&state)));
+    for a in w["a"].as_array().unwrap() {
+        assert!(a.as_f64().unwrap().abs() < 1e-8);
+    }
+}
+
+#[test]
+fn dynamics_bad_input_names_the_field() {
+    assert_bad(
+        &halfstep(&["dynamics"], Some("{\"q\": [1, 2], \"v\": [], \"a\": []}")),
+        "`q`",
+    );
+    assert_bad(&halfstep(&["dynamics"], Some("not json")), "invalid JSON");
+    let zeros = vec![0.0; 54];
+    let s = serde_json::json!({"q": zeros, "v": zeros}).to_string();
+    assert_bad(&halfstep(&["dynamics"], Some(&s)), "`a` or `tau`");
+    let mut q: Vec<serde_json::Value> = zeros.iter().map(|&x| serde_json::json!(x)).collect();
+    q[7] = serde_json::json!("x");
+    let s = serde_json::json!({"q": q, "v": zeros, "a": zeros}).to_string();
+    assert_bad(&halfstep(&["dynamics"], Some(&s)), "joint 8");
+}
+
+#[test]
+fn model_json_lists_54_joints_and_the_mass() {
+    let v = json(&halfstep(&["model", "--json"], None));
+    assert_eq!(v["joints"].as_array().unwrap().len(), 54);
+    assert!((v["total_mass_kg"].as_f64().unwrap() - 75.0).abs() < 1e-9);
+    assert!((v["standing_height_m"].as_f64().unwrap() - 1.75).abs() < 1e-9);
+    assert_eq!(v["joints"][15]["name"], "j16_l_hip_roll");
+}
+
+#[test]
+fn urdf_export_parses_back_with_the_same_inertias() {
+    let dir = std::env::temp_dir().join(format!("halfstep-urdf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("h.urdf");
+    let o = halfstep(&["export-urdf", "-o", p.to_str().unwrap()], None);
+    assert!(o.status.success());
+    let text = std::fs::read_to_string(&p).unwrap();
+    let back = halfstep::urdf::from_urdf(&text, "h.urdf").unwrap();
+    let orig = halfstep::model::paper_humanoid();
+    assert_eq!(back.nv(), 54);
+    for i in 0..54 {
+        assert_eq!(back.joints[i].name, orig.joints[i].name);
+        assert_eq!(back.joints[i].axis, orig.joints[i].axis);
+        assert_eq!(back.parents[i], orig.parents[i]);
+        let (a, b) = (&back.links[i].inertia, &orig.links[i].inertia);
+        assert!((a.mass_kg - b.mass_kg).abs() < 1e-12);
+        assert!((a.com_m - b.com_m).norm() < 1e-12);
+        for r in 0..3 {
+            for c in 0..3 {
+                assert!((a.i_com.m[r][c] - b.i_com.m[r][c]).abs() < 1e-12);
+            }
+        }
+        assert!((back.joints[i].placement.p - orig.joints[i].placement.p).norm() < 1e-12);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn reference_run_and_compare_json_keys() {
+    let r = json(&halfstep(&["reference", "--json"], None));
+    for k in [
+        "duration_s",
+        "samples",
+        "max_zmp_mismatch_mm",
+        "trunk_range_deg",
+        "scenario_hash",
+        "halfstep_version",
+    ] {
+        assert!(r.get(k).is_some(), "reference: missing {k}");
+    }
+    assert!(r["max_zmp_mismatch_mm"].as_f64().unwrap() < 0.1);
+    let v = json(&halfstep(&["run", "--controller", "fuzzy", "--json"], None));
+    for k in [
+        "balance_kept",
+        "outcome",
+        "zmp_dev_max_mm",
+        "zmp_dev_rms_mm",
+        "zmp_margin_min_mm",
+        "final_joint_error_deg",
+        "final_perturbed_joint_error_deg",
+        "effort",
+        "zmp_velocity_rms_mm_s",
+        "scenario_hash",
+        "halfstep_version",
+    ] {
+        assert!(v.get(k).is_some(), "run: missing {k}");
+    }
+    assert_eq!(v["balance_kept"], true);
+    let c = json(&halfstep(&["compare", "--json"], None));
+    for k in [
+        "both_balanced",
+        "fuzzy_closer_final_posture",
+        "fuzzy_calmer_zmp",
+    ] {
+        assert_eq!(c["claims"][k], true, "claim {k}");
+    }
+    assert!(c["pid"]["effort"].is_number() && c["fuzzy"]["effort"].is_number());
+}
+
+#[test]
+fn run_writes_csv_with_version_and_hash() {
+    let dir = std::env::temp_dir().join(format!("halfstep-csv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("run.csv");
+    let o = halfstep(&["run", "--csv", p.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&p).unwrap();
+    let mut lines = text.lines();
+    let first = lines.next().unwrap();
+    assert!(first.contains(env!("CARGO_PKG_VERSION")) && first.contains("hash"));
+    assert!(lines.next().unwrap().starts_with("t_s,zmp_x_m"));
+    assert_eq!(text.lines().count(), 2 + 501);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_scenarios_and_arguments_exit_2() {
+    let dir = std::env::temp_dir().join(format!("halfstep-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/paper-pid.toml"
+    ))
+    .unwrap();
+    let p = dir.join("bad.toml");
+    std::fs::write(&p, text.replace("zone_mm = 5.0", "zone_mm = -1.0")).unwrap();
+    assert_bad(
+        &halfstep(&["run", p.to_str().unwrap()], None),
+        "control.zone_mm",
+    );
+    std::fs::write(&p, text.replace("[timing]", "[timing]\nbogus = 3")).unwrap();
+    assert_bad(&halfstep(&["run", p.to_str().unwrap()], None), "bad.toml:");
+    assert_bad(
+        &halfstep(&["run", "--controller", "lqr"], None),
+        "--controller",
+    );
+    assert_bad(
+        &halfstep(&["run", "/nonexistent/s.toml"], None),
+        "/nonexistent/s.toml",
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bench_json_has_the_keys() {
+    let v = json(&halfstep(&["bench", "--json", "--quick"], None));
+    for k in [
+        "rnea_ns",
+        "aba_ns",
+        "crba_ns",
+        "forward_kinematics_ns",
+        "com_ns",
+        "zmp_ns",
+        "sample_ns",
+    ] {
+        assert!(v[k].as_f64().unwrap() > 0.0, "{k}");
+    }
+}
