@@ -819,10 +819,8 @@ impl Bounds {
     /// Grows the box to contain `p`; non-finite points are ignored.
     pub fn extend(&mut self, p: V3) {
         if p.iter().all(|v| v.is_finite()) {
-            for k in 0..3 {
-                self.min[k] = self.min[k].min(p[k]);
-                self.max[k] = self.max[k].max(p[k]);
-            }
+            self.min = [0, 1, 2].map(|k| self.min[k].min(p[k]));
+            self.max = [0, 1, 2].map(|k| self.max[k].max(p[k]));
         }
     }
     /// Grows the box to contain a sphere.

@@ -169,7 +169,7 @@ fn check_traces(o: &mut Offscreen, input: &SceneInput, view: View, w: u32, h: u3
         (&input.zmp_actual_trace, c_act, "actual"),
     ] {
         // Interior points (the end points carry the current-point marker).
-        for q in trace.iter().skip(10).step_by(17).take_while(|_| true) {
+        for q in trace.iter().skip(10).step_by(17) {
             let at = proj(q);
             assert!(
                 colour_near(&img, w, h, at, 2, c, 40),
@@ -422,8 +422,10 @@ fn png_file_matches_the_readback() {
 #[test]
 fn pixel_space_overlay_lines_draw_where_asked() {
     with_offscreen(|o| {
-        let mut scene = Scene::default();
-        scene.background = [1.0, 1.0, 1.0, 1.0];
+        let mut scene = Scene {
+            background: [1.0, 1.0, 1.0, 1.0],
+            ..Default::default()
+        };
         scene.lines_2d.push(Line2d {
             a_px: [10.0, 20.5],
             b_px: [90.0, 20.5],
