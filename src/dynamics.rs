@@ -621,15 +621,30 @@ pub fn zmp(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) -
 /// forward pass over them (poses, velocities, accelerations into `data`). The parents of the
 /// first links must either be in the range or have valid `o_m_i`, `v`, `a` in `data`; used by
 /// the semi-inverse solver, which computes the prescribed lower body once per time.
-pub fn root_wrench_range(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64], range: std::ops::Range<usize>) -> Force {
+pub fn root_wrench_range(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    range: std::ops::Range<usize>,
+) -> Force {
     let a0 = base_acc(model);
     let mut root = Force::ZERO;
     for i in range {
         let sc = sin_cos(q[i]);
         let k = model.axes[i].index();
         let (op, vp, ap) = match model.parents[i] {
-            Some(p) => (compose_joint(model, i, sc, &data.o_m_i[p]), x_inv_motion(model, i, sc, &data.v[p]), x_inv_motion(model, i, sc, &data.a[p])),
-            None => (joint_transform(model, i, sc), Motion::ZERO, x_inv_motion(model, i, sc, &a0)),
+            Some(p) => (
+                compose_joint(model, i, sc, &data.o_m_i[p]),
+                x_inv_motion(model, i, sc, &data.v[p]),
+                x_inv_motion(model, i, sc, &data.a[p]),
+            ),
+            None => (
+                joint_transform(model, i, sc),
+                Motion::ZERO,
+                x_inv_motion(model, i, sc, &a0),
+            ),
         };
         data.o_m_i[i] = op;
         let mut v = vp;

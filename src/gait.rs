@@ -17,7 +17,7 @@ use crate::dynamics::{self, Data, JointSet, Polygon};
 use crate::error::{Error, Result};
 use crate::model::{Model, NJ};
 use crate::scenario::Scenario;
-use crate::spatial::{Force, M3, Motion, V3};
+use crate::spatial::{Force, M3, Motion, Se3, V3};
 
 /// A natural cubic spline (C2) through knots.
 #[derive(Clone, Debug, PartialEq)]
@@ -269,10 +269,44 @@ struct Solver<'a> {
     q: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
+    /// Half-sample step of the lower-body table, s.
+    half_dt: f64,
+    /// Per half-sample time: the prescribed lower body's share of the ground reaction and the
+    /// pelvis's pose, velocity and acceleration (they do not depend on the trunk).
+    lower: Vec<(Force, Se3, Motion, Motion)>,
 }
+
+/// Joints 1–27 (indices 0..27): the legs and the pelvis, below the trunk.
+const LOWER: usize = 27;
+/// Index of the pelvis link (15).
+const PELVIS: usize = 14;
 
 impl Solver<'_> {
     /// The compensating accelerations at time t for compensating state (qc, vc).
+    /// Tabulates the lower body at every half sample of a half-step of `n` samples.
+    fn tabulate(&mut self, n: usize, dt: f64) {
+        self.half_dt = dt / 2.0;
+        self.lower.clear();
+        for k in 0..=2 * n {
+            let t = k as f64 * self.half_dt;
+            self.p.fill(t, &mut self.q, &mut self.v, &mut self.a);
+            let w = dynamics::root_wrench_range(
+                self.model,
+                &mut self.data,
+                &self.q,
+                &self.v,
+                &self.a,
+                0..LOWER,
+            );
+            self.lower.push((
+                w,
+                self.data.o_m_i[PELVIS],
+                self.data.v[PELVIS],
+                self.data.a[PELVIS],
+            ));
+        }
+    }
+
     fn accel(&mut self, t: f64, qc: [f64; 2], vc: [f64; 2]) -> Result<[f64; 2]> {
         let (m, p) = (self.model, self.p);
         p.fill(t, &mut self.q, &mut self.v, &mut self.a);
@@ -281,8 +315,26 @@ impl Solver<'_> {
             self.v[p.comp[k]] = vc[k];
             self.a[p.comp[k]] = 0.0;
         }
-        dynamics::zmp(m, &mut self.data, &self.q, &self.v, &self.a);
-        let w0 = self.data.root_wrench;
+        let kk = (t / self.half_dt).round() as usize;
+        let w0 = match self.lower.get(kk) {
+            Some(&(w, o, v, a)) if (kk as f64 * self.half_dt - t).abs() < 1e-9 => {
+                self.data.o_m_i[PELVIS] = o;
+                self.data.v[PELVIS] = v;
+                self.data.a[PELVIS] = a;
+                w + dynamics::root_wrench_range(
+                    m,
+                    &mut self.data,
+                    &self.q,
+                    &self.v,
+                    &self.a,
+                    LOWER..m.nv(),
+                )
+            }
+            _ => {
+                dynamics::zmp(m, &mut self.data, &self.q, &self.v, &self.a);
+                self.data.root_wrench
+            }
+        };
         let zr = p.zmp_ref(t);
         let moment = |w: &Force| [w.n.x - zr[1] * w.f.z, w.n.y + zr[0] * w.f.z];
         let b0 = moment(&w0);
@@ -391,7 +443,10 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
         q: vec![0.0; NJ],
         v: vec![0.0; NJ],
         a: vec![0.0; NJ],
+        half_dt: dt / 2.0,
+        lower: Vec::with_capacity(2 * n + 1),
     };
+    s.tabulate(n, dt);
     // Periodicity residual of the mirrored gait: pitch (k = 0) periodic, roll (k = 1) antiperiodic.
     let residual =
         |x0: [f64; 4], xt: [f64; 4]| [xt[0] - x0[0], xt[1] + x0[1], xt[2] - x0[2], xt[3] + x0[3]];
