@@ -245,6 +245,10 @@ pub struct Simulation {
     u: [f64; NJ],
     sole: Polygon,
     com: V3,
+    /// Slope of u_ref over the current sample, per s.
+    u_slope: [f64; NJ],
+    /// Time into the sample at which the ZMP is measured (the sample's end).
+    s_meas: f64,
 }
 
 const FALL_TILT_RAD: f64 = 20.0 * std::f64::consts::PI / 180.0;
@@ -356,6 +360,8 @@ impl Simulation {
             u: [0.0; NJ],
             sole,
             com: V3::ZERO,
+            u_slope: [0.0; NJ],
+            s_meas: 0.0,
         };
         // The ZMP at t = 0 under the reference control.
         sim.u.copy_from_slice(Reference::row(&sim.reference.u, 0));
@@ -371,10 +377,17 @@ impl Simulation {
         }
     }
 
-    /// Joint torques for input `u` at velocity `v` into `self.tau`.
-    fn torques(model: &Model, u: &[f64; NJ], v: &[f64], tau: &mut [f64]) {
+    /// Joint torques at time `s` into the sample for input `u + s·slope` at velocity `v`.
+    fn torques(
+        model: &Model,
+        u: &[f64; NJ],
+        slope: &[f64; NJ],
+        s: f64,
+        v: &[f64],
+        tau: &mut [f64],
+    ) {
         for j in 0..NJ {
-            tau[j] = model.gain[j] * u[j] - model.damping_nms[j] * v[j];
+            tau[j] = model.gain[j] * (u[j] + s * slope[j]) - model.damping_nms[j] * v[j];
         }
     }
 
@@ -382,7 +395,14 @@ impl Simulation {
     /// ground reaction from the link accelerations it found.
     fn measure_zmp(&mut self) -> Result<[f64; 2]> {
         let held = self.held();
-        Self::torques(&self.model, &self.u, &self.st.v, &mut self.tau);
+        Self::torques(
+            &self.model,
+            &self.u,
+            &self.u_slope,
+            self.s_meas,
+            &self.st.v,
+            &mut self.tau,
+        );
         dynamics::aba(
             &self.model,
             &mut self.data,
@@ -462,9 +482,14 @@ impl Simulation {
         }
         let sub = self.scenario.timing.substeps;
         let h = self.scenario.timing.sample_s / sub as f64;
-        for _ in 0..sub {
-            self.integrate(h);
+        let u_next = Reference::row(&r.u, i + 1);
+        for j in 0..NJ {
+            self.u_slope[j] = (u_next[j] - u_ref[j]) / self.scenario.timing.sample_s;
         }
+        for k in 0..sub {
+            self.integrate(h, k as f64 * h);
+        }
+        self.s_meas = self.scenario.timing.sample_s;
         self.st.i += 1;
         let t1 = self.time();
         let finite = self
@@ -564,13 +589,15 @@ impl Simulation {
         rec.balance.push(self.st.balance);
     }
 
-    /// One integrator step of length h with `self.u` held.
-    fn integrate(&mut self, h: f64) {
+    /// One integrator step of length h starting `s0` seconds into the sample: the corrections are
+    /// held over the sample, u_ref (a known feed-forward) is interpolated linearly to the next
+    /// sample's value.
+    fn integrate(&mut self, h: f64, s0: f64) {
         let held = self.held();
         let m = &self.model;
         match self.scenario.integrator.method {
             Method::SemiImplicitEuler => {
-                Self::torques(m, &self.u, &self.st.v, &mut self.tau);
+                Self::torques(m, &self.u, &self.u_slope, s0, &self.st.v, &mut self.tau);
                 let a = dynamics::aba(m, &mut self.data, &self.st.q, &self.st.v, &self.tau, held);
                 for j in 0..NJ {
                     self.st.v[j] += h * a[j];
@@ -582,7 +609,7 @@ impl Simulation {
                 let [k1q, k1v, k2q, k2v, k3q, k3v, k4q, k4v] = &mut self.k;
                 // stage 1
                 k1q.copy_from_slice(v0);
-                Self::torques(m, &self.u, v0, &mut self.tau);
+                Self::torques(m, &self.u, &self.u_slope, s0, v0, &mut self.tau);
                 k1v.copy_from_slice(dynamics::aba(m, &mut self.data, q0, v0, &self.tau, held));
                 // stage 2
                 for j in 0..NJ {
@@ -590,7 +617,14 @@ impl Simulation {
                     self.tmp_v[j] = v0[j] + 0.5 * h * k1v[j];
                 }
                 k2q.copy_from_slice(&self.tmp_v);
-                Self::torques(m, &self.u, &self.tmp_v, &mut self.tau);
+                Self::torques(
+                    m,
+                    &self.u,
+                    &self.u_slope,
+                    s0 + 0.5 * h,
+                    &self.tmp_v,
+                    &mut self.tau,
+                );
                 k2v.copy_from_slice(dynamics::aba(
                     m,
                     &mut self.data,
@@ -605,7 +639,14 @@ impl Simulation {
                     self.tmp_v[j] = v0[j] + 0.5 * h * k2v[j];
                 }
                 k3q.copy_from_slice(&self.tmp_v);
-                Self::torques(m, &self.u, &self.tmp_v, &mut self.tau);
+                Self::torques(
+                    m,
+                    &self.u,
+                    &self.u_slope,
+                    s0 + 0.5 * h,
+                    &self.tmp_v,
+                    &mut self.tau,
+                );
                 k3v.copy_from_slice(dynamics::aba(
                     m,
                     &mut self.data,
@@ -620,7 +661,14 @@ impl Simulation {
                     self.tmp_v[j] = v0[j] + h * k3v[j];
                 }
                 k4q.copy_from_slice(&self.tmp_v);
-                Self::torques(m, &self.u, &self.tmp_v, &mut self.tau);
+                Self::torques(
+                    m,
+                    &self.u,
+                    &self.u_slope,
+                    s0 + h,
+                    &self.tmp_v,
+                    &mut self.tau,
+                );
                 k4v.copy_from_slice(dynamics::aba(
                     m,
                     &mut self.data,

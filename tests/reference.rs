@@ -137,3 +137,50 @@ fn infeasible_prescriptions_are_reported() {
         "{e}"
     );
 }
+
+#[test]
+fn u_ref_through_forward_dynamics_reproduces_the_reference() {
+    // No perturbation, no corrections: the simulation (RK4, DC motors, held foot) driven by u_ref
+    // alone must follow the reference computed by the semi-inverse method and inverse dynamics.
+    let mut sc = load("paper-pid.toml");
+    sc.perturbation.offsets_deg.clear();
+    for pid in [&mut sc.control.zmp_pid, &mut sc.control.local_pid] {
+        for r in pid
+            .kp
+            .iter_mut()
+            .chain(pid.ki.iter_mut())
+            .chain(pid.kd.iter_mut())
+        {
+            (r.min, r.max, r.initial) = (0.0, 0.0, 0.0);
+        }
+    }
+    let mut sim = halfstep::sim::Simulation::new(&sc).unwrap();
+    sim.run().unwrap();
+    let rec = &sim.recording;
+    let mut worst_q = 0.0f64;
+    let mut worst_zmp = 0.0f64;
+    for i in 0..rec.len() {
+        for j in 0..NJ {
+            worst_q = worst_q.max((rec.q[i * NJ + j] - rec.q_ref[i * NJ + j]).abs());
+        }
+        worst_zmp = worst_zmp
+            .max((rec.zmp[i][0] - rec.zmp_ref[i][0]).hypot(rec.zmp[i][1] - rec.zmp_ref[i][1]));
+    }
+    eprintln!(
+        "u_ref replay: max joint deviation {:.2e} deg, max ZMP deviation {:.3} mm",
+        worst_q.to_degrees(),
+        worst_zmp * 1e3
+    );
+    // Stated tolerance: 0.005 deg on every joint and 0.01 mm of ZMP over the half-step (measured:
+    // 3.4e-4 deg and < 1e-3 mm; u_ref is interpolated linearly within each sample).
+    assert!(
+        worst_q.to_degrees() < 0.005,
+        "max joint deviation {} deg",
+        worst_q.to_degrees()
+    );
+    assert!(
+        worst_zmp < 0.01e-3,
+        "max ZMP deviation {} mm",
+        worst_zmp * 1e3
+    );
+}
