@@ -542,12 +542,13 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
             n: io.mul_v(s.ang) + h.cross(s.lin),
         };
         data.mass_matrix[i * n + i] = s.dot_force(&f) + model.armature_kgm2[i];
-        let mut j = model.parents[i];
-        while let Some(jj) = j {
+        // Ancestors from a flat precomputed list: no pointer chase, independent loads.
+        let row = i * n;
+        for &jj in model.ancestors(i) {
+            let jj = jj as usize;
             let x = data.sw[jj].dot_force(&f);
-            data.mass_matrix[i * n + jj] = x;
+            data.mass_matrix[row + jj] = x;
             data.mass_matrix[jj * n + i] = x;
-            j = model.parents[jj];
         }
     }
     &data.mass_matrix

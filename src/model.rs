@@ -205,6 +205,10 @@ pub struct Model {
     pub axes: Vec<Axis>,
     /// Placement translation of each joint (compact copy), m.
     pub offsets: Vec<V3>,
+    /// Ancestors of every joint, flattened (see [`Model::ancestors`]).
+    anc: Vec<u16>,
+    /// Start of joint i's ancestors in `anc` (length nv + 1).
+    anc_start: Vec<usize>,
     /// `true` where the link has no mass.
     pub massless: Vec<bool>,
     /// `true` where the joint placement has an identity rotation.
@@ -223,6 +227,12 @@ impl Model {
     /// Number of joints (= degrees of freedom).
     pub fn nv(&self) -> usize {
         self.joints.len()
+    }
+
+    /// The ancestors of joint `i`, nearest first.
+    #[inline]
+    pub fn ancestors(&self, i: usize) -> &[u16] {
+        &self.anc[self.anc_start[i]..self.anc_start[i + 1]]
     }
 
     /// Builds a model from joints and links, computing the derived data; checks the tree.
@@ -263,6 +273,30 @@ impl Model {
                 .collect(),
             placement_zero: joints.iter().map(|j| j.placement.p == V3::ZERO).collect(),
             children,
+            anc_start: {
+                let mut st = vec![0];
+                for i in 0..n {
+                    let mut k = 0;
+                    let mut j = joints[i].parent;
+                    while let Some(p) = j {
+                        k += 1;
+                        j = joints[p].parent;
+                    }
+                    st.push(st[i] + k);
+                }
+                st
+            },
+            anc: {
+                let mut a = Vec::new();
+                for j in &joints {
+                    let mut p = j.parent;
+                    while let Some(x) = p {
+                        a.push(x as u16);
+                        p = joints[x].parent;
+                    }
+                }
+                a
+            },
             parents: joints.iter().map(|j| j.parent).collect(),
             axes: joints.iter().map(|j| j.axis).collect(),
             offsets: joints.iter().map(|j| j.placement.p).collect(),
