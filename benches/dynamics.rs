@@ -81,6 +81,20 @@ fn experiment(c: &mut Criterion) {
             })
         });
     }
+    g.bench_function("half-step, both regulators in parallel (2 threads)", |b| {
+        b.iter(|| {
+            std::thread::scope(|s| {
+                for k in [LocalKind::Pid, LocalKind::Fuzzy] {
+                    let (sc, model, r) = (&sc, &model, Arc::clone(&r));
+                    s.spawn(move || {
+                        let mut sim = Simulation::with_reference(sc, model.clone(), r, k).unwrap();
+                        sim.run().unwrap();
+                        black_box(sim.recording.len());
+                    });
+                }
+            })
+        })
+    });
     g.bench_function("half-step, both regulators", |b| {
         b.iter(|| {
             for k in [LocalKind::Pid, LocalKind::Fuzzy] {

@@ -164,3 +164,35 @@ fn bad_scenarios_are_refused_with_the_field() {
     let e = Simulation::new(&sc).err().unwrap().to_string();
     assert!(e.contains("joint 9") && e.contains("limits"), "{e}");
 }
+
+#[test]
+fn the_fuzzy_system_can_be_inline_or_a_file() {
+    let base = scenario("paper-fuzzy.toml");
+    let (_, a) = run(&base, LocalKind::Fuzzy);
+    // Inline: the same default system held in the scenario itself.
+    let mut inline = base.clone();
+    inline.control.fuzzy.file = None;
+    inline.control.fuzzy.inline =
+        Some(toml::Value::try_from(halfstep::fuzzy::Fis::paper_default()).unwrap());
+    let text = inline.to_toml();
+    let back = Scenario::from_toml(&text, "inline.toml").unwrap();
+    let (_, b) = run(&back, LocalKind::Fuzzy);
+    assert_eq!(a, b);
+    // A file: the shipped asset (relative to the scenario's directory).
+    let mut file = base.clone();
+    file.control.fuzzy.file = Some("../assets/paper-regulator.fis".into());
+    let (_, c) = run(&file, LocalKind::Fuzzy);
+    assert_eq!(a, c);
+    // A missing file is an error naming it.
+    file.control.fuzzy.file = Some("nope.fis".into());
+    let e = Simulation::with_reference(
+        &file,
+        file.build_model().unwrap(),
+        Arc::new(gait::reference(&file, &file.build_model().unwrap()).unwrap()),
+        LocalKind::Fuzzy,
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("nope.fis"), "{e}");
+}

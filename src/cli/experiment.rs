@@ -317,8 +317,19 @@ pub fn compare_cmd(path: Option<&Path>, json_out: bool) -> CliResult {
     let sc = load_scenario(path)?;
     let model = sc.build_model()?;
     let reference = Arc::new(gait::reference(&sc, &model).context("reference motion")?);
-    let (_, pid) = run_one(&sc, &model, Arc::clone(&reference), LocalKind::Pid)?;
-    let (_, fuzzy) = run_one(&sc, &model, reference, LocalKind::Fuzzy)?;
+    // The two runs are independent: one thread each.
+    let (pid, fuzzy) = std::thread::scope(|s| {
+        let r = Arc::clone(&reference);
+        let (sc2, m2) = (&sc, &model);
+        let h = s.spawn(move || run_one(sc2, m2, r, LocalKind::Pid).map(|x| x.1));
+        let fuzzy = run_one(&sc, &model, Arc::clone(&reference), LocalKind::Fuzzy).map(|x| x.1);
+        (
+            h.join()
+                .map_err(|_| anyhow::anyhow!("the PID run panicked")),
+            fuzzy,
+        )
+    });
+    let (pid, fuzzy) = (pid??, fuzzy?);
     let c = serde_json::to_value(metrics::claims(&pid, &fuzzy))?;
     if json_out {
         println!(
