@@ -72,6 +72,40 @@ enum Cmd {
         #[command(subcommand)]
         cmd: FisCmd,
     },
+    /// Render one recorded instant of a run offscreen to a PNG (needs the `gui` feature).
+    Screenshot {
+        /// Scenario file (default: the built-in paper scenario).
+        scenario: Option<PathBuf>,
+        /// Local regulator: pid or fuzzy (default: the scenario's).
+        #[arg(long)]
+        controller: Option<String>,
+        /// Time in seconds, `start` or `end`; the nearest recorded sample is drawn.
+        #[arg(long)]
+        time: String,
+        /// View: perspective, sagittal, frontal or top.
+        #[arg(long, default_value = "perspective")]
+        view: String,
+        /// Image size WxH, pixels.
+        #[arg(long, default_value = "1280x800")]
+        size: String,
+        /// Actual body style: solid, ghost, stick or hidden.
+        #[arg(long, default_value = "solid")]
+        actual: String,
+        /// Reference body style: solid, ghost, stick or hidden.
+        #[arg(long, default_value = "ghost")]
+        reference: String,
+        /// Output PNG file.
+        #[arg(short = 'o', long = "output")]
+        o: PathBuf,
+    },
+    /// Write the paper's figures (Figs. 5–11) as PNGs and metrics.md into a directory (needs the `gui` feature).
+    Figures {
+        /// Scenario file (default: the built-in paper scenario).
+        scenario: Option<PathBuf>,
+        /// Output directory (created).
+        #[arg(short = 'o', long = "output")]
+        o: PathBuf,
+    },
     /// Time the core algorithms (median ns per call).
     Bench {
         /// One JSON line.
@@ -104,6 +138,32 @@ fn run(cmd: Cmd) -> cli::CliResult {
         Cmd::Compare { scenario, json } => cli::experiment::compare_cmd(scenario.as_deref(), json),
         Cmd::Fis { cmd } => Ok(halfstep::fuzzy::cli::run(&cmd, &mut std::io::stdout())?),
         Cmd::Bench { json } => cli::bench::bench_cmd(json, None),
+        #[cfg(feature = "gui")]
+        Cmd::Screenshot {
+            scenario,
+            controller,
+            time,
+            view,
+            size,
+            actual,
+            reference,
+            o,
+        } => cli::figures::screenshot_cmd(&cli::figures::ScreenshotArgs {
+            scenario: scenario.as_deref(),
+            controller: controller.as_deref(),
+            time: &time,
+            view: &view,
+            size: &size,
+            actual: &actual,
+            reference: &reference,
+            out: &o,
+        }),
+        #[cfg(feature = "gui")]
+        Cmd::Figures { scenario, o } => cli::figures::figures_cmd(scenario.as_deref(), &o),
+        #[cfg(not(feature = "gui"))]
+        Cmd::Screenshot { .. } | Cmd::Figures { .. } => {
+            anyhow::bail!("this command needs the `gui` feature: rebuild with `--features gui`")
+        }
     }
 }
 
@@ -111,7 +171,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let Some(cmd) = cli.cmd else {
         eprintln!(
-            "halfstep: the workbench is not built yet; headless commands: export-urdf, dynamics, model, reference, fis, bench"
+            "halfstep: the workbench is not built yet; headless commands: export-urdf, dynamics, model, reference, run, compare, fis, bench, screenshot, figures"
         );
         return ExitCode::from(2);
     };

@@ -122,7 +122,8 @@ pub fn run_one(
     Ok((sim, m))
 }
 
-fn parse_local(s: Option<&str>, sc: &Scenario) -> CliResult<LocalKind> {
+/// `--controller`: `pid`, `fuzzy`, or the scenario's regulator when absent.
+pub fn parse_local(s: Option<&str>, sc: &Scenario) -> CliResult<LocalKind> {
     match s {
         None => Ok(sc.control.local),
         Some("pid") => Ok(LocalKind::Pid),
@@ -237,8 +238,12 @@ pub fn run_cmd(
     Ok(())
 }
 
-fn print_metrics(cols: &[(&str, &Metrics)]) {
-    let rows: Vec<(&str, Box<dyn Fn(&Metrics) -> String>)> = vec![
+/// A labelled metric formatter.
+pub type MetricRow = (&'static str, Box<dyn Fn(&Metrics) -> String>);
+
+/// The metric rows shown by `run`, `compare` and `figures`' metrics.md, in order.
+pub fn metric_rows() -> Vec<MetricRow> {
+    vec![
         ("outcome", Box::new(|m: &Metrics| m.outcome.clone())),
         (
             "ZMP deviation max (mm)",
@@ -297,7 +302,11 @@ fn print_metrics(cols: &[(&str, &Metrics)]) {
             "ZMP total variation (mm)",
             Box::new(|m: &Metrics| format!("{:.1}", m.zmp_total_variation_mm)),
         ),
-    ];
+    ]
+}
+
+fn print_metrics(cols: &[(&str, &Metrics)]) {
+    let rows = metric_rows();
     let mut line = format!("{:<36}", "");
     for (n, _) in cols {
         let _ = write!(line, "{n:>28}");

@@ -3,6 +3,8 @@
 pub mod bench;
 pub mod core;
 pub mod experiment;
+#[cfg(feature = "gui")]
+pub mod figures;
 
 /// A CLI failure: printed as one line `halfstep: …`, exit code 2.
 pub type CliResult<T = ()> = anyhow::Result<T>;
