@@ -510,10 +510,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
     for i in 0..n {
         let o = &data.o_m_i[i];
         let w = o.r.col(model.axes[i].index());
-        data.sw[i] = Motion {
-            lin: o.p.cross(w),
-            ang: w,
-        };
+        let lin = o.p.cross(w);
+        data.sw[i] = Motion { lin, ang: w };
         data.crb[i] = if model.massless[i] {
             (0.0, V3::ZERO, M3::ZERO)
         } else {
@@ -525,16 +523,9 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
             (m, c * m, ic.sub(&cx.mul(&cx).scale(m)))
         };
     }
+    // One reverse pass: when i is reached, its composite inertia is complete (children come
+    // after parents); form F_i = I_i^c S_i, fill row/column i, then hand I_i^c to the parent.
     for i in (0..n).rev() {
-        if let Some(p) = model.parents[i] {
-            let (m, h, io) = data.crb[i];
-            let e = &mut data.crb[p];
-            e.0 += m;
-            e.1 += h;
-            e.2 = e.2.add(&io);
-        }
-    }
-    for i in 0..n {
         let (m, h, io) = data.crb[i];
         let s = data.sw[i];
         let f = Force {
@@ -542,13 +533,19 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
             n: io.mul_v(s.ang) + h.cross(s.lin),
         };
         data.mass_matrix[i * n + i] = s.dot_force(&f) + model.armature_kgm2[i];
-        // Ancestors from a flat precomputed list: no pointer chase, independent loads.
+        // S_j · F_i over the ancestors j, from a flat precomputed list (no pointer chase).
         let row = i * n;
         for &jj in model.ancestors(i) {
             let jj = jj as usize;
             let x = data.sw[jj].dot_force(&f);
             data.mass_matrix[row + jj] = x;
             data.mass_matrix[jj * n + i] = x;
+        }
+        if let Some(p) = model.parents[i] {
+            let e = &mut data.crb[p];
+            e.0 += m;
+            e.1 += h;
+            e.2 = e.2.add(&io);
         }
     }
     &data.mass_matrix
