@@ -452,7 +452,7 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
         |x0: [f64; 4], xt: [f64; 4]| [xt[0] - x0[0], xt[1] + x0[1], xt[2] - x0[2], xt[3] + x0[3]];
     // The Jacobian comes from runs on a grid twice as coarse (half the cost; the map is nearly
     // affine, so chord iterations on the fine grid still converge fast).
-    let (nc, dtc) = if n % 2 == 0 {
+    let (nc, dtc) = if n.is_multiple_of(2) {
         (n / 2, 2.0 * dt)
     } else {
         (n, dt)

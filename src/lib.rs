@@ -4,6 +4,14 @@
 //! the screen; the `gui` feature adds the renderer and the workbench on top of it.
 //! See ARCHITECTURE.md for the map.
 
+// Numeric kernels index several arrays in step, as the equations do; the sin/cos coefficients are
+// FreeBSD's exact literals; `!(x > 0.0)` is used on purpose so that NaN is rejected too.
+#![allow(
+    clippy::needless_range_loop,
+    clippy::excessive_precision,
+    clippy::neg_cmp_op_on_partial_ord
+)]
+
 pub mod control;
 pub mod dynamics;
 pub mod error;

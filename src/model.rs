@@ -340,17 +340,17 @@ impl Model {
         // Joint 2 and 3 sit on joint 1 (zero length); joint 4's placement in link 3 shifts back.
         for j in joints.iter_mut().skip(1) {
             if j.parent == Some(2) {
-                j.placement.p = j.placement.p + (old - pivot_m);
+                j.placement.p += old - pivot_m;
             }
         }
         let mut m = Model::from_parts(joints, self.links.clone())?;
         // Link 3's inertia and shapes are in its own frame, which moved: shift them too.
         let d = old - pivot_m;
         let l = &mut m.links[2];
-        l.inertia.com_m = l.inertia.com_m + d;
+        l.inertia.com_m += d;
         l.shape = l.shape.map(|s| shift_shape(s, d));
         for p in l.sole_m.iter_mut() {
-            *p = *p + d;
+            *p += d;
         }
         m.gravity = self.gravity;
         Ok(m)
@@ -1008,6 +1008,30 @@ pub fn paper_humanoid() -> Model {
     .expect("built-in humanoid is valid")
 }
 
+impl Model {
+    /// Standing height at q = 0: the highest point of any link's shape, m.
+    pub fn standing_height_m(&self) -> f64 {
+        let mut data = crate::dynamics::Data::new(self);
+        crate::dynamics::forward_kinematics(self, &mut data, &vec![0.0; self.nv()]);
+        let mut top = 0.0f64;
+        for (i, l) in self.links.iter().enumerate() {
+            let x = &data.o_m_i[i];
+            match l.shape {
+                Some(Shape::Capsule { a_m, b_m, radius_m }) => {
+                    top = top
+                        .max(x.point(a_m).z + radius_m)
+                        .max(x.point(b_m).z + radius_m)
+                }
+                Some(Shape::Box { center_m, half_m }) => {
+                    top = top.max(x.point(center_m).z + half_m.z)
+                }
+                None => {}
+            }
+        }
+        top
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1047,29 +1071,5 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("body.toml") && e.contains("bogus"), "{e}");
-    }
-}
-
-impl Model {
-    /// Standing height at q = 0: the highest point of any link's shape, m.
-    pub fn standing_height_m(&self) -> f64 {
-        let mut data = crate::dynamics::Data::new(self);
-        crate::dynamics::forward_kinematics(self, &mut data, &vec![0.0; self.nv()]);
-        let mut top = 0.0f64;
-        for (i, l) in self.links.iter().enumerate() {
-            let x = &data.o_m_i[i];
-            match l.shape {
-                Some(Shape::Capsule { a_m, b_m, radius_m }) => {
-                    top = top
-                        .max(x.point(a_m).z + radius_m)
-                        .max(x.point(b_m).z + radius_m)
-                }
-                Some(Shape::Box { center_m, half_m }) => {
-                    top = top.max(x.point(center_m).z + half_m.z)
-                }
-                None => {}
-            }
-        }
-        top
     }
 }

@@ -53,7 +53,7 @@ pub enum LocalRegulator {
     /// PID of Eq. 4 with Table 2's schedule.
     Pid(LocalPid),
     /// Fuzzy regulator of Eqs. 5–6.
-    Fuzzy(FuzzyLocal),
+    Fuzzy(Box<FuzzyLocal>),
 }
 
 /// The fuzzy local regulator: `Δu = k_fuzzy · scale · fis(e, e − e_prev)` (Eqs. 5–6).
@@ -302,7 +302,7 @@ impl Simulation {
                 let f = &sc.control.fuzzy;
                 let eval = load_fis(sc)?.compile()?;
                 let m = sc.control.local_joints.len();
-                LocalRegulator::Fuzzy(FuzzyLocal {
+                LocalRegulator::Fuzzy(Box::new(FuzzyLocal {
                     eval,
                     joints: sc.control.local_joints.iter().map(|j| j - 1).collect(),
                     prev: vec![0.0; m],
@@ -310,7 +310,7 @@ impl Simulation {
                     k_fuzzy: ScheduledGain::new(&f.k_fuzzy),
                     scales: [f.error_scale, f.error_change_scale, f.output_scale],
                     last_output: vec![0.0; m],
-                })
+                }))
             }
         };
         let gain_names = gain_names(sc);
@@ -526,17 +526,17 @@ impl Simulation {
                         .base_model
                         .with_ground_pivot(V3::new(pivot[0], pivot[1], 0.0))?;
                     self.st.pivot = Some(V3::new(pivot[0], pivot[1], 0.0));
+                    // Data caches the links' articulated inertias; link 3's frame moved.
+                    self.data = Data::new(&self.model);
                     self.st.balance = Balance::Tipping { since_s: t1, joint };
                 }
             }
-            Balance::Tipping { since_s, joint } => {
-                if self.st.q[joint].abs() > FALL_TILT_RAD {
-                    self.st.balance = Balance::Fallen {
-                        lost_s: since_s,
-                        at_s: t1,
-                    };
-                    self.st.stopped = true;
-                }
+            Balance::Tipping { since_s, joint } if self.st.q[joint].abs() > FALL_TILT_RAD => {
+                self.st.balance = Balance::Fallen {
+                    lost_s: since_s,
+                    at_s: t1,
+                };
+                self.st.stopped = true;
             }
             _ => {}
         }
@@ -723,6 +723,7 @@ impl Simulation {
                 Some(p) => self.base_model.with_ground_pivot(p)?,
                 None => self.base_model.clone(),
             };
+            self.data = Data::new(&self.model);
         }
         self.st = s.state.clone();
         self.recording.truncate(s.rec_len);
@@ -758,7 +759,7 @@ impl Simulation {
                     LocalRegulator::Fuzzy(o) if o.prev.len() == m => (o.prev.clone(), o.started),
                     _ => (vec![0.0; m], false),
                 };
-                LocalRegulator::Fuzzy(FuzzyLocal {
+                LocalRegulator::Fuzzy(Box::new(FuzzyLocal {
                     eval: load_fis(sc)?.compile()?,
                     joints: sc.control.local_joints.iter().map(|j| j - 1).collect(),
                     prev,
@@ -766,7 +767,7 @@ impl Simulation {
                     k_fuzzy: ScheduledGain::new(&f.k_fuzzy),
                     scales: [f.error_scale, f.error_change_scale, f.output_scale],
                     last_output: vec![0.0; m],
-                })
+                }))
             }
         };
         self.st.zmp_reg = zmp_reg;

@@ -679,10 +679,9 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if !(x.abs() < 1e5) {
         return x.sin_cos();
     }
-    const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-1;
     const PIO2_1: f64 = 1.570_796_326_734_125_614_17e+00; // first 33 bits of pi/2
     const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11; // pi/2 - PIO2_1
-    let n = (x * INV_PIO2).round();
+    let n = (x * std::f64::consts::FRAC_2_PI).round();
     let r = (x - n * PIO2_1) - n * PIO2_1T;
     let (s, c) = kernel_sin_cos(r);
     match (n as i64) & 3 {
