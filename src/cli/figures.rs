@@ -474,8 +474,8 @@ fn blend(img: &mut RgbaImage, x: i64, y: i64, c: Rgb, a: f64) {
     }
     let p = img.get_pixel_mut(x as u32, y as u32);
     let a = a.min(1.0);
-    for k in 0..3 {
-        p.0[k] = (f64::from(p.0[k]) * (1.0 - a) + f64::from(c[k]) * a).round() as u8;
+    for (dst, &src) in p.0.iter_mut().zip(c.iter()).take(3) {
+        *dst = (f64::from(*dst) * (1.0 - a) + f64::from(src) * a).round() as u8;
     }
     p.0[3] = 255;
 }
