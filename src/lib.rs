@@ -19,5 +19,7 @@ pub mod scene;
 pub mod sim;
 pub mod spatial;
 pub mod urdf;
+#[cfg(feature = "gui")]
+pub mod workbench;
 
 pub use error::{Error, Result};

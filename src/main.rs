@@ -110,10 +110,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let Some(cmd) = cli.cmd else {
-        eprintln!(
-            "halfstep: the workbench is not built yet; headless commands: export-urdf, dynamics, model, reference, fis, bench"
-        );
-        return ExitCode::from(2);
+        return workbench();
     };
     match run(cmd) {
         Ok(()) => ExitCode::SUCCESS,
@@ -122,4 +119,23 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+const HEADLESS: &str = "headless commands still work: export-urdf, dynamics, model, reference, run, compare, fis, bench";
+
+#[cfg(feature = "gui")]
+fn workbench() -> ExitCode {
+    match halfstep::workbench::window::run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("halfstep: cannot open the workbench: {e}; {HEADLESS}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+#[cfg(not(feature = "gui"))]
+fn workbench() -> ExitCode {
+    eprintln!("halfstep: built without the `gui` feature, no workbench; {HEADLESS}");
+    ExitCode::from(2)
 }

@@ -298,7 +298,8 @@ impl Scenario {
         (self.timing.duration_s / self.timing.sample_s).round() as usize
     }
 
-    fn validate(&self) -> Result<()> {
+    /// Checks every field (ranges, lengths, joint numbers); what `from_toml` runs after parsing.
+    pub fn validate(&self) -> Result<()> {
         let pos = |v: f64, what: &str| -> Result<()> {
             if v.is_finite() && v > 0.0 {
                 Ok(())

@@ -1,0 +1,460 @@
+//! The interactive workbench: an [`App`] model (scenario, undo/redo, recordings, cursor) kept
+//! apart from its egui drawing ([`ui`]) and from the window ([`window`]), so tests can drive the
+//! same panels headless.
+
+pub mod files;
+pub mod ui;
+pub mod window;
+
+use crate::gait::{self, Reference};
+use crate::metrics::{self, Metrics};
+use crate::model::Model;
+use crate::scenario::{LocalKind, Scenario};
+use crate::scene::{Camera, View};
+use crate::sim::{Balance, Recording, Simulation, outcome_text};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// One simulated half-step.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    /// Which local regulator ran.
+    pub kind: LocalKind,
+    /// Every sample.
+    pub rec: Recording,
+    /// The final balance state.
+    pub balance: Balance,
+    /// Metrics of the run.
+    pub metrics: Metrics,
+    /// First sample where the ZMP left the zone.
+    pub left_zone: Option<usize>,
+    /// First sample where balance was lost (tipping, fallen or diverged).
+    pub lost: Option<usize>,
+    /// The error that stopped the run early, if any.
+    pub error: Option<String>,
+}
+
+impl RunResult {
+    /// The outcome in words.
+    pub fn outcome(&self) -> String {
+        match &self.error {
+            Some(e) => format!("stopped: {e}"),
+            None => outcome_text(self.balance),
+        }
+    }
+}
+
+/// Playback state of the time panel.
+#[derive(Clone, Debug)]
+pub struct Playback {
+    /// Playing.
+    pub playing: bool,
+    /// Speed factor (1/16 … 4).
+    pub speed: f64,
+    /// Loop at the end.
+    pub looping: bool,
+    /// Playback time, s (fractional sample position).
+    pub t: f64,
+}
+
+/// The speeds offered.
+pub const SPEEDS: [f64; 7] = [1.0 / 16.0, 1.0 / 8.0, 0.25, 0.5, 1.0, 2.0, 4.0];
+
+/// The whole workbench state, independent of any window.
+pub struct App {
+    /// The scenario being edited.
+    pub scenario: Scenario,
+    /// The file it came from / is saved to.
+    pub path: Option<PathBuf>,
+    /// Unsaved edits exist.
+    pub dirty: bool,
+    undo: Vec<Scenario>,
+    redo: Vec<Scenario>,
+    /// Scenario before the edit gesture in progress (a drag), for one undo step per gesture.
+    gesture_base: Option<Scenario>,
+    model: Option<Model>,
+    reference: Option<Arc<Reference>>,
+    ref_key: String,
+    /// The run with the scenario's regulator.
+    pub run: Option<RunResult>,
+    /// The same scenario with the other regulator (for the metrics comparison).
+    pub other: Option<RunResult>,
+    /// The previous run (A/B ghost).
+    pub ghost: Option<RunResult>,
+    /// Show the ghost in plots.
+    pub show_ghost: bool,
+    /// Edits apply from this sample on (fork), with the run before it kept.
+    pub fork: Option<(usize, Scenario)>,
+    /// Cursor: sample index into `run`.
+    pub cursor: usize,
+    /// Playback.
+    pub play: Playback,
+    /// Last message for the status line (errors start with "error:").
+    pub status: String,
+    /// Time of the last re-simulation, ms (both regulators).
+    pub last_sim_ms: f64,
+    /// 3D camera.
+    pub camera: Camera,
+    /// Something changed that the 3D view must redraw.
+    pub scene_dirty: bool,
+    /// The typed-path field of the file panel.
+    pub typed_path: String,
+    /// Screenshot size.
+    pub shot_size: (u32, u32),
+    /// A quit was requested with unsaved edits: ask.
+    pub confirm_quit: bool,
+    /// The user confirmed quitting.
+    pub quit: bool,
+    /// A recovery file was found at start-up.
+    pub recovery_found: Option<PathBuf>,
+    /// Screenshot request for the window layer: (width, height, path).
+    pub screenshot_request: Option<(u32, u32, PathBuf)>,
+    /// Which fuzzy variable the editor shows (0,1 inputs, 2 output).
+    pub fuzzy_var: usize,
+    /// Which central tab is shown.
+    pub tab: ui::Tab,
+    /// Where persistent state and the recovery file go (None: nowhere, e.g. in tests).
+    pub config_dir: Option<PathBuf>,
+}
+
+impl App {
+    /// A workbench on `sc`, simulated.
+    pub fn new(sc: Scenario) -> App {
+        let mut app = App {
+            scenario: sc,
+            path: None,
+            dirty: false,
+            undo: Vec::new(),
+            redo: Vec::new(),
+            gesture_base: None,
+            model: None,
+            reference: None,
+            ref_key: String::new(),
+            run: None,
+            other: None,
+            ghost: None,
+            show_ghost: true,
+            fork: None,
+            cursor: 0,
+            play: Playback {
+                playing: false,
+                speed: 1.0,
+                looping: false,
+                t: 0.0,
+            },
+            status: String::new(),
+            last_sim_ms: 0.0,
+            camera: Camera::preset(View::Perspective),
+            scene_dirty: true,
+            typed_path: String::new(),
+            shot_size: (1920, 1080),
+            confirm_quit: false,
+            quit: false,
+            recovery_found: None,
+            screenshot_request: None,
+            fuzzy_var: 0,
+            tab: ui::Tab::View3d,
+            config_dir: None,
+        };
+        app.resimulate();
+        app
+    }
+
+    /// The paper scenario.
+    pub fn paper() -> App {
+        App::new(Scenario::paper())
+    }
+
+    /// Number of samples of the current run.
+    pub fn len(&self) -> usize {
+        self.run.as_ref().map_or(0, |r| r.rec.len())
+    }
+
+    /// True when there is no recording.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Sample time, s.
+    pub fn dt(&self) -> f64 {
+        self.scenario.timing.sample_s
+    }
+
+    /// Sets the cursor (clamped) and stops nothing.
+    pub fn set_cursor(&mut self, i: usize) {
+        let i = i.min(self.len().saturating_sub(1));
+        if i != self.cursor {
+            self.cursor = i;
+            self.scene_dirty = true;
+        }
+        self.play.t = self.cursor as f64 * self.dt();
+    }
+
+    /// The cursor's time, ms.
+    pub fn cursor_ms(&self) -> f64 {
+        self.cursor as f64 * self.dt() * 1e3
+    }
+
+    /// Advances playback by `elapsed_s` of wall time; returns whether the cursor moved.
+    pub fn tick(&mut self, elapsed_s: f64) -> bool {
+        if !self.play.playing || self.is_empty() {
+            return false;
+        }
+        let end = (self.len() - 1) as f64 * self.dt();
+        self.play.t += elapsed_s * self.play.speed;
+        if self.play.t > end {
+            if self.play.looping {
+                self.play.t = 0.0;
+            } else {
+                self.play.t = end;
+                self.play.playing = false;
+            }
+        }
+        let i = (self.play.t / self.dt()).floor() as usize;
+        let moved = i != self.cursor;
+        if moved {
+            self.cursor = i.min(self.len() - 1);
+            self.scene_dirty = true;
+        }
+        moved
+    }
+
+    /// The model (built on the first simulation).
+    pub fn model(&self) -> Option<&Model> {
+        self.model.as_ref()
+    }
+
+    fn reference_key(sc: &Scenario) -> String {
+        // The reference depends on body, actuator, gait, ZMP path and timing only.
+        format!(
+            "{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            sc.body, sc.actuator, sc.gait, sc.zmp_reference, sc.timing, sc.base_dir
+        )
+    }
+
+    fn simulate_kind(
+        &self,
+        sc: &Scenario,
+        kind: LocalKind,
+        fork: Option<&(usize, Scenario)>,
+    ) -> crate::Result<RunResult> {
+        let (Some(model), Some(reference)) = (&self.model, &self.reference) else {
+            return Err(crate::Error::input("simulation", "no model"));
+        };
+        let mut sc = sc.clone();
+        sc.control.local = kind;
+        let mut sim;
+        match fork {
+            Some((at, base)) if *at > 0 => {
+                let mut b = base.clone();
+                b.control.local = kind;
+                sim = Simulation::with_reference(&b, model.clone(), reference.clone(), kind)?;
+                while !sim.done() && sim.sample() < *at {
+                    sim.step()?;
+                }
+                sim.retune(&sc)?;
+            }
+            _ => {
+                sim = Simulation::with_reference(&sc, model.clone(), reference.clone(), kind)?;
+            }
+        }
+        let error = sim.run().err().map(|e| e.to_string());
+        let rec = sim.recording.clone();
+        let perturbed: Vec<usize> = sc
+            .perturbation
+            .offsets_deg
+            .keys()
+            .filter_map(|k| k.parse::<usize>().ok())
+            .filter(|j| (1..=crate::model::NJ).contains(j))
+            .map(|j| j - 1)
+            .collect();
+        let m = metrics::metrics(sim.model(), &rec, sc.control.zone_mm, &perturbed);
+        let zone = sc.control.zone_mm * 1e-3;
+        let left_zone = rec.zmp.iter().zip(&rec.zmp_ref).position(|(a, r)| {
+            (a[0] - r[0]).abs() > zone || (a[1] - r[1]).abs() > zone || !a[0].is_finite()
+        });
+        let lost = rec.balance.iter().position(|b| !matches!(b, Balance::Kept));
+        Ok(RunResult {
+            kind,
+            balance: sim.balance(),
+            rec,
+            metrics: m,
+            left_zone,
+            lost,
+            error,
+        })
+    }
+
+    /// Re-simulates the half-step with the current scenario (both regulators), keeping the
+    /// previous run as the ghost. Returns false (with a status message) when the scenario is
+    /// refused.
+    pub fn resimulate(&mut self) -> bool {
+        let t0 = Instant::now();
+        if let Err(e) = self.scenario.validate() {
+            self.status = format!("error: {e}");
+            return false;
+        }
+        let key = Self::reference_key(&self.scenario);
+        if key != self.ref_key || self.model.is_none() {
+            let built = self.scenario.build_model().and_then(|m| {
+                let r = gait::reference(&self.scenario, &m)?;
+                Ok((m, r))
+            });
+            match built {
+                Ok((m, r)) => {
+                    self.model = Some(m);
+                    self.reference = Some(Arc::new(r));
+                    self.ref_key = key;
+                }
+                Err(e) => {
+                    self.status = format!("error: {e}");
+                    return false;
+                }
+            }
+        }
+        let kind = self.scenario.control.local;
+        let other_kind = match kind {
+            LocalKind::Pid => LocalKind::Fuzzy,
+            LocalKind::Fuzzy => LocalKind::Pid,
+        };
+        let fork = self.fork.clone();
+        let main = match self.simulate_kind(&self.scenario, kind, fork.as_ref()) {
+            Ok(r) => r,
+            Err(e) => {
+                self.status = format!("error: {e}");
+                return false;
+            }
+        };
+        let other = self
+            .simulate_kind(&self.scenario, other_kind, fork.as_ref())
+            .ok();
+        if let Some(prev) = self.run.take() {
+            self.ghost = Some(prev);
+        }
+        self.status = main.outcome();
+        self.run = Some(main);
+        self.other = other;
+        self.last_sim_ms = t0.elapsed().as_secs_f64() * 1e3;
+        let n = self.len();
+        if self.cursor >= n {
+            self.cursor = n.saturating_sub(1);
+        }
+        self.scene_dirty = true;
+        true
+    }
+
+    /// Applies an edited scenario: validated and simulated, or refused (the scenario stays as
+    /// it was and the status line says why). `gesture` true while a drag is in progress: all
+    /// the changes of one gesture make one undo step.
+    pub fn apply_edit(&mut self, before: Scenario, gesture: bool) -> bool {
+        if self.scenario == before {
+            return true;
+        }
+        let ok = self.resimulate();
+        if !ok {
+            self.scenario = before;
+            return false;
+        }
+        if gesture {
+            if self.gesture_base.is_none() {
+                self.gesture_base = Some(before);
+            }
+        } else {
+            let base = self.gesture_base.take().unwrap_or(before);
+            self.push_undo(base);
+        }
+        self.dirty = true;
+        self.write_recovery();
+        true
+    }
+
+    /// Ends an edit gesture (pointer released): one undo step for it.
+    pub fn end_gesture(&mut self) {
+        if let Some(base) = self.gesture_base.take()
+            && base != self.scenario
+        {
+            self.push_undo(base);
+        }
+    }
+
+    fn push_undo(&mut self, s: Scenario) {
+        self.undo.push(s);
+        if self.undo.len() > 200 {
+            self.undo.remove(0);
+        }
+        self.redo.clear();
+    }
+
+    /// Undo steps available.
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+    /// Redo steps available.
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    /// Undoes one edit.
+    pub fn undo(&mut self) {
+        self.end_gesture();
+        if let Some(s) = self.undo.pop() {
+            let cur = std::mem::replace(&mut self.scenario, s);
+            self.redo.push(cur);
+            self.dirty = true;
+            self.resimulate();
+        }
+    }
+
+    /// Redoes one edit.
+    pub fn redo(&mut self) {
+        if let Some(s) = self.redo.pop() {
+            let cur = std::mem::replace(&mut self.scenario, s);
+            self.undo.push(cur);
+            self.dirty = true;
+            self.resimulate();
+        }
+    }
+
+    /// Replaces the scenario (a file opened): undo history kept, so opening can be undone.
+    pub fn replace_scenario(&mut self, sc: Scenario, path: Option<PathBuf>) -> bool {
+        let before = std::mem::replace(&mut self.scenario, sc);
+        if !self.resimulate() {
+            self.scenario = before;
+            return false;
+        }
+        self.push_undo(before);
+        self.path = path;
+        self.dirty = false;
+        self.fork = None;
+        self.ghost = None;
+        true
+    }
+
+    /// Forks at the cursor: later edits apply from here on, the run before it kept.
+    pub fn fork_here(&mut self) {
+        self.fork = Some((self.cursor, self.scenario.clone()));
+        self.status = format!("edits now apply from t = {:.0} ms", self.cursor_ms());
+    }
+
+    /// Drops the fork: edits apply from t = 0 again.
+    pub fn unfork(&mut self) {
+        self.fork = None;
+        self.resimulate();
+    }
+
+    /// Writes the recovery file (unsaved edits), when a config dir is set.
+    pub fn write_recovery(&self) {
+        if let Some(d) = &self.config_dir {
+            let _ =
+                files::write_atomic(&d.join("recovery.toml"), self.scenario.to_toml().as_bytes());
+        }
+    }
+
+    /// Removes the recovery file (after a save or a clean quit).
+    pub fn clear_recovery(&self) {
+        if let Some(d) = &self.config_dir {
+            let _ = std::fs::remove_file(d.join("recovery.toml"));
+        }
+    }
+}

@@ -1,0 +1,1224 @@
+//! The workbench's panels, drawn with egui from an [`App`]. No window or GPU here: the 3D view
+//! arrives as an egui texture id (or none, in tests), and the window layer renders into it.
+
+use super::{App, RunResult, SPEEDS};
+use crate::fuzzy::Fis;
+use crate::model::NJ;
+use crate::scenario::{LocalKind, Schedule, ScheduledPid};
+use crate::sim::Recording;
+use egui::{Color32, RichText, Ui};
+use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, Polygon, VLine};
+
+/// The central tabs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tab {
+    /// The 3D view.
+    View3d,
+    /// Time plots.
+    Plots,
+    /// The fuzzy editor.
+    Fuzzy,
+}
+
+impl Tab {
+    /// Every tab.
+    pub const ALL: [Tab; 3] = [Tab::View3d, Tab::Plots, Tab::Fuzzy];
+    fn label(self) -> &'static str {
+        match self {
+            Tab::View3d => "3D view",
+            Tab::Plots => "Plots",
+            Tab::Fuzzy => "Fuzzy editor",
+        }
+    }
+}
+
+/// What the window layer hands the UI for the 3D view and gets back.
+#[derive(Default)]
+pub struct View3d {
+    /// The texture holding the last rendered picture and its size in px.
+    pub texture: Option<(egui::TextureId, [u32; 2])>,
+    /// The size the view wants, px (set by the UI).
+    pub want_px: [u32; 2],
+    /// The last frame's render time, ms (shown).
+    pub render_ms: f64,
+    /// The last frame's whole time, ms.
+    pub frame_ms: f64,
+}
+
+const RED: Color32 = Color32::from_rgb(230, 80, 70);
+const ORANGE: Color32 = Color32::from_rgb(240, 160, 40);
+
+/// Draws the whole workbench into `ui` (the root ui of a pass).
+pub fn workbench(ui: &mut Ui, app: &mut App, view: &mut View3d) {
+    shortcuts(ui, app);
+    egui::Panel::top("menu").show(ui, |ui| top_bar(ui, app));
+    egui::Panel::bottom("time")
+        .resizable(false)
+        .show(ui, |ui| time_panel(ui, app));
+    egui::Panel::left("scenario")
+        .resizable(true)
+        .default_size(330.0)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| scenario_panel(ui, app));
+        });
+    egui::Panel::right("metrics")
+        .resizable(true)
+        .default_size(270.0)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| metrics_panel(ui, app, view));
+        });
+    egui::CentralPanel::default().show(ui, |ui| {
+        ui.horizontal(|ui| {
+            for t in Tab::ALL {
+                ui.selectable_value(&mut app.tab, t, t.label());
+            }
+        });
+        ui.separator();
+        match app.tab {
+            Tab::View3d => view_3d(ui, app, view),
+            Tab::Plots => plots(ui, app),
+            Tab::Fuzzy => fuzzy_editor(ui, app),
+        }
+    });
+    if app.confirm_quit {
+        quit_dialog(ui, app);
+    }
+    if !ui.ctx().input(|i| i.pointer.any_down()) {
+        app.end_gesture();
+    }
+}
+
+fn shortcuts(ui: &mut Ui, app: &mut App) {
+    let ctx = ui.ctx().clone();
+    let typing = ctx.egui_wants_keyboard_input();
+    let (undo, redo) = ctx.input_mut(|i| {
+        let redo = i.consume_key(
+            egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+            egui::Key::Z,
+        );
+        let undo = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z);
+        (undo, redo)
+    });
+    if redo {
+        app.redo();
+    } else if undo {
+        app.undo();
+    }
+    if typing {
+        return;
+    }
+    let n = app.len();
+    let (left, right, home, end, space) = ctx.input(|i| {
+        (
+            i.key_pressed(egui::Key::ArrowLeft),
+            i.key_pressed(egui::Key::ArrowRight),
+            i.key_pressed(egui::Key::Home),
+            i.key_pressed(egui::Key::End),
+            i.key_pressed(egui::Key::Space),
+        )
+    });
+    if left {
+        app.play.playing = false;
+        app.set_cursor(app.cursor.saturating_sub(1));
+    }
+    if right {
+        app.play.playing = false;
+        app.set_cursor(app.cursor + 1);
+    }
+    if home {
+        app.set_cursor(0);
+    }
+    if end {
+        app.set_cursor(n.saturating_sub(1));
+    }
+    if space {
+        toggle_play(app);
+    }
+}
+
+fn toggle_play(app: &mut App) {
+    if !app.play.playing && app.cursor + 1 >= app.len() {
+        app.set_cursor(0);
+    }
+    app.play.playing = !app.play.playing;
+    app.play.t = app.cursor as f64 * app.dt();
+}
+
+/// Whether a path is typed in the path field; else ask rfd (None when no dialog is available).
+fn pick(app: &mut App, save: bool, what: &str, exts: &[&str]) -> Option<std::path::PathBuf> {
+    let typed = app.typed_path.trim();
+    if !typed.is_empty() {
+        return Some(std::path::PathBuf::from(typed));
+    }
+    if cfg!(test) || std::env::var_os("HALFSTEP_NO_DIALOG").is_some() {
+        app.status = "error: type a path in the path field".into();
+        return None;
+    }
+    let d = rfd::FileDialog::new().add_filter(what, exts);
+    let r = if save { d.save_file() } else { d.pick_file() };
+    if r.is_none() {
+        app.status = "no file chosen (no dialog available? type a path in the path field)".into();
+    }
+    r
+}
+
+fn top_bar(ui: &mut Ui, app: &mut App) {
+    egui::MenuBar::new().ui(ui, |ui| {
+        ui.menu_button("File", |ui| {
+            if ui.button("Open scenario…").clicked()
+                && let Some(p) = pick(app, false, "scenario", &["toml"])
+            {
+                app.open(&p);
+            }
+            if ui.button("Save").clicked() {
+                match app.path.clone() {
+                    Some(p) => {
+                        app.save_to(&p);
+                    }
+                    None => {
+                        if let Some(p) = pick(app, true, "scenario", &["toml"]) {
+                            app.save_to(&p);
+                        }
+                    }
+                }
+            }
+            if ui.button("Save as…").clicked()
+                && let Some(p) = pick(app, true, "scenario", &["toml"])
+            {
+                app.save_to(&p);
+            }
+            ui.separator();
+            if ui.button("Export CSV…").clicked()
+                && let Some(p) = pick(app, true, "CSV", &["csv"])
+            {
+                app.export_csv(&p);
+            }
+            if ui.button("Import .fis/.fll…").clicked()
+                && let Some(p) = pick(app, false, "fuzzy system", &["fis", "fll"])
+            {
+                app.import_fis(&p);
+            }
+            if ui.button("Export .fis/.fll…").clicked()
+                && let Some(p) = pick(app, true, "fuzzy system", &["fis", "fll"])
+            {
+                app.export_fis(&p);
+            }
+            if ui.button("Screenshot of the 3D view…").clicked()
+                && let Some(p) = pick(app, true, "PNG", &["png"])
+            {
+                app.screenshot_request = Some((app.shot_size.0, app.shot_size.1, p));
+            }
+            ui.separator();
+            if ui.button("Quit").clicked() {
+                app.request_quit();
+            }
+        });
+        ui.menu_button("Edit", |ui| {
+            if ui
+                .add_enabled(app.can_undo(), egui::Button::new("Undo (Ctrl+Z)"))
+                .clicked()
+            {
+                app.undo();
+            }
+            if ui
+                .add_enabled(app.can_redo(), egui::Button::new("Redo (Ctrl+Shift+Z)"))
+                .clicked()
+            {
+                app.redo();
+            }
+        });
+        ui.label("path:");
+        ui.add(
+            egui::TextEdit::singleline(&mut app.typed_path)
+                .hint_text("typed path for Open/Save/Export (else a dialog)")
+                .desired_width(260.0),
+        );
+        let title = match &app.path {
+            Some(p) => p.display().to_string(),
+            None => format!("{} (built-in)", app.scenario.name),
+        };
+        ui.label(format!("{title}{}", if app.dirty { " •" } else { "" }));
+    });
+    if let Some(p) = app.recovery_found.clone() {
+        ui.horizontal(|ui| {
+            ui.colored_label(ORANGE, "Unsaved edits from a previous session were found.");
+            if ui.button("Restore them").clicked() {
+                if let Ok(sc) = crate::scenario::Scenario::load(&p)
+                    && app.replace_scenario(sc, None)
+                {
+                    app.dirty = true;
+                }
+                app.recovery_found = None;
+            }
+            if ui.button("Discard").clicked() {
+                app.clear_recovery();
+                app.recovery_found = None;
+            }
+        });
+    }
+    let color = if app.status.starts_with("error") {
+        RED
+    } else {
+        ui.visuals().text_color()
+    };
+    ui.colored_label(color, &app.status);
+}
+
+impl App {
+    /// Asks to quit: at once when nothing is unsaved, else through the dialog.
+    pub fn request_quit(&mut self) {
+        if self.dirty {
+            self.confirm_quit = true;
+        } else {
+            self.quit = true;
+        }
+    }
+}
+
+fn quit_dialog(ui: &mut Ui, app: &mut App) {
+    egui::Window::new("Unsaved edits")
+        .collapsible(false)
+        .resizable(false)
+        .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+        .show(ui.ctx(), |ui| {
+            ui.label("The scenario has unsaved edits (kept in the recovery file).");
+            ui.horizontal(|ui| {
+                if ui.button("Save and quit").clicked() {
+                    let ok = match app.path.clone() {
+                        Some(p) => app.save_to(&p),
+                        None => pick(app, true, "scenario", &["toml"])
+                            .map(|p| app.save_to(&p))
+                            .unwrap_or(false),
+                    };
+                    if ok {
+                        app.quit = true;
+                    }
+                    app.confirm_quit = false;
+                }
+                if ui.button("Quit without saving").clicked() {
+                    app.clear_recovery();
+                    app.quit = true;
+                }
+                if ui.button("Cancel").clicked() {
+                    app.confirm_quit = false;
+                }
+            });
+        });
+}
+
+fn time_panel(ui: &mut Ui, app: &mut App) {
+    let n = app.len();
+    let dt_ms = app.dt() * 1e3;
+    ui.horizontal(|ui| {
+        if ui.button("Run from start").clicked() {
+            app.set_cursor(0);
+            app.play.playing = true;
+        }
+        if ui.button("Step").on_hover_text("one sample").clicked() {
+            app.play.playing = false;
+            app.set_cursor(app.cursor + 1);
+        }
+        let label = if app.play.playing { "Pause" } else { "Play" };
+        if ui.button(label).clicked() {
+            toggle_play(app);
+        }
+        ui.label("speed");
+        egui::ComboBox::from_id_salt("speed")
+            .selected_text(speed_text(app.play.speed))
+            .show_ui(ui, |ui| {
+                for s in SPEEDS {
+                    ui.selectable_value(&mut app.play.speed, s, speed_text(s));
+                }
+            });
+        ui.checkbox(&mut app.play.looping, "loop");
+        ui.separator();
+        ui.label(
+            RichText::new(format!(
+                "t = {:.1} ms / {:.0} ms   (sample {} of {})",
+                app.cursor_ms(),
+                n.saturating_sub(1) as f64 * dt_ms,
+                app.cursor,
+                n.saturating_sub(1)
+            ))
+            .monospace(),
+        );
+    });
+    if n == 0 {
+        ui.colored_label(RED, "no recording");
+        return;
+    }
+    let mut c = app.cursor;
+    let w = ui.available_width();
+    ui.spacing_mut().slider_width = (w - 60.0).max(50.0);
+    let r = ui.add(
+        egui::Slider::new(&mut c, 0..=n - 1)
+            .show_value(false)
+            .text("time"),
+    );
+    if r.changed() {
+        app.play.playing = false;
+        app.set_cursor(c);
+    }
+    // Markers under the scrubber.
+    let (rect, resp) = ui.allocate_exact_size(
+        egui::vec2(ui.spacing().slider_width, 14.0),
+        egui::Sense::click(),
+    );
+    let x_of = |i: usize| rect.left() + rect.width() * i as f32 / (n - 1).max(1) as f32;
+    let p = ui.painter_at(rect);
+    p.rect_filled(rect, 2.0, ui.visuals().extreme_bg_color);
+    if let Some(run) = &app.run {
+        if let Some(i) = run.left_zone {
+            p.vline(x_of(i), rect.y_range(), egui::Stroke::new(2.0, ORANGE));
+            p.text(
+                egui::pos2(x_of(i) + 3.0, rect.center().y),
+                egui::Align2::LEFT_CENTER,
+                "ZMP left the zone",
+                egui::FontId::proportional(10.0),
+                ORANGE,
+            );
+        }
+        if let Some(i) = run.lost {
+            p.vline(x_of(i), rect.y_range(), egui::Stroke::new(2.0, RED));
+            p.text(
+                egui::pos2(x_of(i) - 3.0, rect.center().y),
+                egui::Align2::RIGHT_CENTER,
+                "balance lost",
+                egui::FontId::proportional(10.0),
+                RED,
+            );
+        }
+    }
+    p.vline(
+        x_of(app.cursor),
+        rect.y_range(),
+        egui::Stroke::new(1.5, ui.visuals().strong_text_color()),
+    );
+    if resp.clicked()
+        && let Some(pos) = resp.interact_pointer_pos()
+    {
+        let f = ((pos.x - rect.left()) / rect.width()).clamp(0.0, 1.0);
+        app.set_cursor((f * (n - 1) as f32).round() as usize);
+    }
+}
+
+fn speed_text(s: f64) -> String {
+    if s >= 1.0 {
+        format!("{s}×")
+    } else {
+        format!("1/{}×", (1.0 / s).round())
+    }
+}
+
+/// A numeric field with a unit, clamped to `range`. Returns (changed, dragging).
+fn num(
+    ui: &mut Ui,
+    v: &mut f64,
+    range: std::ops::RangeInclusive<f64>,
+    speed: f64,
+    unit: &str,
+) -> (bool, bool) {
+    let r = ui.add(
+        egui::DragValue::new(v)
+            .range(range)
+            .speed(speed)
+            .suffix(unit)
+            .max_decimals(6),
+    );
+    if !v.is_finite() {
+        *v = 0.0;
+    }
+    (r.changed(), r.dragged())
+}
+
+fn schedule_rows(ui: &mut Ui, id: &str, rows: &mut [Schedule], unit: &str, drag: &mut bool) {
+    egui::Grid::new(id).striped(true).show(ui, |ui| {
+        for h in ["joints", "min", "max", "inc", "dec", "initial"] {
+            ui.label(RichText::new(h).strong());
+        }
+        ui.end_row();
+        for r in rows.iter_mut() {
+            let j: Vec<String> = r.joints.iter().map(|j| j.to_string()).collect();
+            ui.label(j.join(","));
+            for v in [
+                &mut r.min,
+                &mut r.max,
+                &mut r.inc,
+                &mut r.dec,
+                &mut r.initial,
+            ] {
+                let (_, d) = num(ui, v, -1e6..=1e6, 0.001, unit);
+                *drag |= d;
+            }
+            ui.end_row();
+        }
+    });
+}
+
+fn pid_table(ui: &mut Ui, id: &str, pid: &mut ScheduledPid, unit: &str, drag: &mut bool) {
+    for (name, rows) in [
+        ("kp", &mut pid.kp),
+        ("ki", &mut pid.ki),
+        ("kd", &mut pid.kd),
+    ] {
+        ui.label(RichText::new(name).italics());
+        schedule_rows(ui, &format!("{id}_{name}"), rows, unit, drag);
+    }
+}
+
+fn scenario_panel(ui: &mut Ui, app: &mut App) {
+    let before = app.scenario.clone();
+    let mut drag = false;
+    let sc = &mut app.scenario;
+    ui.heading("Scenario");
+    ui.horizontal(|ui| {
+        ui.label("local regulator");
+        ui.radio_value(&mut sc.control.local, LocalKind::Pid, "PID");
+        ui.radio_value(&mut sc.control.local, LocalKind::Fuzzy, "Fuzzy");
+    });
+    ui.horizontal(|ui| {
+        ui.label("zone half-width");
+        drag |= num(ui, &mut sc.control.zone_mm, 0.0..=200.0, 0.1, " mm").1;
+    });
+    egui::CollapsingHeader::new("Perturbation")
+        .default_open(true)
+        .show(ui, |ui| {
+            egui::Grid::new("pert").show(ui, |ui| {
+                let keys: Vec<String> = sc.perturbation.offsets_deg.keys().cloned().collect();
+                for k in keys {
+                    ui.label(format!("joint {k}"));
+                    if let Some(v) = sc.perturbation.offsets_deg.get_mut(&k) {
+                        drag |= num(ui, v, -90.0..=90.0, 0.1, " deg").1;
+                    }
+                    if ui.small_button("x").on_hover_text("remove").clicked() {
+                        sc.perturbation.offsets_deg.remove(&k);
+                    }
+                    ui.end_row();
+                }
+            });
+            ui.horizontal(|ui| {
+                let id = ui.make_persistent_id("newjoint");
+                let mut j: usize = ui.data_mut(|d| *d.get_temp_mut_or(id, 7usize));
+                ui.add(egui::DragValue::new(&mut j).range(1..=NJ).prefix("joint "));
+                ui.data_mut(|d| d.insert_temp(id, j));
+                if ui.button("add offset").clicked() {
+                    sc.perturbation
+                        .offsets_deg
+                        .entry(j.to_string())
+                        .or_insert(1.0);
+                }
+            });
+        });
+    egui::CollapsingHeader::new("Table 1: ZMP PID (Δu per mm)")
+        .default_open(true)
+        .show(ui, |ui| {
+            pid_table(ui, "t1", &mut sc.control.zmp_pid, "", &mut drag)
+        });
+    egui::CollapsingHeader::new("Table 2: local PID (Δu per rad)")
+        .default_open(false)
+        .show(ui, |ui| {
+            pid_table(ui, "t2", &mut sc.control.local_pid, "", &mut drag)
+        });
+    egui::CollapsingHeader::new("Fuzzy: k_fuzzy schedule and scales")
+        .default_open(false)
+        .show(ui, |ui| {
+            let f = &mut sc.control.fuzzy;
+            schedule_rows(
+                ui,
+                "kf",
+                std::slice::from_mut(&mut f.k_fuzzy),
+                "",
+                &mut drag,
+            );
+            egui::Grid::new("scales").show(ui, |ui| {
+                ui.label("error scale");
+                drag |= num(ui, &mut f.error_scale, -1e6..=1e6, 0.01, " /rad").1;
+                ui.end_row();
+                ui.label("error-change scale");
+                drag |= num(ui, &mut f.error_change_scale, -1e6..=1e6, 0.01, " /rad").1;
+                ui.end_row();
+                ui.label("output scale");
+                drag |= num(ui, &mut f.output_scale, -1e6..=1e6, 0.01, "").1;
+                ui.end_row();
+            });
+        });
+    egui::CollapsingHeader::new("Body and timing")
+        .default_open(false)
+        .show(ui, |ui| {
+            egui::Grid::new("body").show(ui, |ui| {
+                ui.label("mass");
+                drag |= num(ui, &mut sc.body.mass_kg, 20.0..=200.0, 0.5, " kg").1;
+                ui.end_row();
+                ui.label("height");
+                drag |= num(ui, &mut sc.body.height_m, 1.0..=2.3, 0.01, " m").1;
+                ui.end_row();
+                ui.label("duration");
+                drag |= num(ui, &mut sc.timing.duration_s, 0.1..=5.0, 0.01, " s").1;
+                ui.end_row();
+                ui.label("sample time");
+                let mut ms = sc.timing.sample_s * 1e3;
+                drag |= num(ui, &mut ms, 1.0..=100.0, 0.1, " ms").1;
+                sc.timing.sample_s = ms * 1e-3;
+                ui.end_row();
+            });
+            ui.small("Body and timing edits rebuild the reference (slower).");
+        });
+    if app.scenario != before {
+        app.apply_edit(before, drag);
+    }
+}
+
+fn metric_rows(m: &crate::metrics::Metrics) -> Vec<(&'static str, f64, &'static str)> {
+    vec![
+        ("ZMP dev. max", m.zmp_dev_max_mm, "mm"),
+        ("ZMP dev. RMS", m.zmp_dev_rms_mm, "mm"),
+        ("outside zone", m.time_outside_zone_s * 1e3, "ms"),
+        ("ZMP margin min", m.zmp_margin_min_mm, "mm"),
+        ("final joint err.", m.final_joint_error_deg, "deg"),
+        (
+            "final perturbed err.",
+            m.final_perturbed_joint_error_deg,
+            "deg",
+        ),
+        ("final pelvis err.", m.final_pelvis_error_mm, "mm"),
+        ("effort", m.effort, ""),
+        ("ZMP vel. RMS", m.zmp_velocity_rms_mm_s, "mm/s"),
+    ]
+}
+
+fn fmt(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2}")
+    } else {
+        "—".into()
+    }
+}
+
+fn metrics_panel(ui: &mut Ui, app: &mut App, view: &View3d) {
+    ui.heading("Outcome");
+    if let Some(r) = &app.run {
+        let c = if r.lost.is_some() || r.error.is_some() {
+            RED
+        } else {
+            Color32::from_rgb(90, 190, 90)
+        };
+        ui.colored_label(c, format!("{:?}: {}", r.kind, r.outcome()));
+    }
+    ui.label(format!(
+        "re-simulation: {:.0} ms (both regulators)",
+        app.last_sim_ms
+    ));
+    ui.label(format!(
+        "frame: {:.1} ms, 3D: {:.1} ms",
+        view.frame_ms, view.render_ms
+    ));
+    ui.separator();
+    ui.heading("PID vs fuzzy");
+    let (pid, fz) = match (&app.run, &app.other) {
+        (Some(a), Some(b)) if a.kind == LocalKind::Pid => (Some(a), Some(b)),
+        (Some(a), b) if a.kind == LocalKind::Fuzzy => (b.as_ref(), Some(a)),
+        (a, _) => (a.as_ref(), None),
+    };
+    egui::Grid::new("metrics").striped(true).show(ui, |ui| {
+        ui.label("");
+        ui.label(RichText::new("PID").strong());
+        ui.label(RichText::new("Fuzzy").strong());
+        ui.end_row();
+        let rows_p = pid.map(|r| metric_rows(&r.metrics));
+        let rows_f = fz.map(|r| metric_rows(&r.metrics));
+        let n = rows_p.as_ref().or(rows_f.as_ref()).map_or(0, |r| r.len());
+        for k in 0..n {
+            let (name, _, unit) = rows_p
+                .as_ref()
+                .or(rows_f.as_ref())
+                .map(|r| r[k])
+                .unwrap_or(("", 0.0, ""));
+            ui.label(format!("{name} [{unit}]"));
+            ui.label(rows_p.as_ref().map_or("—".into(), |r| fmt(r[k].1)));
+            ui.label(rows_f.as_ref().map_or("—".into(), |r| fmt(r[k].1)));
+            ui.end_row();
+        }
+        ui.label("outcome");
+        ui.label(pid.map_or("—".into(), |r| r.outcome()));
+        ui.label(fz.map_or("—".into(), |r| r.outcome()));
+        ui.end_row();
+    });
+    ui.separator();
+    ui.heading("Fork and A/B");
+    match &app.fork {
+        Some((at, _)) => {
+            ui.label(format!(
+                "edits apply from t = {:.0} ms",
+                *at as f64 * app.dt() * 1e3
+            ));
+            if ui.button("edits apply from t = 0 again").clicked() {
+                app.unfork();
+            }
+        }
+        None => {
+            if ui
+                .button("Apply from here")
+                .on_hover_text("later edits take effect at the cursor; the run before it is kept")
+                .clicked()
+            {
+                app.fork_here();
+            }
+        }
+    }
+    ui.checkbox(&mut app.show_ghost, "show previous run (ghost) in plots");
+    if let Some(g) = &app.ghost {
+        ui.small(format!("ghost: {:?}, {}", g.kind, g.outcome()));
+    }
+    ui.separator();
+    ui.heading("Screenshot size");
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::DragValue::new(&mut app.shot_size.0)
+                .range(16..=8192)
+                .suffix(" px"),
+        );
+        ui.label("×");
+        ui.add(
+            egui::DragValue::new(&mut app.shot_size.1)
+                .range(16..=8192)
+                .suffix(" px"),
+        );
+    });
+}
+
+fn view_3d(ui: &mut Ui, app: &mut App, view: &mut View3d) {
+    ui.horizontal(|ui| {
+        for v in [
+            crate::scene::View::Perspective,
+            crate::scene::View::Sagittal,
+            crate::scene::View::Frontal,
+            crate::scene::View::Top,
+        ] {
+            if ui.button(v.name()).clicked() {
+                app.camera = crate::scene::Camera::preset(v);
+                app.scene_dirty = true;
+            }
+        }
+        ui.small("drag: orbit · right/middle drag: pan · scroll: zoom");
+    });
+    let size = ui.available_size();
+    let ppp = ui.ctx().pixels_per_point();
+    let want = [
+        ((size.x * ppp) as u32).clamp(16, 4096),
+        ((size.y * ppp) as u32).clamp(16, 4096),
+    ];
+    if want != view.want_px {
+        view.want_px = want;
+        app.scene_dirty = true;
+    }
+    let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+    match view.texture {
+        Some((id, _)) => {
+            ui.painter().image(
+                id,
+                rect,
+                egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                Color32::WHITE,
+            );
+        }
+        None => {
+            ui.painter()
+                .rect_filled(rect, 0.0, ui.visuals().extreme_bg_color);
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "3D view (no renderer)",
+                egui::FontId::proportional(14.0),
+                ui.visuals().weak_text_color(),
+            );
+        }
+    }
+    let d = resp.drag_delta();
+    if d != egui::Vec2::ZERO {
+        if resp.dragged_by(egui::PointerButton::Primary) {
+            app.camera
+                .orbit(-f64::from(d.x) * 0.01, f64::from(d.y) * 0.01);
+        } else {
+            app.camera
+                .pan(f64::from(d.x), f64::from(d.y), f64::from(rect.height()));
+        }
+        app.scene_dirty = true;
+    }
+    if resp.hovered() {
+        let s = ui.ctx().input(|i| i.smooth_scroll_delta.y);
+        if s != 0.0 {
+            app.camera.zoom((-f64::from(s) * 0.002).exp());
+            app.scene_dirty = true;
+        }
+    }
+    if let Some(r) = &app.run
+        && r.lost.is_some_and(|l| app.cursor >= l)
+    {
+        ui.painter().text(
+            rect.left_top() + egui::vec2(8.0, 8.0),
+            egui::Align2::LEFT_TOP,
+            r.outcome(),
+            egui::FontId::proportional(16.0),
+            RED,
+        );
+    }
+}
+
+fn finite(v: f64) -> f64 {
+    if v.is_finite() { v } else { f64::NAN }
+}
+
+fn series(rec: &Recording, f: impl Fn(usize) -> f64) -> PlotPoints<'static> {
+    (0..rec.len())
+        .filter_map(|i| {
+            let y = f(i);
+            y.is_finite().then_some([rec.t[i] * 1e3, y])
+        })
+        .collect::<Vec<_>>()
+        .into()
+}
+
+fn plots(ui: &mut Ui, app: &mut App) {
+    let Some(run) = &app.run else {
+        ui.label("no recording");
+        return;
+    };
+    let rec = &run.rec;
+    let ghost = app.show_ghost.then_some(app.ghost.as_ref()).flatten();
+    let cursor_ms = app.cursor_ms();
+    let zone = app.scenario.control.zone_mm;
+    let link = ui.make_persistent_id("plotlink");
+    let h = ((ui.available_height() - 40.0) / 3.0).max(110.0);
+    let mut clicked: Option<f64> = None;
+    let mut plot = |ui: &mut Ui, id: &str, build: &dyn Fn(&mut egui_plot::PlotUi)| {
+        let r = Plot::new(id)
+            .height(h)
+            .width(ui.available_width() / 2.0 - 8.0)
+            .legend(Legend::default())
+            .link_axis(link, [true, false])
+            .link_cursor(link, [true, false])
+            .allow_scroll(false)
+            .show(ui, |p| {
+                build(p);
+                p.vline(VLine::new("cursor", cursor_ms).color(Color32::GRAY));
+                p.pointer_coordinate()
+            });
+        if r.response.clicked()
+            && let Some(c) = r.inner
+        {
+            clicked = Some(c.x);
+        }
+    };
+    egui::ScrollArea::vertical().show(ui, |ui| {
+        ui.horizontal(|ui| {
+            for (axis, name) in [(0usize, "ZMP x [mm]"), (1, "ZMP y [mm]")] {
+                plot(ui, name, &|p| {
+                    p.line(Line::new(
+                        "reference",
+                        series(rec, |i| rec.zmp_ref[i][axis] * 1e3),
+                    ));
+                    p.line(
+                        Line::new("zone +", series(rec, |i| rec.zmp_ref[i][axis] * 1e3 + zone))
+                            .style(LineStyle::dashed_dense())
+                            .color(Color32::DARK_GRAY),
+                    );
+                    p.line(
+                        Line::new("zone −", series(rec, |i| rec.zmp_ref[i][axis] * 1e3 - zone))
+                            .style(LineStyle::dashed_dense())
+                            .color(Color32::DARK_GRAY),
+                    );
+                    p.line(Line::new(
+                        name.to_string(),
+                        series(rec, |i| finite(rec.zmp[i][axis] * 1e3)),
+                    ));
+                    if let Some(g) = ghost {
+                        p.line(
+                            Line::new("previous run", series(&g.rec, |i| g.rec.zmp[i][axis] * 1e3))
+                                .style(LineStyle::dotted_loose()),
+                        );
+                    }
+                });
+            }
+        });
+        ui.horizontal(|ui| {
+            plot(ui, "joint errors [deg]", &|p| {
+                for &j in &app.scenario.control.local_joints {
+                    if j == 0 || j > NJ {
+                        continue;
+                    }
+                    p.line(Line::new(
+                        format!("joint {j}"),
+                        series(rec, |i| {
+                            (Recording::row(&rec.q_ref, i)[j - 1]
+                                - Recording::row(&rec.q, i)[j - 1])
+                                .to_degrees()
+                        }),
+                    ));
+                }
+            });
+            plot(ui, "Δu_ZMP and Δu_local (sum over joints)", &|p| {
+                p.line(Line::new(
+                    "Δu_ZMP",
+                    series(rec, |i| Recording::row(&rec.du_zmp, i).iter().sum()),
+                ));
+                p.line(Line::new(
+                    "Δu_local",
+                    series(rec, |i| Recording::row(&rec.du_local, i).iter().sum()),
+                ));
+            });
+        });
+        ui.horizontal(|ui| {
+            plot(ui, "gains and k_fuzzy", &|p| {
+                let g = rec.gain_names.len();
+                for (k, name) in rec.gain_names.iter().enumerate() {
+                    if name.starts_with("kd") || name.starts_with("ki") {
+                        continue;
+                    }
+                    p.line(Line::new(
+                        name.clone(),
+                        series(rec, |i| {
+                            rec.gains.get(i * g + k).copied().unwrap_or(f64::NAN)
+                        }),
+                    ));
+                }
+            });
+            // ZMP path under the feet (x/y), with the sole outline at the cursor.
+            let r = Plot::new("zmp path")
+                .height(h)
+                .width(ui.available_width() - 8.0)
+                .data_aspect(1.0)
+                .legend(Legend::default())
+                .show(ui, |p| {
+                    if let Some(poly) = rec.support.get(app.cursor) {
+                        let pts: Vec<[f64; 2]> = poly
+                            .points()
+                            .iter()
+                            .map(|q| [q[0] * 1e3, q[1] * 1e3])
+                            .collect();
+                        p.polygon(Polygon::new("support", pts));
+                    }
+                    let path = |f: &dyn Fn(usize) -> [f64; 2]| -> PlotPoints<'static> {
+                        (0..rec.len())
+                            .map(f)
+                            .filter(|q| q[0].is_finite() && q[1].is_finite())
+                            .map(|q| [q[0] * 1e3, q[1] * 1e3])
+                            .collect::<Vec<_>>()
+                            .into()
+                    };
+                    p.line(Line::new("ZMP ref path [mm]", path(&|i| rec.zmp_ref[i])));
+                    p.line(Line::new("ZMP path [mm]", path(&|i| rec.zmp[i])));
+                    if let Some(z) = rec.zmp.get(app.cursor) {
+                        p.points(Points::new("now", vec![[z[0] * 1e3, z[1] * 1e3]]).radius(4.0));
+                    }
+                });
+            let _ = r;
+        });
+        ui.horizontal(|ui| {
+            plot(ui, "ZMP margin to the sole edge [mm]", &|p| {
+                p.line(Line::new("margin", series(rec, |i| margin_mm(rec, i))));
+                p.hline(egui_plot::HLine::new("edge", 0.0).color(RED));
+            });
+        });
+    });
+    if let Some(x) = clicked {
+        let i = (x / (app.dt() * 1e3)).round().max(0.0) as usize;
+        app.set_cursor(i);
+    }
+}
+
+/// Signed distance of the ZMP to the support polygon's edge, mm (negative outside).
+fn margin_mm(rec: &Recording, i: usize) -> f64 {
+    let p = rec.zmp[i];
+    let pts = rec.support[i].points();
+    let n = pts.len();
+    if n < 3 || !p[0].is_finite() {
+        return f64::NAN;
+    }
+    let mut d = f64::INFINITY;
+    let mut inside = true;
+    // Winding-agnostic: inside when all cross products share a sign.
+    let mut sign = 0.0;
+    for k in 0..n {
+        let a = pts[k];
+        let b = pts[(k + 1) % n];
+        let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+        let cr = ex * (p[1] - a[1]) - ey * (p[0] - a[0]);
+        if sign == 0.0 {
+            sign = cr.signum();
+        } else if cr.signum() != sign && cr != 0.0 {
+            inside = false;
+        }
+        let l2 = ex * ex + ey * ey;
+        let t = if l2 > 0.0 {
+            (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        d = d.min((a[0] + t * ex - p[0]).hypot(a[1] + t * ey - p[1]));
+    }
+    if inside { d * 1e3 } else { -d * 1e3 }
+}
+
+/// The fuzzy inputs at sample `i` for local joint `j` (paper number): scaled error and change.
+fn fuzzy_inputs(app: &App, rec: &Recording, i: usize, j: usize) -> [f64; 2] {
+    let f = &app.scenario.control.fuzzy;
+    let e = |i: usize| Recording::row(&rec.q_ref, i)[j - 1] - Recording::row(&rec.q, i)[j - 1];
+    let de = if i > 0 { e(i) - e(i - 1) } else { 0.0 };
+    [f.error_scale * e(i), f.error_change_scale * de]
+}
+
+fn fuzzy_editor(ui: &mut Ui, app: &mut App) {
+    let fis = match app.fis() {
+        Ok(f) => f,
+        Err(e) => {
+            ui.colored_label(RED, format!("fuzzy system: {e}"));
+            return;
+        }
+    };
+    let mut edited = fis.clone();
+    let mut drag = false;
+    let nvars = fis.inputs.len() + fis.outputs.len();
+    if app.fuzzy_var >= nvars {
+        app.fuzzy_var = 0;
+    }
+    ui.horizontal(|ui| {
+        for k in 0..nvars {
+            let v = var(&fis, k);
+            let kind = if k < fis.inputs.len() {
+                "input"
+            } else {
+                "output"
+            };
+            ui.selectable_value(&mut app.fuzzy_var, k, format!("{kind}: {}", v.name));
+        }
+    });
+    // Firing at the cursor, for the first local joint.
+    let (inputs, strengths) = match (&app.run, app.scenario.control.local_joints.first()) {
+        (Some(r), Some(&j)) if j >= 1 && j <= NJ && !r.rec.is_empty() && fis.inputs.len() == 2 => {
+            let x = fuzzy_inputs(app, &r.rec, app.cursor.min(r.rec.len() - 1), j);
+            match fis.compile() {
+                Ok(mut ev) => {
+                    let out = ev.eval1(&x).unwrap_or(f64::NAN);
+                    (Some((x, out, j)), ev.rule_strengths().to_vec())
+                }
+                Err(_) => (None, vec![]),
+            }
+        }
+        _ => (None, vec![]),
+    };
+    ui.columns(2, |cols| {
+        let ui = &mut cols[0];
+        let k = app.fuzzy_var;
+        let v = var(&fis, k);
+        Plot::new("mfs")
+            .height(220.0)
+            .legend(Legend::default())
+            .allow_scroll(false)
+            .show(ui, |p| {
+                let n = 201;
+                for mf in &v.mfs {
+                    let pts: Vec<[f64; 2]> = (0..n)
+                        .map(|s| {
+                            let x =
+                                v.range[0] + (v.range[1] - v.range[0]) * s as f64 / (n - 1) as f64;
+                            [x, mf.eval(x)]
+                        })
+                        .collect();
+                    p.line(Line::new(mf.name.clone(), pts));
+                }
+                if let Some((x, out, _)) = inputs {
+                    let xv = if k < 2 { x[k] } else { out };
+                    if xv.is_finite() {
+                        p.vline(VLine::new("at cursor", xv).color(Color32::GRAY));
+                    }
+                }
+            });
+        ui.label(RichText::new("Membership functions (drag or type the parameters)").strong());
+        let vm = var_mut(&mut edited, k);
+        egui::Grid::new("mfparams").striped(true).show(ui, |ui| {
+            for mf in vm.mfs.iter_mut() {
+                ui.label(format!("{} ({})", mf.name, mf.kind.name()));
+                let span = (vm.range[1] - vm.range[0]).abs().max(1e-9);
+                for p in mf.params.iter_mut() {
+                    let r = ui.add(egui::DragValue::new(p).speed(span * 0.005).max_decimals(4));
+                    if !p.is_finite() {
+                        *p = 0.0;
+                    }
+                    drag |= r.dragged();
+                }
+                ui.end_row();
+            }
+        });
+        if let Some((x, out, j)) = inputs {
+            ui.label(format!(
+                "at t = {:.0} ms, joint {j}: e = {:.3}, Δe = {:.3} → out = {}",
+                app.cursor_ms(),
+                x[0],
+                x[1],
+                fmt(out)
+            ));
+        }
+        let ui = &mut cols[1];
+        if fis.inputs.len() == 2 && !fis.outputs.is_empty() {
+            ui.label(
+                RichText::new("Rules: input 1 sets (rows) × input 2 sets (columns) → output set")
+                    .strong(),
+            );
+            rule_grid(ui, &mut edited, &strengths);
+            ui.label(RichText::new("Transfer surface (input 1 → x, input 2 → y)").strong());
+            surface(ui, &fis, inputs.map(|i| i.0));
+        } else {
+            ui.label("rule grid and surface need two inputs");
+        }
+    });
+    if edited != fis {
+        app.set_fis(&edited, drag);
+    }
+}
+
+fn var(f: &Fis, k: usize) -> &crate::fuzzy::Variable {
+    if k < f.inputs.len() {
+        &f.inputs[k]
+    } else {
+        &f.outputs[k - f.inputs.len()]
+    }
+}
+fn var_mut(f: &mut Fis, k: usize) -> &mut crate::fuzzy::Variable {
+    let n = f.inputs.len();
+    if k < n {
+        &mut f.inputs[k]
+    } else {
+        &mut f.outputs[k - n]
+    }
+}
+
+fn rule_grid(ui: &mut Ui, fis: &mut Fis, strengths: &[f64]) {
+    let a: Vec<String> = fis.inputs[0].mfs.iter().map(|m| m.name.clone()).collect();
+    let b: Vec<String> = fis.inputs[1].mfs.iter().map(|m| m.name.clone()).collect();
+    let o: Vec<String> = fis.outputs[0].mfs.iter().map(|m| m.name.clone()).collect();
+    egui::Grid::new("rules").striped(true).show(ui, |ui| {
+        ui.label("");
+        for nb in &b {
+            ui.label(RichText::new(nb).strong());
+        }
+        ui.end_row();
+        for (ia, na) in a.iter().enumerate() {
+            ui.label(RichText::new(na).strong());
+            for ib in 0..b.len() {
+                let idx = fis.rules.iter().position(|r| {
+                    r.antecedent.first() == Some(&(ia as i32 + 1))
+                        && r.antecedent.get(1) == Some(&(ib as i32 + 1))
+                });
+                let cur = idx
+                    .and_then(|r| fis.rules[r].consequent.first().copied())
+                    .unwrap_or(0);
+                let s = idx.and_then(|r| strengths.get(r).copied()).unwrap_or(0.0);
+                let text = if cur > 0 {
+                    o.get(cur as usize - 1).cloned().unwrap_or_default()
+                } else {
+                    "—".into()
+                };
+                let mut sel = cur;
+                let fill = Color32::from_rgba_unmultiplied(
+                    240,
+                    160,
+                    40,
+                    (s.clamp(0.0, 1.0) * 200.0) as u8,
+                );
+                egui::Frame::new().fill(fill).show(ui, |ui| {
+                    egui::ComboBox::from_id_salt(("rule", ia, ib))
+                        .selected_text(text)
+                        .width(60.0)
+                        .show_ui(ui, |ui| {
+                            ui.selectable_value(&mut sel, 0, "—");
+                            for (k, n) in o.iter().enumerate() {
+                                ui.selectable_value(&mut sel, k as i32 + 1, n);
+                            }
+                        })
+                        .response
+                        .on_hover_text(format!("firing strength at the cursor: {s:.3}"));
+                });
+                if sel != cur {
+                    match (idx, sel) {
+                        (Some(r), 0) => {
+                            fis.rules.remove(r);
+                        }
+                        (Some(r), s) => fis.rules[r].consequent = vec![s],
+                        (None, s) if s > 0 => fis.rules.push(crate::fuzzy::Rule::new(
+                            vec![ia as i32 + 1, ib as i32 + 1],
+                            vec![s],
+                        )),
+                        _ => {}
+                    }
+                }
+            }
+            ui.end_row();
+        }
+    });
+}
+
+fn surface(ui: &mut Ui, fis: &Fis, at: Option<[f64; 2]>) {
+    let n = 25;
+    let Ok(mut ev) = fis.compile() else { return };
+    let Ok(s) = ev.surface(0, 1, 0, n, &[0.0, 0.0]) else {
+        return;
+    };
+    let (lo, hi) =
+        s.z.iter()
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+    let side = ui.available_width().min(260.0);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(side, side), egui::Sense::hover());
+    let p = ui.painter_at(rect);
+    let cell = side / n as f32;
+    for j in 0..n {
+        for i in 0..n {
+            let v = s.z[j * n + i];
+            let f = if v.is_finite() && hi > lo {
+                ((v - lo) / (hi - lo)) as f32
+            } else {
+                0.5
+            };
+            let c = Color32::from_rgb(
+                (40.0 + 215.0 * f) as u8,
+                (60.0 + 80.0 * (1.0 - (2.0 * f - 1.0).abs())) as u8,
+                (255.0 * (1.0 - f)) as u8,
+            );
+            let min = egui::pos2(
+                rect.left() + i as f32 * cell,
+                rect.bottom() - (j + 1) as f32 * cell,
+            );
+            p.rect_filled(
+                egui::Rect::from_min_size(min, egui::vec2(cell + 0.5, cell + 0.5)),
+                0.0,
+                c,
+            );
+        }
+    }
+    if let Some(a) = at {
+        let (x0, x1) = (s.xs[0], s.xs[n - 1]);
+        let (y0, y1) = (s.ys[0], s.ys[n - 1]);
+        let fx = ((a[0] - x0) / (x1 - x0)).clamp(0.0, 1.0) as f32;
+        let fy = ((a[1] - y0) / (y1 - y0)).clamp(0.0, 1.0) as f32;
+        let c = egui::pos2(rect.left() + fx * side, rect.bottom() - fy * side);
+        p.circle_stroke(c, 5.0, egui::Stroke::new(2.0, Color32::WHITE));
+    }
+    ui.small(format!(
+        "output from {} (blue) to {} (red)",
+        fmt(lo),
+        fmt(hi)
+    ));
+}
+
+/// The panels' run for headless use: one frame of the workbench, for tests.
+pub fn run_frame(ui: &mut Ui, app: &mut App) {
+    let mut v = View3d::default();
+    workbench(ui, app, &mut v);
+}
+
+/// The run shown, for tests.
+pub fn current(app: &App) -> Option<&RunResult> {
+    app.run.as_ref()
+}

@@ -1,0 +1,467 @@
+//! The workbench window: winit + egui-winit + egui-wgpu, the 3D view rendered with
+//! [`crate::render::Renderer`] into a texture shown by egui. Renders on demand only.
+
+use super::App;
+use super::ui::{self, View3d};
+use crate::dynamics::Data;
+use crate::render::Renderer;
+use crate::scenario::Scenario;
+use crate::scene::{Scene, SceneInput, build_scene_into};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use winit::application::ApplicationHandler;
+use winit::event::{StartCause, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::window::{Window, WindowId};
+
+const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+struct ViewTex {
+    _texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    id: egui::TextureId,
+    size: [u32; 2],
+}
+
+struct Gpu {
+    surface: wgpu::Surface<'static>,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    config: wgpu::SurfaceConfiguration,
+    egui: egui_wgpu::Renderer,
+    scene: Renderer,
+    tex: Option<ViewTex>,
+}
+
+/// Frame statistics (for the smoke mode and the report).
+#[derive(Default)]
+struct Stats {
+    frames: Vec<f64>,
+}
+
+struct Shell {
+    app: App,
+    instance: wgpu::Instance,
+    window: Option<Arc<Window>>,
+    gpu: Option<Gpu>,
+    state: Option<egui_winit::State>,
+    ctx: egui::Context,
+    view: View3d,
+    error: Option<String>,
+    last: Instant,
+    input: SceneInput,
+    scene: Scene,
+    data: Option<Data>,
+    smoke: Option<usize>,
+    stats: Stats,
+}
+
+/// Opens the workbench window on the paper scenario (or the last one) and runs until closed.
+/// Errors (no display, no adapter) come back as one line, never a panic.
+pub fn run() -> Result<(), String> {
+    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
+        return Err("no display (neither DISPLAY nor WAYLAND_DISPLAY is set)".into());
+    }
+    let event_loop = std::panic::catch_unwind(EventLoop::new)
+        .map_err(|_| "no display (the windowing system could not be opened)".to_string())?
+        .map_err(|e| format!("no display ({e})"))?;
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
+        Box::new(event_loop.owned_display_handle()),
+    ));
+    let mut app = App::paper();
+    let dir = super::files::config_dir();
+    if let Some(d) = &dir {
+        let s = super::files::load_settings(d);
+        app.config_dir = Some(d.clone());
+        app.apply_settings(&s);
+        if let Some(p) = &s.last_scenario
+            && p.exists()
+            && let Ok(sc) = Scenario::load(p)
+        {
+            app.replace_scenario(sc, Some(p.clone()));
+        }
+        let rec = d.join("recovery.toml");
+        if rec.exists() {
+            app.recovery_found = Some(rec);
+        }
+    }
+    let smoke = std::env::var("HALFSTEP_SMOKE_FRAMES")
+        .ok()
+        .and_then(|s| s.parse().ok());
+    let mut shell = Shell {
+        app,
+        instance,
+        window: None,
+        gpu: None,
+        state: None,
+        ctx: egui::Context::default(),
+        view: View3d::default(),
+        error: None,
+        last: Instant::now(),
+        input: SceneInput::default(),
+        scene: Scene::default(),
+        data: None,
+        smoke,
+        stats: Stats::default(),
+    };
+    event_loop.set_control_flow(ControlFlow::Wait);
+    event_loop
+        .run_app(&mut shell)
+        .map_err(|e| format!("window system error ({e})"))?;
+    if let Some(e) = shell.error {
+        return Err(e);
+    }
+    shell.app.save_settings();
+    if !shell.stats.frames.is_empty() {
+        let mut f = shell.stats.frames.clone();
+        f.sort_by(f64::total_cmp);
+        let skip = f.len().min(3); // first frames build pipelines
+        let _ = skip;
+        eprintln!(
+            "halfstep: {} frames, median {:.1} ms, max {:.1} ms (after the first 3: max {:.1} ms); re-simulation {:.0} ms",
+            f.len(),
+            f[f.len() / 2],
+            f[f.len() - 1],
+            shell
+                .stats
+                .frames
+                .iter()
+                .skip(3)
+                .cloned()
+                .fold(0.0, f64::max),
+            shell.app.last_sim_ms
+        );
+    }
+    Ok(())
+}
+
+impl Shell {
+    fn init(&mut self, el: &ActiveEventLoop) -> Result<(), String> {
+        let attrs = Window::default_attributes()
+            .with_title("halfstep workbench")
+            .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 800.0));
+        let window = Arc::new(
+            el.create_window(attrs)
+                .map_err(|e| format!("no window ({e})"))?,
+        );
+        let surface = self
+            .instance
+            .create_surface(window.clone())
+            .map_err(|e| format!("no graphics surface ({e})"))?;
+        let adapter =
+            pollster::block_on(self.instance.request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                force_fallback_adapter: false,
+                compatible_surface: Some(&surface),
+                apply_limit_buckets: false,
+            }))
+            .map_err(|e| format!("no graphics adapter ({e})"))?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("halfstep workbench"),
+            required_features: wgpu::Features::empty(),
+            required_limits: adapter.limits(),
+            experimental_features: Default::default(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: Default::default(),
+        }))
+        .map_err(|e| format!("no graphics device ({e})"))?;
+        device.on_uncaptured_error(Arc::new(|e: wgpu::Error| {
+            eprintln!("halfstep: graphics device error: {e}");
+        }));
+        let size = window.inner_size();
+        let caps = surface.get_capabilities(&adapter);
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(|f| !f.is_srgb())
+            .or_else(|| caps.formats.first().copied())
+            .ok_or("the graphics surface offers no format")?;
+        let mut config = surface
+            .get_default_config(&adapter, size.width.max(1), size.height.max(1))
+            .ok_or("the graphics surface is not supported by the adapter")?;
+        config.format = format;
+        config.present_mode = wgpu::PresentMode::AutoVsync;
+        surface.configure(&device, &config);
+        let egui_r =
+            egui_wgpu::Renderer::new(&device, format, egui_wgpu::RendererOptions::default());
+        let scene_r = Renderer::new(&device, VIEW_FORMAT, 4);
+        let max_side = device.limits().max_texture_dimension_2d as usize;
+        self.state = Some(egui_winit::State::new(
+            self.ctx.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(max_side),
+        ));
+        self.gpu = Some(Gpu {
+            surface,
+            device,
+            queue,
+            config,
+            egui: egui_r,
+            scene: scene_r,
+            tex: None,
+        });
+        window.request_redraw();
+        self.window = Some(window);
+        Ok(())
+    }
+
+    fn paint(&mut self, el: &ActiveEventLoop) {
+        let t0 = Instant::now();
+        let (Some(window), Some(state), Some(gpu)) = (&self.window, &mut self.state, &mut self.gpu)
+        else {
+            return;
+        };
+        let now = Instant::now();
+        let elapsed = now.duration_since(self.last).as_secs_f64().min(0.25);
+        self.last = now;
+        self.app.tick(elapsed);
+        if let Some(left) = &mut self.smoke {
+            // Smoke mode: scrub one sample per frame, then quit.
+            let n = self.app.len().max(1);
+            self.app.set_cursor((self.app.cursor + 1) % n);
+            if *left == 0 {
+                el.exit();
+                return;
+            }
+            *left -= 1;
+        }
+        let raw = state.take_egui_input(window);
+        let app = &mut self.app;
+        let view = &mut self.view;
+        view.texture = gpu.tex.as_ref().map(|t| (t.id, t.size));
+        let out = self.ctx.run_ui(raw, |ui| ui::workbench(ui, app, view));
+        state.handle_platform_output(window, out.platform_output);
+        if self.app.quit {
+            self.app.clear_recovery();
+            el.exit();
+            return;
+        }
+        let mut textures = out.textures_delta;
+        for (id, deltas) in textures.set.drain() {
+            for d in deltas {
+                gpu.egui.update_texture(&gpu.device, &gpu.queue, id, &d);
+            }
+        }
+        let jobs = self.ctx.tessellate(out.shapes, out.pixels_per_point);
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
+        // The 3D view, when something it shows changed.
+        let want = self.view.want_px;
+        if want[0] > 0 && (self.app.scene_dirty || gpu.tex.as_ref().is_none_or(|t| t.size != want))
+        {
+            let t3 = Instant::now();
+            if gpu.tex.as_ref().is_none_or(|t| t.size != want) {
+                let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+                    label: Some("3d view"),
+                    size: wgpu::Extent3d {
+                        width: want[0],
+                        height: want[1],
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: VIEW_FORMAT,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                        | wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                });
+                let tv = texture.create_view(&wgpu::TextureViewDescriptor::default());
+                let id = match &gpu.tex {
+                    Some(old) => {
+                        gpu.egui.update_egui_texture_from_wgpu_texture(
+                            &gpu.device,
+                            &tv,
+                            wgpu::FilterMode::Linear,
+                            old.id,
+                        );
+                        old.id
+                    }
+                    None => {
+                        gpu.egui
+                            .register_native_texture(&gpu.device, &tv, wgpu::FilterMode::Linear)
+                    }
+                };
+                gpu.tex = Some(ViewTex {
+                    _texture: texture,
+                    view: tv,
+                    id,
+                    size: want,
+                });
+                window.request_redraw();
+            }
+            if let (Some(model), Some(run)) = (self.app.model(), &self.app.run)
+                && !run.rec.is_empty()
+            {
+                let data = self.data.get_or_insert_with(|| Data::new(model));
+                crate::pose::scene_input_into(
+                    model,
+                    data,
+                    &run.rec,
+                    self.app.cursor,
+                    self.app.scenario.control.zone_mm,
+                    &mut self.input,
+                );
+                build_scene_into(&self.input, &mut self.scene);
+                if let Some(tex) = &gpu.tex {
+                    gpu.scene.render(
+                        &gpu.device,
+                        &gpu.queue,
+                        &mut encoder,
+                        &tex.view,
+                        tex.size[0],
+                        tex.size[1],
+                        &self.scene,
+                        &self.app.camera,
+                    );
+                }
+            }
+            self.app.scene_dirty = false;
+            self.view.render_ms = t3.elapsed().as_secs_f64() * 1e3;
+        }
+        if let Some((w, h, path)) = self.app.screenshot_request.take() {
+            self.app.status = match crate::render::offscreen::render_to_png(
+                &self.scene,
+                &self.app.camera,
+                w,
+                h,
+                &path,
+            ) {
+                Ok(()) => format!("wrote {} ({w}×{h})", path.display()),
+                Err(e) => format!("error: screenshot: {e}"),
+            };
+        }
+        let frame = match gpu.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(f)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                gpu.surface.configure(&gpu.device, &gpu.config);
+                window.request_redraw();
+                gpu.queue.submit([encoder.finish()]);
+                return;
+            }
+            _ => {
+                gpu.queue.submit([encoder.finish()]);
+                window.request_redraw();
+                return;
+            }
+        };
+        let target = frame
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let sd = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [gpu.config.width, gpu.config.height],
+            pixels_per_point: out.pixels_per_point,
+        };
+        let mut cmds = gpu
+            .egui
+            .update_buffers(&gpu.device, &gpu.queue, &mut encoder, &jobs, &sd);
+        {
+            let mut pass = encoder
+                .begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("egui"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &target,
+                        resolve_target: None,
+                        depth_slice: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                })
+                .forget_lifetime();
+            gpu.egui.render(&mut pass, &jobs, &sd);
+        }
+        cmds.push(encoder.finish());
+        gpu.queue.submit(cmds);
+        window.pre_present_notify();
+        gpu.queue.present(frame);
+        for id in textures.free.drain() {
+            gpu.egui.free_texture(&id);
+        }
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        self.view.frame_ms = ms;
+        if self.smoke.is_some() || std::env::var_os("HALFSTEP_FRAME_STATS").is_some() {
+            self.stats.frames.push(ms);
+        }
+        // On demand: the next frame only when egui or playback asks for one.
+        let delay = out
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .map_or(Duration::MAX, |v| v.repaint_delay);
+        if self.app.play.playing || self.smoke.is_some() || delay.is_zero() || self.app.scene_dirty
+        {
+            window.request_redraw();
+        } else if delay < Duration::from_secs(3600) {
+            el.set_control_flow(ControlFlow::WaitUntil(Instant::now() + delay));
+            return;
+        }
+        el.set_control_flow(ControlFlow::Wait);
+    }
+}
+
+impl ApplicationHandler for Shell {
+    fn resumed(&mut self, el: &ActiveEventLoop) {
+        if self.window.is_some() {
+            return;
+        }
+        if let Err(e) = self.init(el) {
+            self.error = Some(e);
+            el.exit();
+        }
+    }
+
+    fn new_events(&mut self, _el: &ActiveEventLoop, cause: StartCause) {
+        if let StartCause::ResumeTimeReached { .. } = cause
+            && let Some(w) = &self.window
+        {
+            w.request_redraw();
+        }
+    }
+
+    fn window_event(&mut self, el: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let (Some(window), Some(state)) = (&self.window, &mut self.state) else {
+            return;
+        };
+        let resp = state.on_window_event(window, &event);
+        match event {
+            WindowEvent::CloseRequested => {
+                self.app.request_quit();
+                if self.app.quit {
+                    el.exit();
+                } else {
+                    window.request_redraw();
+                }
+            }
+            WindowEvent::Resized(s) => {
+                if let Some(gpu) = &mut self.gpu
+                    && s.width > 0
+                    && s.height > 0
+                {
+                    gpu.config.width = s.width;
+                    gpu.config.height = s.height;
+                    gpu.surface.configure(&gpu.device, &gpu.config);
+                }
+                window.request_redraw();
+            }
+            WindowEvent::RedrawRequested => self.paint(el),
+            _ => {
+                if resp.repaint {
+                    window.request_redraw();
+                }
+            }
+        }
+    }
+}
