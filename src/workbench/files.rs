@@ -144,7 +144,7 @@ impl App {
                 target_m: t,
                 distance_m: d,
                 yaw_rad: y,
-                pitch_rad: p.clamp(-1.5707, 1.5707),
+                pitch_rad: p.clamp(-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2),
                 fov_y_rad: f.clamp(0.1, 2.5),
                 orthographic: o,
             };

@@ -165,7 +165,7 @@ fn pick(app: &mut App, save: bool, what: &str, exts: &[&str]) -> Option<std::pat
 fn top_bar(ui: &mut Ui, app: &mut App) {
     egui::MenuBar::new().ui(ui, |ui| {
         ui.menu_button("File", |ui| {
-            if ui.button("Open scenario…").clicked()
+            if ui.button("Open scenario...").clicked()
                 && let Some(p) = pick(app, false, "scenario", &["toml"])
             {
                 app.open(&p);
@@ -182,28 +182,28 @@ fn top_bar(ui: &mut Ui, app: &mut App) {
                     }
                 }
             }
-            if ui.button("Save as…").clicked()
+            if ui.button("Save as...").clicked()
                 && let Some(p) = pick(app, true, "scenario", &["toml"])
             {
                 app.save_to(&p);
             }
             ui.separator();
-            if ui.button("Export CSV…").clicked()
+            if ui.button("Export CSV...").clicked()
                 && let Some(p) = pick(app, true, "CSV", &["csv"])
             {
                 app.export_csv(&p);
             }
-            if ui.button("Import .fis/.fll…").clicked()
+            if ui.button("Import .fis/.fll...").clicked()
                 && let Some(p) = pick(app, false, "fuzzy system", &["fis", "fll"])
             {
                 app.import_fis(&p);
             }
-            if ui.button("Export .fis/.fll…").clicked()
+            if ui.button("Export .fis/.fll...").clicked()
                 && let Some(p) = pick(app, true, "fuzzy system", &["fis", "fll"])
             {
                 app.export_fis(&p);
             }
-            if ui.button("Screenshot of the 3D view…").clicked()
+            if ui.button("Screenshot of the 3D view...").clicked()
                 && let Some(p) = pick(app, true, "PNG", &["png"])
             {
                 app.screenshot_request = Some((app.shot_size.0, app.shot_size.1, p));
@@ -237,7 +237,7 @@ fn top_bar(ui: &mut Ui, app: &mut App) {
             Some(p) => p.display().to_string(),
             None => format!("{} (built-in)", app.scenario.name),
         };
-        ui.label(format!("{title}{}", if app.dirty { " •" } else { "" }));
+        ui.label(format!("{title}{}", if app.dirty { " *" } else { "" }));
     });
     if let Some(p) = app.recovery_found.clone() {
         ui.horizontal(|ui| {
@@ -322,8 +322,7 @@ fn time_panel(ui: &mut Ui, app: &mut App) {
         if ui.button(label).clicked() {
             toggle_play(app);
         }
-        ui.label("speed");
-        egui::ComboBox::from_id_salt("speed")
+        egui::ComboBox::from_label("speed")
             .selected_text(speed_text(app.play.speed))
             .show_ui(ui, |ui| {
                 for s in SPEEDS {
@@ -404,15 +403,16 @@ fn time_panel(ui: &mut Ui, app: &mut App) {
 
 fn speed_text(s: f64) -> String {
     if s >= 1.0 {
-        format!("{s}×")
+        format!("{s}x")
     } else {
-        format!("1/{}×", (1.0 / s).round())
+        format!("1/{}x", (1.0 / s).round())
     }
 }
 
 /// A numeric field with a unit, clamped to `range`. Returns (changed, dragging).
 fn num(
     ui: &mut Ui,
+    name: &str,
     v: &mut f64,
     range: std::ops::RangeInclusive<f64>,
     speed: f64,
@@ -425,6 +425,12 @@ fn num(
             .suffix(unit)
             .max_decimals(6),
     );
+    let val = *v;
+    r.widget_info(|| {
+        let mut i = egui::WidgetInfo::drag_value(true, val);
+        i.label = Some(format!("{name}{unit}"));
+        i
+    });
     if !v.is_finite() {
         *v = 0.0;
     }
@@ -439,15 +445,17 @@ fn schedule_rows(ui: &mut Ui, id: &str, rows: &mut [Schedule], unit: &str, drag:
         ui.end_row();
         for r in rows.iter_mut() {
             let j: Vec<String> = r.joints.iter().map(|j| j.to_string()).collect();
-            ui.label(j.join(","));
-            for v in [
-                &mut r.min,
-                &mut r.max,
-                &mut r.inc,
-                &mut r.dec,
-                &mut r.initial,
-            ] {
-                let (_, d) = num(ui, v, -1e6..=1e6, 0.001, unit);
+            let j = j.join(",");
+            ui.label(&j);
+            let fields = [
+                ("min", &mut r.min),
+                ("max", &mut r.max),
+                ("inc", &mut r.inc),
+                ("dec", &mut r.dec),
+                ("initial", &mut r.initial),
+            ];
+            for (f, v) in fields {
+                let (_, d) = num(ui, &format!("{id} {j} {f}"), v, -1e6..=1e6, 0.001, unit);
                 *drag |= d;
             }
             ui.end_row();
@@ -462,7 +470,7 @@ fn pid_table(ui: &mut Ui, id: &str, pid: &mut ScheduledPid, unit: &str, drag: &m
         ("kd", &mut pid.kd),
     ] {
         ui.label(RichText::new(name).italics());
-        schedule_rows(ui, &format!("{id}_{name}"), rows, unit, drag);
+        schedule_rows(ui, &format!("{id} {name}"), rows, unit, drag);
     }
 }
 
@@ -478,7 +486,15 @@ fn scenario_panel(ui: &mut Ui, app: &mut App) {
     });
     ui.horizontal(|ui| {
         ui.label("zone half-width");
-        drag |= num(ui, &mut sc.control.zone_mm, 0.0..=200.0, 0.1, " mm").1;
+        drag |= num(
+            ui,
+            "zone half-width",
+            &mut sc.control.zone_mm,
+            0.0..=200.0,
+            0.1,
+            " mm",
+        )
+        .1;
     });
     egui::CollapsingHeader::new("Perturbation")
         .default_open(true)
@@ -488,7 +504,15 @@ fn scenario_panel(ui: &mut Ui, app: &mut App) {
                 for k in keys {
                     ui.label(format!("joint {k}"));
                     if let Some(v) = sc.perturbation.offsets_deg.get_mut(&k) {
-                        drag |= num(ui, v, -90.0..=90.0, 0.1, " deg").1;
+                        drag |= num(
+                            ui,
+                            &format!("offset joint {k}"),
+                            v,
+                            -90.0..=90.0,
+                            0.1,
+                            " deg",
+                        )
+                        .1;
                     }
                     if ui.small_button("x").on_hover_text("remove").clicked() {
                         sc.perturbation.offsets_deg.remove(&k);
@@ -512,12 +536,12 @@ fn scenario_panel(ui: &mut Ui, app: &mut App) {
     egui::CollapsingHeader::new("Table 1: ZMP PID (Δu per mm)")
         .default_open(true)
         .show(ui, |ui| {
-            pid_table(ui, "t1", &mut sc.control.zmp_pid, "", &mut drag)
+            pid_table(ui, "Table 1", &mut sc.control.zmp_pid, "", &mut drag)
         });
     egui::CollapsingHeader::new("Table 2: local PID (Δu per rad)")
         .default_open(false)
         .show(ui, |ui| {
-            pid_table(ui, "t2", &mut sc.control.local_pid, "", &mut drag)
+            pid_table(ui, "Table 2", &mut sc.control.local_pid, "", &mut drag)
         });
     egui::CollapsingHeader::new("Fuzzy: k_fuzzy schedule and scales")
         .default_open(false)
@@ -532,13 +556,37 @@ fn scenario_panel(ui: &mut Ui, app: &mut App) {
             );
             egui::Grid::new("scales").show(ui, |ui| {
                 ui.label("error scale");
-                drag |= num(ui, &mut f.error_scale, -1e6..=1e6, 0.01, " /rad").1;
+                drag |= num(
+                    ui,
+                    "error scale",
+                    &mut f.error_scale,
+                    -1e6..=1e6,
+                    0.01,
+                    " /rad",
+                )
+                .1;
                 ui.end_row();
                 ui.label("error-change scale");
-                drag |= num(ui, &mut f.error_change_scale, -1e6..=1e6, 0.01, " /rad").1;
+                drag |= num(
+                    ui,
+                    "error-change scale",
+                    &mut f.error_change_scale,
+                    -1e6..=1e6,
+                    0.01,
+                    " /rad",
+                )
+                .1;
                 ui.end_row();
                 ui.label("output scale");
-                drag |= num(ui, &mut f.output_scale, -1e6..=1e6, 0.01, "").1;
+                drag |= num(
+                    ui,
+                    "output scale factor",
+                    &mut f.output_scale,
+                    -1e6..=1e6,
+                    0.01,
+                    "",
+                )
+                .1;
                 ui.end_row();
             });
         });
@@ -547,17 +595,25 @@ fn scenario_panel(ui: &mut Ui, app: &mut App) {
         .show(ui, |ui| {
             egui::Grid::new("body").show(ui, |ui| {
                 ui.label("mass");
-                drag |= num(ui, &mut sc.body.mass_kg, 20.0..=200.0, 0.5, " kg").1;
+                drag |= num(ui, "mass", &mut sc.body.mass_kg, 20.0..=200.0, 0.5, " kg").1;
                 ui.end_row();
                 ui.label("height");
-                drag |= num(ui, &mut sc.body.height_m, 1.0..=2.3, 0.01, " m").1;
+                drag |= num(ui, "height", &mut sc.body.height_m, 1.0..=2.3, 0.01, " m").1;
                 ui.end_row();
                 ui.label("duration");
-                drag |= num(ui, &mut sc.timing.duration_s, 0.1..=5.0, 0.01, " s").1;
+                drag |= num(
+                    ui,
+                    "duration",
+                    &mut sc.timing.duration_s,
+                    0.1..=5.0,
+                    0.01,
+                    " s",
+                )
+                .1;
                 ui.end_row();
                 ui.label("sample time");
                 let mut ms = sc.timing.sample_s * 1e3;
-                drag |= num(ui, &mut ms, 1.0..=100.0, 0.1, " ms").1;
+                drag |= num(ui, "sample time", &mut ms, 1.0..=100.0, 0.1, " ms").1;
                 sc.timing.sample_s = ms * 1e-3;
                 ui.end_row();
             });
@@ -590,7 +646,7 @@ fn fmt(v: f64) -> String {
     if v.is_finite() {
         format!("{v:.2}")
     } else {
-        "—".into()
+        "-".into()
     }
 }
 
@@ -634,13 +690,13 @@ fn metrics_panel(ui: &mut Ui, app: &mut App, view: &View3d) {
                 .map(|r| r[k])
                 .unwrap_or(("", 0.0, ""));
             ui.label(format!("{name} [{unit}]"));
-            ui.label(rows_p.as_ref().map_or("—".into(), |r| fmt(r[k].1)));
-            ui.label(rows_f.as_ref().map_or("—".into(), |r| fmt(r[k].1)));
+            ui.label(rows_p.as_ref().map_or("-".into(), |r| fmt(r[k].1)));
+            ui.label(rows_f.as_ref().map_or("-".into(), |r| fmt(r[k].1)));
             ui.end_row();
         }
         ui.label("outcome");
-        ui.label(pid.map_or("—".into(), |r| r.outcome()));
-        ui.label(fz.map_or("—".into(), |r| r.outcome()));
+        ui.label(pid.map_or("-".into(), |r| r.outcome()));
+        ui.label(fz.map_or("-".into(), |r| r.outcome()));
         ui.end_row();
     });
     ui.separator();
@@ -677,7 +733,7 @@ fn metrics_panel(ui: &mut Ui, app: &mut App, view: &View3d) {
                 .range(16..=8192)
                 .suffix(" px"),
         );
-        ui.label("×");
+        ui.label("x");
         ui.add(
             egui::DragValue::new(&mut app.shot_size.1)
                 .range(16..=8192)
@@ -823,7 +879,7 @@ fn plots(ui: &mut Ui, app: &mut App) {
                             .color(Color32::DARK_GRAY),
                     );
                     p.line(
-                        Line::new("zone −", series(rec, |i| rec.zmp_ref[i][axis] * 1e3 - zone))
+                        Line::new("zone -", series(rec, |i| rec.zmp_ref[i][axis] * 1e3 - zone))
                             .style(LineStyle::dashed_dense())
                             .color(Color32::DARK_GRAY),
                     );
@@ -994,7 +1050,9 @@ fn fuzzy_editor(ui: &mut Ui, app: &mut App) {
     });
     // Firing at the cursor, for the first local joint.
     let (inputs, strengths) = match (&app.run, app.scenario.control.local_joints.first()) {
-        (Some(r), Some(&j)) if j >= 1 && j <= NJ && !r.rec.is_empty() && fis.inputs.len() == 2 => {
+        (Some(r), Some(&j))
+            if (1..=NJ).contains(&j) && !r.rec.is_empty() && fis.inputs.len() == 2 =>
+        {
             let x = fuzzy_inputs(app, &r.rec, app.cursor.min(r.rec.len() - 1), j);
             match fis.compile() {
                 Ok(mut ev) => {
@@ -1039,8 +1097,15 @@ fn fuzzy_editor(ui: &mut Ui, app: &mut App) {
             for mf in vm.mfs.iter_mut() {
                 ui.label(format!("{} ({})", mf.name, mf.kind.name()));
                 let span = (vm.range[1] - vm.range[0]).abs().max(1e-9);
-                for p in mf.params.iter_mut() {
+                let vname = vm.name.clone();
+                for (pi, p) in mf.params.iter_mut().enumerate() {
                     let r = ui.add(egui::DragValue::new(p).speed(span * 0.005).max_decimals(4));
+                    let (val, mname) = (*p, &mf.name);
+                    r.widget_info(|| {
+                        let mut i = egui::WidgetInfo::drag_value(true, val);
+                        i.label = Some(format!("{vname} {mname} param {}", pi + 1));
+                        i
+                    });
                     if !p.is_finite() {
                         *p = 0.0;
                     }
@@ -1051,7 +1116,7 @@ fn fuzzy_editor(ui: &mut Ui, app: &mut App) {
         });
         if let Some((x, out, j)) = inputs {
             ui.label(format!(
-                "at t = {:.0} ms, joint {j}: e = {:.3}, Δe = {:.3} → out = {}",
+                "at t = {:.0} ms, joint {j}: e = {:.3}, Δe = {:.3} -> out = {}",
                 app.cursor_ms(),
                 x[0],
                 x[1],
@@ -1061,11 +1126,11 @@ fn fuzzy_editor(ui: &mut Ui, app: &mut App) {
         let ui = &mut cols[1];
         if fis.inputs.len() == 2 && !fis.outputs.is_empty() {
             ui.label(
-                RichText::new("Rules: input 1 sets (rows) × input 2 sets (columns) → output set")
+                RichText::new("Rules: input 1 sets (rows) x input 2 sets (columns) -> output set")
                     .strong(),
             );
             rule_grid(ui, &mut edited, &strengths);
-            ui.label(RichText::new("Transfer surface (input 1 → x, input 2 → y)").strong());
+            ui.label(RichText::new("Transfer surface (input 1 -> x, input 2 -> y)").strong());
             surface(ui, &fis, inputs.map(|i| i.0));
         } else {
             ui.label("rule grid and surface need two inputs");
@@ -1104,7 +1169,7 @@ fn rule_grid(ui: &mut Ui, fis: &mut Fis, strengths: &[f64]) {
         ui.end_row();
         for (ia, na) in a.iter().enumerate() {
             ui.label(RichText::new(na).strong());
-            for ib in 0..b.len() {
+            for (ib, nb) in b.iter().enumerate() {
                 let idx = fis.rules.iter().position(|r| {
                     r.antecedent.first() == Some(&(ia as i32 + 1))
                         && r.antecedent.get(1) == Some(&(ib as i32 + 1))
@@ -1116,7 +1181,7 @@ fn rule_grid(ui: &mut Ui, fis: &mut Fis, strengths: &[f64]) {
                 let text = if cur > 0 {
                     o.get(cur as usize - 1).cloned().unwrap_or_default()
                 } else {
-                    "—".into()
+                    "-".into()
                 };
                 let mut sel = cur;
                 let fill = Color32::from_rgba_unmultiplied(
@@ -1130,13 +1195,20 @@ fn rule_grid(ui: &mut Ui, fis: &mut Fis, strengths: &[f64]) {
                         .selected_text(text)
                         .width(60.0)
                         .show_ui(ui, |ui| {
-                            ui.selectable_value(&mut sel, 0, "—");
+                            ui.selectable_value(&mut sel, 0, "-");
                             for (k, n) in o.iter().enumerate() {
                                 ui.selectable_value(&mut sel, k as i32 + 1, n);
                             }
                         })
                         .response
-                        .on_hover_text(format!("firing strength at the cursor: {s:.3}"));
+                        .on_hover_text(format!("firing strength at the cursor: {s:.3}"))
+                        .widget_info(|| {
+                            egui::WidgetInfo::labeled(
+                                egui::Role::ComboBox,
+                                true,
+                                format!("rule {na} {nb}"),
+                            )
+                        });
                 });
                 if sel != cur {
                     match (idx, sel) {

@@ -181,11 +181,21 @@ impl Shell {
             .get_default_config(&adapter, size.width.max(1), size.height.max(1))
             .ok_or("the graphics surface is not supported by the adapter")?;
         config.format = format;
-        config.present_mode = wgpu::PresentMode::AutoVsync;
+        config.present_mode = if std::env::var_os("HALFSTEP_NO_VSYNC").is_some() {
+            wgpu::PresentMode::AutoNoVsync
+        } else {
+            wgpu::PresentMode::AutoVsync
+        };
         surface.configure(&device, &config);
         let egui_r =
             egui_wgpu::Renderer::new(&device, format, egui_wgpu::RendererOptions::default());
-        let scene_r = Renderer::new(&device, VIEW_FORMAT, 4);
+        // MSAA costs much on a CPU adapter: 4x on GPUs, 1x on lavapipe/llvmpipe unless asked.
+        let cpu = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        let samples = std::env::var("HALFSTEP_MSAA")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(if cpu { 1 } else { 4 });
+        let scene_r = Renderer::new(&device, VIEW_FORMAT, samples);
         let max_side = device.limits().max_texture_dimension_2d as usize;
         self.state = Some(egui_winit::State::new(
             self.ctx.clone(),
@@ -234,6 +244,7 @@ impl Shell {
         let view = &mut self.view;
         view.texture = gpu.tex.as_ref().map(|t| (t.id, t.size));
         let out = self.ctx.run_ui(raw, |ui| ui::workbench(ui, app, view));
+        let t_ui = t0.elapsed().as_secs_f64() * 1e3;
         state.handle_platform_output(window, out.platform_output);
         if self.app.quit {
             self.app.clear_recovery();
@@ -338,6 +349,7 @@ impl Shell {
                 Err(e) => format!("error: screenshot: {e}"),
             };
         }
+        let t_acq = Instant::now();
         let frame = match gpu.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(f)
             | wgpu::CurrentSurfaceTexture::Suboptimal(f) => f,
@@ -393,6 +405,12 @@ impl Shell {
         }
         let ms = t0.elapsed().as_secs_f64() * 1e3;
         self.view.frame_ms = ms;
+        if std::env::var_os("HALFSTEP_FRAME_LOG").is_some() {
+            eprintln!(
+                "frame {ms:.1} ms: ui {t_ui:.1}, acquire+egui+present {:.1}",
+                t_acq.elapsed().as_secs_f64() * 1e3
+            );
+        }
         if self.smoke.is_some() || std::env::var_os("HALFSTEP_FRAME_STATS").is_some() {
             self.stats.frames.push(ms);
         }

@@ -1,0 +1,62 @@
+//! The real window: `halfstep` with no arguments under Xvfb (set HALFSTEP_XVFB=1; needs
+//! xvfb-run, xauth, the X11 client libraries and a Vulkan or GL driver such as lavapipe).
+//! Without a display it must say so in one line and exit 2.
+
+use std::process::Command;
+
+fn tmpdir(tag: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("halfstep-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn without_a_display_it_says_so_and_exits_2() {
+    let out = Command::new(env!("CARGO_BIN_EXE_halfstep"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env("HALFSTEP_CONFIG_DIR", tmpdir("nodisplay"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("no display") && err.contains("headless commands"),
+        "{err}"
+    );
+}
+
+#[test]
+fn opens_a_real_window_under_xvfb() {
+    if std::env::var("HALFSTEP_XVFB").as_deref() != Ok("1") {
+        eprintln!("skipped: set HALFSTEP_XVFB=1 to open a real window under xvfb-run");
+        return;
+    }
+    let rt = tmpdir("xdg");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let _ = std::fs::set_permissions(&rt, std::fs::Permissions::from_mode(0o700));
+    }
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x800x24"])
+        .arg(env!("CARGO_BIN_EXE_halfstep"))
+        .env("HALFSTEP_SMOKE_FRAMES", "40")
+        .env("HALFSTEP_CONFIG_DIR", tmpdir("xvfb"))
+        .env("XDG_RUNTIME_DIR", &rt)
+        .output()
+        .expect("xvfb-run");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("40 frames") || err.contains("41 frames"),
+        "{err}"
+    );
+    eprintln!(
+        "{}",
+        err.lines()
+            .filter(|l| l.contains("frames"))
+            .collect::<String>()
+    );
+}
