@@ -846,10 +846,11 @@ fn plots(ui: &mut Ui, app: &mut App) {
     let link = ui.make_persistent_id("plotlink");
     let h = ((ui.available_height() - 40.0) / 3.0).max(110.0);
     let mut clicked: Option<f64> = None;
+    let half = (ui.available_width() / 2.0 - 12.0).max(120.0);
     let mut plot = |ui: &mut Ui, id: &str, build: &dyn Fn(&mut egui_plot::PlotUi)| {
         let r = Plot::new(id)
             .height(h)
-            .width(ui.available_width() / 2.0 - 8.0)
+            .width(half)
             .legend(Legend::default())
             .link_axis(link, [true, false])
             .link_cursor(link, [true, false])
