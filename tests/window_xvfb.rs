@@ -2,6 +2,8 @@
 //! xvfb-run, xauth, the X11 client libraries and a Vulkan or GL driver such as lavapipe).
 //! Without a display it must say so in one line and exit 2.
 
+#![cfg(feature = "gui")]
+
 use std::process::Command;
 
 fn tmpdir(tag: &str) -> std::path::PathBuf {
