@@ -316,25 +316,44 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
 pub fn forward_kinematics_va(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
     for i in 0..model.nv() {
         let sc = sin_cos(q[i]);
-        let x = joint_transform(model, i, sc);
-        data.li_m_i[i] = x;
-        let k = model.axes[i].index();
-        let (op, vp, ap) = match model.parents[i] {
-            Some(p) => (
-                compose_joint(model, i, sc, &data.o_m_i[p]),
-                x_inv_motion(model, i, sc, &data.v[p]),
-                x_inv_motion(model, i, sc, &data.a[p]),
-            ),
-            None => (x, Motion::ZERO, Motion::ZERO),
-        };
-        data.o_m_i[i] = op;
-        let mut v = vp;
-        set_ang(&mut v, k, qd[i]);
-        let mut a = ap + v.cross_axis(model.axes[i], qd[i]);
-        set_ang(&mut a, k, qdd[i]);
-        data.v[i] = v;
-        data.a[i] = a;
+        data.li_m_i[i] = joint_transform(model, i, sc);
+        forward_link(model, data, i, sc, qd[i], qdd[i], &Motion::ZERO);
     }
+}
+
+/// One link of the forward recursion: link i's world pose, spatial velocity and acceleration
+/// from its parent's (already in `data`) into `data`; `a0` is the base's acceleration (zero, or
+/// −g to fold gravity in).
+#[inline(always)]
+fn forward_link(
+    model: &Model,
+    data: &mut Data,
+    i: usize,
+    sc: (f64, f64),
+    qd: f64,
+    qdd: f64,
+    a0: &Motion,
+) {
+    let k = model.axes[i].index();
+    let (op, vp, ap) = match model.parents[i] {
+        Some(p) => (
+            compose_joint(model, i, sc, &data.o_m_i[p]),
+            x_inv_motion(model, i, sc, &data.v[p]),
+            x_inv_motion(model, i, sc, &data.a[p]),
+        ),
+        None => (
+            joint_transform(model, i, sc),
+            Motion::ZERO,
+            x_inv_motion(model, i, sc, a0),
+        ),
+    };
+    data.o_m_i[i] = op;
+    let mut v = vp;
+    set_ang(&mut v, k, qd);
+    let mut a = ap + v.cross_axis(model.axes[i], qd);
+    set_ang(&mut a, k, qdd);
+    data.v[i] = v;
+    data.a[i] = a;
 }
 
 #[inline(always)]
@@ -630,31 +649,12 @@ pub fn root_wrench_range(
     let a0 = base_acc(model);
     let mut root = Force::ZERO;
     for i in range {
-        let sc = sin_cos(q[i]);
-        let k = model.axes[i].index();
-        let (op, vp, ap) = match model.parents[i] {
-            Some(p) => (
-                compose_joint(model, i, sc, &data.o_m_i[p]),
-                x_inv_motion(model, i, sc, &data.v[p]),
-                x_inv_motion(model, i, sc, &data.a[p]),
-            ),
-            None => (
-                joint_transform(model, i, sc),
-                Motion::ZERO,
-                x_inv_motion(model, i, sc, &a0),
-            ),
-        };
-        data.o_m_i[i] = op;
-        let mut v = vp;
-        set_ang(&mut v, k, qd[i]);
-        let mut a = ap + v.cross_axis(model.axes[i], qd[i]);
-        set_ang(&mut a, k, qdd[i]);
-        data.v[i] = v;
-        data.a[i] = a;
+        forward_link(model, data, i, sin_cos(q[i]), qd[i], qdd[i], &a0);
         if !model.massless[i] {
             let inertia = &model.links[i].inertia;
-            let f = inertia.mul_motion(&a) + v.cross_force(&inertia.mul_motion(&v));
-            root += op.act_force(&f);
+            let (v, a) = (&data.v[i], &data.a[i]);
+            let f = inertia.mul_motion(a) + v.cross_force(&inertia.mul_motion(v));
+            root += data.o_m_i[i].act_force(&f);
         }
     }
     root

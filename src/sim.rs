@@ -238,7 +238,7 @@ pub struct Simulation {
     /// Every sample so far.
     pub recording: Recording,
     n: usize,
-    k: [Vec<f64>; 8],
+    k: [Vec<f64>; 4],
     tmp_q: Vec<f64>,
     tmp_v: Vec<f64>,
     tau: Vec<f64>,
@@ -605,81 +605,41 @@ impl Simulation {
                 }
             }
             Method::Rk4 => {
+                // Stage c: the state x0 + c·h·k_prev at time s0 + c·h; weights 1, 2, 2, 1.
+                const C: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
+                const W: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
                 let (q0, v0) = (&self.st.q, &self.st.v);
-                let [k1q, k1v, k2q, k2v, k3q, k3v, k4q, k4v] = &mut self.k;
-                // stage 1
-                k1q.copy_from_slice(v0);
-                Self::torques(m, &self.u, &self.u_slope, s0, v0, &mut self.tau);
-                k1v.copy_from_slice(dynamics::aba(m, &mut self.data, q0, v0, &self.tau, held));
-                // stage 2
-                for j in 0..NJ {
-                    self.tmp_q[j] = q0[j] + 0.5 * h * k1q[j];
-                    self.tmp_v[j] = v0[j] + 0.5 * h * k1v[j];
+                let [acc_q, acc_v, kq, kv, ..] = &mut self.k;
+                acc_q.fill(0.0);
+                acc_v.fill(0.0);
+                kq.fill(0.0);
+                kv.fill(0.0);
+                for stage in 0..4 {
+                    let c = C[stage] * h;
+                    for j in 0..NJ {
+                        self.tmp_q[j] = q0[j] + c * kq[j];
+                        self.tmp_v[j] = v0[j] + c * kv[j];
+                    }
+                    Self::torques(
+                        m,
+                        &self.u,
+                        &self.u_slope,
+                        s0 + c,
+                        &self.tmp_v,
+                        &mut self.tau,
+                    );
+                    let a =
+                        dynamics::aba(m, &mut self.data, &self.tmp_q, &self.tmp_v, &self.tau, held);
+                    for j in 0..NJ {
+                        acc_q[j] += W[stage] * self.tmp_v[j];
+                        acc_v[j] += W[stage] * a[j];
+                        kq[j] = self.tmp_v[j];
+                        kv[j] = a[j];
+                    }
                 }
-                k2q.copy_from_slice(&self.tmp_v);
-                Self::torques(
-                    m,
-                    &self.u,
-                    &self.u_slope,
-                    s0 + 0.5 * h,
-                    &self.tmp_v,
-                    &mut self.tau,
-                );
-                k2v.copy_from_slice(dynamics::aba(
-                    m,
-                    &mut self.data,
-                    &self.tmp_q,
-                    &self.tmp_v,
-                    &self.tau,
-                    held,
-                ));
-                // stage 3
                 for j in 0..NJ {
-                    self.tmp_q[j] = q0[j] + 0.5 * h * k2q[j];
-                    self.tmp_v[j] = v0[j] + 0.5 * h * k2v[j];
-                }
-                k3q.copy_from_slice(&self.tmp_v);
-                Self::torques(
-                    m,
-                    &self.u,
-                    &self.u_slope,
-                    s0 + 0.5 * h,
-                    &self.tmp_v,
-                    &mut self.tau,
-                );
-                k3v.copy_from_slice(dynamics::aba(
-                    m,
-                    &mut self.data,
-                    &self.tmp_q,
-                    &self.tmp_v,
-                    &self.tau,
-                    held,
-                ));
-                // stage 4
-                for j in 0..NJ {
-                    self.tmp_q[j] = q0[j] + h * k3q[j];
-                    self.tmp_v[j] = v0[j] + h * k3v[j];
-                }
-                k4q.copy_from_slice(&self.tmp_v);
-                Self::torques(
-                    m,
-                    &self.u,
-                    &self.u_slope,
-                    s0 + h,
-                    &self.tmp_v,
-                    &mut self.tau,
-                );
-                k4v.copy_from_slice(dynamics::aba(
-                    m,
-                    &mut self.data,
-                    &self.tmp_q,
-                    &self.tmp_v,
-                    &self.tau,
-                    held,
-                ));
-                for j in 0..NJ {
-                    self.st.q[j] += h / 6.0 * (k1q[j] + 2.0 * k2q[j] + 2.0 * k3q[j] + k4q[j]);
-                    self.st.v[j] += h / 6.0 * (k1v[j] + 2.0 * k2v[j] + 2.0 * k3v[j] + k4v[j]);
+                    self.st.q[j] += h / 6.0 * acc_q[j];
+                    self.st.v[j] += h / 6.0 * acc_v[j];
                 }
             }
         }
