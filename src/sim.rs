@@ -633,9 +633,9 @@ impl Simulation {
                     for j in 0..NJ {
                         acc_q[j] += W[stage] * self.tmp_v[j];
                         acc_v[j] += W[stage] * a[j];
-                        kq[j] = self.tmp_v[j];
-                        kv[j] = a[j];
                     }
+                    kq.copy_from_slice(&self.tmp_v);
+                    kv.copy_from_slice(a);
                 }
                 for j in 0..NJ {
                     self.st.q[j] += h / 6.0 * acc_q[j];
