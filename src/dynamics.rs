@@ -537,9 +537,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
             let inr = &model.links[i].inertia;
             let m = inr.mass_kg;
             let c = o.point(inr.com_m);
-            let ic = o.r.mul(&inr.i_com).mul(&o.r.transpose());
-            let cx = M3::skew(c);
-            (m, c * m, ic.sub(&cx.mul(&cx).scale(m)))
+            (m, c * m, inertia_about_origin(&o.r, &inr.i_com, c, m))
         };
     }
     // One reverse pass: when i is reached, its composite inertia is complete (children come
@@ -568,6 +566,51 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
         }
     }
     &data.mass_matrix
+}
+
+/// `R I Rᵀ − m [c]×²`: a body's rotational inertia about the world origin, from its inertia
+/// about its CoM in body axes (`i_com`), its orientation `r` and its world CoM `c`. Uses
+/// `[c]×² = c cᵀ − |c|² 1` and, for a diagonal `i_com`, `R diag(d) Rᵀ = Σ d_k r_k r_kᵀ`.
+#[inline(always)]
+fn inertia_about_origin(r: &M3, i_com: &M3, c: V3, m: f64) -> M3 {
+    let im = &i_com.m;
+    let mut out = if im[0][1] == 0.0
+        && im[0][2] == 0.0
+        && im[1][2] == 0.0
+        && im[1][0] == 0.0
+        && im[2][0] == 0.0
+        && im[2][1] == 0.0
+    {
+        let d = [im[0][0], im[1][1], im[2][2]];
+        let mut o = [[0.0; 3]; 3];
+        for (k, dk) in d.iter().enumerate() {
+            let col = r.col(k).to_array();
+            for a in 0..3 {
+                let x = dk * col[a];
+                for b in a..3 {
+                    o[a][b] += x * col[b];
+                }
+            }
+        }
+        for a in 0..3 {
+            for b in 0..a {
+                o[a][b] = o[b][a];
+            }
+        }
+        M3 { m: o }
+    } else {
+        r.mul(i_com).mul(&r.transpose())
+    };
+    // − m (c cᵀ − |c|² 1) = m |c|² 1 − m c cᵀ
+    let ca = c.to_array();
+    let c2 = c.dot(c);
+    for a in 0..3 {
+        for b in 0..3 {
+            out.m[a][b] -= m * ca[a] * ca[b];
+        }
+        out.m[a][a] += m * c2;
+    }
+    out
 }
 
 /// Centre of mass at `q` (world, m), into `data.com`; also updates the link poses.
