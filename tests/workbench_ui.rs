@@ -131,3 +131,20 @@ fn editing_a_rule_changes_the_fuzzy_run() {
     assert!(h.state().scenario.control.fuzzy.inline.is_some());
     let _ = before; // the NB/NB corner may not fire in this run; the edit itself is checked
 }
+
+#[test]
+fn run_to_cursor_plays_from_the_start_and_stops_at_the_cursor() {
+    let mut h = harness(App::paper());
+    h.state_mut().set_cursor(120);
+    h.run();
+    h.get_by_label("Run to cursor").click();
+    h.run();
+    assert_eq!(h.state().cursor, 0);
+    assert!(h.state().play.playing);
+    let app = h.state_mut();
+    for _ in 0..200 {
+        app.tick(0.01);
+    }
+    assert_eq!(app.cursor, 120);
+    assert!(!app.play.playing);
+}

@@ -56,6 +56,8 @@ pub struct Playback {
     pub looping: bool,
     /// Playback time, s (fractional sample position).
     pub t: f64,
+    /// Sample where playback stops ("run to cursor"), if any.
+    pub stop_at: Option<usize>,
 }
 
 /// The speeds offered.
@@ -142,6 +144,7 @@ impl App {
                 speed: 1.0,
                 looping: false,
                 t: 0.0,
+                stop_at: None,
             },
             status: String::new(),
             last_sim_ms: 0.0,
@@ -189,11 +192,21 @@ impl App {
             self.scene_dirty = true;
         }
         self.play.t = self.cursor as f64 * self.dt();
+        self.play.stop_at = None;
     }
 
     /// The cursor's time, ms.
     pub fn cursor_ms(&self) -> f64 {
         self.cursor as f64 * self.dt() * 1e3
+    }
+
+    /// "Run to cursor": plays the half-step from the start and stops at the current cursor.
+    pub fn run_to_cursor(&mut self) {
+        self.play.stop_at = Some(self.cursor);
+        self.play.t = 0.0;
+        self.cursor = 0;
+        self.scene_dirty = true;
+        self.play.playing = true;
     }
 
     /// Advances playback by `elapsed_s` of wall time; returns whether the cursor moved.
@@ -211,7 +224,15 @@ impl App {
                 self.play.playing = false;
             }
         }
-        let i = (self.play.t / self.dt()).floor() as usize;
+        let mut i = (self.play.t / self.dt()).floor() as usize;
+        if let Some(stop) = self.play.stop_at
+            && i >= stop
+        {
+            i = stop;
+            self.play.t = stop as f64 * self.dt();
+            self.play.playing = false;
+            self.play.stop_at = None;
+        }
         let moved = i != self.cursor;
         if moved {
             self.cursor = i.min(self.len() - 1);

@@ -314,6 +314,13 @@ fn time_panel(ui: &mut Ui, app: &mut App) {
             app.set_cursor(0);
             app.play.playing = true;
         }
+        if ui
+            .button("Run to cursor")
+            .on_hover_text("play from the start, stop here")
+            .clicked()
+        {
+            app.run_to_cursor();
+        }
         if ui.button("Step").on_hover_text("one sample").clicked() {
             app.play.playing = false;
             app.set_cursor(app.cursor + 1);
