@@ -99,7 +99,8 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         .sqrt()
         .to_degrees();
     let mut d = Data::new(model);
-    dynamics::forward_kinematics(model, &mut d, q);
+    let m_end = crate::sim::model_for_sample(model, rec, last);
+    dynamics::forward_kinematics(&m_end, &mut d, q);
     let (pelvis, head) = (
         d.o_m_i[14].p,
         d.o_m_i[47].point(model.links[47].inertia.com_m),
@@ -109,7 +110,20 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         d.o_m_i[14].p,
         d.o_m_i[47].point(model.links[47].inertia.com_m),
     );
-    let balance = rec.balance.last().copied().unwrap_or(Balance::Kept);
+    // Once lost, balance stays lost for the run's outcome: the first state that is not `Kept`,
+    // or the final fall / divergence that followed it.
+    let balance = match rec
+        .balance
+        .iter()
+        .copied()
+        .find(|b| !matches!(b, Balance::Kept))
+    {
+        None => Balance::Kept,
+        Some(first) => match rec.balance.last().copied() {
+            Some(last @ (Balance::Fallen { .. } | Balance::Diverged { .. })) => last,
+            _ => first,
+        },
+    };
     let nf = n.max(1) as f64;
     Metrics {
         balance_kept: matches!(balance, Balance::Kept),

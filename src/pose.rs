@@ -74,11 +74,21 @@ pub fn scene_input_into(
         Recording::row(&rec.q_ref, i),
         &mut input.reference,
     );
-    body_pose_into(model, data, Recording::row(&rec.q, i), &mut input.actual);
+    // While the foot tips, the ground joints sit on the pivot edge: pose with that model.
+    let m_i = crate::sim::model_for_sample(model, rec, i);
+    let mut d_tip = match &m_i {
+        std::borrow::Cow::Owned(m) => Some(Data::new(m)),
+        std::borrow::Cow::Borrowed(_) => None,
+    };
+    let (mm, dd): (&Model, &mut Data) = match d_tip.as_mut() {
+        Some(d) => (&m_i, d),
+        None => (model, &mut *data),
+    };
+    body_pose_into(mm, dd, Recording::row(&rec.q, i), &mut input.actual);
     input.soles.clear();
     for &l in model.support_foot.iter().chain(&model.swing_foot) {
-        let o = data.o_m_i[l];
-        let poly: Vec<[f64; 2]> = model.links[l]
+        let o = dd.o_m_i[l];
+        let poly: Vec<[f64; 2]> = mm.links[l]
             .sole_m
             .iter()
             .map(|p| {
@@ -87,7 +97,7 @@ pub fn scene_input_into(
             })
             .collect();
         // Only soles on (or within 5 mm of) the ground are drawn as footprints.
-        let low = model.links[l]
+        let low = mm.links[l]
             .sole_m
             .iter()
             .map(|p| o.point(*p).z)

@@ -160,6 +160,9 @@ pub struct Recording {
     pub support: Vec<Polygon>,
     /// Balance state.
     pub balance: Vec<Balance>,
+    /// Where the ground joints were moved while the foot tipped (`None` while it is flat): the
+    /// joint angles of such a sample are relative to that pivot (see [`model_for_sample`]).
+    pub pivot_m: Vec<Option<[f64; 3]>>,
 }
 
 impl Recording {
@@ -194,6 +197,7 @@ impl Recording {
         self.com.truncate(n);
         self.support.truncate(n);
         self.balance.truncate(n);
+        self.pivot_m.truncate(n);
     }
 }
 
@@ -331,6 +335,7 @@ impl Simulation {
             com: Vec::with_capacity(cap),
             support: Vec::with_capacity(cap),
             balance: Vec::with_capacity(cap),
+            pivot_m: Vec::with_capacity(cap),
         };
         let sole = gait::standing_sole(&model);
         let data = Data::new(&model);
@@ -538,6 +543,24 @@ impl Simulation {
                 };
                 self.st.stopped = true;
             }
+            Balance::Tipping { joint, .. } => {
+                // Unilateral contact: if the foot has turned back into the ground, it lands flat
+                // again (a plastic impact on the freed joint) and is held once more. The run keeps
+                // reporting that balance was lost.
+                let low = self.model.support_foot.iter().flat_map(|&l| {
+                    let o = self.data.o_m_i[l];
+                    self.model.links[l]
+                        .sole_m
+                        .iter()
+                        .map(move |p| o.point(*p).z)
+                });
+                if low.fold(f64::INFINITY, f64::min) < -1e-6 {
+                    self.st.q[joint] = 0.0;
+                    self.st.v[joint] = 0.0;
+                    self.st.balance = Balance::Kept;
+                    self.st.zmp_meas = self.measure_zmp().unwrap_or(self.st.zmp_meas);
+                }
+            }
             _ => {}
         }
         Ok(())
@@ -587,6 +610,7 @@ impl Simulation {
         };
         rec.support.push(support);
         rec.balance.push(self.st.balance);
+        rec.pivot_m.push(self.st.pivot.map(V3::to_array));
     }
 
     /// One integrator step of length h starting `s0` seconds into the sample: the corrections are
@@ -740,6 +764,22 @@ impl Simulation {
     /// The outcome in words: "balance kept", "balance lost at t = 0.31 s", "diverged at t = …".
     pub fn outcome(&self) -> String {
         outcome_text(self.st.balance)
+    }
+}
+
+/// The model that sample `i` of a recording was simulated with: `model` itself, or a copy with
+/// the ground joints moved to the pivot the foot was tipping about.
+pub fn model_for_sample<'a>(
+    model: &'a Model,
+    rec: &Recording,
+    i: usize,
+) -> std::borrow::Cow<'a, Model> {
+    match rec.pivot_m.get(i).copied().flatten() {
+        Some(p) => match model.with_ground_pivot(V3::from_array(p)) {
+            Ok(m) => std::borrow::Cow::Owned(m),
+            Err(_) => std::borrow::Cow::Borrowed(model),
+        },
+        None => std::borrow::Cow::Borrowed(model),
     }
 }
 

@@ -196,3 +196,43 @@ fn the_fuzzy_system_can_be_inline_or_a_file() {
     .to_string();
     assert!(e.contains("nope.fis"), "{e}");
 }
+
+#[test]
+fn a_tipping_foot_never_goes_into_the_ground() {
+    // Stiff local gains throw the ZMP off the sole: the foot tips about an edge.
+    let mut sc = scenario("paper-pid.toml");
+    let r = &mut sc.control.local_pid.kp[0];
+    (r.min, r.max, r.initial) = (400.0, 400.0, 400.0);
+    let (s, m) = run(&sc, LocalKind::Pid);
+    assert!(
+        !m.balance_kept && m.outcome.starts_with("balance lost at t = "),
+        "{}",
+        m.outcome
+    );
+    let rec = &s.recording;
+    let model = sc.build_model().unwrap();
+    let mut tipped = 0;
+    for i in 0..rec.len() {
+        let mi = halfstep::sim::model_for_sample(&model, rec, i);
+        let mut di = halfstep::dynamics::Data::new(&mi);
+        halfstep::dynamics::forward_kinematics(
+            &mi,
+            &mut di,
+            halfstep::sim::Recording::row(&rec.q, i),
+        );
+        for &l in &mi.support_foot {
+            for p in &mi.links[l].sole_m {
+                let z = di.o_m_i[l].point(*p).z;
+                assert!(
+                    z > -1e-3,
+                    "sample {i}: support sole {:.2} mm into the ground",
+                    -z * 1e3
+                );
+                if z > 1e-3 {
+                    tipped += 1;
+                }
+            }
+        }
+    }
+    assert!(tipped > 0, "the foot should have lifted somewhere");
+}
