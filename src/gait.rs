@@ -520,10 +520,10 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
     };
     let mut d = Data::new(model);
     let held = JointSet::first(6);
+    let (mut q, mut v, mut a) = ([0.0; NJ], [0.0; NJ], [0.0; NJ]);
     for i in 0..len {
         let t = i as f64 * dt;
         let row = i * NJ..(i + 1) * NJ;
-        let (mut q, mut v, mut a) = (vec![0.0; NJ], vec![0.0; NJ], vec![0.0; NJ]);
         p.fill(t, &mut q, &mut v, &mut a);
         for k in 0..2 {
             q[comp[k]] = out.q[i * NJ + comp[k]];
@@ -532,13 +532,8 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
         let ac = s.accel(t, [q[comp[0]], q[comp[1]]], [v[comp[0]], v[comp[1]]])?;
         a[comp[0]] = ac[0];
         a[comp[1]] = ac[1];
-        let z = dynamics::zmp(model, &mut d, &q, &v, &a).ok_or_else(|| {
-            Error::input(
-                "gait",
-                format!("the reference loses ground contact at t = {t:.3} s"),
-            )
-        })?;
-        let tau = dynamics::rnea(model, &mut d, &q, &v, &a).to_vec();
+        // One RNEA gives both the torques and the ground reaction (hence the ZMP).
+        let tau = dynamics::rnea(model, &mut d, &q, &v, &a);
         for j in 0..NJ {
             out.u[i * NJ + j] = if held.contains(j) || model.gain[j] == 0.0 {
                 0.0
@@ -546,10 +541,16 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
                 (tau[j] + model.damping_nms[j] * v[j]) / model.gain[j]
             };
         }
+        out.tau[row.clone()].copy_from_slice(tau);
+        let z = dynamics::zmp_from_wrench(&d.root_wrench).ok_or_else(|| {
+            Error::input(
+                "gait",
+                format!("the reference loses ground contact at t = {t:.3} s"),
+            )
+        })?;
         out.q[row.clone()].copy_from_slice(&q);
         out.v[row.clone()].copy_from_slice(&v);
-        out.a[row.clone()].copy_from_slice(&a);
-        out.tau[row].copy_from_slice(&tau);
+        out.a[row].copy_from_slice(&a);
         out.zmp_ref.push(p.zmp_ref(t));
         out.zmp.push(z);
         out.com.push(dynamics::center_of_mass(model, &mut d, &q));

@@ -85,27 +85,32 @@ pub fn scene_input_into(
         None => (model, &mut *data),
     };
     body_pose_into(mm, dd, Recording::row(&rec.q, i), &mut input.actual);
-    input.soles.clear();
+    // Only soles on (or within 5 mm of) the ground are drawn as footprints; the polygon buffers
+    // of the previous call are reused.
+    let mut k = 0;
     for &l in model.support_foot.iter().chain(&model.swing_foot) {
         let o = dd.o_m_i[l];
-        let poly: Vec<[f64; 2]> = mm.links[l]
-            .sole_m
-            .iter()
-            .map(|p| {
-                let w = o.point(*p);
-                [w.x, w.y]
-            })
-            .collect();
-        // Only soles on (or within 5 mm of) the ground are drawn as footprints.
-        let low = mm.links[l]
-            .sole_m
+        let sole = &mm.links[l].sole_m;
+        if sole
             .iter()
             .map(|p| o.point(*p).z)
-            .fold(f64::INFINITY, f64::min);
-        if low < 0.005 {
-            input.soles.push(poly);
+            .fold(f64::INFINITY, f64::min)
+            >= 0.005
+        {
+            continue;
         }
+        if input.soles.len() <= k {
+            input.soles.push(Vec::new());
+        }
+        let poly = &mut input.soles[k];
+        poly.clear();
+        poly.extend(sole.iter().map(|p| {
+            let w = o.point(*p);
+            [w.x, w.y]
+        }));
+        k += 1;
     }
+    input.soles.truncate(k);
     input.support_polygon.clear();
     input
         .support_polygon

@@ -76,6 +76,25 @@ pub struct FuzzyLocal {
 }
 
 impl FuzzyLocal {
+    /// From the scenario's fuzzy section; `history` carries (previous errors, started) over
+    /// from an earlier regulator when the joint list is unchanged (live retuning).
+    fn new(sc: &Scenario, history: Option<(Vec<f64>, bool)>) -> Result<FuzzyLocal> {
+        let f = &sc.control.fuzzy;
+        let m = sc.control.local_joints.len();
+        let (prev, started) = history
+            .filter(|(p, _)| p.len() == m)
+            .unwrap_or((vec![0.0; m], false));
+        Ok(FuzzyLocal {
+            eval: load_fis(sc)?.compile()?,
+            joints: sc.control.local_joints.iter().map(|j| j - 1).collect(),
+            prev,
+            started,
+            k_fuzzy: ScheduledGain::new(&f.k_fuzzy),
+            scales: [f.error_scale, f.error_change_scale, f.output_scale],
+            last_output: vec![0.0; m],
+        })
+    }
+
     fn update(&mut self, err: &[f64], inside: bool, du: &mut [f64; NJ]) -> Result<()> {
         self.k_fuzzy.step(inside);
         for (k, &j) in self.joints.iter().enumerate() {
@@ -302,20 +321,7 @@ impl Simulation {
         let v = Reference::row(&reference.v, 0).to_vec();
         let local = match local {
             LocalKind::Pid => LocalRegulator::Pid(LocalPid::new(&sc.control)?),
-            LocalKind::Fuzzy => {
-                let f = &sc.control.fuzzy;
-                let eval = load_fis(sc)?.compile()?;
-                let m = sc.control.local_joints.len();
-                LocalRegulator::Fuzzy(Box::new(FuzzyLocal {
-                    eval,
-                    joints: sc.control.local_joints.iter().map(|j| j - 1).collect(),
-                    prev: vec![0.0; m],
-                    started: false,
-                    k_fuzzy: ScheduledGain::new(&f.k_fuzzy),
-                    scales: [f.error_scale, f.error_change_scale, f.output_scale],
-                    last_output: vec![0.0; m],
-                }))
-            }
+            LocalKind::Fuzzy => LocalRegulator::Fuzzy(Box::new(FuzzyLocal::new(sc, None)?)),
         };
         let gain_names = gain_names(sc);
         let cap = n + 1;
@@ -737,21 +743,11 @@ impl Simulation {
                 LocalRegulator::Pid(p)
             }
             LocalKind::Fuzzy => {
-                let f = &sc.control.fuzzy;
-                let m = sc.control.local_joints.len();
-                let (prev, started) = match &self.st.local {
-                    LocalRegulator::Fuzzy(o) if o.prev.len() == m => (o.prev.clone(), o.started),
-                    _ => (vec![0.0; m], false),
+                let history = match &self.st.local {
+                    LocalRegulator::Fuzzy(o) => Some((o.prev.clone(), o.started)),
+                    _ => None,
                 };
-                LocalRegulator::Fuzzy(Box::new(FuzzyLocal {
-                    eval: load_fis(sc)?.compile()?,
-                    joints: sc.control.local_joints.iter().map(|j| j - 1).collect(),
-                    prev,
-                    started,
-                    k_fuzzy: ScheduledGain::new(&f.k_fuzzy),
-                    scales: [f.error_scale, f.error_change_scale, f.output_scale],
-                    last_output: vec![0.0; m],
-                }))
+                LocalRegulator::Fuzzy(Box::new(FuzzyLocal::new(sc, history)?))
             }
         };
         self.st.zmp_reg = zmp_reg;
