@@ -45,6 +45,7 @@ fn opens_a_real_window_under_xvfb() {
         .args(["-a", "-s", "-screen 0 1280x800x24"])
         .arg(env!("CARGO_BIN_EXE_halfstep"))
         .env("HALFSTEP_SMOKE_FRAMES", "40")
+        .env("HALFSTEP_SMOKE_IDLE_S", "1.5")
         .env("HALFSTEP_CONFIG_DIR", tmpdir("xvfb"))
         .env("XDG_RUNTIME_DIR", &rt)
         .output()
@@ -55,10 +56,25 @@ fn opens_a_real_window_under_xvfb() {
         err.contains("40 frames") || err.contains("41 frames"),
         "{err}"
     );
+    // Idle after scrubbing: render on demand means no frame and (almost) no CPU.
+    let idle = err
+        .lines()
+        .find(|l| l.contains("idle 1.5 s"))
+        .unwrap_or_else(|| panic!("no idle report: {err}"));
+    assert!(idle.contains(": 0 frames painted"), "{idle}");
+    if cfg!(target_os = "linux") {
+        let cpu_ms: f64 = idle
+            .rsplit("CPU ")
+            .next()
+            .and_then(|s| s.trim_end_matches(" ms").parse().ok())
+            .unwrap_or_else(|| panic!("no CPU figure: {idle}"));
+        assert!(cpu_ms <= 150.0, "CPU while idle: {idle}");
+    }
     eprintln!(
         "{}",
         err.lines()
             .filter(|l| l.contains("frames"))
-            .collect::<String>()
+            .collect::<Vec<_>>()
+            .join("\n")
     );
 }

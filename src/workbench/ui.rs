@@ -831,14 +831,80 @@ fn finite(v: f64) -> f64 {
     if v.is_finite() { v } else { f64::NAN }
 }
 
-fn series(rec: &Recording, f: impl Fn(usize) -> f64) -> PlotPoints<'static> {
-    (0..rec.len())
-        .filter_map(|i| {
+/// The visible time range of a plot and its width, px: what a line needs to be drawn.
+#[derive(Clone, Copy, Debug)]
+struct Win {
+    x0_ms: f64,
+    x1_ms: f64,
+    px: usize,
+}
+
+impl Win {
+    fn of(p: &egui_plot::PlotUi) -> Win {
+        let t = p.transform();
+        let (b, w) = (t.bounds(), t.frame().width());
+        let (x0, x1) = (b.min()[0], b.max()[0]);
+        if x0.is_finite() && x1.is_finite() && x1 > x0 && w.is_finite() && w >= 1.0 {
+            Win {
+                x0_ms: x0,
+                x1_ms: x1,
+                px: w as usize,
+            }
+        } else {
+            Win {
+                x0_ms: f64::NEG_INFINITY,
+                x1_ms: f64::INFINITY,
+                px: 1024,
+            }
+        }
+    }
+}
+
+/// A time series of `rec` over the visible range of `w`, decimated to the minimum and maximum
+/// of each pixel column when there are more than two samples per pixel (the drawn curve is the
+/// same; a software rasteriser pays for every segment). Non-finite values are left out.
+fn series(rec: &Recording, w: Win, f: impl Fn(usize) -> f64) -> PlotPoints<'static> {
+    let n = rec.len();
+    let i0 = rec
+        .t
+        .partition_point(|&t| t * 1e3 < w.x0_ms)
+        .saturating_sub(1);
+    let i1 = (rec.t.partition_point(|&t| t * 1e3 <= w.x1_ms) + 1).min(n);
+    let m = i1.saturating_sub(i0);
+    let cols = w.px.max(1);
+    let mut pts = Vec::with_capacity(m.min(2 * cols + 2));
+    if m <= 2 * cols {
+        pts.extend((i0..i1).filter_map(|i| {
             let y = f(i);
             y.is_finite().then_some([rec.t[i] * 1e3, y])
-        })
-        .collect::<Vec<_>>()
-        .into()
+        }));
+    } else {
+        for c in 0..cols {
+            let (lo, hi) = (i0 + c * m / cols, i0 + (c + 1) * m / cols);
+            let (mut imin, mut imax) = (None::<(usize, f64)>, None::<(usize, f64)>);
+            for i in lo..hi {
+                let y = f(i);
+                if !y.is_finite() {
+                    continue;
+                }
+                if imin.is_none_or(|(_, v)| y < v) {
+                    imin = Some((i, y));
+                }
+                if imax.is_none_or(|(_, v)| y > v) {
+                    imax = Some((i, y));
+                }
+            }
+            let (Some(a), Some(b)) = (imin, imax) else {
+                continue;
+            };
+            let (a, b) = if a.0 <= b.0 { (a, b) } else { (b, a) };
+            pts.push([rec.t[a.0] * 1e3, a.1]);
+            if b.0 != a.0 {
+                pts.push([rec.t[b.0] * 1e3, b.1]);
+            }
+        }
+    }
+    pts.into()
 }
 
 fn plots(ui: &mut Ui, app: &mut App) {
@@ -854,7 +920,7 @@ fn plots(ui: &mut Ui, app: &mut App) {
     let h = ((ui.available_height() - 40.0) / 3.0).max(110.0);
     let mut clicked: Option<f64> = None;
     let half = (ui.available_width() / 2.0 - 12.0).max(120.0);
-    let mut plot = |ui: &mut Ui, id: &str, build: &dyn Fn(&mut egui_plot::PlotUi)| {
+    let mut plot = |ui: &mut Ui, id: &str, build: &dyn Fn(&mut egui_plot::PlotUi, Win)| {
         let r = Plot::new(id)
             .height(h)
             .width(half)
@@ -863,7 +929,8 @@ fn plots(ui: &mut Ui, app: &mut App) {
             .link_cursor(link, [true, false])
             .allow_scroll(false)
             .show(ui, |p| {
-                build(p);
+                let w = Win::of(p);
+                build(p, w);
                 p.vline(VLine::new("cursor", cursor_ms).color(Color32::GRAY));
                 p.pointer_coordinate()
             });
@@ -876,43 +943,50 @@ fn plots(ui: &mut Ui, app: &mut App) {
     egui::ScrollArea::vertical().show(ui, |ui| {
         ui.horizontal(|ui| {
             for (axis, name) in [(0usize, "ZMP x [mm]"), (1, "ZMP y [mm]")] {
-                plot(ui, name, &|p| {
+                plot(ui, name, &|p, w| {
                     p.line(Line::new(
                         "reference",
-                        series(rec, |i| rec.zmp_ref[i][axis] * 1e3),
+                        series(rec, w, |i| rec.zmp_ref[i][axis] * 1e3),
                     ));
                     p.line(
-                        Line::new("zone +", series(rec, |i| rec.zmp_ref[i][axis] * 1e3 + zone))
-                            .style(LineStyle::dashed_dense())
-                            .color(Color32::DARK_GRAY),
+                        Line::new(
+                            "zone +",
+                            series(rec, w, |i| rec.zmp_ref[i][axis] * 1e3 + zone),
+                        )
+                        .color(Color32::DARK_GRAY),
                     );
                     p.line(
-                        Line::new("zone -", series(rec, |i| rec.zmp_ref[i][axis] * 1e3 - zone))
-                            .style(LineStyle::dashed_dense())
-                            .color(Color32::DARK_GRAY),
+                        Line::new(
+                            "zone -",
+                            series(rec, w, |i| rec.zmp_ref[i][axis] * 1e3 - zone),
+                        )
+                        .color(Color32::DARK_GRAY),
                     );
                     p.line(Line::new(
                         name.to_string(),
-                        series(rec, |i| finite(rec.zmp[i][axis] * 1e3)),
+                        series(rec, w, |i| finite(rec.zmp[i][axis] * 1e3)),
                     ));
                     if let Some(g) = ghost {
                         p.line(
-                            Line::new("previous run", series(&g.rec, |i| g.rec.zmp[i][axis] * 1e3))
-                                .style(LineStyle::dotted_loose()),
+                            Line::new(
+                                "previous run",
+                                series(&g.rec, w, |i| g.rec.zmp[i][axis] * 1e3),
+                            )
+                            .style(LineStyle::dotted_loose()),
                         );
                     }
                 });
             }
         });
         ui.horizontal(|ui| {
-            plot(ui, "joint errors [deg]", &|p| {
+            plot(ui, "joint errors [deg]", &|p, w| {
                 for &j in &app.scenario.control.local_joints {
                     if j == 0 || j > NJ {
                         continue;
                     }
                     p.line(Line::new(
                         format!("joint {j}"),
-                        series(rec, |i| {
+                        series(rec, w, |i| {
                             (Recording::row(&rec.q_ref, i)[j - 1]
                                 - Recording::row(&rec.q, i)[j - 1])
                                 .to_degrees()
@@ -920,19 +994,19 @@ fn plots(ui: &mut Ui, app: &mut App) {
                     ));
                 }
             });
-            plot(ui, "Δu_ZMP and Δu_local (sum over joints)", &|p| {
+            plot(ui, "Δu_ZMP and Δu_local (sum over joints)", &|p, w| {
                 p.line(Line::new(
                     "Δu_ZMP",
-                    series(rec, |i| Recording::row(&rec.du_zmp, i).iter().sum()),
+                    series(rec, w, |i| Recording::row(&rec.du_zmp, i).iter().sum()),
                 ));
                 p.line(Line::new(
                     "Δu_local",
-                    series(rec, |i| Recording::row(&rec.du_local, i).iter().sum()),
+                    series(rec, w, |i| Recording::row(&rec.du_local, i).iter().sum()),
                 ));
             });
         });
         ui.horizontal(|ui| {
-            plot(ui, "gains and k_fuzzy", &|p| {
+            plot(ui, "gains and k_fuzzy", &|p, w| {
                 let g = rec.gain_names.len();
                 for (k, name) in rec.gain_names.iter().enumerate() {
                     if name.starts_with("kd") || name.starts_with("ki") {
@@ -940,7 +1014,7 @@ fn plots(ui: &mut Ui, app: &mut App) {
                     }
                     p.line(Line::new(
                         name.clone(),
-                        series(rec, |i| {
+                        series(rec, w, |i| {
                             rec.gains.get(i * g + k).copied().unwrap_or(f64::NAN)
                         }),
                     ));
@@ -978,8 +1052,8 @@ fn plots(ui: &mut Ui, app: &mut App) {
             let _ = r;
         });
         ui.horizontal(|ui| {
-            plot(ui, "ZMP margin to the sole edge [mm]", &|p| {
-                p.line(Line::new("margin", series(rec, |i| margin_mm(rec, i))));
+            plot(ui, "ZMP margin to the sole edge [mm]", &|p, w| {
+                p.line(Line::new("margin", series(rec, w, |i| margin_mm(rec, i))));
                 p.hline(egui_plot::HLine::new("edge", 0.0).color(RED));
             });
         });
@@ -1301,4 +1375,65 @@ pub fn run_frame(ui: &mut Ui, app: &mut App) {
 /// The run shown, for tests.
 pub fn current(app: &App) -> Option<&RunResult> {
     app.run.as_ref()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rec_with(n: usize) -> Recording {
+        Recording {
+            t: (0..n).map(|i| i as f64 * 1e-3).collect(),
+            ..Default::default()
+        }
+    }
+
+    fn pts(p: PlotPoints<'static>) -> Vec<[f64; 2]> {
+        p.points().iter().map(|q| [q.x, q.y]).collect()
+    }
+
+    #[test]
+    fn series_keeps_every_sample_when_there_is_room() {
+        let rec = rec_with(100);
+        let all = Win {
+            x0_ms: f64::NEG_INFINITY,
+            x1_ms: f64::INFINITY,
+            px: 500,
+        };
+        let p = pts(series(
+            &rec,
+            all,
+            |i| if i == 7 { f64::NAN } else { i as f64 },
+        ));
+        assert_eq!(p.len(), 99, "the NaN sample is left out, the rest kept");
+        assert_eq!(p[7], [8.0, 8.0]);
+    }
+
+    #[test]
+    fn series_decimates_to_the_extremes_of_each_column() {
+        let rec = rec_with(10_000);
+        let y = |i: usize| match i {
+            4321 => 50.0,
+            8765 => -70.0,
+            _ => (i as f64 * 0.01).sin(),
+        };
+        let w = Win {
+            x0_ms: 0.0,
+            x1_ms: 10_000.0,
+            px: 200,
+        };
+        let p = pts(series(&rec, w, y));
+        assert!(p.len() <= 400 && p.len() > 200, "{}", p.len());
+        assert!(p.contains(&[4321.0, 50.0]) && p.contains(&[8765.0, -70.0]));
+        assert!(p.windows(2).all(|a| a[0][0] < a[1][0]), "in time order");
+        // A zoomed-in window draws only what it shows, at full resolution.
+        let zoom = Win {
+            x0_ms: 4300.0,
+            x1_ms: 4400.0,
+            px: 200,
+        };
+        let z = pts(series(&rec, zoom, y));
+        assert_eq!(z.len(), 103);
+        assert_eq!(z[0][0], 4299.0);
+    }
 }

@@ -54,6 +54,30 @@ struct Shell {
     data: Option<Data>,
     smoke: Option<usize>,
     stats: Stats,
+    /// Seconds to stay idle after the smoke frames (HALFSTEP_SMOKE_IDLE_S), to measure that an
+    /// idle workbench paints nothing and uses no CPU.
+    idle_s: Option<f64>,
+    idle: Option<IdleProbe>,
+    /// Frames painted so far.
+    paints: usize,
+    /// When egui asked for its next repaint (None: only on input).
+    wake_at: Option<Instant>,
+}
+
+/// The idle measurement: after `settle`, frames and process CPU time until `end`.
+struct IdleProbe {
+    settle: Instant,
+    end: Instant,
+    start: Option<(usize, Option<f64>)>,
+}
+
+/// CPU time of this process (all threads), s, from /proc/self/stat (Linux; 100 ticks/s).
+fn process_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = &s[s.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
 }
 
 /// Opens the workbench window on the paper scenario (or the last one) and runs until closed.
@@ -88,6 +112,14 @@ pub fn run() -> Result<(), String> {
     let smoke = std::env::var("HALFSTEP_SMOKE_FRAMES")
         .ok()
         .and_then(|s| s.parse().ok());
+    // Smoke mode may scrub another tab: HALFSTEP_SMOKE_TAB=plots|fuzzy|3d.
+    if let Ok(t) = std::env::var("HALFSTEP_SMOKE_TAB") {
+        app.tab = match t.as_str() {
+            "plots" => ui::Tab::Plots,
+            "fuzzy" => ui::Tab::Fuzzy,
+            _ => ui::Tab::View3d,
+        };
+    }
     let mut shell = Shell {
         app,
         instance,
@@ -103,6 +135,12 @@ pub fn run() -> Result<(), String> {
         data: None,
         smoke,
         stats: Stats::default(),
+        idle_s: std::env::var("HALFSTEP_SMOKE_IDLE_S")
+            .ok()
+            .and_then(|s| s.parse().ok()),
+        idle: None,
+        paints: 0,
+        wake_at: None,
     };
     event_loop.set_control_flow(ControlFlow::Wait);
     event_loop
@@ -115,8 +153,6 @@ pub fn run() -> Result<(), String> {
     if !shell.stats.frames.is_empty() {
         let mut f = shell.stats.frames.clone();
         f.sort_by(f64::total_cmp);
-        let skip = f.len().min(3); // first frames build pipelines
-        let _ = skip;
         eprintln!(
             "halfstep: {} frames, median {:.1} ms, max {:.1} ms (after the first 3: max {:.1} ms); re-simulation {:.0} ms",
             f.len(),
@@ -196,6 +232,11 @@ impl Shell {
             .and_then(|s| s.parse().ok())
             .unwrap_or(if cpu { 1 } else { 4 });
         let scene_r = Renderer::new(&device, VIEW_FORMAT, samples);
+        // egui's anti-aliasing feathers every edge with extra thin triangles (3x the triangles
+        // of the plots), which a CPU rasteriser pays for: off there unless HALFSTEP_FEATHER=1.
+        if cpu && std::env::var_os("HALFSTEP_FEATHER").is_none() {
+            self.ctx.tessellation_options_mut(|o| o.feathering = false);
+        }
         let max_side = device.limits().max_texture_dimension_2d as usize;
         self.state = Some(egui_winit::State::new(
             self.ctx.clone(),
@@ -221,6 +262,8 @@ impl Shell {
 
     fn paint(&mut self, el: &ActiveEventLoop) {
         let t0 = Instant::now();
+        self.paints += 1;
+        self.wake_at = None;
         let (Some(window), Some(state), Some(gpu)) = (&self.window, &mut self.state, &mut self.gpu)
         else {
             return;
@@ -234,7 +277,19 @@ impl Shell {
             let n = self.app.len().max(1);
             self.app.set_cursor((self.app.cursor + 1) % n);
             if *left == 0 {
-                el.exit();
+                self.smoke = None;
+                match self.idle_s {
+                    Some(idle) => {
+                        let now = Instant::now();
+                        let settle = now + Duration::from_millis(500);
+                        self.idle = Some(IdleProbe {
+                            settle,
+                            end: settle + Duration::from_secs_f64(idle),
+                            start: None,
+                        });
+                    }
+                    None => el.exit(),
+                }
                 return;
             }
             *left -= 1;
@@ -257,7 +312,18 @@ impl Shell {
                 gpu.egui.update_texture(&gpu.device, &gpu.queue, id, &d);
             }
         }
+        // HALFSTEP_FRAME_PROF: wait for the device after each pass to attribute its time (slower).
+        let prof = std::env::var_os("HALFSTEP_FRAME_PROF").is_some();
+        let t_tess = Instant::now();
         let jobs = self.ctx.tessellate(out.shapes, out.pixels_per_point);
+        let tess_ms = t_tess.elapsed().as_secs_f64() * 1e3;
+        let nvert: usize = jobs
+            .iter()
+            .map(|j| match &j.primitive {
+                egui::epaint::Primitive::Mesh(m) => m.indices.len() / 3,
+                _ => 0,
+            })
+            .sum();
         let mut encoder = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -335,6 +401,17 @@ impl Shell {
                 }
             }
             self.app.scene_dirty = false;
+            if prof {
+                let done = std::mem::replace(
+                    &mut encoder,
+                    gpu.device
+                        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                            label: Some("frame"),
+                        }),
+                );
+                gpu.queue.submit([done.finish()]);
+                let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+            }
             self.view.render_ms = t3.elapsed().as_secs_f64() * 1e3;
         }
         if let Some((w, h, path)) = self.app.screenshot_request.take() {
@@ -397,9 +474,22 @@ impl Shell {
             gpu.egui.render(&mut pass, &jobs, &sd);
         }
         cmds.push(encoder.finish());
+        let t_sub = Instant::now();
         gpu.queue.submit(cmds);
+        if prof {
+            let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+        }
+        let egui_ms = t_sub.elapsed().as_secs_f64() * 1e3;
+        let t_pres = Instant::now();
         window.pre_present_notify();
         gpu.queue.present(frame);
+        if prof {
+            eprintln!(
+                "frame parts: ui {t_ui:.1} ms, tessellate {tess_ms:.1} ({nvert} triangles), 3D {:.1}, egui pass {egui_ms:.1}, present {:.1}",
+                self.view.render_ms,
+                t_pres.elapsed().as_secs_f64() * 1e3
+            );
+        }
         for id in textures.free.drain() {
             gpu.egui.free_texture(&id);
         }
@@ -423,10 +513,33 @@ impl Shell {
         {
             window.request_redraw();
         } else if delay < Duration::from_secs(3600) {
-            el.set_control_flow(ControlFlow::WaitUntil(Instant::now() + delay));
-            return;
+            self.wake_at = Some(Instant::now() + delay);
         }
-        el.set_control_flow(ControlFlow::Wait);
+    }
+
+    /// The idle probe's next deadline; reports and exits at its end.
+    fn probe(&mut self, el: &ActiveEventLoop) -> Option<Instant> {
+        let p = self.idle.as_mut()?;
+        let now = Instant::now();
+        if p.start.is_none() && now >= p.settle {
+            p.start = Some((self.paints, process_cpu_s()));
+        }
+        if now >= p.end {
+            let (f0, c0) = p.start.unwrap_or((self.paints, None));
+            let secs = (p.end - p.settle).as_secs_f64();
+            let cpu = match (c0, process_cpu_s()) {
+                (Some(a), Some(b)) => format!("{:.0} ms", (b - a) * 1e3),
+                _ => "unknown".into(),
+            };
+            eprintln!(
+                "halfstep: idle {secs:.1} s: {} frames painted, CPU {cpu}",
+                self.paints - f0
+            );
+            self.idle = None;
+            el.exit();
+            return None;
+        }
+        Some(if p.start.is_none() { p.settle } else { p.end })
     }
 }
 
@@ -443,10 +556,26 @@ impl ApplicationHandler for Shell {
 
     fn new_events(&mut self, _el: &ActiveEventLoop, cause: StartCause) {
         if let StartCause::ResumeTimeReached { .. } = cause
+            && self.wake_at.is_some_and(|t| Instant::now() >= t)
             && let Some(w) = &self.window
         {
+            self.wake_at = None;
             w.request_redraw();
         }
+    }
+
+    fn about_to_wait(&mut self, el: &ActiveEventLoop) {
+        // Sleep until egui's next requested repaint or the idle probe's deadline, else until
+        // input arrives: nothing runs while the workbench is idle.
+        let probe = self.probe(el);
+        let next = match (self.wake_at, probe) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        el.set_control_flow(match next {
+            Some(t) => ControlFlow::WaitUntil(t),
+            None => ControlFlow::Wait,
+        });
     }
 
     fn window_event(&mut self, el: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
