@@ -56,6 +56,50 @@ pub fn body_pose(model: &Model, q: &[f64]) -> BodyPose {
     p
 }
 
+/// Runs `f` with the model that poses sample `i` of `rec` and a workspace for it: `model`
+/// itself, or while a foot tips, a copy whose ground joints sit on the pivot edge.
+fn with_sample_model<R>(
+    model: &Model,
+    data: &mut Data,
+    rec: &Recording,
+    i: usize,
+    f: impl FnOnce(&Model, &mut Data) -> R,
+) -> R {
+    let m_i = crate::sim::model_for_sample(model, rec, i);
+    match &m_i {
+        std::borrow::Cow::Owned(m) => f(m, &mut Data::new(m)),
+        std::borrow::Cow::Borrowed(_) => f(model, data),
+    }
+}
+
+/// Fills `input` with the previous run `prev` (the workbench's A/B ghost) at sample `i`
+/// (clamped to its length): its actual body into [`SceneInput::previous`] and its ZMP trace up
+/// to that sample. `model` is the model the previous run was simulated with; the style is left
+/// as it is.
+pub fn previous_into(
+    model: &Model,
+    data: &mut Data,
+    prev: &Recording,
+    i: usize,
+    input: &mut SceneInput,
+) {
+    input.zmp_previous_trace.clear();
+    if prev.is_empty() {
+        input.previous.solids.clear();
+        return;
+    }
+    let i = i.min(prev.len() - 1);
+    let pose = &mut input.previous;
+    with_sample_model(model, data, prev, i, |mm, dd| {
+        body_pose_into(mm, dd, Recording::row(&prev.q, i), pose)
+    });
+    input.zmp_previous_trace.extend(
+        prev.zmp[..=i]
+            .iter()
+            .filter(|z| z[0].is_finite() && z[1].is_finite()),
+    );
+}
+
 /// Fills `input` with sample `i` of a recording: actual and reference bodies, both feet's soles,
 /// the support polygon, the ZMP traces up to sample `i`, the zone (half-width `zone_mm`) and the
 /// CoM. Styles, palette and grid in `input` are left as they are.
@@ -74,43 +118,36 @@ pub fn scene_input_into(
         Recording::row(&rec.q_ref, i),
         &mut input.reference,
     );
-    // While the foot tips, the ground joints sit on the pivot edge: pose with that model.
-    let m_i = crate::sim::model_for_sample(model, rec, i);
-    let mut d_tip = match &m_i {
-        std::borrow::Cow::Owned(m) => Some(Data::new(m)),
-        std::borrow::Cow::Borrowed(_) => None,
-    };
-    let (mm, dd): (&Model, &mut Data) = match d_tip.as_mut() {
-        Some(d) => (&m_i, d),
-        None => (model, &mut *data),
-    };
-    body_pose_into(mm, dd, Recording::row(&rec.q, i), &mut input.actual);
-    // Only soles on (or within 5 mm of) the ground are drawn as footprints; the polygon buffers
-    // of the previous call are reused.
-    let mut k = 0;
-    for &l in model.support_foot.iter().chain(&model.swing_foot) {
-        let o = dd.o_m_i[l];
-        let sole = &mm.links[l].sole_m;
-        if sole
-            .iter()
-            .map(|p| o.point(*p).z)
-            .fold(f64::INFINITY, f64::min)
-            >= 0.005
-        {
-            continue;
+    let (actual, soles) = (&mut input.actual, &mut input.soles);
+    with_sample_model(model, data, rec, i, |mm, dd| {
+        body_pose_into(mm, dd, Recording::row(&rec.q, i), actual);
+        // Only soles on (or within 5 mm of) the ground are drawn as footprints; the polygon buffers
+        // of the previous call are reused.
+        let mut k = 0;
+        for &l in model.support_foot.iter().chain(&model.swing_foot) {
+            let o = dd.o_m_i[l];
+            let sole = &mm.links[l].sole_m;
+            if sole
+                .iter()
+                .map(|p| o.point(*p).z)
+                .fold(f64::INFINITY, f64::min)
+                >= 0.005
+            {
+                continue;
+            }
+            if soles.len() <= k {
+                soles.push(Vec::new());
+            }
+            let poly = &mut soles[k];
+            poly.clear();
+            poly.extend(sole.iter().map(|p| {
+                let w = o.point(*p);
+                [w.x, w.y]
+            }));
+            k += 1;
         }
-        if input.soles.len() <= k {
-            input.soles.push(Vec::new());
-        }
-        let poly = &mut input.soles[k];
-        poly.clear();
-        poly.extend(sole.iter().map(|p| {
-            let w = o.point(*p);
-            [w.x, w.y]
-        }));
-        k += 1;
-    }
-    input.soles.truncate(k);
+        soles.truncate(k);
+    });
     input.support_polygon.clear();
     input
         .support_polygon

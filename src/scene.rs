@@ -123,6 +123,10 @@ pub struct Palette {
     pub reference_ghost: Rgba,
     /// Reference body drawn as sticks.
     pub reference_stick: Rgba,
+    /// The previous run's body (A/B), as solids, ghost or sticks.
+    pub previous_body: [Rgba; 3],
+    /// The previous run's ZMP trace and current point.
+    pub zmp_previous: Rgba,
     /// Sole fill on the ground.
     pub sole_fill: Rgba,
     /// Sole outline.
@@ -166,6 +170,12 @@ impl Default for Palette {
             reference_solid: [0.40, 0.62, 0.90, 1.0],
             reference_ghost: [0.45, 0.68, 0.98, 0.30],
             reference_stick: [0.12, 0.45, 0.90, 1.0],
+            previous_body: [
+                [0.55, 0.35, 0.70, 1.0],
+                [0.60, 0.40, 0.78, 0.30],
+                [0.50, 0.25, 0.68, 1.0],
+            ],
+            zmp_previous: [0.55, 0.30, 0.75, 1.0],
             sole_fill: [0.84, 0.80, 0.72, 1.0],
             sole_outline: [0.38, 0.34, 0.28, 1.0],
             support_fill: [0.20, 0.66, 0.32, 0.22],
@@ -195,6 +205,12 @@ pub struct SceneInput {
     pub actual_style: BodyStyle,
     /// How the reference body is drawn.
     pub reference_style: BodyStyle,
+    /// The previous run's posture at the same time (A/B ghost of the workbench).
+    pub previous: BodyPose,
+    /// How the previous run's body is drawn ([`BodyStyle::Hidden`] by default).
+    pub previous_style: BodyStyle,
+    /// The previous run's ZMP from the start up to the current time (empty to omit).
+    pub zmp_previous_trace: Vec<V2>,
     /// Sole outlines on the ground (one polygon per foot in contact or not), metres, convex, any winding.
     pub soles: Vec<Vec<V2>>,
     /// Support polygon (convex hull of the contact soles), metres; empty to omit.
@@ -232,6 +248,9 @@ impl Default for SceneInput {
             reference: BodyPose::default(),
             actual_style: BodyStyle::Solid,
             reference_style: BodyStyle::Ghost,
+            previous: BodyPose::default(),
+            previous_style: BodyStyle::Hidden,
+            zmp_previous_trace: Vec::new(),
             soles: Vec::new(),
             support_polygon: Vec::new(),
             zmp_ref_trace: Vec::new(),
@@ -457,6 +476,13 @@ pub fn build_scene_into(input: &SceneInput, scene: &mut Scene) {
         [p.reference_solid, p.reference_ghost, p.reference_stick],
         p,
     );
+    push_body(
+        scene,
+        &input.previous,
+        input.previous_style,
+        p.previous_body,
+        p,
+    );
     if input.show_joint_axes {
         for (pose, style) in [
             (&input.actual, input.actual_style),
@@ -536,10 +562,24 @@ pub fn build_scene_into(input: &SceneInput, scene: &mut Scene) {
     );
     push_trace(
         &mut scene.overlay_lines,
+        &input.zmp_previous_trace,
+        p.zmp_previous,
+        p.trace_width_px * 0.75,
+    );
+    push_trace(
+        &mut scene.overlay_lines,
         &input.zmp_actual_trace,
         p.zmp_actual,
         p.trace_width_px,
     );
+    if let Some(&q) = input.zmp_previous_trace.last() {
+        scene.overlay_markers.push(marker(
+            [q[0], q[1], 0.0],
+            p.zmp_previous,
+            p.marker_px * 0.75,
+            MarkerShape::Ring,
+        ));
+    }
     if let Some(&q) = input.zmp_ref_trace.last() {
         scene.overlay_markers.push(marker(
             [q[0], q[1], 0.0],
@@ -854,6 +894,9 @@ impl Bounds {
         }
         if input.reference_style != BodyStyle::Hidden {
             self.extend_pose(&input.reference);
+        }
+        if input.previous_style != BodyStyle::Hidden {
+            self.extend_pose(&input.previous);
         }
         let ground = input
             .soles

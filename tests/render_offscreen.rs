@@ -466,3 +466,57 @@ fn write_sample_pictures() {
             .unwrap();
     });
 }
+
+/// How many pixels of the picture are within `tol` of `c`.
+fn count_near(img: &[u8], c: [u8; 3], tol: i32) -> usize {
+    img.chunks_exact(4)
+        .filter(|p| close([p[0], p[1], p[2]], c, tol))
+        .count()
+}
+
+#[test]
+fn workbench_screenshot_shows_the_previous_run_and_saves_atomically() {
+    use halfstep::workbench::App;
+    with_offscreen(|o| {
+        let mut app = App::paper();
+        // A shorter body: the previous (taller) run's sticks stand out above the new one.
+        let before = app.scenario.clone();
+        app.scenario.body.height_m = (before.body.height_m * 0.8).max(1.2);
+        assert!(app.apply_edit(before, false), "{}", app.status);
+        assert!(app.ghost.is_some());
+        app.set_cursor(app.len() / 2);
+        let dir = std::env::temp_dir().join(format!("halfstep-shot-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let stick = srgb8(Palette::default().previous_body[2]);
+        let (w, h) = (480, 360);
+        let mut shot = |app: &App, name: &str| {
+            let path = dir.join(name);
+            app.screenshot_with(o, w, h, &path).unwrap();
+            let img = image::open(&path).unwrap().to_rgba8();
+            assert_eq!((img.width(), img.height()), (w, h));
+            count_near(img.as_raw(), stick, 12)
+        };
+        let shown = shot(&app, "ab.png");
+        app.ghost_style = BodyStyle::Hidden;
+        let hidden = shot(&app, "no-ab.png");
+        assert!(
+            shown > 200 && hidden < shown / 20,
+            "previous-run stick pixels: shown {shown}, hidden {hidden}"
+        );
+        // No temporary file is left beside the picture.
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.contains(".tmp"))
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
+        // An unwritable path is an error value, not a panic, and the status line says so.
+        let file_as_dir = dir.join("ab.png").join("x.png");
+        assert!(app.screenshot_with(o, w, h, &file_as_dir).is_err());
+        eprintln!("previous-run stick pixels: shown {shown}, hidden {hidden}");
+        if std::env::var_os("HALFSTEP_KEEP_SHOTS").is_none() {
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    });
+}

@@ -288,6 +288,22 @@ fn write_png_to(file: std::fs::File, path: &Path, w: u32, h: u32, rgba: &[u8]) -
     std::io::Write::flush(&mut out).map_err(|e| io_err(path, e))
 }
 
+/// Encodes tightly packed RGBA8 rows (`w · h · 4` bytes) as PNG bytes (for atomic saves).
+pub fn encode_png(w: u32, h: u32, rgba: &[u8]) -> Result<Vec<u8>> {
+    use image::ImageEncoder;
+    if rgba.len() != w as usize * h as usize * 4 {
+        return Err(Error::input(
+            "image",
+            format!("{} bytes is not {w}x{h} RGBA8", rgba.len()),
+        ));
+    }
+    let mut out = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(rgba, w, h, image::ExtendedColorType::Rgba8)
+        .map_err(|e| Error::input("image", e.to_string()))?;
+    Ok(out)
+}
+
 /// Writes tightly packed RGBA8 rows (`w · h · 4` bytes) as a PNG file.
 pub fn write_png(path: &Path, w: u32, h: u32, rgba: &[u8]) -> Result<()> {
     if rgba.len() != w as usize * h as usize * 4 {

@@ -6,11 +6,12 @@ pub mod files;
 pub mod ui;
 pub mod window;
 
+use crate::dynamics::Data;
 use crate::gait::{self, Reference};
 use crate::metrics::{self, Metrics};
 use crate::model::Model;
 use crate::scenario::{LocalKind, Scenario};
-use crate::scene::{Camera, View};
+use crate::scene::{BodyStyle, Camera, SceneInput, View};
 use crate::sim::{Balance, Recording, Simulation, outcome_text};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -21,6 +22,8 @@ use std::time::Instant;
 pub struct RunResult {
     /// Which local regulator ran.
     pub kind: LocalKind,
+    /// The model it ran on (poses its samples, also after a body edit).
+    pub model: Arc<Model>,
     /// Every sample.
     pub rec: Recording,
     /// The final balance state.
@@ -75,7 +78,7 @@ pub struct App {
     redo: Vec<Scenario>,
     /// Scenario before the edit gesture in progress (a drag), for one undo step per gesture.
     gesture_base: Option<Scenario>,
-    model: Option<Model>,
+    model: Option<Arc<Model>>,
     reference: Option<Arc<Reference>>,
     ref_key: String,
     /// The run with the scenario's regulator.
@@ -84,8 +87,10 @@ pub struct App {
     pub other: Option<RunResult>,
     /// The previous run (A/B ghost).
     pub ghost: Option<RunResult>,
-    /// Show the ghost in plots.
+    /// Show the ghost in the plots and the 3D view.
     pub show_ghost: bool,
+    /// How the ghost body is drawn in the 3D view.
+    pub ghost_style: BodyStyle,
     /// Edits apply from this sample on (fork), with the run before it kept.
     pub fork: Option<(usize, Scenario)>,
     /// Cursor: sample index into `run`.
@@ -137,6 +142,7 @@ impl App {
             other: None,
             ghost: None,
             show_ghost: true,
+            ghost_style: BodyStyle::Stick,
             fork: None,
             cursor: 0,
             play: Playback {
@@ -243,7 +249,70 @@ impl App {
 
     /// The model (built on the first simulation).
     pub fn model(&self) -> Option<&Model> {
-        self.model.as_ref()
+        self.model.as_deref()
+    }
+
+    /// Fills `input` with what the 3D view shows at the cursor: the run's actual and reference
+    /// bodies, soles, support polygon, ZMP traces and zone, and the previous run (when shown)
+    /// in [`App::ghost_style`]. False when there is nothing to show.
+    pub fn scene_input_into(&self, data: &mut Data, input: &mut SceneInput) -> bool {
+        let Some(run) = &self.run else { return false };
+        if run.rec.is_empty() {
+            return false;
+        }
+        crate::pose::scene_input_into(
+            &run.model,
+            data,
+            &run.rec,
+            self.cursor,
+            self.scenario.control.zone_mm,
+            input,
+        );
+        match self.ghost.as_ref().filter(|_| self.show_ghost) {
+            Some(g) if self.ghost_style != BodyStyle::Hidden => {
+                crate::pose::previous_into(&g.model, data, &g.rec, self.cursor, input);
+                input.previous_style = self.ghost_style;
+            }
+            _ => {
+                input.previous_style = BodyStyle::Hidden;
+                input.zmp_previous_trace.clear();
+            }
+        }
+        true
+    }
+
+    /// Renders the 3D view at the cursor offscreen at `w × h` px with the current camera and
+    /// saves it as a PNG (atomically), on `off`'s device.
+    pub fn screenshot_with(
+        &self,
+        off: &mut crate::render::offscreen::Offscreen,
+        w: u32,
+        h: u32,
+        path: &std::path::Path,
+    ) -> Result<(), String> {
+        let model = self.model().ok_or("no model")?;
+        let mut input = SceneInput::default();
+        if !self.scene_input_into(&mut Data::new(model), &mut input) {
+            return Err("no recording to show".into());
+        }
+        let scene = crate::scene::build_scene(&input);
+        let rgba = off
+            .render_rgba(&scene, &self.camera, w, h)
+            .map_err(|e| e.to_string())?;
+        let png = crate::render::offscreen::encode_png(w, h, &rgba).map_err(|e| e.to_string())?;
+        files::write_atomic(path, &png).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// [`App::screenshot_with`] on a new headless device; the status line says what happened.
+    pub fn screenshot(&mut self, w: u32, h: u32, path: &std::path::Path) -> bool {
+        let r = crate::render::offscreen::Offscreen::new()
+            .map_err(|e| e.to_string())
+            .and_then(|mut off| self.screenshot_with(&mut off, w, h, path));
+        self.status = match &r {
+            Ok(()) => format!("wrote {} ({w}×{h})", path.display()),
+            Err(e) => format!("error: screenshot: {e}"),
+        };
+        r.is_ok()
     }
 
     fn reference_key(sc: &Scenario) -> String {
@@ -270,14 +339,14 @@ impl App {
             Some((at, base)) if *at > 0 => {
                 let mut b = base.clone();
                 b.control.local = kind;
-                sim = Simulation::with_reference(&b, model.clone(), reference.clone(), kind)?;
+                sim = Simulation::with_reference(&b, (**model).clone(), reference.clone(), kind)?;
                 while !sim.done() && sim.sample() < *at {
                     sim.step()?;
                 }
                 sim.retune(&sc)?;
             }
             _ => {
-                sim = Simulation::with_reference(&sc, model.clone(), reference.clone(), kind)?;
+                sim = Simulation::with_reference(&sc, (**model).clone(), reference.clone(), kind)?;
             }
         }
         let error = sim.run().err().map(|e| e.to_string());
@@ -298,6 +367,7 @@ impl App {
         let lost = rec.balance.iter().position(|b| !matches!(b, Balance::Kept));
         Ok(RunResult {
             kind,
+            model: model.clone(),
             balance: sim.balance(),
             rec,
             metrics: m,
@@ -324,7 +394,7 @@ impl App {
             });
             match built {
                 Ok((m, r)) => {
-                    self.model = Some(m);
+                    self.model = Some(Arc::new(m));
                     self.reference = Some(Arc::new(r));
                     self.ref_key = key;
                 }

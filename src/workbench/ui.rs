@@ -728,7 +728,25 @@ fn metrics_panel(ui: &mut Ui, app: &mut App, view: &View3d) {
             }
         }
     }
-    ui.checkbox(&mut app.show_ghost, "show previous run (ghost) in plots");
+    if ui
+        .checkbox(&mut app.show_ghost, "show the previous run (A/B)")
+        .changed()
+    {
+        app.scene_dirty = true;
+    }
+    ui.horizontal(|ui| {
+        ui.label("in the 3D view as");
+        use crate::scene::BodyStyle;
+        for (st, name) in [
+            (BodyStyle::Stick, "sticks"),
+            (BodyStyle::Ghost, "ghost"),
+            (BodyStyle::Hidden, "hidden"),
+        ] {
+            if ui.radio_value(&mut app.ghost_style, st, name).changed() {
+                app.scene_dirty = true;
+            }
+        }
+    });
     if let Some(g) = &app.ghost {
         ui.small(format!("ghost: {:?}, {}", g.kind, g.outcome()));
     }

@@ -374,30 +374,22 @@ impl Shell {
                 });
                 window.request_redraw();
             }
-            if let (Some(model), Some(run)) = (self.app.model(), &self.app.run)
-                && !run.rec.is_empty()
-            {
+            if let Some(model) = self.app.model() {
                 let data = self.data.get_or_insert_with(|| Data::new(model));
-                crate::pose::scene_input_into(
-                    model,
-                    data,
-                    &run.rec,
-                    self.app.cursor,
-                    self.app.scenario.control.zone_mm,
-                    &mut self.input,
-                );
-                build_scene_into(&self.input, &mut self.scene);
-                if let Some(tex) = &gpu.tex {
-                    gpu.scene.render(
-                        &gpu.device,
-                        &gpu.queue,
-                        &mut encoder,
-                        &tex.view,
-                        tex.size[0],
-                        tex.size[1],
-                        &self.scene,
-                        &self.app.camera,
-                    );
+                if self.app.scene_input_into(data, &mut self.input) {
+                    build_scene_into(&self.input, &mut self.scene);
+                    if let Some(tex) = &gpu.tex {
+                        gpu.scene.render(
+                            &gpu.device,
+                            &gpu.queue,
+                            &mut encoder,
+                            &tex.view,
+                            tex.size[0],
+                            tex.size[1],
+                            &self.scene,
+                            &self.app.camera,
+                        );
+                    }
                 }
             }
             self.app.scene_dirty = false;
@@ -415,16 +407,7 @@ impl Shell {
             self.view.render_ms = t3.elapsed().as_secs_f64() * 1e3;
         }
         if let Some((w, h, path)) = self.app.screenshot_request.take() {
-            self.app.status = match crate::render::offscreen::render_to_png(
-                &self.scene,
-                &self.app.camera,
-                w,
-                h,
-                &path,
-            ) {
-                Ok(()) => format!("wrote {} ({w}×{h})", path.display()),
-                Err(e) => format!("error: screenshot: {e}"),
-            };
+            self.app.screenshot(w, h, &path);
         }
         let t_acq = Instant::now();
         let frame = match gpu.surface.get_current_texture() {
