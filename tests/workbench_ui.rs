@@ -148,3 +148,161 @@ fn run_to_cursor_plays_from_the_start_and_stops_at_the_cursor() {
     assert_eq!(app.cursor, 120);
     assert!(!app.play.playing);
 }
+
+/// Presses at `from`, moves in steps to `to` and releases, with `modifiers` held.
+fn drag(
+    h: &mut Harness<'static, App>,
+    from: egui::Pos2,
+    to: egui::Pos2,
+    modifiers: egui::Modifiers,
+) {
+    h.event(egui::Event::ModifiersChanged(modifiers));
+    h.event(egui::Event::PointerMoved(from));
+    h.run();
+    h.event(egui::Event::PointerButton {
+        pos: from,
+        button: egui::PointerButton::Primary,
+        pressed: true,
+        modifiers,
+    });
+    h.run();
+    for k in 1..=5 {
+        let p = from + (to - from) * (k as f32 / 5.0);
+        h.event(egui::Event::PointerMoved(p));
+        h.run();
+    }
+    h.event(egui::Event::PointerButton {
+        pos: to,
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers,
+    });
+    h.run();
+    h.event(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+    h.run();
+}
+
+fn fuzzy_harness() -> Harness<'static, App> {
+    let mut sc = halfstep::scenario::Scenario::paper();
+    sc.control.local = halfstep::scenario::LocalKind::Fuzzy;
+    let mut h = harness(App::new(sc));
+    h.get_by_label("Fuzzy editor").click();
+    h.run();
+    h
+}
+
+#[test]
+fn dragging_a_membership_function_moves_or_widens_it_in_one_undo_step() {
+    let mut h = fuzzy_harness();
+    let fis0 = h.state().fis().unwrap();
+    let ze0 = fis0.inputs[0].mfs[2].clone();
+    assert_eq!(ze0.name, "ZE");
+    let zmp0 = zmp_sum(h.state());
+    let r = h.get_by_label("membership functions plot").rect();
+    // The middle of the universe at membership ~1: the top of the ZE curve.
+    let at = egui::pos2(r.center().x, r.top() + 0.12 * r.height());
+    drag(
+        &mut h,
+        at,
+        at + egui::vec2(60.0, 0.0),
+        egui::Modifiers::NONE,
+    );
+    let fis1 = h.state().fis().unwrap();
+    let ze1 = &fis1.inputs[0].mfs[2];
+    let moved = ze1.centre().unwrap() - ze0.centre().unwrap();
+    let span = fis0.inputs[0].range[1] - fis0.inputs[0].range[0];
+    assert!(
+        moved > 0.05 * span && moved < 0.5 * span,
+        "ZE moved right by {moved} (universe {span})"
+    );
+    assert_eq!(ze1.params[0], ze0.params[0], "the width is kept");
+    for i in [0, 1, 3, 4] {
+        assert_eq!(
+            fis1.inputs[0].mfs[i], fis0.inputs[0].mfs[i],
+            "set {i} untouched"
+        );
+    }
+    assert_ne!(zmp_sum(h.state()), zmp0, "the fuzzy run was re-simulated");
+    // One undo step for the whole gesture.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().fis().unwrap().inputs[0].mfs[2], ze0);
+    assert_eq!(zmp_sum(h.state()), zmp0);
+
+    // Shift+drag to the right widens about the centre.
+    drag(
+        &mut h,
+        at,
+        at + egui::vec2(40.0, 0.0),
+        egui::Modifiers::SHIFT,
+    );
+    let ze2 = h.state().fis().unwrap().inputs[0].mfs[2].clone();
+    assert!(
+        ze2.params[0] > 1.2 * ze0.params[0],
+        "sigma {} -> {}",
+        ze0.params[0],
+        ze2.params[0]
+    );
+    assert!((ze2.centre().unwrap() - ze0.centre().unwrap()).abs() < 1e-12);
+}
+
+#[test]
+fn sets_can_be_added_and_removed_with_their_rules() {
+    let mut h = fuzzy_harness();
+    assert_eq!(h.state().fis().unwrap().rules.len(), 25);
+    h.get_by_label("remove set NS").click();
+    h.run();
+    let f = h.state().fis().unwrap();
+    assert_eq!(f.inputs[0].mfs.len(), 4);
+    assert_eq!(f.rules.len(), 20, "the rules using NS went with it");
+    assert!(h.state().status.contains("5 rules"), "{}", h.state().status);
+    h.get_by_label("add set").click();
+    h.run();
+    let f = h.state().fis().unwrap();
+    assert_eq!(f.inputs[0].mfs.len(), 5);
+    assert_eq!(f.inputs[0].mfs[4].name, "S1");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    let f = h.state().fis().unwrap();
+    assert_eq!((f.inputs[0].mfs.len(), f.rules.len()), (5, 25));
+    assert_eq!(f.inputs[0].mfs[1].name, "NS");
+}
+
+#[test]
+fn panel_sizes_and_ab_choice_persist_through_the_settings() {
+    let mut h = harness(App::paper());
+    h.run();
+    let first = h.state().layout;
+    assert!(
+        first.left_px >= 300.0 && first.right_px >= 250.0,
+        "{first:?}"
+    );
+    // What a user resized to, saved and read back by a new workbench.
+    let mut s = h.state().settings();
+    s.panels = Some((first.left_px + 90.0, first.right_px + 40.0));
+    s.ghost = Some((false, "Ghost".into()));
+    s.window = Some((1440.0, 900.0));
+    let json = serde_json::to_string(&s).unwrap();
+    let mut app = App::paper();
+    app.apply_settings(&serde_json::from_str(&json).unwrap());
+    assert_eq!(app.layout.window, Some((1440.0, 900.0)));
+    assert!(!app.show_ghost);
+    assert_eq!(app.ghost_style, halfstep::scene::BodyStyle::Ghost);
+    let mut h2 = harness(app);
+    h2.run();
+    let second = h2.state().layout;
+    assert!(
+        (second.left_px - first.left_px - 90.0).abs() < 2.0
+            && (second.right_px - first.right_px - 40.0).abs() < 2.0,
+        "{first:?} -> {second:?}"
+    );
+    // Nonsense in the file is ignored, not applied.
+    let mut app = App::paper();
+    let mut bad = s.clone();
+    bad.panels = Some((f32::NAN, -5.0));
+    bad.window = Some((1.0, 1e9));
+    app.apply_settings(&bad);
+    assert_eq!(app.layout, halfstep::workbench::Layout::default());
+}

@@ -117,6 +117,68 @@ impl Mf {
         Mf::new(name, MfKind::Gaussmf, vec![sigma, c])
     }
 
+    /// Indices of the parameters that are positions on the universe (the rest are widths or
+    /// slopes); none for the Sugeno output kinds.
+    pub fn position_params(&self) -> &'static [usize] {
+        match self.kind {
+            MfKind::Gaussmf | MfKind::Sigmf => &[1],
+            MfKind::Gbellmf => &[2],
+            MfKind::Trimf => &[0, 1, 2],
+            MfKind::Trapmf => &[0, 1, 2, 3],
+            MfKind::Gauss2mf | MfKind::Dsigmf | MfKind::Psigmf => &[1, 3],
+            MfKind::Constant | MfKind::Linear => &[],
+        }
+    }
+
+    /// The set's centre on its universe (the peak, the plateau's middle, the inflection), or
+    /// None for the Sugeno output kinds.
+    pub fn centre(&self) -> Option<f64> {
+        let p = &self.params;
+        let at = |i: usize| p.get(i).copied();
+        match self.kind {
+            MfKind::Trimf | MfKind::Gaussmf | MfKind::Sigmf => at(1),
+            MfKind::Gbellmf => at(2),
+            MfKind::Trapmf => Some(0.5 * (at(1)? + at(2)?)),
+            MfKind::Gauss2mf | MfKind::Dsigmf | MfKind::Psigmf => Some(0.5 * (at(1)? + at(3)?)),
+            MfKind::Constant | MfKind::Linear => None,
+        }
+    }
+
+    /// Moves the set by `dx` along its universe: positions shift, widths and slopes stay (the
+    /// workbench's drag of a curve).
+    pub fn shift(&mut self, dx: f64) {
+        for &i in self.position_params() {
+            if let Some(v) = self.params.get_mut(i) {
+                *v += dx;
+            }
+        }
+    }
+
+    /// Widens (`factor` > 1) or narrows the set about its [`Mf::centre`]: feet and shoulders
+    /// move away from the centre by `factor`, Gaussian and bell widths scale by it, sigmoid
+    /// slopes divide by it. `factor` must be positive and finite; others are ignored.
+    pub fn scale_width(&mut self, factor: f64) {
+        let Some(c) = self.centre() else { return };
+        if !(factor.is_finite() && factor > 0.0) {
+            return;
+        }
+        let pos = self.position_params();
+        let n = self.params.len();
+        for i in 0..n {
+            let v = &mut self.params[i];
+            if pos.contains(&i) {
+                *v = c + (*v - c) * factor;
+            } else {
+                match self.kind {
+                    MfKind::Gaussmf | MfKind::Gauss2mf => *v *= factor,
+                    MfKind::Gbellmf if i == 0 => *v *= factor,
+                    MfKind::Sigmf | MfKind::Dsigmf | MfKind::Psigmf => *v /= factor,
+                    _ => {}
+                }
+            }
+        }
+    }
+
     /// Why the parameters are unusable, if they are (wrong count, non-finite, zero width,
     /// unordered feet). `n_inputs` sizes `linear`.
     pub fn check(&self, n_inputs: usize) -> Option<String> {
@@ -242,6 +304,72 @@ pub(crate) fn eval_kind(kind: MfKind, p: &[f64], x: f64) -> f64 {
         MfKind::Dsigmf => (sig(x, p[0], p[1]) - sig(x, p[2], p[3])).abs(),
         MfKind::Psigmf => sig(x, p[0], p[1]) * sig(x, p[2], p[3]),
         MfKind::Constant | MfKind::Linear => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod drag_tests {
+    use super::*;
+
+    fn grid(r: [f64; 2]) -> Vec<f64> {
+        (0..=400)
+            .map(|k| r[0] + (r[1] - r[0]) * k as f64 / 400.0)
+            .collect()
+    }
+
+    /// Shifting by dx moves the whole curve: mu'(x) = mu(x - dx) for every kind.
+    #[test]
+    fn shift_moves_the_curve_without_changing_its_shape() {
+        let sets = [
+            Mf::new("tri", MfKind::Trimf, vec![-1.0, 0.0, 2.0]),
+            Mf::new("trap", MfKind::Trapmf, vec![-2.0, -1.0, 1.0, 3.0]),
+            Mf::gauss("g", 0.7, 0.3),
+            Mf::new("g2", MfKind::Gauss2mf, vec![0.5, -0.5, 0.9, 0.5]),
+            Mf::new("bell", MfKind::Gbellmf, vec![1.0, 2.5, 0.2]),
+            Mf::new("sig", MfKind::Sigmf, vec![4.0, 0.5]),
+            Mf::new("dsig", MfKind::Dsigmf, vec![5.0, -1.0, 5.0, 1.0]),
+            Mf::new("psig", MfKind::Psigmf, vec![5.0, -1.0, -5.0, 1.0]),
+        ];
+        for m in sets {
+            let mut s = m.clone();
+            s.shift(0.37);
+            for x in grid([-4.0, 4.0]) {
+                let d = (s.eval(x) - m.eval(x - 0.37)).abs();
+                assert!(d < 1e-12, "{}: {d} at {x}", m.name);
+            }
+            assert!((s.centre().unwrap() - m.centre().unwrap() - 0.37).abs() < 1e-12);
+        }
+    }
+
+    /// Scaling the width by f about the centre c: mu'(x) = mu(c + (x - c) / f).
+    #[test]
+    fn scale_width_stretches_about_the_centre() {
+        let sets = [
+            Mf::new("tri", MfKind::Trimf, vec![-1.0, 0.0, 2.0]),
+            Mf::new("trap", MfKind::Trapmf, vec![-2.0, -1.0, 1.0, 3.0]),
+            Mf::gauss("g", 0.7, 0.3),
+            Mf::new("g2", MfKind::Gauss2mf, vec![0.5, -0.5, 0.9, 0.5]),
+            Mf::new("bell", MfKind::Gbellmf, vec![1.0, 2.5, 0.2]),
+            Mf::new("sig", MfKind::Sigmf, vec![4.0, 0.5]),
+            Mf::new("dsig", MfKind::Dsigmf, vec![5.0, -1.0, 5.0, 1.0]),
+            Mf::new("psig", MfKind::Psigmf, vec![5.0, -1.0, -5.0, 1.0]),
+        ];
+        for f in [0.5, 1.8] {
+            for m in &sets {
+                let c = m.centre().unwrap();
+                let mut s = m.clone();
+                s.scale_width(f);
+                assert!((s.centre().unwrap() - c).abs() < 1e-12, "{}", m.name);
+                for x in grid([-4.0, 4.0]) {
+                    let d = (s.eval(x) - m.eval(c + (x - c) / f)).abs();
+                    assert!(d < 1e-12, "{} x{f}: {d} at {x}", m.name);
+                }
+            }
+        }
+        let mut k = Mf::new("k", MfKind::Constant, vec![2.0]);
+        k.shift(1.0);
+        k.scale_width(2.0);
+        assert_eq!(k.params, vec![2.0], "Sugeno constants are not curves");
     }
 }
 

@@ -259,6 +259,73 @@ impl FisSource {
 }
 
 impl Fis {
+    /// Variable `k` counting the inputs first, then the outputs.
+    pub fn variable(&self, k: usize) -> Option<&Variable> {
+        let n = self.inputs.len();
+        if k < n {
+            self.inputs.get(k)
+        } else {
+            self.outputs.get(k - n)
+        }
+    }
+
+    /// Variable `k` (inputs first, then outputs), mutable.
+    pub fn variable_mut(&mut self, k: usize) -> Option<&mut Variable> {
+        let n = self.inputs.len();
+        if k < n {
+            self.inputs.get_mut(k)
+        } else {
+            self.outputs.get_mut(k - n)
+        }
+    }
+
+    /// Adds a set to variable `k` (inputs first, then outputs): a `trimf` centred on the
+    /// universe, a quarter of it wide at the feet, named `S1`, `S2`, ... (the first free name).
+    /// Rules are unchanged. Returns the new set's 1-based index.
+    pub fn add_mf(&mut self, k: usize) -> Option<usize> {
+        let v = self.variable_mut(k)?;
+        let [lo, hi] = v.range;
+        let (c, h) = (0.5 * (lo + hi), 0.125 * (hi - lo));
+        let name = (1..)
+            .map(|i| format!("S{i}"))
+            .find(|n| v.mfs.iter().all(|m| &m.name != n))?;
+        v.mfs
+            .push(Mf::new(name, MfKind::Trimf, vec![c - h, c, c + h]));
+        Some(v.mfs.len())
+    }
+
+    /// Removes set `m` (0-based) of variable `k` (inputs first, then outputs). The rules that
+    /// use it (also as NOT) are removed and the later sets' indices in the others renumbered,
+    /// so the rule base stays valid. Returns how many rules were removed, or None when there
+    /// is no such set.
+    pub fn remove_mf(&mut self, k: usize, m: usize) -> Option<usize> {
+        let n_in = self.inputs.len();
+        let v = self.variable_mut(k)?;
+        if m >= v.mfs.len() {
+            return None;
+        }
+        v.mfs.remove(m);
+        let idx = m as i32 + 1;
+        let before = self.rules.len();
+        fn slot(r: &mut Rule, k: usize, n_in: usize) -> Option<&mut i32> {
+            if k < n_in {
+                r.antecedent.get_mut(k)
+            } else {
+                r.consequent.get_mut(k - n_in)
+            }
+        }
+        self.rules
+            .retain_mut(|r| slot(r, k, n_in).is_none_or(|v| v.abs() != idx));
+        for r in &mut self.rules {
+            if let Some(v) = slot(r, k, n_in)
+                && v.abs() > idx
+            {
+                *v -= v.signum();
+            }
+        }
+        Some(before - self.rules.len())
+    }
+
     /// The paper's default regulator with the placeholder ranges of PAPER-NOTES:
     /// `error` in [-0.1, 0.1] rad, `error_change` in [-0.005, 0.005] rad per sample,
     /// output `du` in [-1, 1]. See [`Fis::pd_like`].

@@ -344,3 +344,43 @@ connective = "or"
     let src: FisSource = toml::from_str("").unwrap();
     assert_eq!(src.resolve(Path::new(".")).unwrap(), p);
 }
+
+#[test]
+fn removing_a_set_drops_its_rules_and_renumbers_the_rest() {
+    let mut f = Fis::paper_default();
+    assert_eq!(f.rules.len(), 25);
+    // Input 0, set 2 (NS): five rules use it; NOT of a later set must be renumbered too.
+    f.rules[0].antecedent[0] = -4; // NOT PS
+    let removed = f.remove_mf(0, 1).unwrap();
+    assert_eq!(removed, 5);
+    assert_eq!(f.inputs[0].mfs.len(), 4);
+    assert_eq!(f.rules.len(), 20);
+    assert_eq!(f.rules[0].antecedent[0], -3, "NOT PS is still NOT PS");
+    assert!(
+        f.rules
+            .iter()
+            .all(|r| (1..=4).contains(&r.antecedent[0].abs()))
+    );
+    f.validate().unwrap();
+    f.compile().unwrap().eval1(&[0.01, 0.0]).unwrap();
+    // The output: rules concluding the removed set go, the rest stay valid.
+    let n_out_rules = f.rules.iter().filter(|r| r.consequent[0] == 5).count();
+    assert_eq!(f.remove_mf(2, 4), Some(n_out_rules));
+    f.validate().unwrap();
+    assert_eq!(f.remove_mf(2, 9), None);
+    assert_eq!(f.remove_mf(7, 0), None);
+}
+
+#[test]
+fn added_sets_get_free_names_and_a_valid_shape() {
+    let mut f = Fis::paper_default();
+    assert_eq!(f.add_mf(1), Some(6));
+    assert_eq!(f.add_mf(1), Some(7));
+    let names: Vec<&str> = f.inputs[1].mfs.iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(&names[5..], ["S1", "S2"]);
+    let s = &f.inputs[1].mfs[5];
+    assert!((s.centre().unwrap() - 0.0).abs() < 1e-15);
+    assert!((s.eval(0.0) - 1.0).abs() < 1e-15);
+    f.validate().unwrap();
+    assert_eq!(f.add_mf(3), None);
+}

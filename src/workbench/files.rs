@@ -92,6 +92,10 @@ pub struct Settings {
     pub window: Option<(f64, f64)>,
     /// Central tab.
     pub tab: Option<String>,
+    /// Scenario (left) and metrics (right) panel widths, logical px.
+    pub panels: Option<(f32, f32)>,
+    /// Previous run shown (A/B), and its 3D style ("Stick", "Ghost", "Hidden").
+    pub ghost: Option<(bool, String)>,
 }
 
 /// The workbench's config directory: `$HALFSTEP_CONFIG_DIR`, else `$XDG_CONFIG_HOME/halfstep`,
@@ -128,8 +132,10 @@ impl App {
                 c.fov_y_rad,
                 c.orthographic,
             )),
-            window: None,
+            window: self.layout.window,
             tab: Some(format!("{:?}", self.tab)),
+            panels: Some((self.layout.left_px, self.layout.right_px)),
+            ghost: Some((self.show_ghost, format!("{:?}", self.ghost_style))),
         }
     }
 
@@ -154,6 +160,26 @@ impl App {
                 if format!("{cand:?}") == *t {
                     self.tab = cand;
                 }
+            }
+        }
+        let sane = |w: f32| w.is_finite() && (80.0..=2000.0).contains(&w);
+        if let Some((l, r)) = s.panels
+            && sane(l)
+            && sane(r)
+        {
+            self.layout.left_px = l;
+            self.layout.right_px = r;
+        }
+        if let Some((w, h)) = s.window
+            && (200.0..=16384.0).contains(&w)
+            && (150.0..=16384.0).contains(&h)
+        {
+            self.layout.window = Some((w, h));
+        }
+        if let Some((show, style)) = &s.ghost {
+            self.show_ghost = *show;
+            if let Ok(st) = style.to_lowercase().parse() {
+                self.ghost_style = st;
             }
         }
     }

@@ -123,6 +123,29 @@ pub struct App {
     pub tab: ui::Tab,
     /// Where persistent state and the recovery file go (None: nowhere, e.g. in tests).
     pub config_dir: Option<PathBuf>,
+    /// Panel and window sizes, persisted between sessions.
+    pub layout: Layout,
+}
+
+/// The sizes the user gave the workbench's panels and window (persisted).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Layout {
+    /// Width of the scenario panel (left), logical px.
+    pub left_px: f32,
+    /// Width of the metrics panel (right), logical px.
+    pub right_px: f32,
+    /// Window inner size, logical px.
+    pub window: Option<(f64, f64)>,
+}
+
+impl Default for Layout {
+    fn default() -> Self {
+        Layout {
+            left_px: 330.0,
+            right_px: 270.0,
+            window: None,
+        }
+    }
 }
 
 impl App {
@@ -165,6 +188,7 @@ impl App {
             fuzzy_var: 0,
             tab: ui::Tab::View3d,
             config_dir: None,
+            layout: Layout::default(),
         };
         app.resimulate();
         app

@@ -55,18 +55,24 @@ pub fn workbench(ui: &mut Ui, app: &mut App, view: &mut View3d) {
     egui::Panel::bottom("time")
         .resizable(false)
         .show(ui, |ui| time_panel(ui, app));
-    egui::Panel::left("scenario")
+    let left = egui::Panel::left("scenario")
         .resizable(true)
-        .default_size(330.0)
+        .default_size(app.layout.left_px)
         .show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| scenario_panel(ui, app));
+            egui::ScrollArea::vertical()
+                .auto_shrink([false, true])
+                .show(ui, |ui| scenario_panel(ui, app));
         });
-    egui::Panel::right("metrics")
+    app.layout.left_px = left.response.rect.width();
+    let right = egui::Panel::right("metrics")
         .resizable(true)
-        .default_size(270.0)
+        .default_size(app.layout.right_px)
         .show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| metrics_panel(ui, app, view));
+            egui::ScrollArea::vertical()
+                .auto_shrink([false, true])
+                .show(ui, |ui| metrics_panel(ui, app, view));
         });
+    app.layout.right_px = right.response.rect.width();
     egui::CentralPanel::default().show(ui, |ui| {
         ui.horizontal(|ui| {
             for t in Tab::ALL {
@@ -1133,6 +1139,7 @@ fn fuzzy_editor(ui: &mut Ui, app: &mut App) {
     };
     let mut edited = fis.clone();
     let mut drag = false;
+    let mut note: Option<String> = None;
     let nvars = fis.inputs.len() + fis.outputs.len();
     if app.fuzzy_var >= nvars {
         app.fuzzy_var = 0;
@@ -1164,80 +1171,199 @@ fn fuzzy_editor(ui: &mut Ui, app: &mut App) {
         }
         _ => (None, vec![]),
     };
-    ui.columns(2, |cols| {
-        let ui = &mut cols[0];
-        let k = app.fuzzy_var;
-        let v = var(&fis, k);
-        Plot::new("mfs")
-            .height(220.0)
-            .legend(Legend::default())
-            .allow_scroll(false)
-            .show(ui, |p| {
-                let n = 201;
-                for mf in &v.mfs {
-                    let pts: Vec<[f64; 2]> = (0..n)
-                        .map(|s| {
-                            let x =
-                                v.range[0] + (v.range[1] - v.range[0]) * s as f64 / (n - 1) as f64;
-                            [x, mf.eval(x)]
-                        })
-                        .collect();
-                    p.line(Line::new(mf.name.clone(), pts));
-                }
-                if let Some((x, out, _)) = inputs {
-                    let xv = if k < 2 { x[k] } else { out };
-                    if xv.is_finite() {
-                        p.vline(VLine::new("at cursor", xv).color(Color32::GRAY));
-                    }
-                }
+    let narrow = ui.available_width() < 820.0;
+    if narrow {
+        // Side by side the rule grid would be cut off: one column, scrolled.
+        egui::ScrollArea::vertical()
+            .id_salt("fuzzy editor")
+            .show(ui, |ui| {
+                mf_column(ui, app, &fis, &mut edited, &mut drag, &mut note, inputs);
+                ui.separator();
+                rules_column(ui, &fis, &mut edited, &strengths, inputs);
             });
-        ui.label(RichText::new("Membership functions (drag or type the parameters)").strong());
-        let vm = var_mut(&mut edited, k);
-        egui::Grid::new("mfparams").striped(true).show(ui, |ui| {
-            for mf in vm.mfs.iter_mut() {
-                ui.label(format!("{} ({})", mf.name, mf.kind.name()));
-                let span = (vm.range[1] - vm.range[0]).abs().max(1e-9);
-                let vname = vm.name.clone();
-                for (pi, p) in mf.params.iter_mut().enumerate() {
-                    let r = ui.add(egui::DragValue::new(p).speed(span * 0.005).max_decimals(4));
-                    let (val, mname) = (*p, &mf.name);
-                    r.widget_info(|| {
-                        let mut i = egui::WidgetInfo::drag_value(true, val);
-                        i.label = Some(format!("{vname} {mname} param {}", pi + 1));
-                        i
-                    });
-                    if !p.is_finite() {
-                        *p = 0.0;
-                    }
-                    drag |= r.dragged();
-                }
-                ui.end_row();
-            }
-        });
-        if let Some((x, out, j)) = inputs {
-            ui.label(format!(
-                "at t = {:.0} ms, joint {j}: e = {:.3}, Δe = {:.3} -> out = {}",
-                app.cursor_ms(),
-                x[0],
-                x[1],
-                fmt(out)
-            ));
-        }
-        let ui = &mut cols[1];
-        if fis.inputs.len() == 2 && !fis.outputs.is_empty() {
-            ui.label(
-                RichText::new("Rules: input 1 sets (rows) x input 2 sets (columns) -> output set")
-                    .strong(),
+    } else {
+        ui.columns(2, |cols| {
+            mf_column(
+                &mut cols[0],
+                app,
+                &fis,
+                &mut edited,
+                &mut drag,
+                &mut note,
+                inputs,
             );
-            rule_grid(ui, &mut edited, &strengths);
-            ui.label(RichText::new("Transfer surface (input 1 -> x, input 2 -> y)").strong());
-            surface(ui, &fis, inputs.map(|i| i.0));
-        } else {
-            ui.label("rule grid and surface need two inputs");
+            rules_column(&mut cols[1], &fis, &mut edited, &strengths, inputs);
+        });
+    }
+    if edited != fis
+        && app.set_fis(&edited, drag)
+        && let Some(n) = note
+    {
+        app.status = format!("{n}; {}", app.status);
+    }
+}
+
+/// The fuzzy inputs at the cursor, the output and the joint they are for.
+type AtCursor = Option<([f64; 2], f64, usize)>;
+
+/// The membership functions of the chosen variable: the draggable plot, the parameter grid,
+/// add/remove.
+fn mf_column(
+    ui: &mut Ui,
+    app: &App,
+    fis: &Fis,
+    edited: &mut Fis,
+    drag: &mut bool,
+    note: &mut Option<String>,
+    inputs: AtCursor,
+) {
+    let k = app.fuzzy_var;
+    let v = var(fis, k);
+    let drag_id = ui.make_persistent_id("mf drag");
+    let r = Plot::new("mfs")
+        .height(220.0)
+        .legend(Legend::default())
+        .allow_scroll(false)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .allow_boxed_zoom(false)
+        .allow_double_click_reset(false)
+        .show(ui, |p| {
+            let n = 201;
+            for mf in &v.mfs {
+                let pts: Vec<[f64; 2]> = (0..n)
+                    .map(|s| {
+                        let x = v.range[0] + (v.range[1] - v.range[0]) * s as f64 / (n - 1) as f64;
+                        [x, mf.eval(x)]
+                    })
+                    .collect();
+                p.line(Line::new(mf.name.clone(), pts));
+            }
+            if let Some((x, out, _)) = inputs {
+                let xv = if k < 2 { x[k] } else { out };
+                if xv.is_finite() {
+                    p.vline(VLine::new("at cursor", xv).color(Color32::GRAY));
+                }
+            }
+            (p.pointer_coordinate(), p.pointer_coordinate_drag_delta().x)
+        });
+    r.response.widget_info(|| {
+        egui::WidgetInfo::labeled(egui::Role::Canvas, true, "membership functions plot")
+    });
+    // Dragging a curve: the set under the pointer moves (primary button) or widens and
+    // narrows about its centre (Shift or the secondary button).
+    let (at, dx) = r.inner;
+    let resp = &r.response;
+    if resp.drag_started()
+        && let Some(at) = at
+    {
+        let pick = v
+            .mfs
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| m.centre().is_some())
+            .min_by(|a, b| {
+                let d = |m: &crate::fuzzy::Mf| (m.eval(at.x) - at.y).abs();
+                d(a.1).total_cmp(&d(b.1))
+            })
+            .map(|(i, _)| i);
+        let widen =
+            resp.dragged_by(egui::PointerButton::Secondary) || ui.input(|i| i.modifiers.shift);
+        if let Some(i) = pick {
+            ui.data_mut(|d| d.insert_temp(drag_id, (k, i, widen)));
+        }
+    }
+    let held: Option<(usize, usize, bool)> = ui.data(|d| d.get_temp(drag_id));
+    if let Some((hk, i, widen)) = held {
+        let span = (v.range[1] - v.range[0]).abs().max(1e-12);
+        if hk == k
+            && resp.dragged()
+            && dx != 0.0
+            && let Some(m) = var_mut(edited, k).mfs.get_mut(i)
+        {
+            if widen {
+                m.scale_width((4.0 * f64::from(dx) / span).exp());
+            } else {
+                m.shift(f64::from(dx));
+            }
+            *drag = true;
+        }
+        if !resp.dragged() {
+            ui.data_mut(|d| d.remove::<(usize, usize, bool)>(drag_id));
+        }
+    }
+    ui.small("drag a curve: move it · Shift+drag or right-drag: widen/narrow");
+    ui.label(RichText::new("Membership functions (drag or type the parameters)").strong());
+    let vm = var_mut(edited, k);
+    let mut remove: Option<usize> = None;
+    let n_sets = vm.mfs.len();
+    egui::Grid::new("mfparams").striped(true).show(ui, |ui| {
+        for (mi, mf) in vm.mfs.iter_mut().enumerate() {
+            let x = ui
+                .add_enabled(n_sets > 1, egui::Button::new("x").small())
+                .on_hover_text("remove this set (and the rules that use it)");
+            x.widget_info(|| {
+                egui::WidgetInfo::labeled(
+                    egui::Role::Button,
+                    n_sets > 1,
+                    format!("remove set {}", mf.name),
+                )
+            });
+            if x.clicked() {
+                remove = Some(mi);
+            }
+            ui.label(format!("{} ({})", mf.name, mf.kind.name()));
+            let span = (vm.range[1] - vm.range[0]).abs().max(1e-9);
+            let vname = vm.name.clone();
+            for (pi, p) in mf.params.iter_mut().enumerate() {
+                let r = ui.add(egui::DragValue::new(p).speed(span * 0.005).max_decimals(4));
+                let (val, mname) = (*p, &mf.name);
+                r.widget_info(|| {
+                    let mut i = egui::WidgetInfo::drag_value(true, val);
+                    i.label = Some(format!("{vname} {mname} param {}", pi + 1));
+                    i
+                });
+                if !p.is_finite() {
+                    *p = 0.0;
+                }
+                *drag |= r.dragged();
+            }
+            ui.end_row();
         }
     });
-    if edited != fis {
-        app.set_fis(&edited, drag);
+    if let Some(mi) = remove
+        && let Some(n) = edited.remove_mf(k, mi)
+    {
+        *note = Some(format!("removed a set and the {n} rules that used it"));
+    }
+    if ui.button("add set").clicked() {
+        edited.add_mf(k);
+    }
+    if let Some((x, out, j)) = inputs {
+        ui.label(format!(
+            "at t = {:.0} ms, joint {j}: e = {:.3}, Δe = {:.3} -> out = {}",
+            app.cursor_ms(),
+            x[0],
+            x[1],
+            fmt(out)
+        ));
+    }
+}
+
+/// The rule grid and the transfer surface.
+fn rules_column(ui: &mut Ui, fis: &Fis, edited: &mut Fis, strengths: &[f64], inputs: AtCursor) {
+    if fis.inputs.len() == 2 && !fis.outputs.is_empty() {
+        ui.label(
+            RichText::new("Rules: input 1 sets (rows) x input 2 sets (columns) -> output set")
+                .strong(),
+        );
+        egui::ScrollArea::horizontal()
+            .id_salt("rule grid")
+            .show(ui, |ui| rule_grid(ui, edited, strengths));
+        ui.label(RichText::new("Transfer surface (input 1 -> x, input 2 -> y)").strong());
+        surface(ui, fis, inputs.map(|i| i.0));
+    } else {
+        ui.label("rule grid and surface need two inputs");
     }
 }
 
@@ -1293,7 +1419,7 @@ fn rule_grid(ui: &mut Ui, fis: &mut Fis, strengths: &[f64]) {
                 egui::Frame::new().fill(fill).show(ui, |ui| {
                     egui::ComboBox::from_id_salt(("rule", ia, ib))
                         .selected_text(text)
-                        .width(60.0)
+                        .width(46.0)
                         .show_ui(ui, |ui| {
                             ui.selectable_value(&mut sel, 0, "-");
                             for (k, n) in o.iter().enumerate() {

@@ -175,7 +175,10 @@ impl Shell {
     fn init(&mut self, el: &ActiveEventLoop) -> Result<(), String> {
         let attrs = Window::default_attributes()
             .with_title("halfstep workbench")
-            .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 800.0));
+            .with_inner_size({
+                let (w, h) = self.app.layout.window.unwrap_or((1280.0, 800.0));
+                winit::dpi::LogicalSize::new(w, h)
+            });
         let window = Arc::new(
             el.create_window(attrs)
                 .map_err(|e| format!("no window ({e})"))?,
@@ -583,6 +586,8 @@ impl ApplicationHandler for Shell {
                     gpu.config.width = s.width;
                     gpu.config.height = s.height;
                     gpu.surface.configure(&gpu.device, &gpu.config);
+                    let l = s.to_logical::<f64>(window.scale_factor());
+                    self.app.layout.window = Some((l.width, l.height));
                 }
                 window.request_redraw();
             }
