@@ -48,6 +48,46 @@ pub fn body_pose_into(model: &Model, data: &mut Data, q: &[f64], pose: &mut Body
     }
 }
 
+/// Height of the swing foot's lowest sole point (foot and toes) above the ground at `q`,
+/// metres: about 0 at heel strike, the start of double support.
+pub fn swing_sole_height_m(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
+    dynamics::forward_kinematics(model, data, q);
+    model
+        .swing_foot
+        .iter()
+        .flat_map(|&l| {
+            let o = data.o_m_i[l];
+            model.links[l].sole_m.iter().map(move |p| o.point(*p).z)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The first sample of `rec` from which the swing foot is within `tol_m` of the ground
+/// (touch-down: the start of double support), of the actual motion (posed with the pivoted
+/// model while a foot tips) or, with `reference`, of the reference motion. Only the samples
+/// after the first 40 % of the half-step count, so the toe-off at the start does not.
+pub fn touchdown_sample(
+    model: &Model,
+    data: &mut Data,
+    rec: &Recording,
+    reference: bool,
+    tol_m: f64,
+) -> Option<usize> {
+    let n = rec.len();
+    (n * 2 / 5..n).find(|&i| {
+        let q = Recording::row(if reference { &rec.q_ref } else { &rec.q }, i);
+        if !q.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        let h = if reference {
+            swing_sole_height_m(model, data, q)
+        } else {
+            with_sample_model(model, data, rec, i, |m, d| swing_sole_height_m(m, d, q))
+        };
+        h < tol_m
+    })
+}
+
 /// The body at `q` as a new pose.
 pub fn body_pose(model: &Model, q: &[f64]) -> BodyPose {
     let mut d = Data::new(model);

@@ -19,6 +19,7 @@ use crate::gait::{self, Reference};
 use crate::model::{Model, NJ};
 use crate::scenario::{LocalKind, Method, Scenario};
 use crate::spatial::V3;
+use std::fmt::Write as _;
 use std::sync::Arc;
 
 /// The balance state at a sample.
@@ -185,6 +186,78 @@ pub struct Recording {
 }
 
 impl Recording {
+    /// The samples `range` (clamped to the recording) as CSV: a `#` line naming the halfstep
+    /// version and the scenario (name, hash), a header, then per sample time, ZMP (actual,
+    /// reference), CoM, ZMP margin to the support polygon's edge, balance state, per joint
+    /// (01–54) q, q_ref (rad), u_ref, Δu_ZMP, Δu_local, then the scheduled gains (empty when
+    /// not defined). SI units.
+    pub fn to_csv(&self, sc: &Scenario, range: std::ops::Range<usize>) -> String {
+        let rec = self;
+        let range = range.start.min(rec.len())..range.end.min(rec.len());
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "# halfstep {} recording, scenario {} hash {}",
+            env!("CARGO_PKG_VERSION"),
+            sc.name,
+            sc.hash()
+        );
+        let mut head = String::from(
+            "t_s,zmp_x_m,zmp_y_m,zmp_ref_x_m,zmp_ref_y_m,com_x_m,com_y_m,com_z_m,zmp_margin_m,balance",
+        );
+        for j in 1..=NJ {
+            let _ = write!(
+                head,
+                ",q{j:02}_rad,q_ref{j:02}_rad,u_ref{j:02},du_zmp{j:02},du_local{j:02}"
+            );
+        }
+        for g in &rec.gain_names {
+            let _ = write!(head, ",{g}");
+        }
+        let _ = writeln!(s, "{head}");
+        let ng = rec.gain_names.len();
+        for i in range {
+            let (z, r, c) = (rec.zmp[i], rec.zmp_ref[i], rec.com[i]);
+            let bal = match rec.balance[i] {
+                Balance::Kept => "kept",
+                Balance::Tipping { .. } => "tipping",
+                Balance::Fallen { .. } => "fallen",
+                Balance::Diverged { .. } => "diverged",
+            };
+            let _ = write!(
+                s,
+                "{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{bal}",
+                rec.t[i],
+                z[0],
+                z[1],
+                r[0],
+                r[1],
+                c.x,
+                c.y,
+                c.z,
+                rec.support[i].signed_distance(z)
+            );
+            for j in 0..NJ {
+                let k = i * NJ + j;
+                let _ = write!(
+                    s,
+                    ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
+                    rec.q[k], rec.q_ref[k], rec.u_ref[k], rec.du_zmp[k], rec.du_local[k]
+                );
+            }
+            for g in 0..ng {
+                let x = rec.gains[i * ng + g];
+                if x.is_nan() {
+                    s.push(',');
+                } else {
+                    let _ = write!(s, ",{x:.9e}");
+                }
+            }
+            s.push('\n');
+        }
+        s
+    }
+
     /// Number of recorded samples.
     pub fn len(&self) -> usize {
         self.t.len()

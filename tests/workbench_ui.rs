@@ -306,3 +306,100 @@ fn panel_sizes_and_ab_choice_persist_through_the_settings() {
     app.apply_settings(&bad);
     assert_eq!(app.layout, halfstep::workbench::Layout::default());
 }
+
+#[test]
+fn the_timeline_knows_where_double_support_starts() {
+    let app = App::paper();
+    let r = app.run.as_ref().unwrap();
+    let n = r.rec.len();
+    // The reference half-step ends at heel strike: the swing foot lands in its last samples.
+    let planned = r
+        .double_support_ref
+        .expect("the reference swing foot lands");
+    assert!(
+        planned >= n * 9 / 10,
+        "planned touch-down at {planned} of {n}"
+    );
+    eprintln!(
+        "touch-down: planned {planned}, actual {:?} of {n}",
+        r.double_support
+    );
+    // A run stopped by a fall has no touch-down after it.
+    if let (Some(l), Some(d)) = (r.lost, r.double_support) {
+        assert!(d <= l || r.rec.balance[d] != halfstep::sim::Balance::Kept);
+    }
+}
+
+#[test]
+fn firing_is_shown_for_every_regulated_joint() {
+    let mut h = fuzzy_harness();
+    let joints = h.state().scenario.control.local_joints.clone();
+    assert!(joints.len() >= 2);
+    h.state_mut().set_cursor(100);
+    h.run();
+    for j in &joints {
+        h.get_by_label(&format!("firing joint {j}"));
+    }
+    let last = *joints.last().unwrap();
+    h.get_by_label(&format!("firing joint {last}")).click();
+    h.run();
+    assert_eq!(h.state().fuzzy_joint, joints.len() - 1);
+    // Every joint's row names its strongest rule and strength ("A & B -> C  (0.83)").
+    assert!(h.query_by_label("none fires").is_none());
+    assert_eq!(
+        h.query_all_by_label_contains("  (0.").count()
+            + h.query_all_by_label_contains("  (1.").count(),
+        joints.len()
+    );
+}
+
+#[test]
+fn csv_of_the_selected_range_and_a_pinned_ab_run() {
+    let mut h = harness(App::paper());
+    h.get_by_label("range from ms").set_value_accesskit(100.0);
+    h.run();
+    h.get_by_label("range to ms").set_value_accesskit(200.0);
+    h.run();
+    let dt_ms = h.state().dt() * 1e3;
+    let want = (100.0 / dt_ms).round() as usize..=(200.0 / dt_ms).round() as usize;
+    assert_eq!(h.state().range, (*want.start(), *want.end()));
+    let dir = std::env::temp_dir().join(format!("halfstep-csv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (part, all) = (dir.join("range.csv"), dir.join("all.csv"));
+    assert!(h.state_mut().export_csv(&part, true));
+    assert!(h.state_mut().export_csv(&all, false));
+    let rows = |p: &std::path::Path| {
+        let s = std::fs::read_to_string(p).unwrap();
+        let lines: Vec<String> = s.lines().map(String::from).collect();
+        assert!(lines[0].starts_with("# halfstep") && lines[1].starts_with("t_s,"));
+        lines[2..].to_vec()
+    };
+    let (r, a) = (rows(&part), rows(&all));
+    assert_eq!(r.len(), want.clone().count());
+    assert_eq!(a.len(), h.state().len());
+    assert_eq!(
+        r[0],
+        a[*want.start()],
+        "the range's rows are the recording's rows"
+    );
+    let t0: f64 = r[0].split(',').next().unwrap().parse().unwrap();
+    assert!((t0 * 1e3 - 100.0).abs() < 1e-6, "{t0}");
+    let _ = std::fs::remove_dir_all(&dir);
+
+    // A pinned previous run stays while edits go on.
+    h.get_by_label("keep it (edits no longer replace it)")
+        .click();
+    h.run();
+    h.get_by_label("Table 1 kp 7,13 max")
+        .set_value_accesskit(0.05);
+    h.run();
+    let pinned = zmp_sum_of(h.state().ghost.as_ref().unwrap());
+    h.get_by_label("Table 1 kp 7,13 max")
+        .set_value_accesskit(0.07);
+    h.run();
+    assert_eq!(zmp_sum_of(h.state().ghost.as_ref().unwrap()), pinned);
+}
+
+fn zmp_sum_of(r: &halfstep::workbench::RunResult) -> f64 {
+    r.rec.zmp.iter().map(|z| z[0] + z[1]).sum()
+}

@@ -99,7 +99,7 @@ pub fn reference_cmd(path: Option<&Path>, csv: Option<&Path>, json_out: bool) ->
 
 use halfstep::metrics::{self, Metrics};
 use halfstep::scenario::LocalKind;
-use halfstep::sim::{Recording, Simulation};
+use halfstep::sim::Simulation;
 use std::sync::Arc;
 
 /// Runs one regulator on a scenario; returns the simulation (with its recording) and metrics.
@@ -132,72 +132,6 @@ pub fn parse_local(s: Option<&str>, sc: &Scenario) -> CliResult<LocalKind> {
     }
 }
 
-/// Writes a recording as CSV (every sample; per joint q, q_ref, du_zmp, du_local; gains).
-pub fn recording_csv(sc: &Scenario, rec: &Recording, range: std::ops::Range<usize>) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# halfstep {} recording, scenario {} hash {}",
-        env!("CARGO_PKG_VERSION"),
-        sc.name,
-        sc.hash()
-    );
-    let mut head = String::from(
-        "t_s,zmp_x_m,zmp_y_m,zmp_ref_x_m,zmp_ref_y_m,com_x_m,com_y_m,com_z_m,zmp_margin_m,balance",
-    );
-    for j in 1..=NJ {
-        let _ = write!(
-            head,
-            ",q{j:02}_rad,q_ref{j:02}_rad,u_ref{j:02},du_zmp{j:02},du_local{j:02}"
-        );
-    }
-    for g in &rec.gain_names {
-        let _ = write!(head, ",{g}");
-    }
-    let _ = writeln!(s, "{head}");
-    let ng = rec.gain_names.len();
-    for i in range {
-        let (z, r, c) = (rec.zmp[i], rec.zmp_ref[i], rec.com[i]);
-        let bal = match rec.balance[i] {
-            halfstep::sim::Balance::Kept => "kept",
-            halfstep::sim::Balance::Tipping { .. } => "tipping",
-            halfstep::sim::Balance::Fallen { .. } => "fallen",
-            halfstep::sim::Balance::Diverged { .. } => "diverged",
-        };
-        let _ = write!(
-            s,
-            "{:.6},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{bal}",
-            rec.t[i],
-            z[0],
-            z[1],
-            r[0],
-            r[1],
-            c.x,
-            c.y,
-            c.z,
-            rec.support[i].signed_distance(z)
-        );
-        for j in 0..NJ {
-            let k = i * NJ + j;
-            let _ = write!(
-                s,
-                ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
-                rec.q[k], rec.q_ref[k], rec.u_ref[k], rec.du_zmp[k], rec.du_local[k]
-            );
-        }
-        for g in 0..ng {
-            let x = rec.gains[i * ng + g];
-            if x.is_nan() {
-                s.push(',');
-            } else {
-                let _ = write!(s, ",{x:.9e}");
-            }
-        }
-        s.push('\n');
-    }
-    s
-}
-
 fn metrics_json(m: &Metrics) -> serde_json::Value {
     serde_json::to_value(m).unwrap_or_default()
 }
@@ -217,7 +151,7 @@ pub fn run_cmd(
     if let Some(p) = csv {
         write_atomic(
             p,
-            recording_csv(&sc, &sim.recording, 0..sim.recording.len()).as_bytes(),
+            sim.recording.to_csv(&sc, 0..sim.recording.len()).as_bytes(),
         )?;
     }
     let name = match local {

@@ -3,12 +3,9 @@
 
 use super::App;
 use crate::fuzzy::Fis;
-use crate::model::NJ;
 use crate::scenario::Scenario;
 use crate::scene::Camera;
-use crate::sim::{Balance, Recording};
 use serde::{Deserialize, Serialize};
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so a
@@ -28,56 +25,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     std::fs::rename(&tmp, path).inspect_err(|_| {
         let _ = std::fs::remove_file(&tmp);
     })
-}
-
-/// The recording as CSV: time, balance, ZMP (actual, reference), CoM, then q, q_ref, Δu_ZMP and
-/// Δu_local of the 54 joints, then the scheduled gains.
-pub fn recording_csv(rec: &Recording) -> String {
-    let mut s =
-        String::from("t_s,balance,zmp_x_m,zmp_y_m,zmp_ref_x_m,zmp_ref_y_m,com_x_m,com_y_m,com_z_m");
-    for p in ["q", "q_ref", "du_zmp", "du_local"] {
-        for j in 1..=NJ {
-            let _ = write!(s, ",{p}{j}");
-        }
-    }
-    for g in &rec.gain_names {
-        let _ = write!(s, ",{g}");
-    }
-    s.push('\n');
-    let ng = rec.gain_names.len();
-    for i in 0..rec.len() {
-        let b = match rec.balance[i] {
-            Balance::Kept => "kept",
-            Balance::Tipping { .. } => "tipping",
-            Balance::Fallen { .. } => "fallen",
-            Balance::Diverged { .. } => "diverged",
-        };
-        let c = rec.com[i].to_array();
-        let _ = write!(
-            s,
-            "{},{b},{},{},{},{},{},{},{}",
-            rec.t[i],
-            rec.zmp[i][0],
-            rec.zmp[i][1],
-            rec.zmp_ref[i][0],
-            rec.zmp_ref[i][1],
-            c[0],
-            c[1],
-            c[2]
-        );
-        for x in [&rec.q, &rec.q_ref, &rec.du_zmp, &rec.du_local] {
-            for v in Recording::row(x, i) {
-                let _ = write!(s, ",{v}");
-            }
-        }
-        if rec.gains.len() >= (i + 1) * ng {
-            for v in &rec.gains[i * ng..(i + 1) * ng] {
-                let _ = write!(s, ",{v}");
-            }
-        }
-        s.push('\n');
-    }
-    s
 }
 
 /// Settings kept between sessions.
@@ -228,15 +175,24 @@ impl App {
         }
     }
 
-    /// Writes the current recording as CSV.
-    pub fn export_csv(&mut self, path: &Path) -> bool {
+    /// Writes the current recording as CSV ([`crate::sim::Recording::to_csv`]): every sample, or with
+    /// `range_only` the samples of [`App::range`].
+    pub fn export_csv(&mut self, path: &Path, range_only: bool) -> bool {
         let Some(r) = &self.run else {
             self.status = "error: nothing recorded".into();
             return false;
         };
-        match write_atomic(path, recording_csv(&r.rec).as_bytes()) {
+        let range = if range_only {
+            let (a, b) = self.range;
+            a.min(b)..a.max(b) + 1
+        } else {
+            0..r.rec.len()
+        };
+        let range = range.start.min(r.rec.len())..range.end.min(r.rec.len());
+        let n = range.len();
+        match write_atomic(path, r.rec.to_csv(&self.scenario, range).as_bytes()) {
             Ok(()) => {
-                self.status = format!("wrote {} ({} samples)", path.display(), r.rec.len());
+                self.status = format!("wrote {} ({n} samples)", path.display());
                 true
             }
             Err(e) => {

@@ -34,6 +34,11 @@ pub struct RunResult {
     pub left_zone: Option<usize>,
     /// First sample where balance was lost (tipping, fallen or diverged).
     pub lost: Option<usize>,
+    /// First sample where the swing foot touches down (within 5 mm of the ground): the start
+    /// of double support; None when it does not land within the half-step.
+    pub double_support: Option<usize>,
+    /// The same for the reference motion (the planned heel strike).
+    pub double_support_ref: Option<usize>,
     /// The error that stopped the run early, if any.
     pub error: Option<String>,
 }
@@ -95,6 +100,10 @@ pub struct App {
     pub fork: Option<(usize, Scenario)>,
     /// Cursor: sample index into `run`.
     pub cursor: usize,
+    /// The selected time range, first and last sample (for the CSV export of a range).
+    pub range: (usize, usize),
+    /// Keep the ghost: re-simulations do not replace the previous run (A/B against a pinned run).
+    pub pin_ghost: bool,
     /// Playback.
     pub play: Playback,
     /// Last message for the status line (errors start with "error:").
@@ -119,6 +128,8 @@ pub struct App {
     pub screenshot_request: Option<(u32, u32, PathBuf)>,
     /// Which fuzzy variable the editor shows (0,1 inputs, 2 output).
     pub fuzzy_var: usize,
+    /// Which regulated joint's firing the rule grid shows (index into the local joints).
+    pub fuzzy_joint: usize,
     /// Which central tab is shown.
     pub tab: ui::Tab,
     /// Where persistent state and the recovery file go (None: nowhere, e.g. in tests).
@@ -168,6 +179,8 @@ impl App {
             ghost_style: BodyStyle::Stick,
             fork: None,
             cursor: 0,
+            range: (0, usize::MAX),
+            pin_ghost: false,
             play: Playback {
                 playing: false,
                 speed: 1.0,
@@ -186,6 +199,7 @@ impl App {
             recovery_found: None,
             screenshot_request: None,
             fuzzy_var: 0,
+            fuzzy_joint: 0,
             tab: ui::Tab::View3d,
             config_dir: None,
             layout: Layout::default(),
@@ -389,6 +403,9 @@ impl App {
             (a[0] - r[0]).abs() > zone || (a[1] - r[1]).abs() > zone || !a[0].is_finite()
         });
         let lost = rec.balance.iter().position(|b| !matches!(b, Balance::Kept));
+        let mut data = Data::new(model);
+        let double_support = crate::pose::touchdown_sample(model, &mut data, &rec, false, 0.005);
+        let double_support_ref = crate::pose::touchdown_sample(model, &mut data, &rec, true, 0.005);
         Ok(RunResult {
             kind,
             model: model.clone(),
@@ -397,6 +414,8 @@ impl App {
             metrics: m,
             left_zone,
             lost,
+            double_support,
+            double_support_ref,
             error,
         })
     }
@@ -444,7 +463,9 @@ impl App {
         let other = self
             .simulate_kind(&self.scenario, other_kind, fork.as_ref())
             .ok();
-        if let Some(prev) = self.run.take() {
+        if let Some(prev) = self.run.take()
+            && !(self.pin_ghost && self.ghost.is_some())
+        {
             self.ghost = Some(prev);
         }
         self.status = main.outcome();
@@ -455,6 +476,8 @@ impl App {
         if self.cursor >= n {
             self.cursor = n.saturating_sub(1);
         }
+        let last = n.saturating_sub(1);
+        self.range = (self.range.0.min(last), self.range.1.min(last));
         self.scene_dirty = true;
         true
     }

@@ -194,10 +194,18 @@ fn top_bar(ui: &mut Ui, app: &mut App) {
                 app.save_to(&p);
             }
             ui.separator();
-            if ui.button("Export CSV...").clicked()
+            if ui.button("Export CSV (every sample)...").clicked()
                 && let Some(p) = pick(app, true, "CSV", &["csv"])
             {
-                app.export_csv(&p);
+                app.export_csv(&p, false);
+            }
+            if ui
+                .button("Export CSV of the selected range...")
+                .on_hover_text("the range is set in the time panel")
+                .clicked()
+                && let Some(p) = pick(app, true, "CSV", &["csv"])
+            {
+                app.export_csv(&p, true);
             }
             if ui.button("Import .fis/.fll...").clicked()
                 && let Some(p) = pick(app, false, "fuzzy system", &["fis", "fll"])
@@ -379,6 +387,14 @@ fn time_panel(ui: &mut Ui, app: &mut App) {
     let x_of = |i: usize| rect.left() + rect.width() * i as f32 / (n - 1).max(1) as f32;
     let p = ui.painter_at(rect);
     p.rect_filled(rect, 2.0, ui.visuals().extreme_bg_color);
+    let (ra, rb) = (app.range.0.min(n - 1), app.range.1.min(n - 1));
+    if (ra.min(rb), ra.max(rb)) != (0, n - 1) {
+        let sel = egui::Rect::from_x_y_ranges(
+            x_of(ra.min(rb))..=x_of(ra.max(rb)).max(x_of(ra.min(rb)) + 1.0),
+            rect.y_range(),
+        );
+        p.rect_filled(sel, 0.0, Color32::from_rgba_unmultiplied(70, 130, 220, 60));
+    }
     if let Some(run) = &app.run {
         if let Some(i) = run.left_zone {
             p.vline(x_of(i), rect.y_range(), egui::Stroke::new(2.0, ORANGE));
@@ -388,6 +404,21 @@ fn time_panel(ui: &mut Ui, app: &mut App) {
                 "ZMP left the zone",
                 egui::FontId::proportional(10.0),
                 ORANGE,
+            );
+        }
+        if let Some(i) = run.double_support.or(run.double_support_ref) {
+            let green = Color32::from_rgb(90, 190, 90);
+            p.vline(x_of(i), rect.y_range(), egui::Stroke::new(2.0, green));
+            p.text(
+                egui::pos2(x_of(i) - 3.0, rect.center().y),
+                egui::Align2::RIGHT_CENTER,
+                if run.double_support.is_some() {
+                    "double support"
+                } else {
+                    "double support (planned)"
+                },
+                egui::FontId::proportional(10.0),
+                green,
             );
         }
         if let Some(i) = run.lost {
@@ -412,6 +443,41 @@ fn time_panel(ui: &mut Ui, app: &mut App) {
         let f = ((pos.x - rect.left()) / rect.width()).clamp(0.0, 1.0);
         app.set_cursor((f * (n - 1) as f32).round() as usize);
     }
+    range_row(ui, app);
+}
+
+/// The selected time range (for the CSV export of a range), in ms, settable from the cursor.
+fn range_row(ui: &mut Ui, app: &mut App) {
+    let n = app.len();
+    let dt_ms = app.dt() * 1e3;
+    let last = n.saturating_sub(1);
+    ui.horizontal(|ui| {
+        ui.label("selected range");
+        let (mut a, mut b) = (app.range.0.min(last), app.range.1.min(last));
+        let mut a_ms = a as f64 * dt_ms;
+        let mut b_ms = b as f64 * dt_ms;
+        let max_ms = last as f64 * dt_ms;
+        let (ca, _) = num(ui, "range from", &mut a_ms, 0.0..=max_ms, dt_ms, " ms");
+        ui.label("to");
+        let (cb, _) = num(ui, "range to", &mut b_ms, 0.0..=max_ms, dt_ms, " ms");
+        if ca {
+            a = (a_ms / dt_ms).round() as usize;
+        }
+        if cb {
+            b = (b_ms / dt_ms).round() as usize;
+        }
+        if ui.small_button("from cursor").clicked() {
+            a = app.cursor;
+        }
+        if ui.small_button("to cursor").clicked() {
+            b = app.cursor;
+        }
+        if ui.small_button("all").clicked() {
+            (a, b) = (0, last);
+        }
+        app.range = (a.min(last), b.min(last));
+        ui.label(format!("({} samples)", a.abs_diff(b) + 1));
+    });
 }
 
 fn speed_text(s: f64) -> String {
@@ -740,6 +806,8 @@ fn metrics_panel(ui: &mut Ui, app: &mut App, view: &View3d) {
     {
         app.scene_dirty = true;
     }
+    ui.checkbox(&mut app.pin_ghost, "keep it (edits no longer replace it)")
+        .on_hover_text("compare several edits against one pinned run");
     ui.horizontal(|ui| {
         ui.label("in the 3D view as");
         use crate::scene::BodyStyle;
@@ -1155,22 +1223,37 @@ fn fuzzy_editor(ui: &mut Ui, app: &mut App) {
             ui.selectable_value(&mut app.fuzzy_var, k, format!("{kind}: {}", v.name));
         }
     });
-    // Firing at the cursor, for the first local joint.
-    let (inputs, strengths) = match (&app.run, app.scenario.control.local_joints.first()) {
-        (Some(r), Some(&j))
-            if (1..=NJ).contains(&j) && !r.rec.is_empty() && fis.inputs.len() == 2 =>
-        {
-            let x = fuzzy_inputs(app, &r.rec, app.cursor.min(r.rec.len() - 1), j);
-            match fis.compile() {
-                Ok(mut ev) => {
-                    let out = ev.eval1(&x).unwrap_or(f64::NAN);
-                    (Some((x, out, j)), ev.rule_strengths().to_vec())
-                }
-                Err(_) => (None, vec![]),
-            }
+    // Firing at the cursor in the fuzzy run, for every regulated joint; the rule grid shows
+    // the chosen one's.
+    let fz_run = [app.run.as_ref(), app.other.as_ref()]
+        .into_iter()
+        .flatten()
+        .find(|r| r.kind == LocalKind::Fuzzy && !r.rec.is_empty());
+    let joints: Vec<usize> = (app.scenario.control.local_joints.iter().copied())
+        .filter(|j| (1..=NJ).contains(j))
+        .collect();
+    if app.fuzzy_joint >= joints.len() {
+        app.fuzzy_joint = 0;
+    }
+    let mut firing: Vec<Firing> = Vec::new();
+    if let (Some(r), Ok(mut ev)) = (fz_run, fis.compile())
+        && fis.inputs.len() == 2
+    {
+        let i = app.cursor.min(r.rec.len() - 1);
+        for &j in &joints {
+            let x = fuzzy_inputs(app, &r.rec, i, j);
+            let out = ev.eval1(&x).unwrap_or(f64::NAN);
+            firing.push(Firing {
+                joint: j,
+                x,
+                out,
+                strengths: ev.rule_strengths().to_vec(),
+            });
         }
-        _ => (None, vec![]),
-    };
+    }
+    let sel = firing.get(app.fuzzy_joint);
+    let inputs = sel.map(|f| (f.x, f.out, f.joint));
+    let strengths = sel.map(|f| f.strengths.clone()).unwrap_or_default();
     let narrow = ui.available_width() < 820.0;
     if narrow {
         // Side by side the rule grid would be cut off: one column, scrolled.
@@ -1180,6 +1263,8 @@ fn fuzzy_editor(ui: &mut Ui, app: &mut App) {
                 mf_column(ui, app, &fis, &mut edited, &mut drag, &mut note, inputs);
                 ui.separator();
                 rules_column(ui, &fis, &mut edited, &strengths, inputs);
+                ui.separator();
+                firing_table(ui, &fis, &firing, &mut app.fuzzy_joint);
             });
     } else {
         ui.columns(2, |cols| {
@@ -1205,6 +1290,86 @@ fn fuzzy_editor(ui: &mut Ui, app: &mut App) {
 
 /// The fuzzy inputs at the cursor, the output and the joint they are for.
 type AtCursor = Option<([f64; 2], f64, usize)>;
+
+/// What the fuzzy regulator of one joint sees and does at the cursor.
+struct Firing {
+    /// Paper joint number.
+    joint: usize,
+    /// Scaled error and error change.
+    x: [f64; 2],
+    /// Defuzzified output (before k_fuzzy).
+    out: f64,
+    /// Firing strength of every rule.
+    strengths: Vec<f64>,
+}
+
+/// Every regulated joint at the cursor: inputs, output and the strongest rule; choosing a row
+/// shows its firing in the rule grid.
+fn firing_table(ui: &mut Ui, fis: &Fis, firing: &[Firing], chosen: &mut usize) {
+    ui.label(RichText::new("Firing at the cursor (fuzzy run), per regulated joint").strong());
+    if firing.is_empty() {
+        ui.label("no fuzzy run to show");
+        return;
+    }
+    let set = |v: &crate::fuzzy::Variable, k: i32| {
+        let name = v
+            .mfs
+            .get(k.unsigned_abs() as usize - 1)
+            .map_or("?", |m| m.name.as_str());
+        if k < 0 {
+            format!("not {name}")
+        } else {
+            name.to_string()
+        }
+    };
+    egui::Grid::new("firing").striped(true).show(ui, |ui| {
+        for h in ["joint", "e", "Δe", "out", "strongest rule"] {
+            ui.label(RichText::new(h).strong());
+        }
+        ui.end_row();
+        for (k, f) in firing.iter().enumerate() {
+            let sel = *chosen == k;
+            let r = ui.radio_value(chosen, k, format!("{}", f.joint));
+            r.widget_info(|| {
+                egui::WidgetInfo::selected(
+                    egui::Role::RadioButton,
+                    true,
+                    sel,
+                    format!("firing joint {}", f.joint),
+                )
+            });
+            ui.label(format!("{:.3}", f.x[0]));
+            ui.label(format!("{:.3}", f.x[1]));
+            ui.label(fmt(f.out));
+            let best = f
+                .strengths
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| **s > 0.0)
+                .max_by(|a, b| a.1.total_cmp(b.1));
+            match best.and_then(|(r, s)| fis.rules.get(r).map(|r| (r, s))) {
+                Some((r, s)) => {
+                    let ante: Vec<String> = r
+                        .antecedent
+                        .iter()
+                        .zip(&fis.inputs)
+                        .filter(|(a, _)| **a != 0)
+                        .map(|(a, v)| set(v, *a))
+                        .collect();
+                    let cons = match (r.consequent.first(), fis.outputs.first()) {
+                        (Some(&c), Some(v)) if c != 0 => set(v, c),
+                        _ => "-".into(),
+                    };
+                    ui.label(format!("{} -> {cons}  ({s:.2})", ante.join(" & ")));
+                }
+                None => {
+                    ui.label("none fires");
+                }
+            }
+            ui.end_row();
+        }
+    });
+}
 
 /// The membership functions of the chosen variable: the draggable plot, the parameter grid,
 /// add/remove.
