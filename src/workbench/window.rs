@@ -58,6 +58,8 @@ struct Shell {
     /// idle workbench paints nothing and uses no CPU.
     idle_s: Option<f64>,
     idle: Option<IdleProbe>,
+    /// Smoke mode cycles through the central tabs.
+    smoke_cycle: bool,
     /// Frames painted so far.
     paints: usize,
     /// When egui asked for its next repaint (None: only on input).
@@ -112,7 +114,7 @@ pub fn run() -> Result<(), String> {
     let smoke = std::env::var("HALFSTEP_SMOKE_FRAMES")
         .ok()
         .and_then(|s| s.parse().ok());
-    // Smoke mode may scrub another tab: HALFSTEP_SMOKE_TAB=plots|fuzzy|3d.
+    // Smoke mode may scrub another tab: HALFSTEP_SMOKE_TAB=plots|fuzzy|3d|cycle.
     if let Ok(t) = std::env::var("HALFSTEP_SMOKE_TAB") {
         app.tab = match t.as_str() {
             "plots" => ui::Tab::Plots,
@@ -139,6 +141,7 @@ pub fn run() -> Result<(), String> {
             .ok()
             .and_then(|s| s.parse().ok()),
         idle: None,
+        smoke_cycle: std::env::var("HALFSTEP_SMOKE_TAB").as_deref() == Ok("cycle"),
         paints: 0,
         wake_at: None,
     };
@@ -153,18 +156,15 @@ pub fn run() -> Result<(), String> {
     if !shell.stats.frames.is_empty() {
         let mut f = shell.stats.frames.clone();
         f.sort_by(f64::total_cmp);
+        // The first frames build the pipelines (startup, before anyone can scrub).
+        let warm: Vec<f64> = shell.stats.frames.iter().skip(3).copied().collect();
+        let warm_max = warm.iter().copied().fold(0.0, f64::max);
+        let p95 = f[(f.len() * 95 / 100).min(f.len() - 1)];
         eprintln!(
-            "halfstep: {} frames, median {:.1} ms, max {:.1} ms (after the first 3: max {:.1} ms); re-simulation {:.0} ms",
+            "halfstep: {} frames, median {:.1} ms, p95 {p95:.1} ms, max {:.1} ms (after the first 3: max {warm_max:.1} ms); re-simulation {:.0} ms",
             f.len(),
             f[f.len() / 2],
             f[f.len() - 1],
-            shell
-                .stats
-                .frames
-                .iter()
-                .skip(3)
-                .cloned()
-                .fold(0.0, f64::max),
             shell.app.last_sim_ms
         );
     }
@@ -279,6 +279,14 @@ impl Shell {
             // Smoke mode: scrub one sample per frame, then quit.
             let n = self.app.len().max(1);
             self.app.set_cursor((self.app.cursor + 1) % n);
+            // HALFSTEP_SMOKE_TAB=cycle: a new central tab every 20 frames (first-show costs too).
+            if self.smoke_cycle && *left % 20 == 0 {
+                let k = ui::Tab::ALL
+                    .iter()
+                    .position(|t| *t == self.app.tab)
+                    .unwrap_or(0);
+                self.app.tab = ui::Tab::ALL[(k + 1) % ui::Tab::ALL.len()];
+            }
             if *left == 0 {
                 self.smoke = None;
                 match self.idle_s {
