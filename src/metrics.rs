@@ -45,6 +45,13 @@ pub struct Metrics {
     pub zmp_total_variation_mm: f64,
     /// Duration simulated, s.
     pub duration_s: f64,
+    /// Time the actual swing foot comes within 5 mm of the ground (touch-down, the start of
+    /// double support), s; null when it does not within the half-step. The simulation has no
+    /// swing-foot contact, so after this the foot may go through the ground.
+    pub swing_touchdown_s: Option<f64>,
+    /// Lowest point of the swing foot's soles over the second half of the half-step, mm above
+    /// the ground (negative: through it).
+    pub swing_sole_min_mm: f64,
 }
 
 /// Computes the metrics of `rec` on `model`; `zone_mm` the zone half-width, `perturbed` the
@@ -125,6 +132,20 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         },
     };
     let nf = n.max(1) as f64;
+    let touchdown = crate::pose::touchdown_sample(model, &mut d, rec, false, 0.005);
+    let swing_min = (n / 2..n)
+        .filter(|&i| Recording::row(&rec.q, i).iter().all(|v| v.is_finite()))
+        .map(|i| {
+            let q = Recording::row(&rec.q, i);
+            match crate::sim::model_for_sample(model, rec, i) {
+                std::borrow::Cow::Borrowed(m) => crate::pose::swing_sole_height_m(m, &mut d, q),
+                // Tipping: the ground joints sit on the pivot; a workspace for that model.
+                std::borrow::Cow::Owned(m) => {
+                    crate::pose::swing_sole_height_m(&m, &mut Data::new(&m), q)
+                }
+            }
+        })
+        .fold(f64::INFINITY, f64::min);
     Metrics {
         balance_kept: matches!(balance, Balance::Kept),
         outcome: outcome_text(balance),
@@ -144,6 +165,8 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         zmp_velocity_rms_mm_s: (vel2 / (n.saturating_sub(1).max(1)) as f64).sqrt(),
         zmp_total_variation_mm: tv,
         duration_s: rec.t.last().copied().unwrap_or(0.0),
+        swing_touchdown_s: touchdown.map(|i| rec.t[i]),
+        swing_sole_min_mm: swing_min * 1e3,
     }
 }
 

@@ -236,3 +236,38 @@ fn a_tipping_foot_never_goes_into_the_ground() {
     }
     assert!(tipped > 0, "the foot should have lifted somewhere");
 }
+
+#[test]
+fn the_swing_foot_touch_down_is_reported() {
+    // Unperturbed, the run follows the reference: its swing foot lands at the planned instant
+    // (within 5 mm of the ground near the end) and never goes through the ground.
+    let mut sc = scenario("paper-pid.toml");
+    sc.perturbation.offsets_deg.clear();
+    let (sim, m) = run(&sc, LocalKind::Pid);
+    let n = sim.recording.len();
+    let td = m
+        .swing_touchdown_s
+        .expect("the unperturbed swing foot lands");
+    assert!(
+        td > 0.9 * m.duration_s,
+        "touch-down at {td} s of {}",
+        m.duration_s
+    );
+    assert!(
+        m.swing_sole_min_mm > -1.0,
+        "lowest {} mm",
+        m.swing_sole_min_mm
+    );
+    let model = sim.model();
+    let mut d = halfstep::dynamics::Data::new(model);
+    let planned = halfstep::pose::touchdown_sample(model, &mut d, &sim.recording, true, 0.005);
+    let actual = halfstep::pose::touchdown_sample(model, &mut d, &sim.recording, false, 0.005);
+    assert!(
+        planned.zip(actual).is_some_and(|(p, a)| p.abs_diff(a) <= 2),
+        "planned {planned:?}, actual {actual:?} of {n}"
+    );
+    // Perturbed: reported, whatever it is (see ARCHITECTURE.md: no swing-foot contact yet).
+    let (_, m) = run(&scenario("paper-pid.toml"), LocalKind::Pid);
+    assert!(m.swing_sole_min_mm.is_finite());
+    assert!(m.swing_touchdown_s.is_none_or(|t| t >= 0.4 * m.duration_s));
+}

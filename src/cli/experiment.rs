@@ -236,6 +236,15 @@ pub fn metric_rows() -> Vec<MetricRow> {
             "ZMP total variation (mm)",
             Box::new(|m: &Metrics| format!("{:.1}", m.zmp_total_variation_mm)),
         ),
+        (
+            "swing foot: touch-down (s) / lowest (mm)",
+            Box::new(|m: &Metrics| {
+                let t = m
+                    .swing_touchdown_s
+                    .map_or("none".into(), |t| format!("{t:.3}"));
+                format!("{t} / {:.1}", m.swing_sole_min_mm)
+            }),
+        ),
     ]
 }
 

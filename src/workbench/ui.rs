@@ -718,6 +718,12 @@ fn metric_rows(m: &crate::metrics::Metrics) -> Vec<(&'static str, f64, &'static 
         ("final pelvis err.", m.final_pelvis_error_mm, "mm"),
         ("effort", m.effort, ""),
         ("ZMP vel. RMS", m.zmp_velocity_rms_mm_s, "mm/s"),
+        (
+            "swing touch-down",
+            m.swing_touchdown_s.map_or(f64::NAN, |t| t * 1e3),
+            "ms",
+        ),
+        ("swing foot lowest", m.swing_sole_min_mm, "mm"),
     ]
 }
 
