@@ -60,7 +60,10 @@ fn rigid_body(c: &mut Criterion) {
 }
 
 fn experiment(c: &mut Criterion) {
-    let sc = Scenario::paper();
+    // The whole 0.5 s half-step (501 samples), as the speed targets are stated: the default
+    // run ends earlier, at the perturbed swing foot's touch-down (~410 samples).
+    let mut sc = Scenario::paper();
+    sc.timing.end_at_touchdown = false;
     let model = sc.build_model().unwrap();
     let mut g = c.benchmark_group("experiment");
     g.sample_size(10);

@@ -45,12 +45,13 @@ pub struct Metrics {
     pub zmp_total_variation_mm: f64,
     /// Duration simulated, s.
     pub duration_s: f64,
-    /// Time the actual swing foot comes within 5 mm of the ground (touch-down, the start of
-    /// double support), s; null when it does not within the half-step. The simulation has no
-    /// swing-foot contact, so after this the foot may go through the ground.
+    /// Time the actual swing foot reaches the ground (touch-down, the start of double support;
+    /// the run ends there when `timing.end_at_touchdown`), s; null when it does not within the
+    /// half-step.
     pub swing_touchdown_s: Option<f64>,
     /// Lowest point of the swing foot's soles over the second half of the half-step, mm above
-    /// the ground (negative: through it).
+    /// the ground (negative: through it; there is no swing-foot contact, so only a run that
+    /// goes on past the touch-down pushes it through).
     pub swing_sole_min_mm: f64,
 }
 
@@ -132,7 +133,7 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         },
     };
     let nf = n.max(1) as f64;
-    let touchdown = crate::pose::touchdown_sample(model, &mut d, rec, false, 0.005);
+    let touchdown = crate::pose::touchdown_sample(model, &mut d, rec, false, 0.0);
     let swing_min = (n / 2..n)
         .filter(|&i| Recording::row(&rec.q, i).iter().all(|v| v.is_finite()))
         .map(|i| {

@@ -68,6 +68,15 @@ pub struct Timing {
     pub sample_s: f64,
     /// Integrator steps per control sample.
     pub substeps: usize,
+    /// End the half-step when the actual swing foot reaches the ground (heel strike, the start
+    /// of double support; the simulation has no swing-foot contact), instead of always running
+    /// to `duration_s`. Default true.
+    #[serde(default = "yes")]
+    pub end_at_touchdown: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// Integration scheme.

@@ -305,6 +305,8 @@ struct State {
     zmp_meas: [f64; 2],
     pivot: Option<V3>,
     stopped: bool,
+    /// The sample at which the swing foot reached the ground (the run ends after recording it).
+    touchdown: Option<usize>,
 }
 
 /// A cheap copy of a simulation at a sample, to fork from.
@@ -434,6 +436,7 @@ impl Simulation {
                 zmp_meas: [0.0; 2],
                 pivot: None,
                 stopped: false,
+                touchdown: None,
             },
             recording,
             n,
@@ -560,8 +563,9 @@ impl Simulation {
             self.u[j] = u_ref[j] + du_zmp[j] + du_loc[j];
         }
         self.record(t, q_ref, u_ref, &du_zmp, &du_loc);
-        if i == self.n {
+        if i == self.n || self.st.touchdown == Some(i) {
             self.st.i += 1;
+            self.st.stopped |= self.st.touchdown.is_some();
             return Ok(());
         }
         let sub = self.scenario.timing.substeps;
@@ -588,7 +592,37 @@ impl Simulation {
             return Ok(());
         }
         self.update_balance(t1)?;
+        // Heel strike: the half-step ends when the swing foot reaches the ground (after the
+        // first 40 %, past the toe-off). The ABA of the ZMP measurement left the frames current.
+        if self.scenario.timing.end_at_touchdown
+            && !self.st.stopped
+            && self.st.touchdown.is_none()
+            && self.st.i * 5 > self.n * 2
+            && self.swing_sole_lowest_m() <= 0.0
+        {
+            self.st.touchdown = Some(self.st.i);
+        }
         Ok(())
+    }
+
+    /// Height of the swing foot's lowest sole point from the current frames, m.
+    fn swing_sole_lowest_m(&self) -> f64 {
+        let m = &self.model;
+        m.swing_foot
+            .iter()
+            .flat_map(|&l| {
+                let o = self.data.o_m_i[l];
+                m.links[l].sole_m.iter().map(move |p| o.point(*p).z)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// When the swing foot reached the ground and ended the half-step, s (None: it did not, or
+    /// `timing.end_at_touchdown` is off).
+    pub fn touchdown_s(&self) -> Option<f64> {
+        self.st
+            .touchdown
+            .map(|i| i as f64 * self.scenario.timing.sample_s)
     }
 
     fn update_balance(&mut self, t1: f64) -> Result<()> {

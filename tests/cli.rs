@@ -173,7 +173,18 @@ fn run_writes_csv_with_version_and_hash() {
     let first = lines.next().unwrap();
     assert!(first.contains(env!("CARGO_PKG_VERSION")) && first.contains("hash"));
     assert!(lines.next().unwrap().starts_with("t_s,zmp_x_m"));
-    assert_eq!(text.lines().count(), 2 + 501);
+    // Every sample from t = 0 to the end of the half-step (the swing foot's touch-down).
+    let last: f64 = text
+        .lines()
+        .last()
+        .and_then(|l| l.split(',').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap();
+    assert!(last > 0.2 && last <= 0.5, "{last}");
+    assert_eq!(
+        text.lines().count(),
+        2 + (last / 0.001).round() as usize + 1
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

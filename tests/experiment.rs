@@ -41,7 +41,11 @@ fn both_regulators_keep_balance_and_the_claims_hold() {
     for (name, s, m) in [("pid", &ps, &pid), ("fuzzy", &fs, &fuzzy)] {
         assert_eq!(s.balance(), Balance::Kept, "{name}: {}", m.outcome);
         assert!(m.balance_kept && m.zmp_margin_min_mm > 0.0, "{name}: {m:?}");
-        assert_eq!(s.recording.len(), pid_sc.samples() + 1);
+        // The half-step runs to the end or to the swing foot's (earlier) touch-down.
+        let end = s.touchdown_s().map_or(pid_sc.samples(), |t| {
+            (t / pid_sc.timing.sample_s).round() as usize
+        });
+        assert_eq!(s.recording.len(), end + 1, "{name}");
     }
     let c = metrics::claims(&pid, &fuzzy);
     assert!(c.both_balanced);
@@ -238,36 +242,39 @@ fn a_tipping_foot_never_goes_into_the_ground() {
 }
 
 #[test]
-fn the_swing_foot_touch_down_is_reported() {
-    // Unperturbed, the run follows the reference: its swing foot lands at the planned instant
-    // (within 5 mm of the ground near the end) and never goes through the ground.
+fn the_half_step_ends_when_the_swing_foot_reaches_the_ground() {
+    // Unperturbed, the run follows the reference, whose swing foot ends just above the ground
+    // at heel strike: the run goes to the end and the foot never goes through the ground.
     let mut sc = scenario("paper-pid.toml");
     sc.perturbation.offsets_deg.clear();
     let (sim, m) = run(&sc, LocalKind::Pid);
-    let n = sim.recording.len();
-    let td = m
-        .swing_touchdown_s
-        .expect("the unperturbed swing foot lands");
+    assert_eq!(sim.recording.len(), sc.samples() + 1);
+    assert_eq!((sim.touchdown_s(), m.swing_touchdown_s), (None, None));
     assert!(
-        td > 0.9 * m.duration_s,
-        "touch-down at {td} s of {}",
-        m.duration_s
-    );
-    assert!(
-        m.swing_sole_min_mm > -1.0,
+        m.swing_sole_min_mm > 0.0 && m.swing_sole_min_mm < 5.0,
         "lowest {} mm",
         m.swing_sole_min_mm
     );
-    let model = sim.model();
-    let mut d = halfstep::dynamics::Data::new(model);
-    let planned = halfstep::pose::touchdown_sample(model, &mut d, &sim.recording, true, 0.005);
-    let actual = halfstep::pose::touchdown_sample(model, &mut d, &sim.recording, false, 0.005);
-    assert!(
-        planned.zip(actual).is_some_and(|(p, a)| p.abs_diff(a) <= 2),
-        "planned {planned:?}, actual {actual:?} of {n}"
-    );
-    // Perturbed: reported, whatever it is (see ARCHITECTURE.md: no swing-foot contact yet).
-    let (_, m) = run(&scenario("paper-pid.toml"), LocalKind::Pid);
-    assert!(m.swing_sole_min_mm.is_finite());
-    assert!(m.swing_touchdown_s.is_none_or(|t| t >= 0.4 * m.duration_s));
+    // Perturbed, the swing foot comes down early: the half-step ends at that sample, with the
+    // sole on the ground (within one sample's travel).
+    let sc = scenario("paper-pid.toml");
+    for local in [LocalKind::Pid, LocalKind::Fuzzy] {
+        let (sim, m) = run(&sc, local);
+        let td = sim.touchdown_s().expect("an early touch-down");
+        assert!(td > 0.4 * sc.timing.duration_s && td < sc.timing.duration_s);
+        assert_eq!(m.swing_touchdown_s, Some(td));
+        assert_eq!(*sim.recording.t.last().unwrap(), td);
+        assert_eq!(m.duration_s, td);
+        assert!(
+            m.swing_sole_min_mm <= 0.0 && m.swing_sole_min_mm > -2.0,
+            "{local:?}: lowest {} mm",
+            m.swing_sole_min_mm
+        );
+    }
+    // Without the stop, the foot goes on through the ground (no swing-foot contact).
+    let mut sc = scenario("paper-pid.toml");
+    sc.timing.end_at_touchdown = false;
+    let (sim, m) = run(&sc, LocalKind::Pid);
+    assert_eq!(sim.recording.len(), sc.samples() + 1);
+    assert!(m.swing_sole_min_mm < -10.0, "{}", m.swing_sole_min_mm);
 }

@@ -21,7 +21,9 @@ fn zmp_sum(app: &App) -> f64 {
 fn opens_simulated_on_the_paper_scenario() {
     let h = harness(App::paper());
     let app = h.state();
-    assert_eq!(app.len(), app.scenario.samples() + 1);
+    // The half-step runs to the swing foot's touch-down (the end, unless it lands early).
+    let td = app.run.as_ref().unwrap().double_support;
+    assert_eq!(app.len(), td.map_or(app.scenario.samples(), |i| i) + 1);
     assert!(app.other.is_some(), "both regulators simulated");
     h.get_by_label("time");
     h.get_by_label("Table 1 kp 7,13 max");
@@ -309,25 +311,24 @@ fn panel_sizes_and_ab_choice_persist_through_the_settings() {
 
 #[test]
 fn the_timeline_knows_where_double_support_starts() {
+    // Perturbed, the swing foot lands early and the half-step ends there.
     let app = App::paper();
     let r = app.run.as_ref().unwrap();
     let n = r.rec.len();
-    // The reference half-step ends at heel strike: the swing foot lands in its last samples.
-    let planned = r
-        .double_support_ref
-        .expect("the reference swing foot lands");
-    assert!(
-        planned >= n * 9 / 10,
-        "planned touch-down at {planned} of {n}"
+    assert_eq!(
+        r.double_support,
+        Some(n - 1),
+        "the run ends at its touch-down"
     );
-    eprintln!(
-        "touch-down: planned {planned}, actual {:?} of {n}",
-        r.double_support
-    );
-    // A run stopped by a fall has no touch-down after it.
-    if let (Some(l), Some(d)) = (r.lost, r.double_support) {
-        assert!(d <= l || r.rec.balance[d] != halfstep::sim::Balance::Kept);
-    }
+    assert!(n - 1 < app.scenario.samples());
+    // Unperturbed, it lands as planned: at the end of the half-step.
+    let mut sc = halfstep::scenario::Scenario::paper();
+    sc.perturbation.offsets_deg.clear();
+    let app = App::new(sc);
+    let r = app.run.as_ref().unwrap();
+    assert_eq!(r.double_support, None);
+    assert_eq!(r.double_support_ref, Some(app.scenario.samples()));
+    assert_eq!(r.rec.len(), app.scenario.samples() + 1);
 }
 
 #[test]
@@ -402,4 +403,21 @@ fn csv_of_the_selected_range_and_a_pinned_ab_run() {
 
 fn zmp_sum_of(r: &halfstep::workbench::RunResult) -> f64 {
     r.rec.zmp.iter().map(|z| z[0] + z[1]).sum()
+}
+
+#[test]
+fn the_touch_down_end_can_be_switched_off() {
+    let mut h = harness(App::paper());
+    let n0 = h.state().len();
+    assert!(n0 < h.state().scenario.samples() + 1);
+    h.get_by_label("Body and timing").click();
+    h.run();
+    h.get_by_label("end at the swing foot's touch-down").click();
+    h.run();
+    let app = h.state();
+    assert!(!app.scenario.timing.end_at_touchdown);
+    assert_eq!(app.len(), app.scenario.samples() + 1, "runs to the duration");
+    let m = &app.run.as_ref().unwrap().metrics;
+    assert!(m.swing_sole_min_mm < 0.0, "the foot goes through the ground");
+    assert!(app.can_undo());
 }

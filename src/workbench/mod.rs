@@ -34,10 +34,11 @@ pub struct RunResult {
     pub left_zone: Option<usize>,
     /// First sample where balance was lost (tipping, fallen or diverged).
     pub lost: Option<usize>,
-    /// First sample where the swing foot touches down (within 5 mm of the ground): the start
-    /// of double support; None when it does not land within the half-step.
+    /// First sample where the swing foot reaches the ground: the start of double support
+    /// (the run ends there); None when it does not within the half-step.
     pub double_support: Option<usize>,
-    /// The same for the reference motion (the planned heel strike).
+    /// The planned start of double support: the end of the reference half-step (or where the
+    /// reference swing foot reaches the ground, if earlier); None when the run stopped before.
     pub double_support_ref: Option<usize>,
     /// The error that stopped the run early, if any.
     pub error: Option<String>,
@@ -355,9 +356,17 @@ impl App {
 
     fn reference_key(sc: &Scenario) -> String {
         // The reference depends on body, actuator, gait, ZMP path and timing only.
+        let t = &sc.timing;
         format!(
-            "{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
-            sc.body, sc.actuator, sc.gait, sc.zmp_reference, sc.timing, sc.base_dir
+            "{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}",
+            sc.body,
+            sc.actuator,
+            sc.gait,
+            sc.zmp_reference,
+            t.duration_s,
+            t.sample_s,
+            t.substeps,
+            sc.base_dir
         )
     }
 
@@ -404,8 +413,11 @@ impl App {
         });
         let lost = rec.balance.iter().position(|b| !matches!(b, Balance::Kept));
         let mut data = Data::new(model);
-        let double_support = crate::pose::touchdown_sample(model, &mut data, &rec, false, 0.005);
-        let double_support_ref = crate::pose::touchdown_sample(model, &mut data, &rec, true, 0.005);
+        // Touch-down: the swing sole reaches the ground (where the run ends, see
+        // `timing.end_at_touchdown`); planned: the end of the reference half-step.
+        let double_support = crate::pose::touchdown_sample(model, &mut data, &rec, false, 0.0);
+        let double_support_ref = crate::pose::touchdown_sample(model, &mut data, &rec, true, 0.0)
+            .or(Some(self.scenario.samples()).filter(|&i| i < rec.len()));
         Ok(RunResult {
             kind,
             model: model.clone(),

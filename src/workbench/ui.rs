@@ -696,6 +696,14 @@ fn scenario_panel(ui: &mut Ui, app: &mut App) {
                 sc.timing.sample_s = ms * 1e-3;
                 ui.end_row();
             });
+            ui.checkbox(
+                &mut sc.timing.end_at_touchdown,
+                "end at the swing foot's touch-down",
+            )
+            .on_hover_text(
+                "the half-step ends at heel strike; off: run to the duration (the swing foot \
+                 has no contact and may go through the ground)",
+            );
             ui.small("Body and timing edits rebuild the reference (slower).");
         });
     if app.scenario != before {
