@@ -416,8 +416,15 @@ fn the_touch_down_end_can_be_switched_off() {
     h.run();
     let app = h.state();
     assert!(!app.scenario.timing.end_at_touchdown);
-    assert_eq!(app.len(), app.scenario.samples() + 1, "runs to the duration");
+    assert_eq!(
+        app.len(),
+        app.scenario.samples() + 1,
+        "runs to the duration"
+    );
     let m = &app.run.as_ref().unwrap().metrics;
-    assert!(m.swing_sole_min_mm < 0.0, "the foot goes through the ground");
+    assert!(
+        m.swing_sole_min_mm < 0.0,
+        "the foot goes through the ground"
+    );
     assert!(app.can_undo());
 }

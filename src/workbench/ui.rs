@@ -966,18 +966,25 @@ impl Win {
     }
 }
 
-/// A time series of `rec` over the visible range of `w`, decimated to the minimum and maximum
-/// of each pixel column when there are more than two samples per pixel (the drawn curve is the
-/// same; a software rasteriser pays for every segment). Non-finite values are left out.
+/// A time series of `rec`, decimated to the minimum and maximum of each pixel column when
+/// there are more than two samples per pixel (the drawn curve is the same; a software
+/// rasteriser pays for every segment). The whole recording is always given, so the plot's
+/// automatic bounds see all of it; the columns are those of the visible range `w` (zoomed in,
+/// more of them). Non-finite values are left out.
 fn series(rec: &Recording, w: Win, f: impl Fn(usize) -> f64) -> PlotPoints<'static> {
     let n = rec.len();
-    let i0 = rec
-        .t
-        .partition_point(|&t| t * 1e3 < w.x0_ms)
-        .saturating_sub(1);
-    let i1 = (rec.t.partition_point(|&t| t * 1e3 <= w.x1_ms) + 1).min(n);
-    let m = i1.saturating_sub(i0);
-    let cols = w.px.max(1);
+    let (i0, i1, m) = (0, n, n);
+    let full_ms = match (rec.t.first(), rec.t.last()) {
+        (Some(a), Some(b)) => (b - a) * 1e3,
+        _ => 0.0,
+    };
+    let vis_ms = w.x1_ms - w.x0_ms;
+    let zoom = if vis_ms.is_finite() && vis_ms > 0.0 {
+        (full_ms / vis_ms).max(1.0)
+    } else {
+        1.0
+    };
+    let cols = ((w.px.max(1) as f64 * zoom).min(n as f64) as usize).max(1);
     let mut pts = Vec::with_capacity(m.min(2 * cols + 2));
     if m <= 2 * cols {
         pts.extend((i0..i1).filter_map(|i| {
@@ -1749,14 +1756,22 @@ mod tests {
         assert!(p.len() <= 400 && p.len() > 200, "{}", p.len());
         assert!(p.contains(&[4321.0, 50.0]) && p.contains(&[8765.0, -70.0]));
         assert!(p.windows(2).all(|a| a[0][0] < a[1][0]), "in time order");
-        // A zoomed-in window draws only what it shows, at full resolution.
+        // Zoomed in 100x: the visible part gets its own columns (here every sample), and the
+        // whole recording is still given, so automatic bounds never shrink onto a part.
         let zoom = Win {
             x0_ms: 4300.0,
             x1_ms: 4400.0,
             px: 200,
         };
         let z = pts(series(&rec, zoom, y));
-        assert_eq!(z.len(), 103);
-        assert_eq!(z[0][0], 4299.0);
+        assert_eq!(z.len(), 10_000);
+        // A first frame's bounds may be anything: the curve still spans the recording.
+        let odd = Win {
+            x0_ms: 0.0,
+            x1_ms: 1.0,
+            px: 200,
+        };
+        let o = pts(series(&rec, odd, y));
+        assert_eq!((o[0][0], o[o.len() - 1][0]), (0.0, 9999.0));
     }
 }

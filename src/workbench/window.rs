@@ -328,13 +328,6 @@ impl Shell {
         let t_tess = Instant::now();
         let jobs = self.ctx.tessellate(out.shapes, out.pixels_per_point);
         let tess_ms = t_tess.elapsed().as_secs_f64() * 1e3;
-        let nvert: usize = jobs
-            .iter()
-            .map(|j| match &j.primitive {
-                egui::epaint::Primitive::Mesh(m) => m.indices.len() / 3,
-                _ => 0,
-            })
-            .sum();
         let mut encoder = gpu
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -478,8 +471,15 @@ impl Shell {
         window.pre_present_notify();
         gpu.queue.present(frame);
         if prof {
+            let ntri: usize = jobs
+                .iter()
+                .map(|j| match &j.primitive {
+                    egui::epaint::Primitive::Mesh(m) => m.indices.len() / 3,
+                    _ => 0,
+                })
+                .sum();
             eprintln!(
-                "frame parts: ui {t_ui:.1} ms, tessellate {tess_ms:.1} ({nvert} triangles), 3D {:.1}, egui pass {egui_ms:.1}, present {:.1}",
+                "frame parts: ui {t_ui:.1} ms, tessellate {tess_ms:.1} ({ntri} triangles), 3D {:.1}, egui pass {egui_ms:.1}, present {:.1}",
                 self.view.render_ms,
                 t_pres.elapsed().as_secs_f64() * 1e3
             );
