@@ -64,6 +64,8 @@ struct Shell {
     paints: usize,
     /// When egui asked for its next repaint (None: only on input).
     wake_at: Option<Instant>,
+    /// The frame's clear colour.
+    clear: egui::Color32,
 }
 
 /// The idle measurement: after `settle`, frames and process CPU time until `end`.
@@ -144,6 +146,7 @@ pub fn run() -> Result<(), String> {
         smoke_cycle: std::env::var("HALFSTEP_SMOKE_TAB").as_deref() == Ok("cycle"),
         paints: 0,
         wake_at: None,
+        clear: egui::Color32::BLACK,
     };
     event_loop.set_control_flow(ControlFlow::Wait);
     event_loop
@@ -240,6 +243,11 @@ impl Shell {
         if cpu && std::env::var_os("HALFSTEP_FEATHER").is_none() {
             self.ctx.tessellation_options_mut(|o| o.feathering = false);
         }
+        // The panels' background comes from the frame's clear instead of a window-sized
+        // blended fill (same picture; on lavapipe the egui pass goes from ~10 to ~6 ms).
+        self.clear = self.ctx.global_style().visuals.panel_fill;
+        self.ctx
+            .all_styles_mut(|s| s.visuals.panel_fill = egui::Color32::TRANSPARENT);
         let max_side = device.limits().max_texture_dimension_2d as usize;
         self.state = Some(egui_winit::State::new(
             self.ctx.clone(),
@@ -448,7 +456,16 @@ impl Shell {
                         resolve_target: None,
                         depth_slice: None,
                         ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                            // The surface is not sRGB: egui writes gamma-encoded values.
+                            load: wgpu::LoadOp::Clear({
+                                let c = self.clear;
+                                wgpu::Color {
+                                    r: f64::from(c.r()) / 255.0,
+                                    g: f64::from(c.g()) / 255.0,
+                                    b: f64::from(c.b()) / 255.0,
+                                    a: 1.0,
+                                }
+                            }),
                             store: wgpu::StoreOp::Store,
                         },
                     })],
