@@ -62,8 +62,9 @@ pub fn swing_sole_height_m(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The first sample of `rec` from which the swing foot is within `tol_m` of the ground
-/// (touch-down: the start of double support), of the actual motion (posed with the pivoted
+/// The first sample of `rec` at which the swing foot's lowest sole point is at most `tol_m`
+/// above the ground (with 0: touch-down, the start of double support, as the simulation
+/// detects it), of the actual motion (posed with the pivoted
 /// model while a foot tips) or, with `reference`, of the reference motion. Only the samples
 /// after the first 40 % of the half-step count, so the toe-off at the start does not.
 pub fn touchdown_sample(
@@ -84,7 +85,7 @@ pub fn touchdown_sample(
         } else {
             with_sample_model(model, data, rec, i, |m, d| swing_sole_height_m(m, d, q))
         };
-        h < tol_m
+        h <= tol_m
     })
 }
 
