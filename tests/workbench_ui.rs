@@ -428,3 +428,32 @@ fn the_touch_down_end_can_be_switched_off() {
     );
     assert!(app.can_undo());
 }
+
+#[test]
+fn dragging_the_scrubber_with_the_pointer_moves_the_cursor() {
+    let mut h = harness(App::paper());
+    h.run();
+    let r = h.get_by_label("time").rect();
+    let n = h.state().len();
+    // From the left end to 3/4 of the slider.
+    let (from, to) = (
+        egui::pos2(r.left() + 2.0, r.center().y),
+        egui::pos2(r.left() + 0.75 * r.width(), r.center().y),
+    );
+    drag(&mut h, from, to, egui::Modifiers::NONE);
+    let c = h.state().cursor;
+    let want = 3 * (n - 1) / 4;
+    assert!(
+        c.abs_diff(want) <= n / 50,
+        "cursor {c}, about {want} of {n}"
+    );
+    assert!(!h.state().play.playing);
+    // Dragging back to the start.
+    drag(
+        &mut h,
+        to,
+        egui::pos2(r.left() - 20.0, r.center().y),
+        egui::Modifiers::NONE,
+    );
+    assert_eq!(h.state().cursor, 0);
+}
