@@ -457,3 +457,42 @@ fn dragging_the_scrubber_with_the_pointer_moves_the_cursor() {
     );
     assert_eq!(h.state().cursor, 0);
 }
+
+#[test]
+fn an_unstable_gain_shows_a_lost_run_on_the_timeline() {
+    let mut h = harness(App::paper());
+    // A local PID stiffer than the ankle can bear without moving the ZMP off the sole.
+    h.get_by_label("Table 2: local PID (Δu per rad)").click();
+    h.run();
+    let joints = {
+        let j: Vec<String> = h.state().scenario.control.local_pid.kp[0]
+            .joints
+            .iter()
+            .map(|j| j.to_string())
+            .collect();
+        j.join(",")
+    };
+    for field in ["max", "initial", "min"] {
+        h.get_by_label(&format!("Table 2 kp {joints} {field}"))
+            .set_value_accesskit(2000.0);
+        h.run();
+    }
+    let app = h.state();
+    assert_eq!(
+        app.scenario.control.local_pid.kp[0].min, 2000.0,
+        "{}",
+        app.status
+    );
+    let r = app.run.as_ref().unwrap();
+    let lost = r.lost.expect("balance lost");
+    assert!(lost < r.rec.len(), "the marker sits inside the timeline");
+    let out = r.outcome();
+    assert!(
+        out.starts_with("balance lost at t = ") || out.starts_with("diverged at t = "),
+        "{out}"
+    );
+    assert!(app.status.contains(&out), "status: {}", app.status);
+    // The outcome is a visible label of the metrics panel, and nothing on screen is NaN.
+    h.get_by_label(&format!("Pid: {out}"));
+    assert!(h.query_by_label_contains("NaN").is_none());
+}
