@@ -45,6 +45,14 @@ pub struct View3d {
     pub frame_ms: f64,
 }
 
+/// Plot legends: small, see-through, in the order the lines were added (NB … PB).
+fn legend() -> Legend {
+    Legend::default()
+        .text_style(egui::TextStyle::Small)
+        .background_alpha(0.5)
+        .follow_insertion_order(true)
+}
+
 const RED: Color32 = Color32::from_rgb(230, 80, 70);
 const ORANGE: Color32 = Color32::from_rgb(240, 160, 40);
 
@@ -1113,7 +1121,7 @@ fn plots(ui: &mut Ui, app: &mut App) {
         let r = Plot::new(id)
             .height(h)
             .width(half)
-            .legend(Legend::default())
+            .legend(legend())
             .link_axis(link, [true, false])
             .link_cursor(link, [true, false])
             .allow_scroll(false)
@@ -1214,7 +1222,7 @@ fn plots(ui: &mut Ui, app: &mut App) {
                 .height(h)
                 .width(ui.available_width() - 8.0)
                 .data_aspect(1.0)
-                .legend(Legend::default())
+                .legend(legend())
                 .show(ui, |p| {
                     if let Some(poly) = rec.support.get(app.cursor) {
                         let pts: Vec<[f64; 2]> = poly
@@ -1484,7 +1492,7 @@ fn mf_column(
     let drag_id = ui.make_persistent_id("mf drag");
     let r = Plot::new("mfs")
         .height(220.0)
-        .legend(Legend::default())
+        .legend(legend())
         .allow_scroll(false)
         .allow_drag(false)
         .allow_zoom(false)
