@@ -511,7 +511,7 @@ fn workbench_screenshot_shows_the_previous_run_and_saves_atomically() {
             .filter(|n| n.contains(".tmp"))
             .collect();
         assert!(left.is_empty(), "{left:?}");
-        // An unwritable path is an error value, not a panic, and the status line says so.
+        // An unwritable path is an error value, not a panic.
         let file_as_dir = dir.join("ab.png").join("x.png");
         assert!(app.screenshot_with(o, w, h, &file_as_dir).is_err());
         eprintln!("previous-run stick pixels: shown {shown}, hidden {hidden}");
