@@ -133,20 +133,18 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         },
     };
     let nf = n.max(1) as f64;
-    let touchdown = crate::pose::touchdown_sample(model, &mut d, rec, false, 0.0);
-    let swing_min = (n / 2..n)
-        .filter(|&i| Recording::row(&rec.q, i).iter().all(|v| v.is_finite()))
-        .map(|i| {
-            let q = Recording::row(&rec.q, i);
-            match crate::sim::model_for_sample(model, rec, i) {
-                std::borrow::Cow::Borrowed(m) => crate::pose::swing_sole_height_m(m, &mut d, q),
-                // Tipping: the ground joints sit on the pivot; a workspace for that model.
-                std::borrow::Cow::Owned(m) => {
-                    crate::pose::swing_sole_height_m(&m, &mut Data::new(&m), q)
-                }
-            }
-        })
-        .fold(f64::INFINITY, f64::min);
+    // The swing foot over the later part, in one pass: the first sample on the ground (past
+    // the first 40 %, so not the toe-off) and the lowest point over the second half.
+    let (mut touchdown, mut swing_min) = (None, f64::INFINITY);
+    for i in n * 2 / 5..n {
+        let h = crate::pose::recorded_swing_sole_height_m(model, &mut d, rec, i);
+        if touchdown.is_none() && h <= 0.0 {
+            touchdown = Some(i);
+        }
+        if i >= n / 2 && h.is_finite() {
+            swing_min = swing_min.min(h);
+        }
+    }
     Metrics {
         balance_kept: matches!(balance, Balance::Kept),
         outcome: outcome_text(balance),

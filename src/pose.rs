@@ -62,39 +62,31 @@ pub fn swing_sole_height_m(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The first sample of `rec` at which the swing foot's lowest sole point is at most `tol_m`
-/// above the ground (with 0: touch-down, the start of double support, as the simulation
-/// detects it), of the actual motion (posed with the pivoted
-/// model while a foot tips) or, with `reference`, of the reference motion. Only the samples
-/// after the first 40 % of the half-step count, so the toe-off at the start does not.
-pub fn touchdown_sample(
+/// [`swing_sole_height_m`] of the actual motion at sample `i` of `rec`, posed with the pivoted
+/// model while a foot tips; NaN when the sample's angles are not finite.
+pub fn recorded_swing_sole_height_m(
     model: &Model,
     data: &mut Data,
     rec: &Recording,
-    reference: bool,
-    tol_m: f64,
-) -> Option<usize> {
-    let n = rec.len();
-    (n * 2 / 5..n).find(|&i| {
-        let q = Recording::row(if reference { &rec.q_ref } else { &rec.q }, i);
-        if !q.iter().all(|v| v.is_finite()) {
-            return false;
-        }
-        let h = if reference {
-            swing_sole_height_m(model, data, q)
-        } else {
-            with_sample_model(model, data, rec, i, |m, d| swing_sole_height_m(m, d, q))
-        };
-        h <= tol_m
-    })
+    i: usize,
+) -> f64 {
+    let q = Recording::row(&rec.q, i);
+    if !q.iter().all(|v| v.is_finite()) {
+        return f64::NAN;
+    }
+    with_sample_model(model, data, rec, i, |m, d| swing_sole_height_m(m, d, q))
 }
 
-/// The body at `q` as a new pose.
-pub fn body_pose(model: &Model, q: &[f64]) -> BodyPose {
-    let mut d = Data::new(model);
-    let mut p = BodyPose::default();
-    body_pose_into(model, &mut d, q, &mut p);
-    p
+/// The first sample of the configurations `q` (rows of 54, as in [`Recording::q`]) at which
+/// the swing foot reaches the ground (lowest sole point at z ≤ 0: touch-down, the start of
+/// double support, as the simulation detects it), looking past the first 40 % only so the
+/// toe-off does not count. For a reference motion (the plain model).
+pub fn touchdown_sample(model: &Model, data: &mut Data, q: &[f64]) -> Option<usize> {
+    let n = q.len() / crate::model::NJ;
+    (n * 2 / 5..n).find(|&i| {
+        let q = Recording::row(q, i);
+        q.iter().all(|v| v.is_finite()) && swing_sole_height_m(model, data, q) <= 0.0
+    })
 }
 
 /// Runs `f` with the model that poses sample `i` of `rec` and a workspace for it: `model`

@@ -133,6 +133,18 @@ pub struct Perturbation {
     pub offsets_deg: BTreeMap<String, f64>,
 }
 
+impl Perturbation {
+    /// The perturbed joints as 0-based indices (paper number − 1), those that name a joint.
+    pub fn joint_indices(&self) -> Vec<usize> {
+        self.offsets_deg
+            .keys()
+            .filter_map(|k| k.parse::<usize>().ok())
+            .filter(|j| (1..=crate::model::NJ).contains(j))
+            .map(|j| j - 1)
+            .collect()
+    }
+}
+
 /// Which local regulator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

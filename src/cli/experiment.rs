@@ -111,13 +111,7 @@ pub fn run_one(
 ) -> CliResult<(Simulation, Metrics)> {
     let mut sim = Simulation::with_reference(sc, model.clone(), reference, local)?;
     sim.run()?;
-    let perturbed: Vec<usize> = sc
-        .perturbation
-        .offsets_deg
-        .keys()
-        .filter_map(|k| k.parse::<usize>().ok())
-        .map(|j| j - 1)
-        .collect();
+    let perturbed = sc.perturbation.joint_indices();
     let m = metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed);
     Ok((sim, m))
 }

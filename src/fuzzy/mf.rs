@@ -317,10 +317,9 @@ mod drag_tests {
             .collect()
     }
 
-    /// Shifting by dx moves the whole curve: mu'(x) = mu(x - dx) for every kind.
-    #[test]
-    fn shift_moves_the_curve_without_changing_its_shape() {
-        let sets = [
+    /// One set of every kind that is a curve on its universe (not the Sugeno outputs).
+    fn every_curve_kind() -> [Mf; 8] {
+        [
             Mf::new("tri", MfKind::Trimf, vec![-1.0, 0.0, 2.0]),
             Mf::new("trap", MfKind::Trapmf, vec![-2.0, -1.0, 1.0, 3.0]),
             Mf::gauss("g", 0.7, 0.3),
@@ -329,7 +328,13 @@ mod drag_tests {
             Mf::new("sig", MfKind::Sigmf, vec![4.0, 0.5]),
             Mf::new("dsig", MfKind::Dsigmf, vec![5.0, -1.0, 5.0, 1.0]),
             Mf::new("psig", MfKind::Psigmf, vec![5.0, -1.0, -5.0, 1.0]),
-        ];
+        ]
+    }
+
+    /// Shifting by dx moves the whole curve: mu'(x) = mu(x - dx) for every kind.
+    #[test]
+    fn shift_moves_the_curve_without_changing_its_shape() {
+        let sets = every_curve_kind();
         for m in sets {
             let mut s = m.clone();
             s.shift(0.37);
@@ -344,16 +349,7 @@ mod drag_tests {
     /// Scaling the width by f about the centre c: mu'(x) = mu(c + (x - c) / f).
     #[test]
     fn scale_width_stretches_about_the_centre() {
-        let sets = [
-            Mf::new("tri", MfKind::Trimf, vec![-1.0, 0.0, 2.0]),
-            Mf::new("trap", MfKind::Trapmf, vec![-2.0, -1.0, 1.0, 3.0]),
-            Mf::gauss("g", 0.7, 0.3),
-            Mf::new("g2", MfKind::Gauss2mf, vec![0.5, -0.5, 0.9, 0.5]),
-            Mf::new("bell", MfKind::Gbellmf, vec![1.0, 2.5, 0.2]),
-            Mf::new("sig", MfKind::Sigmf, vec![4.0, 0.5]),
-            Mf::new("dsig", MfKind::Dsigmf, vec![5.0, -1.0, 5.0, 1.0]),
-            Mf::new("psig", MfKind::Psigmf, vec![5.0, -1.0, -5.0, 1.0]),
-        ];
+        let sets = every_curve_kind();
         for f in [0.5, 1.8] {
             for m in &sets {
                 let c = m.centre().unwrap();

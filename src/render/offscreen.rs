@@ -276,19 +276,13 @@ fn io_err(path: &Path, source: std::io::Error) -> Error {
     }
 }
 
-fn write_png_to(file: std::fs::File, path: &Path, w: u32, h: u32, rgba: &[u8]) -> Result<()> {
-    use image::ImageEncoder;
-    let mut out = std::io::BufWriter::new(file);
-    image::codecs::png::PngEncoder::new(&mut out)
-        .write_image(rgba, w, h, image::ExtendedColorType::Rgba8)
-        .map_err(|e| match e {
-            image::ImageError::IoError(e) => io_err(path, e),
-            other => Error::input(path.display().to_string(), other.to_string()),
-        })?;
-    std::io::Write::flush(&mut out).map_err(|e| io_err(path, e))
+fn write_png_to(mut file: std::fs::File, path: &Path, w: u32, h: u32, rgba: &[u8]) -> Result<()> {
+    let png = encode_png(w, h, rgba)?;
+    std::io::Write::write_all(&mut file, &png).map_err(|e| io_err(path, e))
 }
 
-/// Encodes tightly packed RGBA8 rows (`w · h · 4` bytes) as PNG bytes (for atomic saves).
+/// Encodes tightly packed RGBA8 rows (`w · h · 4` bytes) as PNG bytes (the one PNG encoder:
+/// files, and the workbench's atomic saves).
 pub fn encode_png(w: u32, h: u32, rgba: &[u8]) -> Result<Vec<u8>> {
     use image::ImageEncoder;
     if rgba.len() != w as usize * h as usize * 4 {
@@ -306,35 +300,6 @@ pub fn encode_png(w: u32, h: u32, rgba: &[u8]) -> Result<Vec<u8>> {
 
 /// Writes tightly packed RGBA8 rows (`w · h · 4` bytes) as a PNG file.
 pub fn write_png(path: &Path, w: u32, h: u32, rgba: &[u8]) -> Result<()> {
-    if rgba.len() != w as usize * h as usize * 4 {
-        return Err(Error::input(
-            "image",
-            format!("{} bytes is not {w}x{h} RGBA8", rgba.len()),
-        ));
-    }
-    let file = std::fs::File::create(path).map_err(|e| io_err(path, e))?;
-    write_png_to(file, path, w, h, rgba)
-}
-
-/// One-shot: opens a headless device, renders, returns the picture as an RGBA image.
-pub fn render_to_rgba(
-    scene: &Scene,
-    camera: &Camera,
-    width: u32,
-    height: u32,
-) -> Result<image::RgbaImage> {
-    let rgba = Offscreen::new()?.render_rgba(scene, camera, width, height)?;
-    image::RgbaImage::from_raw(width, height, rgba)
-        .ok_or_else(|| Error::Gpu("readback size mismatch".into()))
-}
-
-/// One-shot: opens a headless device, renders and writes a PNG to `path`.
-pub fn render_to_png(
-    scene: &Scene,
-    camera: &Camera,
-    width: u32,
-    height: u32,
-    path: &Path,
-) -> Result<()> {
-    Offscreen::new()?.render_png(scene, camera, width, height, path)
+    let png = encode_png(w, h, rgba)?;
+    std::fs::write(path, png).map_err(|e| io_err(path, e))
 }

@@ -87,6 +87,8 @@ pub struct App {
     model: Option<Arc<Model>>,
     reference: Option<Arc<Reference>>,
     ref_key: String,
+    /// The reference's start of double support: where its swing foot lands, else its end.
+    planned_touchdown: usize,
     /// The run with the scenario's regulator.
     pub run: Option<RunResult>,
     /// The same scenario with the other regulator (for the metrics comparison).
@@ -173,6 +175,7 @@ impl App {
             model: None,
             reference: None,
             ref_key: String::new(),
+            planned_touchdown: 0,
             run: None,
             other: None,
             ghost: None,
@@ -397,27 +400,20 @@ impl App {
             }
         }
         let error = sim.run().err().map(|e| e.to_string());
-        let rec = sim.recording.clone();
-        let perturbed: Vec<usize> = sc
-            .perturbation
-            .offsets_deg
-            .keys()
-            .filter_map(|k| k.parse::<usize>().ok())
-            .filter(|j| (1..=crate::model::NJ).contains(j))
-            .map(|j| j - 1)
-            .collect();
-        let m = metrics::metrics(sim.model(), &rec, sc.control.zone_mm, &perturbed);
+        let rec = std::mem::take(&mut sim.recording);
+        let perturbed = sc.perturbation.joint_indices();
+        let m = metrics::metrics(model, &rec, sc.control.zone_mm, &perturbed);
         let zone = sc.control.zone_mm * 1e-3;
         let left_zone = rec.zmp.iter().zip(&rec.zmp_ref).position(|(a, r)| {
             (a[0] - r[0]).abs() > zone || (a[1] - r[1]).abs() > zone || !a[0].is_finite()
         });
         let lost = rec.balance.iter().position(|b| !matches!(b, Balance::Kept));
-        let mut data = Data::new(model);
-        // Touch-down: the swing sole reaches the ground (where the run ends, see
-        // `timing.end_at_touchdown`); planned: the end of the reference half-step.
-        let double_support = crate::pose::touchdown_sample(model, &mut data, &rec, false, 0.0);
-        let double_support_ref = crate::pose::touchdown_sample(model, &mut data, &rec, true, 0.0)
-            .or(Some(self.scenario.samples()).filter(|&i| i < rec.len()));
+        // Touch-down: where the swing sole reaches the ground (the run ends there, see
+        // `timing.end_at_touchdown`), as the metrics found it; planned: the reference's.
+        let double_support = m
+            .swing_touchdown_s
+            .and_then(|t| rec.t.iter().position(|&ti| ti == t));
+        let double_support_ref = Some(self.planned_touchdown).filter(|&i| i < rec.len());
         Ok(RunResult {
             kind,
             model: model.clone(),
@@ -449,6 +445,9 @@ impl App {
             });
             match built {
                 Ok((m, r)) => {
+                    self.planned_touchdown =
+                        crate::pose::touchdown_sample(&m, &mut Data::new(&m), &r.q)
+                            .unwrap_or(r.len - 1);
                     self.model = Some(Arc::new(m));
                     self.reference = Some(Arc::new(r));
                     self.ref_key = key;

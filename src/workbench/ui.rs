@@ -63,24 +63,18 @@ pub fn workbench(ui: &mut Ui, app: &mut App, view: &mut View3d) {
     egui::Panel::bottom("time")
         .resizable(false)
         .show(ui, |ui| time_panel(ui, app));
-    let left = egui::Panel::left("scenario")
-        .resizable(true)
-        .default_size(app.layout.left_px)
-        .show(ui, |ui| {
-            egui::ScrollArea::vertical()
-                .auto_shrink([false, true])
-                .show(ui, |ui| scenario_panel(ui, app));
-        });
-    app.layout.left_px = left.response.rect.width();
-    let right = egui::Panel::right("metrics")
-        .resizable(true)
-        .default_size(app.layout.right_px)
-        .show(ui, |ui| {
-            egui::ScrollArea::vertical()
-                .auto_shrink([false, true])
-                .show(ui, |ui| metrics_panel(ui, app, view));
-        });
-    app.layout.right_px = right.response.rect.width();
+    app.layout.left_px = side_panel(
+        ui,
+        egui::Panel::left("scenario"),
+        app.layout.left_px,
+        |ui| scenario_panel(ui, app),
+    );
+    app.layout.right_px = side_panel(
+        ui,
+        egui::Panel::right("metrics"),
+        app.layout.right_px,
+        |ui| metrics_panel(ui, app, view),
+    );
     egui::CentralPanel::default().show(ui, |ui| {
         ui.horizontal(|ui| {
             for t in Tab::ALL {
@@ -100,6 +94,22 @@ pub fn workbench(ui: &mut Ui, app: &mut App, view: &mut View3d) {
     if !ui.ctx().input(|i| i.pointer.any_down()) {
         app.end_gesture();
     }
+}
+
+/// A resizable side panel of the given width (the persisted layout) with its content scrolled
+/// and filling the width; returns the width it has now (the user may have dragged its edge).
+fn side_panel(ui: &mut Ui, panel: egui::Panel, width_px: f32, add: impl FnOnce(&mut Ui)) -> f32 {
+    panel
+        .resizable(true)
+        .default_size(width_px)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical()
+                .auto_shrink([false, true])
+                .show(ui, add);
+        })
+        .response
+        .rect
+        .width()
 }
 
 fn shortcuts(ui: &mut Ui, app: &mut App) {
