@@ -22,12 +22,7 @@ fn run(sc: &Scenario, local: LocalKind) -> (Simulation, Metrics) {
     let r = Arc::new(gait::reference(sc, &model).unwrap());
     let mut sim = Simulation::with_reference(sc, model.clone(), r, local).unwrap();
     sim.run().unwrap();
-    let pert: Vec<usize> = sc
-        .perturbation
-        .offsets_deg
-        .keys()
-        .map(|k| k.parse::<usize>().unwrap() - 1)
-        .collect();
+    let pert = sc.perturbation.joint_indices();
     let m = metrics::metrics(&model, &sim.recording, sc.control.zone_mm, &pert);
     (sim, m)
 }
