@@ -810,3 +810,19 @@ pub fn zmp_after_aba(model: &Model, data: &mut Data, q: &[f64]) -> Option<[f64; 
     data.com = s * (1.0 / model.total_mass_kg);
     zmp_from_wrench(&root)
 }
+
+/// The centre of mass's velocity (world, m/s) from the link poses and velocities already in
+/// `data` (after [`aba`] and [`zmp_after_aba`], or [`center_of_mass_velocity`]); into
+/// `data.com_vel`.
+pub fn com_velocity_from_data(model: &Model, data: &mut Data) -> V3 {
+    let mut sv = V3::ZERO;
+    for i in 0..model.nv() {
+        if !model.massless[i] {
+            let inr = &model.links[i].inertia;
+            let v = &data.v[i];
+            sv += data.o_m_i[i].r.mul_v(v.lin + v.ang.cross(inr.com_m)) * inr.mass_kg;
+        }
+    }
+    data.com_vel = sv * (1.0 / model.total_mass_kg);
+    data.com_vel
+}

@@ -230,6 +230,16 @@ pub struct Reference {
     pub zmp: Vec<[f64; 2]>,
     /// Centre of mass, m.
     pub com: Vec<V3>,
+    /// Velocity of the centre of mass, m/s.
+    pub com_vel: Vec<V3>,
+    /// ω = √(g / z_c) of the linear inverted pendulum, 1/s; z_c = the mean CoM height of this
+    /// reference (one constant for the run and the reference; see [`crate::capture`]).
+    pub omega: f64,
+    /// The reference's capture point ξ_ref = c + ċ/ω per sample (x, y), m.
+    pub capture_point: Vec<[f64; 2]>,
+    /// The region the step reaches: hull of the support sole and the swing sole at its planned
+    /// landing (the last sample), on the ground.
+    pub reach_region: Polygon,
     /// Newton iterations the shooting took.
     pub shooting_iterations: usize,
 }
@@ -516,6 +526,10 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
         zmp_ref: Vec::with_capacity(len),
         zmp: Vec::with_capacity(len),
         com: Vec::with_capacity(len),
+        com_vel: Vec::with_capacity(len),
+        omega: 0.0,
+        capture_point: Vec::with_capacity(len),
+        reach_region: Polygon::default(),
         shooting_iterations: iterations,
     };
     let mut d = Data::new(model);
@@ -553,8 +567,18 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
         out.a[row].copy_from_slice(&a);
         out.zmp_ref.push(p.zmp_ref(t));
         out.zmp.push(z);
-        out.com.push(dynamics::center_of_mass(model, &mut d, &q));
+        let (c, cd) = dynamics::center_of_mass_velocity(model, &mut d, &q, &v);
+        out.com.push(c);
+        out.com_vel.push(cd);
     }
+    let z_c = out.com.iter().map(|c| c.z).sum::<f64>() / len.max(1) as f64;
+    out.omega = crate::capture::omega(model.gravity.norm(), z_c);
+    for (c, cd) in out.com.iter().zip(&out.com_vel) {
+        out.capture_point
+            .push(crate::capture::capture_point(*c, *cd, out.omega));
+    }
+    out.reach_region =
+        crate::capture::reach_region(model, &[0.0; NJ], Reference::row(&out.q, len - 1));
     Ok(out)
 }
 

@@ -12,6 +12,8 @@
     clippy::neg_cmp_op_on_partial_ord
 )]
 
+pub mod boundary;
+pub mod capture;
 pub mod control;
 pub mod dynamics;
 pub mod error;
@@ -24,6 +26,7 @@ pub mod pose;
 pub mod render;
 pub mod scenario;
 pub mod scene;
+pub mod sensing;
 pub mod sim;
 pub mod spatial;
 pub mod urdf;

@@ -49,7 +49,7 @@ enum Cmd {
     Run {
         /// Scenario file (default: the built-in paper scenario).
         scenario: Option<PathBuf>,
-        /// Local regulator (default: the scenario's).
+        /// Controller: baseline (u_ref only), zmp_only, pid or fuzzy (default: the scenario's local regulator).
         #[arg(long)]
         controller: Option<String>,
         /// Write every sample as CSV.
@@ -63,6 +63,19 @@ enum Cmd {
     Compare {
         /// Scenario file (default: the built-in paper scenario).
         scenario: Option<PathBuf>,
+        /// JSON output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The small-disturbance boundary: the perturbation scaled over amplitudes for the four
+    /// lateral/medial sign patterns of (9, 15, 16, 22); per controller the largest amplitude that
+    /// keeps balance and the largest that is small (the error diminishes).
+    Boundary {
+        /// Scenario file (default: the built-in paper scenario).
+        scenario: Option<PathBuf>,
+        /// Amplitudes in degrees, comma-separated, increasing (default 0.25,0.5,…,8).
+        #[arg(long)]
+        amplitudes: Option<String>,
         /// JSON output.
         #[arg(long)]
         json: bool,
@@ -139,6 +152,11 @@ fn run(cmd: Cmd) -> cli::CliResult {
             json,
         ),
         Cmd::Compare { scenario, json } => cli::experiment::compare_cmd(scenario.as_deref(), json),
+        Cmd::Boundary {
+            scenario,
+            amplitudes,
+            json,
+        } => cli::experiment::boundary_cmd(scenario.as_deref(), amplitudes.as_deref(), json),
         Cmd::Fis { cmd } => Ok(halfstep::fuzzy::cli::run(&cmd, &mut std::io::stdout())?),
         Cmd::Bench { json, quick } => cli::bench::bench_cmd(json, quick),
         #[cfg(feature = "gui")]
@@ -184,7 +202,7 @@ fn main() -> ExitCode {
     }
 }
 
-const HEADLESS: &str = "headless commands still work: run, compare, reference, screenshot, figures, fis, dynamics, model, export-urdf, bench";
+const HEADLESS: &str = "headless commands still work: run, compare, boundary, reference, screenshot, figures, fis, dynamics, model, export-urdf, bench";
 
 #[cfg(feature = "gui")]
 fn workbench() -> ExitCode {

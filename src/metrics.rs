@@ -49,6 +49,29 @@ pub struct Metrics {
     /// the run ends there when `timing.end_at_touchdown`), s; null when it does not within the
     /// half-step.
     pub swing_touchdown_s: Option<f64>,
+    /// Ringing of the true ZMP at the sampling rate: the RMS of its second difference
+    /// z[i+1] − 2 z[i] + z[i−1], the larger of x and y, mm (the ZMP's own slow motion hardly
+    /// counts: 0.003 mm with no regulator on the paper scenario).
+    pub zmp_ringing_mm: f64,
+    /// Lag-1 autocorrelation of the true ZMP's sample-to-sample steps, the smaller of x and y
+    /// (near +1: smooth motion; negative: the steps alternate, the loop rings).
+    pub zmp_step_lag1: f64,
+    /// Largest distance of the capture point ξ from the reference's ξ_ref, mm.
+    pub capture_point_dev_max_mm: f64,
+    /// Least signed distance of ξ to the region the step reaches (hull of the support sole and
+    /// the planned landing sole), mm; negative: outside.
+    pub capture_point_margin_min_mm: f64,
+    /// When ξ first left that region, s; null if it never did.
+    pub capture_point_left_region_s: Option<f64>,
+    /// ξ at the end of the run (x, y), m.
+    pub capture_point_final_m: [f64; 2],
+    /// Norm of q − q_ref over the perturbed joints at the start, deg.
+    pub perturbed_error_initial_deg: f64,
+    /// Norm of q − q_ref over the perturbed joints at the end, deg.
+    pub perturbed_error_final_deg: f64,
+    /// The paper's "small" disturbance in joint space (footnote 1): the perturbed joints' error
+    /// norm ends below its start and its maximum over the second half of the run is below it.
+    pub perturbed_error_diminishing: bool,
     /// Lowest point of the swing foot's soles over the second half of the half-step, mm above
     /// the ground (negative: through it; there is no swing-foot contact, so only a run that
     /// goes on past the touch-down pushes it through).
@@ -133,6 +156,38 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         },
     };
     let nf = n.max(1) as f64;
+    let (ringing, lag1) = ringing(&rec.zmp);
+    let pert_norm = |i: usize| {
+        let (q, qr) = (Recording::row(&rec.q, i), Recording::row(&rec.q_ref, i));
+        perturbed
+            .iter()
+            .map(|&j| (q[j] - qr[j]).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            .to_degrees()
+    };
+    let (e0, e1) = if n > 0 {
+        (pert_norm(0), pert_norm(last))
+    } else {
+        (0.0, 0.0)
+    };
+    let late_max = (n / 2..n).map(pert_norm).fold(0.0, f64::max);
+    let (mut cp_dev, mut cp_margin, mut cp_left) = (0.0f64, f64::INFINITY, None);
+    for i in 0..rec.capture_point.len() {
+        let (x, r) = (rec.capture_point[i], rec.capture_point_ref[i]);
+        cp_dev = cp_dev.max((x[0] - r[0]).hypot(x[1] - r[1]) * 1e3);
+        let m = rec.reach_region.signed_distance(x) * 1e3;
+        cp_margin = cp_margin.min(m);
+        if m < 0.0 && cp_left.is_none() {
+            cp_left = Some(rec.t[i]);
+        }
+    }
+    let mut outcome = outcome_text(balance);
+    if let Some(t) = cp_left {
+        outcome.push_str(&format!(
+            "; capture point left the reachable region at t = {t:.3} s"
+        ));
+    }
     // The swing foot over the later part, in one pass: the first sample on the ground (past
     // the first 40 %, so not the toe-off) and the lowest point over the second half.
     let (mut touchdown, mut swing_min) = (None, f64::INFINITY);
@@ -147,7 +202,7 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
     }
     Metrics {
         balance_kept: matches!(balance, Balance::Kept),
-        outcome: outcome_text(balance),
+        outcome,
         zmp_dev_max_mm: max,
         zmp_dev_rms_mm: (sum2 / nf).sqrt(),
         zmp_dev_x_max_mm: mx,
@@ -166,7 +221,38 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         duration_s: rec.t.last().copied().unwrap_or(0.0),
         swing_touchdown_s: touchdown.map(|i| rec.t[i]),
         swing_sole_min_mm: swing_min * 1e3,
+        zmp_ringing_mm: ringing,
+        zmp_step_lag1: lag1,
+        capture_point_dev_max_mm: cp_dev,
+        capture_point_margin_min_mm: cp_margin,
+        capture_point_left_region_s: cp_left,
+        capture_point_final_m: rec.capture_point.last().copied().unwrap_or([f64::NAN; 2]),
+        perturbed_error_initial_deg: e0,
+        perturbed_error_final_deg: e1,
+        perturbed_error_diminishing: n > 1 && e1 < e0 && late_max < e0,
     }
+}
+
+/// The ZMP's ringing at the sampling rate: (RMS of the second difference, mm, the larger of x
+/// and y; lag-1 autocorrelation of the first difference, the smaller of x and y). Paths shorter
+/// than four samples give (0, 1).
+pub fn ringing(zmp: &[[f64; 2]]) -> (f64, f64) {
+    let n = zmp.len();
+    if n < 4 {
+        return (0.0, 1.0);
+    }
+    let (mut rms, mut lag1) = (0.0f64, f64::INFINITY);
+    for k in 0..2 {
+        let d2 = (1..n - 1).map(|i| (zmp[i + 1][k] - 2.0 * zmp[i][k] + zmp[i - 1][k]) * 1e3);
+        let r = (d2.map(|x| x * x).sum::<f64>() / (n - 2) as f64).sqrt();
+        rms = rms.max(r);
+        let d: Vec<f64> = (1..n).map(|i| zmp[i][k] - zmp[i - 1][k]).collect();
+        let mean = d.iter().sum::<f64>() / d.len() as f64;
+        let var: f64 = d.iter().map(|x| (x - mean).powi(2)).sum();
+        let cov: f64 = d.windows(2).map(|w| (w[0] - mean) * (w[1] - mean)).sum();
+        lag1 = lag1.min(if var > 0.0 { cov / var } else { 1.0 });
+    }
+    (rms, lag1)
 }
 
 /// The paper's three claims (Section 3.3) checked on a PID run and a fuzzy run.
@@ -178,6 +264,9 @@ pub struct Claims {
     pub fuzzy_closer_final_posture: bool,
     /// The fuzzy run's ZMP is calmer: smaller RMS ZMP velocity and smaller total variation.
     pub fuzzy_calmer_zmp: bool,
+    /// The fuzzy run's corrective effort Σ Δu² dt is smaller (the paper's "smaller intensity
+    /// of forces"), reported whichever way it comes out.
+    pub fuzzy_smaller_effort: bool,
 }
 
 /// Checks the claims.
@@ -187,5 +276,32 @@ pub fn claims(pid: &Metrics, fuzzy: &Metrics) -> Claims {
         fuzzy_closer_final_posture: fuzzy.final_joint_error_deg < pid.final_joint_error_deg,
         fuzzy_calmer_zmp: fuzzy.zmp_velocity_rms_mm_s < pid.zmp_velocity_rms_mm_s
             && fuzzy.zmp_total_variation_mm < pid.zmp_total_variation_mm,
+        fuzzy_smaller_effort: fuzzy.effort < pid.effort,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ringing_tells_alternation_from_smooth_motion() {
+        // A smooth ramp plus a parabola: second difference constant 2 µm, steps correlated.
+        let smooth: Vec<[f64; 2]> = (0..200)
+            .map(|i| {
+                let t = i as f64;
+                [1e-4 * t + 1e-6 * t * t, 0.0]
+            })
+            .collect();
+        let (r, l) = ringing(&smooth);
+        assert!((r - 2e-3).abs() < 1e-9, "{r}");
+        assert!(l > 0.9, "{l}");
+        // An alternation of ±0.5 mm: second difference ±2 mm, lag-1 autocorrelation −1.
+        let alt: Vec<[f64; 2]> = (0..200)
+            .map(|i| [0.0, if i % 2 == 0 { 5e-4 } else { -5e-4 }])
+            .collect();
+        let (r, l) = ringing(&alt);
+        assert!((r - 2.0).abs() < 1e-9, "{r}");
+        assert!(l < -0.99, "{l}");
     }
 }

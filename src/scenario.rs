@@ -38,6 +38,9 @@ pub struct Scenario {
     pub zmp_reference: ZmpReference,
     /// Initial joint offsets.
     pub perturbation: Perturbation,
+    /// What the regulators see: the sensor model of the ZMP (absent: ideal, the true ZMP).
+    #[serde(default)]
+    pub sensing: Sensing,
     /// The regulators (Eqs. 1–6, Tables 1–2).
     pub control: Control,
     /// Directory that relative paths in the scenario are resolved against (not serialised).
@@ -144,6 +147,45 @@ impl Perturbation {
             .collect()
     }
 }
+
+/// The sensor model of the ZMP that the regulators see (the sole's force/torque measurement).
+///
+/// Per sample: raw = true ZMP + Gaussian noise (σ = `zmp_noise_mm`, fixed seed); a first-order
+/// low-pass (cut-off `zmp_cutoff_hz`, discretised exactly: y += (1 − e^(−2π f_c T)) (raw − y));
+/// then `zmp_delay_samples` samples of transport delay. The zone tests of Tables 1–2 and k_fuzzy
+/// use the sensed ZMP too: the regulator knows nothing else. The recording keeps both.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sensing {
+    /// Cut-off of the first-order low-pass, Hz; absent: no filter. Must be below Nyquist
+    /// (1 / (2 · timing.sample_s)).
+    #[serde(default)]
+    pub zmp_cutoff_hz: Option<f64>,
+    /// Transport delay, whole samples (0..=32).
+    #[serde(default)]
+    pub zmp_delay_samples: usize,
+    /// Standard deviation of the measurement noise per axis, mm (0: none).
+    #[serde(default)]
+    pub zmp_noise_mm: f64,
+    /// Seed of the noise generator (the same seed gives the same run).
+    #[serde(default)]
+    pub noise_seed: u64,
+}
+
+impl Default for Sensing {
+    /// Ideal: the regulators see the true ZMP of the current sample.
+    fn default() -> Self {
+        Sensing {
+            zmp_cutoff_hz: None,
+            zmp_delay_samples: 0,
+            zmp_noise_mm: 0.0,
+            noise_seed: 0,
+        }
+    }
+}
+
+/// Longest transport delay of the ZMP sensor, samples.
+pub const MAX_SENSOR_DELAY: usize = 32;
 
 /// Which local regulator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -441,6 +483,34 @@ impl Scenario {
                     format!("expected |offset| <= 45 deg, got {v}"),
                 ));
             }
+        }
+        let sn = &self.sensing;
+        if let Some(fc) = sn.zmp_cutoff_hz {
+            let nyquist = 0.5 / self.timing.sample_s;
+            if !(fc.is_finite() && fc > 0.0 && fc < nyquist) {
+                return Err(Error::input(
+                    "sensing.zmp_cutoff_hz",
+                    format!(
+                        "expected a cut-off in (0, {nyquist} Hz) (below Nyquist of the {} s sample), got {fc}",
+                        self.timing.sample_s
+                    ),
+                ));
+            }
+        }
+        if sn.zmp_delay_samples > MAX_SENSOR_DELAY {
+            return Err(Error::input(
+                "sensing.zmp_delay_samples",
+                format!(
+                    "expected 0..={MAX_SENSOR_DELAY} samples, got {}",
+                    sn.zmp_delay_samples
+                ),
+            ));
+        }
+        if !(sn.zmp_noise_mm.is_finite() && sn.zmp_noise_mm >= 0.0) {
+            return Err(Error::input(
+                "sensing.zmp_noise_mm",
+                format!("expected a non-negative number, got {}", sn.zmp_noise_mm),
+            ));
         }
         let c = &self.control;
         if !(c.zone_mm.is_finite() && c.zone_mm > 0.0) {

@@ -18,6 +18,7 @@ use crate::fuzzy::{Evaluator, Fis};
 use crate::gait::{self, Reference};
 use crate::model::{Model, NJ};
 use crate::scenario::{LocalKind, Method, Scenario};
+use crate::sensing::ZmpSensor;
 use crate::spatial::V3;
 use std::fmt::Write as _;
 use std::sync::Arc;
@@ -48,9 +49,65 @@ pub enum Balance {
     },
 }
 
+/// Which terms of Eq. 1 run: the ablation of issue 11. `u = u_ref` (baseline), `+ Δu_ZMP`
+/// (zmp_only), `+ Δu_local` with the PID or the fuzzy local regulator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Controller {
+    /// u_ref only: no regulator at all.
+    Baseline,
+    /// u_ref + Δu_ZMP (Table 1), no local regulator.
+    ZmpOnly,
+    /// u_ref + Δu_ZMP + the local PID (Table 2).
+    Pid,
+    /// u_ref + Δu_ZMP + the fuzzy local regulator (Eqs. 5–6).
+    Fuzzy,
+}
+
+impl Controller {
+    /// All four, in the order the tables show them.
+    pub const ALL: [Controller; 4] = [
+        Controller::Baseline,
+        Controller::ZmpOnly,
+        Controller::Pid,
+        Controller::Fuzzy,
+    ];
+    /// The stable name (JSON keys, CLI): `baseline`, `zmp_only`, `pid`, `fuzzy`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Controller::Baseline => "baseline",
+            Controller::ZmpOnly => "zmp_only",
+            Controller::Pid => "pid",
+            Controller::Fuzzy => "fuzzy",
+        }
+    }
+    /// The local regulator it runs, if any.
+    pub fn local(self) -> Option<LocalKind> {
+        match self {
+            Controller::Pid => Some(LocalKind::Pid),
+            Controller::Fuzzy => Some(LocalKind::Fuzzy),
+            _ => None,
+        }
+    }
+    /// Whether Δu_ZMP runs.
+    pub fn zmp(self) -> bool {
+        !matches!(self, Controller::Baseline)
+    }
+}
+
+impl From<LocalKind> for Controller {
+    fn from(k: LocalKind) -> Controller {
+        match k {
+            LocalKind::Pid => Controller::Pid,
+            LocalKind::Fuzzy => Controller::Fuzzy,
+        }
+    }
+}
+
 /// The local regulator in use.
 #[derive(Clone, Debug)]
 pub enum LocalRegulator {
+    /// None (the baseline and zmp_only runs).
+    Off,
     /// PID of Eq. 4 with Table 2's schedule.
     Pid(LocalPid),
     /// Fuzzy regulator of Eqs. 5–6.
@@ -170,12 +227,24 @@ pub struct Recording {
     pub gains: Vec<f64>,
     /// Names of the gains.
     pub gain_names: Vec<String>,
-    /// Measured ZMP, m.
+    /// True ZMP (the ground reaction's), m.
     pub zmp: Vec<[f64; 2]>,
+    /// The ZMP the regulators read at this sample (the sensor model's output), m.
+    pub zmp_sensed: Vec<[f64; 2]>,
     /// ZMP reference, m.
     pub zmp_ref: Vec<[f64; 2]>,
     /// Centre of mass, m.
     pub com: Vec<V3>,
+    /// Velocity of the centre of mass, m/s.
+    pub com_vel: Vec<V3>,
+    /// Capture point ξ = c + ċ/ω (x, y), m.
+    pub capture_point: Vec<[f64; 2]>,
+    /// The reference's capture point ξ_ref, m.
+    pub capture_point_ref: Vec<[f64; 2]>,
+    /// ω of the capture point, 1/s (the reference's).
+    pub omega: f64,
+    /// The region the step reaches (support sole ∪ planned landing sole, hull).
+    pub reach_region: Polygon,
     /// Support polygon.
     pub support: Vec<Polygon>,
     /// Balance state.
@@ -188,7 +257,8 @@ pub struct Recording {
 impl Recording {
     /// The samples `range` (clamped to the recording) as CSV: a `#` line naming the halfstep
     /// version and the scenario (name, hash), a header, then per sample time, ZMP (actual,
-    /// reference), CoM, ZMP margin to the support polygon's edge, balance state, per joint
+    /// reference), CoM, ZMP margin to the support polygon's edge, balance state, the sensed ZMP,
+    /// the capture point (actual, reference) and its margin to the reachable region, per joint
     /// (01–54) q, q_ref (rad), u_ref, Δu_ZMP, Δu_local, then the scheduled gains (empty when
     /// not defined). SI units.
     pub fn to_csv(&self, sc: &Scenario, range: std::ops::Range<usize>) -> String {
@@ -203,7 +273,9 @@ impl Recording {
             sc.hash()
         );
         let mut head = String::from(
-            "t_s,zmp_x_m,zmp_y_m,zmp_ref_x_m,zmp_ref_y_m,com_x_m,com_y_m,com_z_m,zmp_margin_m,balance",
+            "t_s,zmp_x_m,zmp_y_m,zmp_ref_x_m,zmp_ref_y_m,com_x_m,com_y_m,com_z_m,zmp_margin_m,balance,\
+             zmp_sensed_x_m,zmp_sensed_y_m,capture_x_m,capture_y_m,capture_ref_x_m,capture_ref_y_m,\
+             capture_margin_m",
         );
         for j in 1..=NJ {
             let _ = write!(
@@ -236,6 +308,22 @@ impl Recording {
                 c.y,
                 c.z,
                 rec.support[i].signed_distance(z)
+            );
+            let (zs, xi, xr) = (
+                rec.zmp_sensed[i],
+                rec.capture_point[i],
+                rec.capture_point_ref[i],
+            );
+            let _ = write!(
+                s,
+                ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
+                zs[0],
+                zs[1],
+                xi[0],
+                xi[1],
+                xr[0],
+                xr[1],
+                rec.reach_region.signed_distance(xi)
             );
             for j in 0..NJ {
                 let k = i * NJ + j;
@@ -285,8 +373,12 @@ impl Recording {
         }
         self.gains.truncate(n * g);
         self.zmp.truncate(n);
+        self.zmp_sensed.truncate(n);
         self.zmp_ref.truncate(n);
         self.com.truncate(n);
+        self.com_vel.truncate(n);
+        self.capture_point.truncate(n);
+        self.capture_point_ref.truncate(n);
         self.support.truncate(n);
         self.balance.truncate(n);
         self.pivot_m.truncate(n);
@@ -303,6 +395,11 @@ struct State {
     local: LocalRegulator,
     balance: Balance,
     zmp_meas: [f64; 2],
+    /// Δu_ZMP runs (not in the baseline).
+    zmp_on: bool,
+    sensor: ZmpSensor,
+    /// What the sensor gave for the current sample's true ZMP.
+    zmp_sensed: [f64; 2],
     pivot: Option<V3>,
     stopped: bool,
     /// The sample at which the swing foot reached the ground (the run ends after recording it).
@@ -343,6 +440,9 @@ pub struct Simulation {
     u: [f64; NJ],
     sole: Polygon,
     com: V3,
+    com_vel: V3,
+    /// Which terms of Eq. 1 run.
+    controller: Controller,
     /// Slope of u_ref over the current sample, per s.
     u_slope: [f64; NJ],
     /// Time into the sample at which the ZMP is measured (the sample's end).
@@ -360,13 +460,15 @@ impl Simulation {
         Simulation::with_reference(sc, model, reference, sc.control.local)
     }
 
-    /// Starts a run on a given model and reference with the chosen local regulator.
+    /// Starts a run on a given model and reference with the chosen controller (a [`LocalKind`]
+    /// for the full Eq. 1, or a [`Controller`] for the ablation's runs).
     pub fn with_reference(
         sc: &Scenario,
         model: Model,
         reference: Arc<Reference>,
-        local: LocalKind,
+        controller: impl Into<Controller>,
     ) -> Result<Simulation> {
+        let controller = controller.into();
         let n = sc.samples();
         if reference.len != n + 1 {
             return Err(Error::input(
@@ -394,9 +496,10 @@ impl Simulation {
             }
         }
         let v = Reference::row(&reference.v, 0).to_vec();
-        let local = match local {
-            LocalKind::Pid => LocalRegulator::Pid(LocalPid::new(&sc.control)?),
-            LocalKind::Fuzzy => LocalRegulator::Fuzzy(Box::new(FuzzyLocal::new(sc, None)?)),
+        let local = match controller.local() {
+            None => LocalRegulator::Off,
+            Some(LocalKind::Pid) => LocalRegulator::Pid(LocalPid::new(&sc.control)?),
+            Some(LocalKind::Fuzzy) => LocalRegulator::Fuzzy(Box::new(FuzzyLocal::new(sc, None)?)),
         };
         let gain_names = gain_names(sc);
         let cap = n + 1;
@@ -412,8 +515,14 @@ impl Simulation {
             gains: Vec::with_capacity(cap * gain_names.len()),
             gain_names,
             zmp: Vec::with_capacity(cap),
+            zmp_sensed: Vec::with_capacity(cap),
             zmp_ref: Vec::with_capacity(cap),
             com: Vec::with_capacity(cap),
+            com_vel: Vec::with_capacity(cap),
+            capture_point: Vec::with_capacity(cap),
+            capture_point_ref: Vec::with_capacity(cap),
+            omega: reference.omega,
+            reach_region: reference.reach_region,
             support: Vec::with_capacity(cap),
             balance: Vec::with_capacity(cap),
             pivot_m: Vec::with_capacity(cap),
@@ -434,6 +543,9 @@ impl Simulation {
                 local,
                 balance: Balance::Kept,
                 zmp_meas: [0.0; 2],
+                zmp_on: controller.zmp(),
+                sensor: ZmpSensor::new(&sc.sensing, sc.timing.sample_s, [0.0; 2]),
+                zmp_sensed: [0.0; 2],
                 pivot: None,
                 stopped: false,
                 touchdown: None,
@@ -447,12 +559,17 @@ impl Simulation {
             u: [0.0; NJ],
             sole,
             com: V3::ZERO,
+            com_vel: V3::ZERO,
+            controller,
             u_slope: [0.0; NJ],
             s_meas: 0.0,
         };
         // The ZMP at t = 0 under the reference control.
         sim.u.copy_from_slice(Reference::row(&sim.reference.u, 0));
         sim.st.zmp_meas = sim.measure_zmp()?;
+        // The sensor has been reading the standing robot: in steady state at the first ZMP.
+        sim.st.sensor = ZmpSensor::new(&sc.sensing, sc.timing.sample_s, sim.st.zmp_meas);
+        sim.st.zmp_sensed = sim.st.sensor.measure(sim.st.zmp_meas);
         Ok(sim)
     }
 
@@ -500,6 +617,7 @@ impl Simulation {
         );
         let z = dynamics::zmp_after_aba(&self.model, &mut self.data, &self.st.q);
         self.com = self.data.com;
+        self.com_vel = dynamics::com_velocity_from_data(&self.model, &mut self.data);
         z.ok_or_else(|| {
             Error::input(
                 "simulation",
@@ -539,10 +657,9 @@ impl Simulation {
         let r = Arc::clone(&self.reference);
         let q_ref = Reference::row(&r.q, i);
         let zr = r.zmp_ref[i];
-        let dev_mm = [
-            (zr[0] - self.st.zmp_meas[0]) * 1e3,
-            (zr[1] - self.st.zmp_meas[1]) * 1e3,
-        ];
+        // The regulators read the sensed ZMP (scenario `[sensing]`; ideal: the true one).
+        let zs = self.st.zmp_sensed;
+        let dev_mm = [(zr[0] - zs[0]) * 1e3, (zr[1] - zs[1]) * 1e3];
         let zone = self.scenario.control.zone_mm;
         let inside = dev_mm[0].abs() <= zone && dev_mm[1].abs() <= zone;
         let mut du_zmp = [0.0; NJ];
@@ -551,8 +668,11 @@ impl Simulation {
         for j in 0..NJ {
             err[j] = q_ref[j] - self.st.q[j];
         }
-        self.st.zmp_reg.update(dev_mm, &mut du_zmp);
+        if self.st.zmp_on {
+            self.st.zmp_reg.update(dev_mm, &mut du_zmp);
+        }
         match &mut self.st.local {
+            LocalRegulator::Off => {}
             LocalRegulator::Pid(p) => p.update(&err, inside, &mut du_loc),
             LocalRegulator::Fuzzy(f) => f.update(&err, inside, &mut du_loc)?,
         }
@@ -592,6 +712,7 @@ impl Simulation {
             return Ok(());
         }
         self.update_balance(t1)?;
+        self.st.zmp_sensed = self.st.sensor.measure(self.st.zmp_meas);
         // Heel strike: the half-step ends when the swing foot reaches the ground (after the
         // first 40 %, past the toe-off). The ABA of the ZMP measurement left the frames current.
         if self.scenario.timing.end_at_touchdown
@@ -696,10 +817,23 @@ impl Simulation {
         rec.du_zmp.extend_from_slice(du_zmp);
         rec.du_local.extend_from_slice(du_loc);
         for z in &self.st.zmp_reg.joints {
-            rec.gains
-                .extend_from_slice(&[z.gains.kp.value, z.gains.ki.value, z.gains.kd.value]);
+            if self.st.zmp_on {
+                rec.gains.extend_from_slice(&[
+                    z.gains.kp.value,
+                    z.gains.ki.value,
+                    z.gains.kd.value,
+                ]);
+            } else {
+                rec.gains.extend_from_slice(&[f64::NAN; 3]);
+            }
         }
         match &self.st.local {
+            LocalRegulator::Off => {
+                for _ in &self.scenario.control.local_joints {
+                    rec.gains.extend_from_slice(&[f64::NAN; 3]);
+                }
+                rec.gains.push(f64::NAN);
+            }
             LocalRegulator::Pid(p) => {
                 for (_, g, _) in &p.joints {
                     rec.gains
@@ -715,8 +849,17 @@ impl Simulation {
             }
         }
         rec.zmp.push(self.st.zmp_meas);
+        rec.zmp_sensed.push(self.st.zmp_sensed);
         rec.zmp_ref.push(self.reference.zmp_ref[self.st.i]);
         rec.com.push(self.com);
+        rec.com_vel.push(self.com_vel);
+        rec.capture_point.push(crate::capture::capture_point(
+            self.com,
+            self.com_vel,
+            self.reference.omega,
+        ));
+        rec.capture_point_ref
+            .push(self.reference.capture_point[self.st.i]);
         let support = match self.st.balance {
             Balance::Kept => self.sole,
             _ => dynamics::support_polygon(&self.model, &self.data, &self.model.support_foot),
@@ -837,8 +980,9 @@ impl Simulation {
                 new.state = old.state;
             }
         }
-        let local = match sc.control.local {
-            LocalKind::Pid => {
+        let local = match self.controller.local() {
+            None => LocalRegulator::Off,
+            Some(LocalKind::Pid) => {
                 let mut p = LocalPid::new(&sc.control)?;
                 if let LocalRegulator::Pid(old) = &self.st.local {
                     for (n, o) in p.joints.iter_mut().zip(&old.joints) {
@@ -849,7 +993,7 @@ impl Simulation {
                 }
                 LocalRegulator::Pid(p)
             }
-            LocalKind::Fuzzy => {
+            Some(LocalKind::Fuzzy) => {
                 let history = match &self.st.local {
                     LocalRegulator::Fuzzy(o) => Some((o.prev.clone(), o.started)),
                     _ => None,

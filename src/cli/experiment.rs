@@ -98,32 +98,62 @@ pub fn reference_cmd(path: Option<&Path>, csv: Option<&Path>, json_out: bool) ->
 }
 
 use halfstep::metrics::{self, Metrics};
-use halfstep::scenario::LocalKind;
-use halfstep::sim::Simulation;
+use halfstep::sim::{Controller, Simulation};
 use std::sync::Arc;
 
-/// Runs one regulator on a scenario; returns the simulation (with its recording) and metrics.
+/// Runs one controller on a scenario; returns the simulation (with its recording) and metrics.
 pub fn run_one(
     sc: &Scenario,
     model: &halfstep::model::Model,
     reference: Arc<gait::Reference>,
-    local: LocalKind,
+    controller: impl Into<Controller>,
 ) -> CliResult<(Simulation, Metrics)> {
-    let mut sim = Simulation::with_reference(sc, model.clone(), reference, local)?;
+    let mut sim = Simulation::with_reference(sc, model.clone(), reference, controller)?;
     sim.run()?;
     let perturbed = sc.perturbation.joint_indices();
     let m = metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed);
     Ok((sim, m))
 }
 
-/// `--controller`: `pid`, `fuzzy`, or the scenario's regulator when absent.
-pub fn parse_local(s: Option<&str>, sc: &Scenario) -> CliResult<LocalKind> {
+/// `--controller`: `baseline`, `zmp_only`, `pid`, `fuzzy`, or the scenario's regulator when
+/// absent.
+pub fn parse_local(s: Option<&str>, sc: &Scenario) -> CliResult<Controller> {
     match s {
-        None => Ok(sc.control.local),
-        Some("pid") => Ok(LocalKind::Pid),
-        Some("fuzzy") => Ok(LocalKind::Fuzzy),
-        Some(o) => anyhow::bail!("--controller: expected pid or fuzzy, got `{o}`"),
+        None => Ok(sc.control.local.into()),
+        Some(o) => Controller::ALL
+            .into_iter()
+            .find(|c| c.name() == o)
+            .ok_or_else(|| {
+                anyhow::anyhow!(
+                    "--controller: expected baseline, zmp_only, pid or fuzzy, got `{o}`"
+                )
+            }),
     }
+}
+
+/// Runs the four controllers of the ablation (baseline, zmp_only, pid, fuzzy) on one scenario,
+/// two threads; metrics in `Controller::ALL`'s order.
+pub fn run_all(
+    sc: &Scenario,
+    model: &halfstep::model::Model,
+    reference: &Arc<gait::Reference>,
+) -> CliResult<[Metrics; 4]> {
+    let run = |c: Controller| run_one(sc, model, Arc::clone(reference), c).map(|x| x.1);
+    let (a, b) = std::thread::scope(|s| {
+        let h = s.spawn(|| -> CliResult<(Metrics, Metrics)> {
+            Ok((run(Controller::Pid)?, run(Controller::Baseline)?))
+        });
+        let b = (|| -> CliResult<(Metrics, Metrics)> {
+            Ok((run(Controller::Fuzzy)?, run(Controller::ZmpOnly)?))
+        })();
+        (
+            h.join()
+                .map_err(|_| anyhow::anyhow!("a simulation thread panicked")),
+            b,
+        )
+    });
+    let ((pid, baseline), (fuzzy, zmp_only)) = (a??, b?);
+    Ok([baseline, zmp_only, pid, fuzzy])
 }
 
 fn metrics_json(m: &Metrics) -> serde_json::Value {
@@ -148,10 +178,7 @@ pub fn run_cmd(
             sim.recording.to_csv(&sc, 0..sim.recording.len()).as_bytes(),
         )?;
     }
-    let name = match local {
-        LocalKind::Pid => "pid",
-        LocalKind::Fuzzy => "fuzzy",
-    };
+    let name = local.name();
     if json_out {
         let mut v = metrics_json(&m);
         v["controller"] = json!(name);
@@ -160,7 +187,7 @@ pub fn run_cmd(
         v["scenario_hash"] = json!(sc.hash());
         println!("{v}");
     } else {
-        println!("{} with the {name} local regulator: {}", sc.name, m.outcome);
+        println!("{} with the {name} controller: {}", sc.name, m.outcome);
         print_metrics(&[(name, &m)]);
     }
     Ok(())
@@ -231,6 +258,45 @@ pub fn metric_rows() -> Vec<MetricRow> {
             Box::new(|m: &Metrics| format!("{:.1}", m.zmp_total_variation_mm)),
         ),
         (
+            "ZMP ringing: 2nd difference RMS (mm)",
+            Box::new(|m: &Metrics| format!("{:.3}", m.zmp_ringing_mm)),
+        ),
+        (
+            "ZMP steps' lag-1 autocorrelation",
+            Box::new(|m: &Metrics| format!("{:+.2}", m.zmp_step_lag1)),
+        ),
+        (
+            "capture point: dev max (mm) / margin (mm)",
+            Box::new(|m: &Metrics| {
+                format!(
+                    "{:.0} / {:.0}",
+                    m.capture_point_dev_max_mm, m.capture_point_margin_min_mm
+                )
+            }),
+        ),
+        (
+            "capture point left the region (s)",
+            Box::new(|m: &Metrics| {
+                m.capture_point_left_region_s
+                    .map_or("never".into(), |t| format!("{t:.3}"))
+            }),
+        ),
+        (
+            "perturbed error start -> end (deg)",
+            Box::new(|m: &Metrics| {
+                format!(
+                    "{:.1} -> {:.1}{}",
+                    m.perturbed_error_initial_deg,
+                    m.perturbed_error_final_deg,
+                    if m.perturbed_error_diminishing {
+                        " (small)"
+                    } else {
+                        ""
+                    }
+                )
+            }),
+        ),
+        (
             "swing foot: touch-down (s) / lowest (mm)",
             Box::new(|m: &Metrics| {
                 let t = m
@@ -244,15 +310,15 @@ pub fn metric_rows() -> Vec<MetricRow> {
 
 fn print_metrics(cols: &[(&str, &Metrics)]) {
     let rows = metric_rows();
-    let mut line = format!("{:<36}", "");
+    let mut line = format!("{:<42}", "");
     for (n, _) in cols {
-        let _ = write!(line, "{n:>28}");
+        let _ = write!(line, "{n:>22}");
     }
     println!("{line}");
     for (label, f) in rows {
-        let mut line = format!("{label:<36}");
+        let mut line = format!("{label:<42}");
         for (_, m) in cols {
-            let _ = write!(line, "{:>28}", f(m));
+            let _ = write!(line, "{:>22}", f(m));
         }
         println!("{line}");
     }
@@ -263,47 +329,136 @@ pub fn compare_cmd(path: Option<&Path>, json_out: bool) -> CliResult {
     let sc = load_scenario(path)?;
     let model = sc.build_model()?;
     let reference = Arc::new(gait::reference(&sc, &model).context("reference motion")?);
-    // The two runs are independent: one thread each.
-    let (pid, fuzzy) = std::thread::scope(|s| {
-        let r = Arc::clone(&reference);
-        let (sc2, m2) = (&sc, &model);
-        let h = s.spawn(move || run_one(sc2, m2, r, LocalKind::Pid).map(|x| x.1));
-        let fuzzy = run_one(&sc, &model, Arc::clone(&reference), LocalKind::Fuzzy).map(|x| x.1);
-        (
-            h.join()
-                .map_err(|_| anyhow::anyhow!("the PID run panicked")),
-            fuzzy,
-        )
-    });
-    let (pid, fuzzy) = (pid??, fuzzy?);
-    let c = serde_json::to_value(metrics::claims(&pid, &fuzzy))?;
+    let [baseline, zmp_only, pid, fuzzy] = run_all(&sc, &model, &reference)?;
+    let c = metrics::claims(&pid, &fuzzy);
     if json_out {
         println!(
             "{}",
             json!({"halfstep_version": env!("CARGO_PKG_VERSION"), "scenario": sc.name, "scenario_hash": sc.hash(),
-                   "pid": metrics_json(&pid), "fuzzy": metrics_json(&fuzzy), "claims": c})
+                   "baseline": metrics_json(&baseline), "zmp_only": metrics_json(&zmp_only),
+                   "pid": metrics_json(&pid), "fuzzy": metrics_json(&fuzzy), "claims": serde_json::to_value(c)?})
         );
     } else {
-        println!("{}: PID vs fuzzy local regulator", sc.name);
-        print_metrics(&[("pid", &pid), ("fuzzy", &fuzzy)]);
+        println!(
+            "{}: the ablation of Eq. 1 (baseline = u_ref only, zmp_only = + du_ZMP) and PID vs fuzzy local regulator",
+            sc.name
+        );
+        print_metrics(&[
+            ("baseline", &baseline),
+            ("zmp_only", &zmp_only),
+            ("pid", &pid),
+            ("fuzzy", &fuzzy),
+        ]);
         println!();
-        for (k, label) in [
-            ("both_balanced", "both keep balance"),
+        for (ok, label) in [
+            (c.both_balanced, "both keep balance"),
             (
-                "fuzzy_closer_final_posture",
+                c.fuzzy_closer_final_posture,
                 "fuzzy ends closer to the reference posture",
             ),
-            ("fuzzy_calmer_zmp", "fuzzy's ZMP is calmer"),
+            (c.fuzzy_calmer_zmp, "fuzzy's ZMP is calmer"),
+            (c.fuzzy_smaller_effort, "fuzzy needs a smaller effort"),
         ] {
             println!(
                 "claim: {label:<44} {}",
-                if c[k].as_bool() == Some(true) {
-                    "holds"
-                } else {
-                    "does NOT hold"
-                }
+                if ok { "holds" } else { "does NOT hold" }
             );
         }
     }
     Ok(())
+}
+
+/// Parses `--amplitudes 0.5,1,2`: degrees, non-empty, increasing.
+pub fn parse_amplitudes(s: Option<&str>) -> CliResult<Vec<f64>> {
+    let Some(s) = s else {
+        return Ok(halfstep::boundary::default_amplitudes());
+    };
+    let a = s
+        .split(',')
+        .filter(|t| !t.trim().is_empty())
+        .map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| anyhow::anyhow!("--amplitudes: `{}` is not a number", t.trim()))
+        })
+        .collect::<CliResult<Vec<f64>>>()?;
+    halfstep::boundary::check_amplitudes(&a, "--amplitudes")?;
+    Ok(a)
+}
+
+/// `halfstep boundary [SCENARIO] [--amplitudes A,B,…] [--json]`.
+pub fn boundary_cmd(path: Option<&Path>, amplitudes: Option<&str>, json_out: bool) -> CliResult {
+    let amps = parse_amplitudes(amplitudes)?;
+    let sc = load_scenario(path)?;
+    let t0 = Instant::now();
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let b = halfstep::boundary::boundary(&sc, &amps, threads)?;
+    let elapsed = t0.elapsed().as_secs_f64();
+    if json_out {
+        println!("{}", boundary_json(&sc, &b));
+    } else {
+        println!(
+            "{}: the small-disturbance boundary over {} amplitudes ({:.2}..{:.2} deg), {} runs in {elapsed:.1} s",
+            sc.name,
+            amps.len(),
+            amps[0],
+            amps[amps.len() - 1],
+            amps.len() * 16
+        );
+        println!("largest amplitude (deg) that keeps balance / that is small (null: none)");
+        let mut head = format!("{:<22}", "signs of 9,15,16,22");
+        for c in halfstep::sim::Controller::ALL {
+            let _ = write!(head, "{:>16}", c.name());
+        }
+        println!("{head}");
+        let f = |x: Option<f64>| x.map_or("none".to_string(), |v| format!("{v:.2}"));
+        for p in &b.patterns {
+            let signs: String = p
+                .signs
+                .iter()
+                .map(|s| if *s > 0.0 { '+' } else { '-' })
+                .collect();
+            let mut line = format!("{signs:<22}");
+            for c in &p.curves {
+                let _ = write!(
+                    line,
+                    "{:>16}",
+                    format!("{} / {}", f(c.balance_deg), f(c.small_deg))
+                );
+            }
+            println!("{line}");
+        }
+    }
+    Ok(())
+}
+
+/// The boundary as JSON: `{"patterns": [{"signs", "baseline": {"balance_deg", "small_deg",
+/// "final_error_deg": [..], "balance_kept": [..]}, "zmp_only", "pid", "fuzzy"}], "amplitudes_deg",
+/// "scenario", "scenario_hash", "halfstep_version"}`.
+pub fn boundary_json(sc: &Scenario, b: &halfstep::boundary::Boundary) -> serde_json::Value {
+    let patterns: Vec<serde_json::Value> = b
+        .patterns
+        .iter()
+        .map(|p| {
+            let mut o = serde_json::Map::new();
+            o.insert("signs".into(), json!(p.signs));
+            for c in &p.curves {
+                let fe: Vec<Option<f64>> = c
+                    .points
+                    .iter()
+                    .map(|q| Some(q.final_error_deg).filter(|x| x.is_finite()))
+                    .collect();
+                let bk: Vec<bool> = c.points.iter().map(|q| q.balance_kept).collect();
+                let sm: Vec<bool> = c.points.iter().map(|q| q.small).collect();
+                o.insert(
+                    c.controller.into(),
+                    json!({"balance_deg": c.balance_deg, "small_deg": c.small_deg,
+                           "final_error_deg": fe, "balance_kept": bk, "small": sm}),
+                );
+            }
+            serde_json::Value::Object(o)
+        })
+        .collect();
+    json!({"halfstep_version": env!("CARGO_PKG_VERSION"), "scenario": sc.name, "scenario_hash": sc.hash(),
+           "amplitudes_deg": b.amplitudes_deg, "patterns": patterns})
 }

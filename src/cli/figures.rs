@@ -208,11 +208,8 @@ pub fn screenshot_cmd(a: &ScreenshotArgs) -> CliResult {
     Ok(())
 }
 
-fn local_name(l: LocalKind) -> &'static str {
-    match l {
-        LocalKind::Pid => "pid",
-        LocalKind::Fuzzy => "fuzzy",
-    }
+fn local_name(l: impl Into<halfstep::sim::Controller>) -> &'static str {
+    l.into().name()
 }
 
 /// Size of one stick-diagram panel and of the ZMP picture.

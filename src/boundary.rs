@@ -1,0 +1,292 @@
+//! The small-disturbance boundary (issue 11, item 5): the scenario's perturbation scaled over
+//! amplitudes, for each lateral/medial sign pattern of the hip and ankle rolls (9, 15, 16, 22)
+//! and each controller of the ablation, the largest amplitude at which balance is kept and the
+//! largest at which the disturbance is *small* (balance kept and the perturbed joints' error
+//! diminishing, the paper's footnote 1; [`crate::metrics::Metrics::perturbed_error_diminishing`]).
+//!
+//! "Largest" is along the amplitude list from its smallest value: the last amplitude before the
+//! first one that fails (None when the smallest already fails). A run whose simulation diverges
+//! or errs counts as balance lost at that amplitude.
+
+use crate::error::{Error, Result};
+use crate::gait::{self, Reference};
+use crate::metrics;
+use crate::model::Model;
+use crate::scenario::Scenario;
+use crate::sim::{Controller, Simulation};
+use serde::Serialize;
+use std::sync::Arc;
+
+/// The perturbed joints whose signs make a pattern (paper numbers).
+pub const PATTERN_JOINTS: [usize; 4] = [9, 15, 16, 22];
+
+/// The four sign patterns that tilt the body laterally or medially: the support ankle (9) and
+/// hip (15) roll either way, and the swing leg's twins follow them anatomically (16 = −15,
+/// 22 = −9, as the twin map's sign −1 says). The first is the paper scenario's.
+pub const PATTERNS: [[f64; 4]; 4] = [
+    [1.0, -1.0, 1.0, -1.0],
+    [-1.0, 1.0, -1.0, 1.0],
+    [1.0, 1.0, -1.0, -1.0],
+    [-1.0, -1.0, 1.0, 1.0],
+];
+
+/// The default amplitudes: 0.25° to 8° in steps of 0.25°.
+pub fn default_amplitudes() -> Vec<f64> {
+    (1..=32).map(|k| k as f64 * 0.25).collect()
+}
+
+/// One run of the sweep.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Point {
+    /// Perturbation amplitude, deg.
+    pub amplitude_deg: f64,
+    /// Balance kept (a diverged or failed run: false).
+    pub balance_kept: bool,
+    /// Balance kept and the perturbed error diminishing.
+    pub small: bool,
+    /// Norm of the perturbed joints' error at the end, deg (NaN when the run failed).
+    pub final_error_deg: f64,
+}
+
+/// One controller on one pattern.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Curve {
+    /// The controller's name (`baseline`, `zmp_only`, `pid`, `fuzzy`).
+    pub controller: &'static str,
+    /// Largest amplitude at which balance is kept, deg.
+    pub balance_deg: Option<f64>,
+    /// Largest amplitude at which the disturbance is small, deg.
+    pub small_deg: Option<f64>,
+    /// Every amplitude's run.
+    pub points: Vec<Point>,
+}
+
+/// One sign pattern.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Pattern {
+    /// Signs of joints 9, 15, 16, 22.
+    pub signs: [f64; 4],
+    /// Baseline, zmp_only, pid, fuzzy.
+    pub curves: Vec<Curve>,
+}
+
+/// The whole table.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Boundary {
+    /// The amplitudes swept, deg.
+    pub amplitudes_deg: Vec<f64>,
+    /// One entry per sign pattern.
+    pub patterns: Vec<Pattern>,
+}
+
+/// Checks an amplitude list: non-empty, finite, positive, strictly increasing, at most 45°.
+pub fn check_amplitudes(a: &[f64], what: &str) -> Result<()> {
+    if a.is_empty() {
+        return Err(Error::input(what, "expected at least one amplitude"));
+    }
+    if a.iter().any(|x| !(x.is_finite() && *x > 0.0 && *x <= 45.0)) {
+        return Err(Error::input(what, "amplitudes must be in (0, 45] deg"));
+    }
+    if a.windows(2).any(|w| !(w[1] > w[0])) {
+        return Err(Error::input(what, "amplitudes must increase strictly"));
+    }
+    Ok(())
+}
+
+/// The scenario with its perturbation scaled to `amplitude_deg` along `signs`: joints 9, 15, 16,
+/// 22 get sign · amplitude · (their share of the scenario's largest offset; 1 when the scenario
+/// does not perturb them); any other perturbed joint is scaled by the same factor.
+pub fn perturbed(sc: &Scenario, signs: [f64; 4], amplitude_deg: f64) -> Scenario {
+    let offs = &sc.perturbation.offsets_deg;
+    let largest = offs.values().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut out = sc.clone();
+    let scale = if largest > 0.0 {
+        amplitude_deg / largest
+    } else {
+        1.0
+    };
+    for v in out.perturbation.offsets_deg.values_mut() {
+        *v *= scale;
+    }
+    for (j, s) in PATTERN_JOINTS.iter().zip(signs) {
+        let share = match offs.get(&j.to_string()) {
+            Some(v) if largest > 0.0 => v.abs() / largest,
+            _ => 1.0,
+        };
+        out.perturbation
+            .offsets_deg
+            .insert(j.to_string(), s * amplitude_deg * share);
+    }
+    out
+}
+
+fn one(sc: &Scenario, model: &Model, r: &Arc<Reference>, c: Controller, amp: f64) -> Point {
+    let run = || -> Result<metrics::Metrics> {
+        let mut sim = Simulation::with_reference(sc, model.clone(), Arc::clone(r), c)?;
+        sim.run()?;
+        let p = sc.perturbation.joint_indices();
+        Ok(metrics::metrics(
+            model,
+            &sim.recording,
+            sc.control.zone_mm,
+            &p,
+        ))
+    };
+    match run() {
+        Ok(m) => Point {
+            amplitude_deg: amp,
+            balance_kept: m.balance_kept,
+            small: m.balance_kept && m.perturbed_error_diminishing,
+            final_error_deg: m.perturbed_error_final_deg,
+        },
+        Err(_) => Point {
+            amplitude_deg: amp,
+            balance_kept: false,
+            small: false,
+            final_error_deg: f64::NAN,
+        },
+    }
+}
+
+/// The largest amplitude before the first failure of `ok`.
+fn last_before_failure(points: &[Point], ok: impl Fn(&Point) -> bool) -> Option<f64> {
+    points
+        .iter()
+        .take_while(|p| ok(p))
+        .last()
+        .map(|p| p.amplitude_deg)
+}
+
+/// Sweeps the four patterns × four controllers × `amplitudes_deg` on `threads` threads (at
+/// least one). The model and the reference are built once (the perturbation does not change
+/// them).
+pub fn boundary(sc: &Scenario, amplitudes_deg: &[f64], threads: usize) -> Result<Boundary> {
+    check_amplitudes(amplitudes_deg, "amplitudes")?;
+    let model = sc.build_model()?;
+    let reference = Arc::new(gait::reference(sc, &model)?);
+    let scenarios: Vec<Vec<Scenario>> = PATTERNS
+        .iter()
+        .map(|s| {
+            amplitudes_deg
+                .iter()
+                .map(|&a| perturbed(sc, *s, a))
+                .collect()
+        })
+        .collect();
+    // Every perturbed scenario must still be valid (joint limits are checked at the start).
+    for row in &scenarios {
+        for s in row {
+            s.validate()?;
+        }
+    }
+    let jobs: Vec<(usize, usize, usize)> = (0..PATTERNS.len())
+        .flat_map(|p| {
+            (0..Controller::ALL.len())
+                .flat_map(move |c| (0..amplitudes_deg.len()).map(move |a| (p, c, a)))
+        })
+        .collect();
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let threads = threads.max(1);
+    let results: Vec<Vec<(usize, Point)>> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..threads)
+            .map(|_| {
+                s.spawn(|| {
+                    let mut out = Vec::new();
+                    loop {
+                        let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(&(p, c, a)) = jobs.get(k) else { break };
+                        let pt = one(
+                            &scenarios[p][a],
+                            &model,
+                            &reference,
+                            Controller::ALL[c],
+                            amplitudes_deg[a],
+                        );
+                        out.push((k, pt));
+                    }
+                    out
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_default())
+            .collect()
+    });
+    let mut points = vec![None; jobs.len()];
+    for (k, pt) in results.into_iter().flatten() {
+        points[k] = Some(pt);
+    }
+    let na = amplitudes_deg.len();
+    let patterns = PATTERNS
+        .iter()
+        .enumerate()
+        .map(|(p, signs)| Pattern {
+            signs: *signs,
+            curves: Controller::ALL
+                .iter()
+                .enumerate()
+                .map(|(c, ctl)| {
+                    let base = (p * Controller::ALL.len() + c) * na;
+                    let pts: Vec<Point> = (0..na)
+                        .map(|a| {
+                            points[base + a].unwrap_or(Point {
+                                amplitude_deg: amplitudes_deg[a],
+                                balance_kept: false,
+                                small: false,
+                                final_error_deg: f64::NAN,
+                            })
+                        })
+                        .collect();
+                    Curve {
+                        controller: ctl.name(),
+                        balance_deg: last_before_failure(&pts, |p| p.balance_kept),
+                        small_deg: last_before_failure(&pts, |p| p.small),
+                        points: pts,
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+    Ok(Boundary {
+        amplitudes_deg: amplitudes_deg.to_vec(),
+        patterns,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn amplitude_lists_are_checked() {
+        assert!(check_amplitudes(&[], "x").is_err());
+        assert!(check_amplitudes(&[1.0, 1.0], "x").is_err());
+        assert!(check_amplitudes(&[2.0, 1.0], "x").is_err());
+        assert!(check_amplitudes(&[-1.0], "x").is_err());
+        assert!(check_amplitudes(&[0.5, 1.0, 8.0], "x").is_ok());
+    }
+
+    #[test]
+    fn perturbation_is_scaled_along_the_pattern() {
+        let sc = Scenario::paper();
+        let s = perturbed(&sc, PATTERNS[1], 2.5);
+        let o = &s.perturbation.offsets_deg;
+        assert_eq!([o["9"], o["15"], o["16"], o["22"]], [-2.5, 2.5, -2.5, 2.5]);
+        let same = perturbed(&sc, PATTERNS[0], 5.0);
+        assert_eq!(same.perturbation, sc.perturbation);
+    }
+
+    #[test]
+    fn largest_is_before_the_first_failure() {
+        let p = |a, ok| Point {
+            amplitude_deg: a,
+            balance_kept: ok,
+            small: false,
+            final_error_deg: 0.0,
+        };
+        let pts = [p(1.0, true), p(2.0, true), p(3.0, false), p(4.0, true)];
+        assert_eq!(last_before_failure(&pts, |p| p.balance_kept), Some(2.0));
+        assert_eq!(last_before_failure(&pts, |p| p.small), None);
+    }
+}
