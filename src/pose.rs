@@ -134,8 +134,8 @@ pub fn previous_into(
 }
 
 /// Fills `input` with sample `i` of a recording: actual and reference bodies, both feet's soles,
-/// the support polygon, the ZMP traces up to sample `i`, the zone (half-width `zone_mm`) and the
-/// CoM. Styles, palette and grid in `input` are left as they are.
+/// the support polygon, the ZMP and capture-point traces up to sample `i` (non-finite capture
+/// points left out), the reachable region, the zone (half-width `zone_mm`) and the CoM. Styles, palette and grid in `input` are left as they are.
 pub fn scene_input_into(
     model: &Model,
     data: &mut Data,
@@ -189,6 +189,21 @@ pub fn scene_input_into(
     input.zmp_ref_trace.extend_from_slice(&rec.zmp_ref[..=i]);
     input.zmp_actual_trace.clear();
     input.zmp_actual_trace.extend_from_slice(&rec.zmp[..=i]);
+    let finite = |p: &&[f64; 2]| p[0].is_finite() && p[1].is_finite();
+    input.capture_point_trace.clear();
+    if let Some(cp) = rec.capture_point.get(..=i) {
+        input.capture_point_trace.extend(cp.iter().filter(finite));
+    }
+    input.capture_point_ref_trace.clear();
+    if let Some(cp) = rec.capture_point_ref.get(..=i) {
+        input
+            .capture_point_ref_trace
+            .extend(cp.iter().filter(finite));
+    }
+    input.reach_region.clear();
+    input
+        .reach_region
+        .extend_from_slice(rec.reach_region.points());
     input.zone_radius_m = zone_mm * 1e-3;
     input.com_m = Some(rec.com[i].to_array());
     let com_ref = dynamics::center_of_mass(model, data, Recording::row(&rec.q_ref, i));

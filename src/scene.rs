@@ -143,6 +143,12 @@ pub struct Palette {
     pub zone_fill: Rgba,
     /// Centre of mass marker, its vertical drop line and ground projection.
     pub com: Rgba,
+    /// Actual capture point ξ = c + ċ/ω: trace and current point.
+    pub capture_point: Rgba,
+    /// Reference capture point ξ_ref: trace and current point.
+    pub capture_point_ref: Rgba,
+    /// Outline of the reachable region (support sole and the swing sole at its landing).
+    pub reach_region: Rgba,
     /// Joint-axis lines.
     pub joint_axis: Rgba,
     /// Marker outlines.
@@ -184,6 +190,9 @@ impl Default for Palette {
             zmp_actual: [0.95, 0.45, 0.0, 1.0],
             zone_fill: [0.05, 0.35, 0.85, 0.18],
             com: [0.72, 0.0, 0.45, 1.0],
+            capture_point: [0.50, 0.0, 0.62, 1.0],
+            capture_point_ref: [0.74, 0.60, 0.92, 1.0],
+            reach_region: [0.35, 0.20, 0.50, 1.0],
             joint_axis: [0.80, 0.60, 0.0, 1.0],
             outline: [0.08, 0.08, 0.08, 1.0],
             stick_width_px: 4.0,
@@ -221,6 +230,14 @@ pub struct SceneInput {
     pub zmp_actual_trace: Vec<V2>,
     /// Radius of the tolerance zone drawn around the current reference ZMP, metres (0 to omit).
     pub zone_radius_m: f64,
+    /// Actual capture point ξ from the start up to the current time, metres; the last point is
+    /// the current one (empty to omit).
+    pub capture_point_trace: Vec<V2>,
+    /// Reference capture point ξ_ref from the start up to the current time, metres; the last
+    /// point is the current one (empty to omit).
+    pub capture_point_ref_trace: Vec<V2>,
+    /// Outline of the reachable region (convex, any winding), metres; empty to omit.
+    pub reach_region: Vec<V2>,
     /// Actual centre of mass, metres; drawn with its ground projection.
     pub com_m: Option<V3>,
     /// Reference centre of mass, metres (optional, drawn as a ring on the ground).
@@ -256,6 +273,9 @@ impl Default for SceneInput {
             zmp_ref_trace: Vec::new(),
             zmp_actual_trace: Vec::new(),
             zone_radius_m: 0.005,
+            capture_point_trace: Vec::new(),
+            capture_point_ref_trace: Vec::new(),
+            reach_region: Vec::new(),
             com_m: None,
             com_ref_m: None,
             show_joint_axes: false,
@@ -531,6 +551,14 @@ pub fn build_scene_into(input: &SceneInput, scene: &mut Scene) {
             p.outline_width_px,
         );
     }
+    if input.reach_region.len() >= 2 {
+        push_loop(
+            &mut scene.overlay_lines,
+            &input.reach_region,
+            p.reach_region,
+            p.outline_width_px * 0.6,
+        );
+    }
     if let Some(&cur) = input.zmp_ref_trace.last()
         && input.zone_radius_m > 0.0
     {
@@ -556,6 +584,18 @@ pub fn build_scene_into(input: &SceneInput, scene: &mut Scene) {
     }
     push_trace(
         &mut scene.overlay_lines,
+        &input.capture_point_ref_trace,
+        p.capture_point_ref,
+        p.trace_width_px * 0.75,
+    );
+    push_trace(
+        &mut scene.overlay_lines,
+        &input.capture_point_trace,
+        p.capture_point,
+        p.trace_width_px * 0.75,
+    );
+    push_trace(
+        &mut scene.overlay_lines,
         &input.zmp_ref_trace,
         p.zmp_ref,
         p.trace_width_px,
@@ -578,6 +618,22 @@ pub fn build_scene_into(input: &SceneInput, scene: &mut Scene) {
             p.zmp_previous,
             p.marker_px * 0.75,
             MarkerShape::Ring,
+        ));
+    }
+    if let Some(&q) = input.capture_point_ref_trace.last() {
+        scene.overlay_markers.push(marker(
+            [q[0], q[1], 0.0],
+            p.capture_point_ref,
+            p.marker_px * 0.8,
+            MarkerShape::Ring,
+        ));
+    }
+    if let Some(&q) = input.capture_point_trace.last() {
+        scene.overlay_markers.push(marker(
+            [q[0], q[1], 0.0],
+            p.capture_point,
+            p.marker_px * 0.8,
+            MarkerShape::Disc,
         ));
     }
     if let Some(&q) = input.zmp_ref_trace.last() {
@@ -887,7 +943,9 @@ impl Bounds {
             self.extend(*j);
         }
     }
-    /// Grows the box to contain the visible bodies, soles, support polygon, traces and CoM of an input.
+    /// Grows the box to contain the visible bodies, soles, support polygon, ZMP traces, reachable
+    /// region, reference capture point and CoM of an input (not the actual capture point, which
+    /// runs off when balance is lost).
     pub fn extend_input(&mut self, input: &SceneInput) {
         if input.actual_style != BodyStyle::Hidden {
             self.extend_pose(&input.actual);
@@ -904,7 +962,9 @@ impl Bounds {
             .flatten()
             .chain(&input.support_polygon)
             .chain(&input.zmp_ref_trace)
-            .chain(&input.zmp_actual_trace);
+            .chain(&input.zmp_actual_trace)
+            .chain(&input.reach_region)
+            .chain(&input.capture_point_ref_trace);
         for q in ground {
             self.extend([q[0], q[1], 0.0]);
         }
@@ -1314,6 +1374,31 @@ mod tests {
         // One capsule line + 12 box edges more than the grid-only case, and 2 joint dots.
         assert_eq!(s2.lines.len(), s.lines.len() + 13);
         assert_eq!(s2.markers.len(), 2);
+    }
+
+    #[test]
+    fn capture_point_traces_markers_and_reach_region_are_drawn() {
+        let mut inp = input();
+        let base = build_scene(&inp);
+        inp.capture_point_trace = (0..10).map(|i| [i as f64 * 0.01, 0.0]).collect();
+        inp.capture_point_ref_trace = (0..20).map(|i| [i as f64 * 0.01, 0.01]).collect();
+        inp.reach_region = vec![[0.0, -0.1], [0.3, -0.1], [0.3, 0.2], [0.0, 0.2]];
+        let s = build_scene(&inp);
+        let p = &inp.palette;
+        let count = |c: Rgba| s.overlay_lines.iter().filter(|l| l.color == c).count();
+        assert_eq!(count(p.capture_point), 9);
+        assert_eq!(count(p.capture_point_ref), 19);
+        assert_eq!(count(p.reach_region), 4);
+        assert_eq!(s.overlay_lines.len(), base.overlay_lines.len() + 9 + 19 + 4);
+        let cur = |c: Rgba| {
+            s.overlay_markers
+                .iter()
+                .filter(|m| m.color == c)
+                .map(|m| m.pos)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(cur(p.capture_point), vec![[0.09, 0.0, 0.0]]);
+        assert_eq!(cur(p.capture_point_ref), vec![[0.19, 0.01, 0.0]]);
     }
 
     #[test]

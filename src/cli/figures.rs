@@ -260,6 +260,12 @@ pub fn figures_cmd(path: Option<&Path>, dir: &Path) -> CliResult {
                 input
                     .zmp_actual_trace
                     .drain(..input.zmp_actual_trace.len().saturating_sub(1));
+                input
+                    .capture_point_trace
+                    .drain(..input.capture_point_trace.len().saturating_sub(1));
+                input
+                    .capture_point_ref_trace
+                    .drain(..input.capture_point_ref_trace.len().saturating_sub(1));
                 halves.push(off.render_rgba(&build_scene(&input), &cam, pw, ph)?);
             }
             let end = halves.pop().unwrap_or_default();
@@ -273,9 +279,13 @@ pub fn figures_cmd(path: Option<&Path>, dir: &Path) -> CliResult {
         // Figs. 10–11: ZMP reference vs actual over the half-step under the feet, top view.
         let mut input = d.input(last, BodyStyle::Hidden, BodyStyle::Hidden);
         input.com_ref_m = None;
-        // Frame on the feet and the traces (the CoM's ground point may lie outside them).
+        // Frame on the feet, the reachable region and the traces, the capture point's included
+        // (the CoM's ground point may lie outside them).
         let com = input.com_m.take();
-        let b = Bounds::of_input(&input);
+        let mut b = Bounds::of_input(&input);
+        for q in &input.capture_point_trace {
+            b.extend([q[0], q[1], 0.0]);
+        }
         input.com_m = com;
         input.palette.trace_width_px = 2.0;
         // Left: both feet; right: zoomed on the traces (±15 mm around them), CoM omitted.
@@ -302,7 +312,8 @@ pub fn figures_cmd(path: Option<&Path>, dir: &Path) -> CliResult {
             zh,
         )?;
         let file = dir.join(format!("{fig_zmp}_{name}_zmp_top.png"));
-        save(&side_by_side(full, zoom, pw, zh)?, &file)?;
+        let img = side_by_side(full, zoom, pw, zh)?;
+        save(&with_top_view_legend(&img, &input.palette, pw), &file)?;
         written.push(file);
         runs.push((name, m));
     }
@@ -362,6 +373,61 @@ fn side_by_side(left: Vec<u8>, right: Vec<u8>, w: u32, h: u32) -> CliResult<Rgba
         }
     }
     Ok(img)
+}
+
+/// sRGB float colour → 8-bit.
+fn rgb8(c: halfstep::scene::Rgba) -> Rgb {
+    [0, 1, 2].map(|k| (c[k].clamp(0.0, 1.0) * 255.0).round() as u8)
+}
+
+/// Figs. 10–11 with a legend strip below the two panels: what each colour is, and each
+/// panel's grid spacing (the scale, in metres).
+fn with_top_view_legend(top: &RgbaImage, p: &halfstep::scene::Palette, panel_w: u32) -> RgbaImage {
+    const STRIP: u32 = 150;
+    let mut img = RgbaImage::from_pixel(top.width(), top.height() + STRIP, Rgba([255; 4]));
+    image::imageops::replace(&mut img, top, 0, 0);
+    let entries: [(&str, Rgb, bool); 8] = [
+        ("ZMP REFERENCE", rgb8(p.zmp_ref), false),
+        ("ZMP ACTUAL", rgb8(p.zmp_actual), false),
+        ("SUPPORT POLYGON", rgb8(p.support_outline), true),
+        ("COM (GROUND POINT)", rgb8(p.com), false),
+        ("CAPTURE POINT XI ACTUAL", rgb8(p.capture_point), false),
+        (
+            "CAPTURE POINT XI REFERENCE",
+            rgb8(p.capture_point_ref),
+            false,
+        ),
+        ("REACHABLE REGION", rgb8(p.reach_region), true),
+        ("GRID: LEFT 0.1 M, RIGHT 0.01 M", GRID, true),
+    ];
+    let y = i64::from(top.height()) + 12;
+    for (k, col) in entries.chunks(4).enumerate() {
+        legend(&mut img, 12 + k as i64 * i64::from(panel_w), y, col);
+    }
+    img
+}
+
+/// A boxed legend at `(x, y)`: one row per entry, a line swatch (thin when `thin`) and its label.
+fn legend(img: &mut RgbaImage, x: i64, y: i64, entries: &[(&str, Rgb, bool)]) {
+    const ROW: i64 = 26;
+    let wmax = entries.iter().map(|e| text_width(e.0)).max().unwrap_or(0);
+    let (x1, y1) = (x + 60 + wmax + 12, y + ROW * entries.len() as i64 + 8);
+    fill_rect(img, x, y, x1, y1, WHITE);
+    let (xf, yf, xr, yb) = (x as f64, y as f64, x1 as f64, y1 as f64);
+    for (a, b) in [
+        ([xf, yf], [xr, yf]),
+        ([xr, yf], [xr, yb]),
+        ([xr, yb], [xf, yb]),
+        ([xf, yb], [xf, yf]),
+    ] {
+        line(img, a, b, 1.0, BLACK);
+    }
+    for (k, (label, c, thin)) in entries.iter().enumerate() {
+        let yc = (y + 8 + k as i64 * ROW + 7) as f64;
+        let w = if *thin { 2.0 } else { 5.0 };
+        line(img, [xf + 10.0, yc], [xf + 48.0, yc], w, *c);
+        text(img, x + 60, yc as i64 - 5 * FONT_SCALE / 2, label, BLACK);
+    }
 }
 
 fn save(img: &RgbaImage, path: &Path) -> CliResult {
@@ -438,7 +504,7 @@ fn describe(file: &str) -> &'static str {
     if file.starts_with("fig8") || file.starts_with("fig9") {
         "stick diagram, reference (blue) vs actual (dark grey); left: start, right: end of the half-step"
     } else if file.starts_with("fig10") || file.starts_with("fig11") {
-        "top view at the end: left both feet (support polygon green, CoM magenta), right zoomed on the traces (1 cm grid); reference ZMP blue, actual ZMP orange over the half-step"
+        "top view at the end: left both feet (support polygon green, CoM magenta, 10 cm grid), right zoomed on the ZMP traces (1 cm grid); reference ZMP blue, actual ZMP orange, actual capture point ξ purple, reference ξ light purple over the half-step (current points: discs / rings), reachable region (support sole and the swing sole at its planned landing) thin dark purple outline; legend below the panels"
     } else if file.starts_with("fig7") {
         "transfer surface output(input 1 → right, input 2 → up) as a heat map; colour bar on the right, black line: output 0"
     } else if file.starts_with("fig5") || file.starts_with("fig6") {
@@ -453,6 +519,7 @@ fn describe(file: &str) -> &'static str {
 type Rgb = [u8; 3];
 
 const BLACK: Rgb = [20, 20, 20];
+const WHITE: Rgb = [255, 255, 255];
 const GRID: Rgb = [215, 215, 215];
 const SERIES: [Rgb; 8] = [
     [31, 119, 180],
@@ -506,9 +573,45 @@ fn fill_rect(img: &mut RgbaImage, x0: i64, y0: i64, x1: i64, y1: i64, c: Rgb) {
     }
 }
 
-/// A 3×5 bitmap font for tick labels: digits, minus and point.
+/// A 3×5 bitmap font for tick labels, axis labels and legends: digits, upper-case letters
+/// (lower case is drawn upper case) and `- . + ( ) _ : , / = °`; other characters are blanks.
 fn glyph(ch: char) -> Option<[u8; 5]> {
-    Some(match ch {
+    Some(match ch.to_ascii_uppercase() {
+        'A' => [0b010, 0b101, 0b111, 0b101, 0b101],
+        'B' => [0b110, 0b101, 0b110, 0b101, 0b110],
+        'C' => [0b011, 0b100, 0b100, 0b100, 0b011],
+        'D' => [0b110, 0b101, 0b101, 0b101, 0b110],
+        'E' => [0b111, 0b100, 0b110, 0b100, 0b111],
+        'F' => [0b111, 0b100, 0b110, 0b100, 0b100],
+        'G' => [0b011, 0b100, 0b101, 0b101, 0b011],
+        'H' => [0b101, 0b101, 0b111, 0b101, 0b101],
+        'I' => [0b111, 0b010, 0b010, 0b010, 0b111],
+        'J' => [0b001, 0b001, 0b001, 0b101, 0b010],
+        'K' => [0b101, 0b101, 0b110, 0b101, 0b101],
+        'L' => [0b100, 0b100, 0b100, 0b100, 0b111],
+        'M' => [0b101, 0b111, 0b111, 0b101, 0b101],
+        'N' => [0b110, 0b101, 0b101, 0b101, 0b101],
+        'O' => [0b010, 0b101, 0b101, 0b101, 0b010],
+        'P' => [0b110, 0b101, 0b110, 0b100, 0b100],
+        'Q' => [0b010, 0b101, 0b101, 0b110, 0b011],
+        'R' => [0b110, 0b101, 0b110, 0b101, 0b101],
+        'S' => [0b011, 0b100, 0b010, 0b001, 0b110],
+        'T' => [0b111, 0b010, 0b010, 0b010, 0b010],
+        'U' => [0b101, 0b101, 0b101, 0b101, 0b111],
+        'V' => [0b101, 0b101, 0b101, 0b101, 0b010],
+        'W' => [0b101, 0b101, 0b111, 0b111, 0b101],
+        'X' => [0b101, 0b101, 0b010, 0b101, 0b101],
+        'Y' => [0b101, 0b101, 0b010, 0b010, 0b010],
+        'Z' => [0b111, 0b001, 0b010, 0b100, 0b111],
+        '+' => [0b000, 0b010, 0b111, 0b010, 0b000],
+        '(' => [0b001, 0b010, 0b010, 0b010, 0b001],
+        ')' => [0b100, 0b010, 0b010, 0b010, 0b100],
+        '_' => [0b000, 0b000, 0b000, 0b000, 0b111],
+        ':' => [0b000, 0b010, 0b000, 0b010, 0b000],
+        ',' => [0b000, 0b000, 0b000, 0b010, 0b100],
+        '/' => [0b001, 0b001, 0b010, 0b100, 0b100],
+        '=' => [0b000, 0b111, 0b000, 0b111, 0b000],
+        '°' => [0b010, 0b101, 0b010, 0b000, 0b000],
         '0' => [0b111, 0b101, 0b101, 0b101, 0b111],
         '1' => [0b010, 0b110, 0b010, 0b010, 0b111],
         '2' => [0b111, 0b001, 0b111, 0b100, 0b111],
