@@ -18,7 +18,8 @@ import argparse, itertools, json, os, re, subprocess, sys, tempfile
 from concurrent.futures import ThreadPoolExecutor
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PATTERNS = [(1, -1, 1, -1), (-1, 1, -1, 1), (1, 1, 1, 1), (-1, -1, -1, -1)]
+# As src/boundary.rs: the support ankle (9) and hip (15) roll either way, the twins follow.
+PATTERNS = [(1, -1, 1, -1), (-1, 1, -1, 1), (1, 1, -1, -1), (-1, -1, 1, 1)]
 
 
 def variant_toml(base, v, signs=None, amp=None):
@@ -41,6 +42,10 @@ def variant_toml(base, v, signs=None, amp=None):
         f"ki = [{{ joints = {joints}, min = 0.0, max = {v['loc_ki_max']}, inc = 0.0005, dec = 0.05, initial = 0.0 }}]\n"
         f"kd = [{{ joints = {joints}, min = 0.0, max = 2.0, inc = 0.002, dec = 0.02, initial = 0.0 }}]\n\n") + s[j:]
     s = re.sub(r"output_scale = [0-9.]+", "output_scale = %g" % v["fz_out"], s)
+    s = re.sub(r"zone_hysteresis_mm = [0-9.]+\n", "", s)
+    s = s.replace("zone_mm = 5.0\n", "zone_mm = 5.0\nzone_hysteresis_mm = %g\n" % v.get("hyst", 0.0), 1)
+    s = re.sub(r"k_fuzzy = \{ joints = \[\], min = 0.1, max = 1.0, inc = 0.025, dec = 0.05, initial = [0-9.]+ \}",
+               "k_fuzzy = { joints = [], min = 0.1, max = 1.0, inc = 0.025, dec = 0.05, initial = %g }" % v.get("kf0", 1.0), s)
     if signs is not None:
         block = "[perturbation.offsets_deg]\n" + "".join(
             '"%d" = %g\n' % (jn, sg * amp) for jn, sg in zip((9, 15, 16, 22), signs))
@@ -98,13 +103,18 @@ def main():
     ap.add_argument("--quick", action="store_true", help="a few variants only")
     a = ap.parse_args()
     base = open(os.path.join(ROOT, "scenarios/paper-pid.toml")).read()
+    # The shipped choice (scenarios/paper-pid.toml) is fc 20, leg_kp (0.1, 0.001, 0.0001),
+    # trunk_max 1, loc_kp (0.01, 0.02), loc_ki_max 0, fz_out 0.5, hyst 2, kf0 0.1.
     grid = dict(
-        fc=[10.0, 20.0],
-        leg_kp=[(0.1, 0.1, 0.01), (0.1, 0.001, 0.0001), (0.05, 0.001, 0.0001), (0.02, 0.001, 0.0001)],
+        fc=[20.0, 30.0],
+        # (max, inc, dec) of Table 1's leg rows; (0.1, 0.1, 0.01) has the paper's inc/dec.
+        leg_kp=[(0.1, 0.1, 0.01), (0.1, 0.001, 0.0001), (0.05, 0.001, 0.0001)],
         trunk_max=[1.0, 10.0],
-        loc_kp=[(0.1, 2.0), (0.01, 0.02), (0.001, 0.002)],
-        loc_ki_max=[0.0, 0.001, 5.0],
-        fz_out=[0.5, 1.5],
+        loc_kp=[(0.1, 2.0), (0.01, 0.02)],
+        loc_ki_max=[0.0, 5.0],
+        fz_out=[0.25, 0.5, 1.5],
+        hyst=[0.0, 2.0],
+        kf0=[0.1, 1.0],
     )
     keys = list(grid)
     variants = [dict(zip(keys, c)) for c in itertools.product(*grid.values())]

@@ -44,6 +44,8 @@ pub struct Point {
     pub balance_kept: bool,
     /// Balance kept and the perturbed error diminishing.
     pub small: bool,
+    /// The capture point stayed inside the reachable region over the whole run.
+    pub capture_kept: bool,
     /// Norm of the perturbed joints' error at the end, deg (NaN when the run failed).
     pub final_error_deg: f64,
 }
@@ -57,6 +59,8 @@ pub struct Curve {
     pub balance_deg: Option<f64>,
     /// Largest amplitude at which the disturbance is small, deg.
     pub small_deg: Option<f64>,
+    /// Largest amplitude at which the capture point stays inside the reachable region, deg.
+    pub capture_deg: Option<f64>,
     /// Every amplitude's run.
     pub points: Vec<Point>,
 }
@@ -137,12 +141,14 @@ fn one(sc: &Scenario, model: &Model, r: &Arc<Reference>, c: Controller, amp: f64
             amplitude_deg: amp,
             balance_kept: m.balance_kept,
             small: m.balance_kept && m.perturbed_error_diminishing,
+            capture_kept: m.capture_point_left_region_s.is_none(),
             final_error_deg: m.perturbed_error_final_deg,
         },
         Err(_) => Point {
             amplitude_deg: amp,
             balance_kept: false,
             small: false,
+            capture_kept: false,
             final_error_deg: f64::NAN,
         },
     }
@@ -234,6 +240,7 @@ pub fn boundary(sc: &Scenario, amplitudes_deg: &[f64], threads: usize) -> Result
                                 amplitude_deg: amplitudes_deg[a],
                                 balance_kept: false,
                                 small: false,
+                                capture_kept: false,
                                 final_error_deg: f64::NAN,
                             })
                         })
@@ -242,6 +249,7 @@ pub fn boundary(sc: &Scenario, amplitudes_deg: &[f64], threads: usize) -> Result
                         controller: ctl.name(),
                         balance_deg: last_before_failure(&pts, |p| p.balance_kept),
                         small_deg: last_before_failure(&pts, |p| p.small),
+                        capture_deg: last_before_failure(&pts, |p| p.capture_kept),
                         points: pts,
                     }
                 })
@@ -283,6 +291,7 @@ mod tests {
             amplitude_deg: a,
             balance_kept: ok,
             small: false,
+            capture_kept: false,
             final_error_deg: 0.0,
         };
         let pts = [p(1.0, true), p(2.0, true), p(3.0, false), p(4.0, true)];

@@ -160,20 +160,61 @@ impl ZmpRegulator {
             zone_mm: c.zone_mm,
         })
     }
-    /// One sample: `dev_mm` = ZMP reference − actual (x, y), mm; adds Δu_ZMP into `du`.
-    /// Table 1's gains are per mm of deviation (V/mm), as the paper measures the zone.
-    pub fn update(&mut self, dev_mm: [f64; 2], du: &mut [f64; NJ]) {
+    /// One sample: `dev_mm` = ZMP reference − sensed (x, y), mm; `outside` = that direction is
+    /// outside the zone (see [`ZoneTest`]); adds Δu_ZMP into `du`. Table 1's gains are per mm of
+    /// deviation (V/mm), as the paper measures the zone.
+    pub fn update(&mut self, dev_mm: [f64; 2], outside: [bool; 2], du: &mut [f64; NJ]) {
         for z in self.joints.iter_mut() {
-            let e = match z.dir {
-                Dir::X => dev_mm[0],
-                Dir::Y => dev_mm[1],
+            let (e, outside) = match z.dir {
+                Dir::X => (dev_mm[0], outside[0]),
+                Dir::Y => (dev_mm[1], outside[1]),
             };
-            let outside = e.abs() > self.zone_mm;
             z.gains.kp.step(outside);
             z.gains.ki.step(outside);
             z.gains.kd.step(outside);
             du[z.joint] += z.sign * z.state.step(&z.gains, e);
         }
+    }
+}
+
+/// The zone test of the schedules, per direction, with optional hysteresis: a direction turns
+/// outside once |ΔZMP| > zone + h and inside again once |ΔZMP| < zone − h (h = 0: the paper's
+/// plain |ΔZMP| > zone).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ZoneTest {
+    /// Zone half-width, mm.
+    pub zone_mm: f64,
+    /// Hysteresis h, mm.
+    pub hysteresis_mm: f64,
+    /// Whether x and y are outside now.
+    pub outside: [bool; 2],
+}
+
+impl ZoneTest {
+    /// From the scenario's control section; starts inside.
+    pub fn new(c: &Control) -> ZoneTest {
+        ZoneTest {
+            zone_mm: c.zone_mm,
+            hysteresis_mm: c.zone_hysteresis_mm,
+            outside: [false; 2],
+        }
+    }
+    /// One sample with the deviation `dev_mm` (x, y); returns the outside flags.
+    pub fn update(&mut self, dev_mm: [f64; 2]) -> [bool; 2] {
+        for k in 0..2 {
+            let e = dev_mm[k].abs();
+            let h = self.hysteresis_mm;
+            self.outside[k] = if self.outside[k] {
+                e > self.zone_mm - h
+            } else {
+                e > self.zone_mm + h
+            };
+        }
+        self.outside
+    }
+    /// Both directions inside (the test of Table 2's schedule and k_fuzzy).
+    pub fn inside(&self) -> bool {
+        !self.outside[0] && !self.outside[1]
     }
 }
 
@@ -247,6 +288,23 @@ mod tests {
             g.step(false);
         }
         assert_eq!(g.value, 0.0);
+    }
+
+    #[test]
+    fn zone_test_hysteresis() {
+        let mut z = ZoneTest {
+            zone_mm: 5.0,
+            hysteresis_mm: 1.0,
+            outside: [false; 2],
+        };
+        let seq = [5.5, 6.1, 5.0, 4.2, 3.9, 5.9, 6.0, 6.01];
+        let out: Vec<bool> = seq.iter().map(|&e| z.update([e, 0.0])[0]).collect();
+        assert_eq!(out, [false, true, true, true, false, false, false, true]);
+        // h = 0 is the paper's plain test.
+        z.hysteresis_mm = 0.0;
+        z.outside = [false; 2];
+        let out: Vec<bool> = seq.iter().map(|&e| z.update([e, -e])[1]).collect();
+        assert_eq!(out, seq.map(|e| e > 5.0));
     }
 
     #[test]

@@ -66,10 +66,22 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 pub fn toml_error(file: &str, text: &str, e: toml::de::Error) -> Error {
     let line = e
         .span()
-        .map(|s| text[..s.start.min(text.len())].lines().count().max(1));
+        .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
     let msg = e.message().trim().to_string();
     match line {
-        Some(l) => Error::input(format!("{file}:{l}"), msg),
+        Some(l) => {
+            // Name the field too when the line is `key = value`.
+            let key = text
+                .lines()
+                .nth(l - 1)
+                .and_then(|t| t.split_once('='))
+                .map(|(k, _)| k.trim().trim_matches('"'))
+                .filter(|k| !k.is_empty() && !k.starts_with('#'));
+            match key {
+                Some(k) => Error::input(format!("{file}:{l}: {k}"), msg),
+                None => Error::input(format!("{file}:{l}"), msg),
+            }
+        }
         None => Error::input(file.to_string(), msg),
     }
 }

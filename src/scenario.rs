@@ -269,6 +269,12 @@ pub struct Control {
     pub local: LocalKind,
     /// Half-width of the zone around the ZMP reference, mm.
     pub zone_mm: f64,
+    /// Hysteresis of the zone test, mm (absent: 0, the paper's plain test |ΔZMP| > zone): a
+    /// direction counts as outside once |ΔZMP| > zone + h and as inside again once
+    /// |ΔZMP| < zone − h, so that the schedules of Tables 1–2 and k_fuzzy do not switch at every
+    /// sample while the ZMP hovers at the zone's edge.
+    #[serde(default)]
+    pub zone_hysteresis_mm: f64,
     /// Joints compensating the ZMP deviation in x (Eq. 2).
     pub zmp_x_joints: Vec<usize>,
     /// Joints compensating the ZMP deviation in y (Eq. 3).
@@ -517,6 +523,18 @@ impl Scenario {
             return Err(Error::input(
                 "control.zone_mm",
                 format!("expected a zone half-width > 0 mm, got {}", c.zone_mm),
+            ));
+        }
+        if !(c.zone_hysteresis_mm.is_finite()
+            && c.zone_hysteresis_mm >= 0.0
+            && c.zone_hysteresis_mm < c.zone_mm)
+        {
+            return Err(Error::input(
+                "control.zone_hysteresis_mm",
+                format!(
+                    "expected 0 <= h < zone_mm ({}), got {}",
+                    c.zone_mm, c.zone_hysteresis_mm
+                ),
             ));
         }
         for (list, what) in [

@@ -56,7 +56,11 @@ impl ZmpSensor {
             } else {
                 *zk
             };
-            self.filtered[k] += self.alpha * (raw - self.filtered[k]);
+            self.filtered[k] = if self.alpha == 1.0 {
+                raw
+            } else {
+                self.filtered[k] + self.alpha * (raw - self.filtered[k])
+            };
         }
         let n = self.line.len();
         self.line[self.head] = self.filtered;

@@ -11,7 +11,7 @@
 //! t = …" and goes on until the foot has tipped 20° ("fell") or the half-step ends. A non-finite
 //! or runaway state stops the run with "diverged at t = …".
 
-use crate::control::{LocalPid, ScheduledGain, ZmpRegulator, apply_twins};
+use crate::control::{LocalPid, ScheduledGain, ZmpRegulator, ZoneTest, apply_twins};
 use crate::dynamics::{self, Data, JointSet, Polygon};
 use crate::error::{Error, Result};
 use crate::fuzzy::{Evaluator, Fis};
@@ -398,6 +398,7 @@ struct State {
     /// Δu_ZMP runs (not in the baseline).
     zmp_on: bool,
     sensor: ZmpSensor,
+    zone: ZoneTest,
     /// What the sensor gave for the current sample's true ZMP.
     zmp_sensed: [f64; 2],
     pivot: Option<V3>,
@@ -545,6 +546,7 @@ impl Simulation {
                 zmp_meas: [0.0; 2],
                 zmp_on: controller.zmp(),
                 sensor: ZmpSensor::new(&sc.sensing, sc.timing.sample_s, [0.0; 2]),
+                zone: ZoneTest::new(&sc.control),
                 zmp_sensed: [0.0; 2],
                 pivot: None,
                 stopped: false,
@@ -660,8 +662,8 @@ impl Simulation {
         // The regulators read the sensed ZMP (scenario `[sensing]`; ideal: the true one).
         let zs = self.st.zmp_sensed;
         let dev_mm = [(zr[0] - zs[0]) * 1e3, (zr[1] - zs[1]) * 1e3];
-        let zone = self.scenario.control.zone_mm;
-        let inside = dev_mm[0].abs() <= zone && dev_mm[1].abs() <= zone;
+        let outside = self.st.zone.update(dev_mm);
+        let inside = self.st.zone.inside();
         let mut du_zmp = [0.0; NJ];
         let mut du_loc = [0.0; NJ];
         let mut err = [0.0; NJ];
@@ -669,7 +671,7 @@ impl Simulation {
             err[j] = q_ref[j] - self.st.q[j];
         }
         if self.st.zmp_on {
-            self.st.zmp_reg.update(dev_mm, &mut du_zmp);
+            self.st.zmp_reg.update(dev_mm, outside, &mut du_zmp);
         }
         match &mut self.st.local {
             LocalRegulator::Off => {}
@@ -1003,6 +1005,8 @@ impl Simulation {
         };
         self.st.zmp_reg = zmp_reg;
         self.st.local = local;
+        self.st.zone.zone_mm = sc.control.zone_mm;
+        self.st.zone.hysteresis_mm = sc.control.zone_hysteresis_mm;
         self.scenario.control = sc.control.clone();
         self.recording.gain_names = gain_names(sc);
         Ok(())

@@ -151,14 +151,37 @@ fn reference_run_and_compare_json_keys() {
     }
     assert_eq!(v["balance_kept"], true);
     let c = json(&halfstep(&["compare", "--json"], None));
-    for k in [
-        "both_balanced",
-        "fuzzy_closer_final_posture",
-        "fuzzy_calmer_zmp",
-    ] {
+    // The claims that hold on the shipped scenario (README); the other two are reported, and
+    // do not hold since the ZMP ringing was removed (issue 11).
+    for k in ["both_balanced", "fuzzy_closer_final_posture"] {
         assert_eq!(c["claims"][k], true, "claim {k}");
     }
+    for k in ["fuzzy_calmer_zmp", "fuzzy_smaller_effort"] {
+        assert!(c["claims"][k].is_boolean(), "claim {k}");
+    }
     assert!(c["pid"]["effort"].is_number() && c["fuzzy"]["effort"].is_number());
+    // The ablation: baseline and zmp_only carry the same keys as the regulators' runs.
+    let keys: Vec<&String> = c["pid"].as_object().unwrap().keys().collect();
+    for run in ["baseline", "zmp_only", "fuzzy"] {
+        let o = c[run]
+            .as_object()
+            .unwrap_or_else(|| panic!("compare: missing {run}"));
+        assert_eq!(o.keys().collect::<Vec<_>>(), keys, "{run}");
+    }
+    assert_eq!(c["baseline"]["effort"], 0.0);
+    for k in [
+        "zmp_ringing_mm",
+        "zmp_step_lag1",
+        "capture_point_dev_max_mm",
+        "capture_point_margin_min_mm",
+        "capture_point_left_region_s",
+        "capture_point_final_m",
+        "perturbed_error_initial_deg",
+        "perturbed_error_final_deg",
+        "perturbed_error_diminishing",
+    ] {
+        assert!(c["fuzzy"].get(k).is_some(), "compare: missing {k}");
+    }
 }
 
 #[test]

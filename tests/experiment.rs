@@ -49,11 +49,8 @@ fn both_regulators_keep_balance_and_the_claims_hold() {
         "final error pid {} fuzzy {}",
         pid.final_joint_error_deg, fuzzy.final_joint_error_deg
     );
-    assert!(
-        c.fuzzy_calmer_zmp,
-        "ZMP velocity pid {} fuzzy {}",
-        pid.zmp_velocity_rms_mm_s, fuzzy.zmp_velocity_rms_mm_s
-    );
+    // "Calmer" and "smaller effort" are reported, not asserted: with the ringing removed
+    // (issue 11) neither holds on the shipped scenario (README).
 }
 
 #[test]

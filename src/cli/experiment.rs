@@ -405,10 +405,12 @@ pub fn boundary_cmd(path: Option<&Path>, amplitudes: Option<&str>, json_out: boo
             amps[amps.len() - 1],
             amps.len() * 16
         );
-        println!("largest amplitude (deg) that keeps balance / that is small (null: none)");
+        println!(
+            "largest amplitude (deg) that keeps balance / that is small / that keeps the capture point in the reachable region"
+        );
         let mut head = format!("{:<22}", "signs of 9,15,16,22");
         for c in halfstep::sim::Controller::ALL {
-            let _ = write!(head, "{:>16}", c.name());
+            let _ = write!(head, "{:>22}", c.name());
         }
         println!("{head}");
         let f = |x: Option<f64>| x.map_or("none".to_string(), |v| format!("{v:.2}"));
@@ -420,11 +422,13 @@ pub fn boundary_cmd(path: Option<&Path>, amplitudes: Option<&str>, json_out: boo
                 .collect();
             let mut line = format!("{signs:<22}");
             for c in &p.curves {
-                let _ = write!(
-                    line,
-                    "{:>16}",
-                    format!("{} / {}", f(c.balance_deg), f(c.small_deg))
+                let cell = format!(
+                    "{} / {} / {}",
+                    f(c.balance_deg),
+                    f(c.small_deg),
+                    f(c.capture_deg)
                 );
+                let _ = write!(line, "{cell:>22}");
             }
             println!("{line}");
         }
@@ -433,7 +437,8 @@ pub fn boundary_cmd(path: Option<&Path>, amplitudes: Option<&str>, json_out: boo
 }
 
 /// The boundary as JSON: `{"patterns": [{"signs", "baseline": {"balance_deg", "small_deg",
-/// "final_error_deg": [..], "balance_kept": [..]}, "zmp_only", "pid", "fuzzy"}], "amplitudes_deg",
+/// "capture_deg", "final_error_deg": [..], "balance_kept": [..], "small": [..],
+/// "capture_kept": [..]}, "zmp_only", "pid", "fuzzy"}], "amplitudes_deg",
 /// "scenario", "scenario_hash", "halfstep_version"}`.
 pub fn boundary_json(sc: &Scenario, b: &halfstep::boundary::Boundary) -> serde_json::Value {
     let patterns: Vec<serde_json::Value> = b
@@ -450,10 +455,11 @@ pub fn boundary_json(sc: &Scenario, b: &halfstep::boundary::Boundary) -> serde_j
                     .collect();
                 let bk: Vec<bool> = c.points.iter().map(|q| q.balance_kept).collect();
                 let sm: Vec<bool> = c.points.iter().map(|q| q.small).collect();
+                let ck: Vec<bool> = c.points.iter().map(|q| q.capture_kept).collect();
                 o.insert(
                     c.controller.into(),
-                    json!({"balance_deg": c.balance_deg, "small_deg": c.small_deg,
-                           "final_error_deg": fe, "balance_kept": bk, "small": sm}),
+                    json!({"balance_deg": c.balance_deg, "small_deg": c.small_deg, "capture_deg": c.capture_deg,
+                           "final_error_deg": fe, "balance_kept": bk, "small": sm, "capture_kept": ck}),
                 );
             }
             serde_json::Value::Object(o)
