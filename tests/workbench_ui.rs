@@ -496,3 +496,40 @@ fn an_unstable_gain_shows_a_lost_run_on_the_timeline() {
     h.get_by_label(&format!("Pid: {out}"));
     assert!(h.query_by_label_contains("NaN").is_none());
 }
+
+#[test]
+fn the_metrics_panel_compares_four_controllers_and_simulates_the_extra_two_lazily() {
+    let mut app = App::paper();
+    assert!(
+        !app.ablation_cached(),
+        "opening simulates only the two regulators"
+    );
+    let mut h = harness(app);
+    h.run();
+    for col in ["baseline", "zmp_only", "pid", "fuzzy"] {
+        h.get_by_label(col);
+    }
+    for row in [
+        "ZMP ringing [mm]",
+        "ZMP step lag-1 [-]",
+        "ξ dev. max [mm]",
+        "ξ margin min [mm]",
+        "ξ left region at [ms]",
+        "perturbed err. start to end [deg]",
+        "perturbed err. diminishing",
+    ] {
+        h.get_by_label(row);
+    }
+    assert!(h.query_by_label("...").is_none(), "every column is filled");
+    app = h.into_state();
+    assert!(app.ablation_cached(), "the panel simulated the extra runs");
+    let [b, z] = app.ablation().expect("ablation").clone();
+    let (b, z) = (b.expect("baseline runs"), z.expect("zmp_only runs"));
+    let pid = &app.run.as_ref().unwrap().metrics;
+    assert_ne!(b, z, "baseline and zmp_only are different runs");
+    assert_ne!(&z, pid, "zmp_only is not the PID run");
+    // An edit's re-simulation drops them and does not simulate them again.
+    app.scenario.control.local_pid.kp[0].max += 1.0;
+    assert!(app.resimulate());
+    assert!(!app.ablation_cached());
+}

@@ -12,7 +12,7 @@ use crate::metrics::{self, Metrics};
 use crate::model::Model;
 use crate::scenario::{LocalKind, Scenario};
 use crate::scene::{BodyStyle, Camera, SceneInput, View};
-use crate::sim::{Balance, Recording, Simulation, outcome_text};
+use crate::sim::{Balance, Controller, Recording, Simulation, outcome_text};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
@@ -93,6 +93,10 @@ pub struct App {
     pub run: Option<RunResult>,
     /// The same scenario with the other regulator (for the metrics comparison).
     pub other: Option<RunResult>,
+    /// The metrics of the ablation's two other controllers (baseline, zmp_only) on the current
+    /// scenario, computed lazily by [`App::ablation`] (only when the metrics panel asks) and
+    /// dropped by every re-simulation; each is an error message when its run failed.
+    ablation: Option<[std::result::Result<Metrics, String>; 2]>,
     /// The previous run (A/B ghost).
     pub ghost: Option<RunResult>,
     /// Show the ghost in the plots and the 3D view.
@@ -156,7 +160,7 @@ impl Default for Layout {
     fn default() -> Self {
         Layout {
             left_px: 330.0,
-            right_px: 270.0,
+            right_px: 360.0,
             window: None,
         }
     }
@@ -178,6 +182,7 @@ impl App {
             planned_touchdown: 0,
             run: None,
             other: None,
+            ablation: None,
             ghost: None,
             show_ghost: true,
             ghost_style: BodyStyle::Stick,
@@ -373,33 +378,100 @@ impl App {
         )
     }
 
-    fn simulate_kind(
+    /// Runs the half-step of `sc` with `controller` (from the fork point on, when forked) on the
+    /// cached model and reference: the simulation at its end and the error that stopped it.
+    fn run_controller(
         &self,
         sc: &Scenario,
-        kind: LocalKind,
+        controller: Controller,
         fork: Option<&(usize, Scenario)>,
-    ) -> crate::Result<RunResult> {
+    ) -> crate::Result<(Simulation, Option<String>)> {
         let (Some(model), Some(reference)) = (&self.model, &self.reference) else {
             return Err(crate::Error::input("simulation", "no model"));
         };
-        let mut sc = sc.clone();
-        sc.control.local = kind;
+        let local = |s: &Scenario| {
+            let mut s = s.clone();
+            if let Some(k) = controller.local() {
+                s.control.local = k;
+            }
+            s
+        };
+        let sc = local(sc);
         let mut sim;
         match fork {
             Some((at, base)) if *at > 0 => {
-                let mut b = base.clone();
-                b.control.local = kind;
-                sim = Simulation::with_reference(&b, (**model).clone(), reference.clone(), kind)?;
+                let b = local(base);
+                sim = Simulation::with_reference(
+                    &b,
+                    (**model).clone(),
+                    reference.clone(),
+                    controller,
+                )?;
                 while !sim.done() && sim.sample() < *at {
                     sim.step()?;
                 }
                 sim.retune(&sc)?;
             }
             _ => {
-                sim = Simulation::with_reference(&sc, (**model).clone(), reference.clone(), kind)?;
+                sim = Simulation::with_reference(
+                    &sc,
+                    (**model).clone(),
+                    reference.clone(),
+                    controller,
+                )?;
             }
         }
         let error = sim.run().err().map(|e| e.to_string());
+        Ok((sim, error))
+    }
+
+    /// The metrics of the baseline (u_ref only) and zmp_only (u_ref + Δu_ZMP) runs of the
+    /// current scenario (from the fork point on, like the two regulators' runs), or for each
+    /// the message of the error that refused it. Simulated on the first call after a
+    /// re-simulation and cached until the next one, so an edit's re-simulation does not pay for
+    /// them; None when there is no model yet.
+    pub fn ablation(&mut self) -> Option<&[std::result::Result<Metrics, String>; 2]> {
+        if self.ablation.is_none() {
+            let model = self.model.clone()?;
+            let fork = self.fork.clone();
+            let perturbed = self.scenario.perturbation.joint_indices();
+            let one = |c: Controller| {
+                self.run_controller(&self.scenario, c, fork.as_ref())
+                    .map(|(sim, _)| {
+                        metrics::metrics(
+                            &model,
+                            &sim.recording,
+                            self.scenario.control.zone_mm,
+                            &perturbed,
+                        )
+                    })
+                    .map_err(|e| e.to_string())
+            };
+            self.ablation = Some([one(Controller::Baseline), one(Controller::ZmpOnly)]);
+        }
+        self.ablation.as_ref()
+    }
+
+    /// Whether [`App::ablation`] has its runs cached (false: its next call simulates them).
+    pub fn ablation_cached(&self) -> bool {
+        self.ablation.is_some()
+    }
+
+    /// An edit gesture (a drag) is in progress.
+    pub fn in_gesture(&self) -> bool {
+        self.gesture_base.is_some()
+    }
+
+    fn simulate_kind(
+        &self,
+        sc: &Scenario,
+        kind: LocalKind,
+        fork: Option<&(usize, Scenario)>,
+    ) -> crate::Result<RunResult> {
+        let Some(model) = &self.model else {
+            return Err(crate::Error::input("simulation", "no model"));
+        };
+        let (mut sim, error) = self.run_controller(sc, kind.into(), fork)?;
         let rec = std::mem::take(&mut sim.recording);
         let perturbed = sc.perturbation.joint_indices();
         let m = metrics::metrics(model, &rec, sc.control.zone_mm, &perturbed);
@@ -482,6 +554,7 @@ impl App {
         self.status = main.outcome();
         self.run = Some(main);
         self.other = other;
+        self.ablation = None;
         self.last_sim_ms = t0.elapsed().as_secs_f64() * 1e3;
         let n = self.len();
         if self.cursor >= n {

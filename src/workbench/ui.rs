@@ -5,7 +5,7 @@ use super::{App, RunResult, SPEEDS};
 use crate::fuzzy::Fis;
 use crate::model::NJ;
 use crate::scenario::{LocalKind, Schedule, ScheduledPid};
-use crate::sim::Recording;
+use crate::sim::{Controller, Recording};
 use egui::{Color32, RichText, Ui};
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, Polygon, VLine};
 
@@ -729,27 +729,51 @@ fn scenario_panel(ui: &mut Ui, app: &mut App) {
     }
 }
 
-fn metric_rows(m: &crate::metrics::Metrics) -> Vec<(&'static str, f64, &'static str)> {
+/// The metrics panel's rows: label with unit, and the value of `m` as text ("-" when not
+/// finite or absent).
+fn metric_rows(m: &crate::metrics::Metrics) -> Vec<(&'static str, String)> {
+    let ms = |t: Option<f64>| t.map_or(f64::NAN, |t| t * 1e3);
     vec![
-        ("ZMP dev. max", m.zmp_dev_max_mm, "mm"),
-        ("ZMP dev. RMS", m.zmp_dev_rms_mm, "mm"),
-        ("outside zone", m.time_outside_zone_s * 1e3, "ms"),
-        ("ZMP margin min", m.zmp_margin_min_mm, "mm"),
-        ("final joint err.", m.final_joint_error_deg, "deg"),
+        ("ZMP dev. max [mm]", fmt(m.zmp_dev_max_mm)),
+        ("ZMP dev. RMS [mm]", fmt(m.zmp_dev_rms_mm)),
+        ("outside zone [ms]", fmt(m.time_outside_zone_s * 1e3)),
+        ("ZMP margin min [mm]", fmt(m.zmp_margin_min_mm)),
+        ("ZMP ringing [mm]", fmt(m.zmp_ringing_mm)),
+        ("ZMP step lag-1 [-]", fmt(m.zmp_step_lag1)),
+        ("ξ dev. max [mm]", fmt(m.capture_point_dev_max_mm)),
+        ("ξ margin min [mm]", fmt(m.capture_point_margin_min_mm)),
         (
-            "final perturbed err.",
-            m.final_perturbed_joint_error_deg,
-            "deg",
+            "ξ left region at [ms]",
+            m.capture_point_left_region_s
+                .map_or("never".into(), |t| fmt(t * 1e3)),
         ),
-        ("final pelvis err.", m.final_pelvis_error_mm, "mm"),
-        ("effort", m.effort, ""),
-        ("ZMP vel. RMS", m.zmp_velocity_rms_mm_s, "mm/s"),
+        ("final joint err. [deg]", fmt(m.final_joint_error_deg)),
         (
-            "swing touch-down",
-            m.swing_touchdown_s.map_or(f64::NAN, |t| t * 1e3),
-            "ms",
+            "final perturbed err. [deg]",
+            fmt(m.final_perturbed_joint_error_deg),
         ),
-        ("swing foot lowest", m.swing_sole_min_mm, "mm"),
+        (
+            "perturbed err. start to end [deg]",
+            format!(
+                "{} to {}",
+                fmt(m.perturbed_error_initial_deg),
+                fmt(m.perturbed_error_final_deg)
+            ),
+        ),
+        (
+            "perturbed err. diminishing",
+            if m.perturbed_error_diminishing {
+                "yes"
+            } else {
+                "no"
+            }
+            .into(),
+        ),
+        ("final pelvis err. [mm]", fmt(m.final_pelvis_error_mm)),
+        ("effort [-]", fmt(m.effort)),
+        ("ZMP vel. RMS [mm/s]", fmt(m.zmp_velocity_rms_mm_s)),
+        ("swing touch-down [ms]", fmt(ms(m.swing_touchdown_s))),
+        ("swing foot lowest [mm]", fmt(m.swing_sole_min_mm)),
     ]
 }
 
@@ -780,36 +804,74 @@ fn metrics_panel(ui: &mut Ui, app: &mut App, view: &View3d) {
         view.frame_ms, view.render_ms
     ));
     ui.separator();
-    ui.heading("PID vs fuzzy");
+    ui.heading("Four controllers");
     let (pid, fz) = match (&app.run, &app.other) {
         (Some(a), Some(b)) if a.kind == LocalKind::Pid => (Some(a), Some(b)),
         (Some(a), b) if a.kind == LocalKind::Fuzzy => (b.as_ref(), Some(a)),
         (a, _) => (a.as_ref(), None),
     };
-    egui::Grid::new("metrics").striped(true).show(ui, |ui| {
-        ui.label("");
-        ui.label(RichText::new("PID").strong());
-        ui.label(RichText::new("Fuzzy").strong());
-        ui.end_row();
-        let rows_p = pid.map(|r| metric_rows(&r.metrics));
-        let rows_f = fz.map(|r| metric_rows(&r.metrics));
-        let n = rows_p.as_ref().or(rows_f.as_ref()).map_or(0, |r| r.len());
-        for k in 0..n {
-            let (name, _, unit) = rows_p
-                .as_ref()
-                .or(rows_f.as_ref())
-                .map(|r| r[k])
-                .unwrap_or(("", 0.0, ""));
-            ui.label(format!("{name} [{unit}]"));
-            ui.label(rows_p.as_ref().map_or("-".into(), |r| fmt(r[k].1)));
-            ui.label(rows_f.as_ref().map_or("-".into(), |r| fmt(r[k].1)));
-            ui.end_row();
-        }
-        ui.label("outcome");
-        ui.label(pid.map_or("-".into(), |r| r.outcome()));
-        ui.label(fz.map_or("-".into(), |r| r.outcome()));
-        ui.end_row();
-    });
+    let rows_p = pid.map(|r| metric_rows(&r.metrics));
+    let rows_f = fz.map(|r| metric_rows(&r.metrics));
+    let outcomes = [pid.map(|r| r.outcome()), fz.map(|r| r.outcome())];
+    // The two extra runs are simulated here, when the panel is shown (not during a drag).
+    let ablation = if app.ablation_cached() || !app.in_gesture() {
+        app.ablation().cloned()
+    } else {
+        None
+    };
+    let rows_extra: [Option<Result<Vec<(&str, String)>, String>>; 2] = match &ablation {
+        Some([b, z]) => [b, z].map(|r| Some(r.as_ref().map(metric_rows).map_err(Clone::clone))),
+        None => [None, None],
+    };
+    let cols: [(&str, Option<Result<Vec<(&str, String)>, String>>); 4] = [
+        (Controller::Baseline.name(), rows_extra[0].clone()),
+        (Controller::ZmpOnly.name(), rows_extra[1].clone()),
+        (Controller::Pid.name(), rows_p.map(Ok)),
+        (Controller::Fuzzy.name(), rows_f.map(Ok)),
+    ];
+    let labels: Vec<&str> = cols
+        .iter()
+        .find_map(|c| match &c.1 {
+            Some(Ok(r)) => Some(r.iter().map(|row| row.0).collect()),
+            _ => None,
+        })
+        .unwrap_or_default();
+    egui::ScrollArea::horizontal()
+        .id_salt("metrics scroll")
+        .auto_shrink([false, true])
+        .max_width(ui.available_width())
+        .show(ui, |ui| {
+            egui::Grid::new("metrics").striped(true).show(ui, |ui| {
+                ui.label("");
+                for (name, _) in &cols {
+                    ui.label(RichText::new(*name).strong());
+                }
+                ui.end_row();
+                for (k, label) in labels.iter().enumerate() {
+                    ui.label(*label);
+                    for (_, c) in &cols {
+                        ui.label(match c {
+                            Some(Ok(r)) => r.get(k).map_or("-".into(), |v| v.1.clone()),
+                            Some(Err(_)) => "error".into(),
+                            None => "...".into(),
+                        });
+                    }
+                    ui.end_row();
+                }
+                ui.label("outcome");
+                for (k, (_, c)) in cols.iter().enumerate() {
+                    let text = match (k, c) {
+                        (2 | 3, _) => outcomes[k - 2].clone().unwrap_or_else(|| "-".into()),
+                        (_, Some(Err(e))) => format!("stopped: {e}"),
+                        (_, Some(Ok(_))) => "-".into(),
+                        (_, None) => "...".into(),
+                    };
+                    ui.label(text);
+                }
+                ui.end_row();
+            });
+        });
+    ui.small("baseline: u_ref only; zmp_only: u_ref + Δu_ZMP; pid, fuzzy: + the local regulator");
     ui.separator();
     ui.heading("Fork and A/B");
     match &app.fork {
@@ -1131,6 +1193,8 @@ fn plots(ui: &mut Ui, app: &mut App) {
         let r = Plot::new(id)
             .height(h)
             .width(half)
+            .x_axis_label("t [ms]")
+            .y_axis_label(id)
             .legend(legend())
             .link_axis(link, [true, false])
             .link_cursor(link, [true, false])
@@ -1173,6 +1237,10 @@ fn plots(ui: &mut Ui, app: &mut App) {
                         name.to_string(),
                         series(rec, w, |i| finite(rec.zmp[i][axis] * 1e3)),
                     ));
+                    p.line(
+                        Line::new("sensed", series(rec, w, |i| sensed_mm(rec, i, axis)))
+                            .style(LineStyle::dashed_dense()),
+                    );
                     if let Some(g) = ghost {
                         p.line(
                             Line::new(
@@ -1183,6 +1251,14 @@ fn plots(ui: &mut Ui, app: &mut App) {
                         );
                     }
                 });
+            }
+        });
+        ui.horizontal(|ui| {
+            for (axis, name) in [
+                (0usize, "ZMP and capture point x [mm]"),
+                (1, "ZMP and capture point y [mm]"),
+            ] {
+                plot(ui, name, &|p, w| zmp_and_capture_point(p, w, rec, axis));
             }
         });
         ui.horizontal(|ui| {
@@ -1270,6 +1346,42 @@ fn plots(ui: &mut Ui, app: &mut App) {
         app.set_cursor(i);
     }
 }
+
+/// The sensed ZMP (what the regulators read) at sample `i` along `axis` (0 x, 1 y), mm; NaN
+/// when the recording has none.
+fn sensed_mm(rec: &Recording, i: usize, axis: usize) -> f64 {
+    rec.zmp_sensed
+        .get(i)
+        .map_or(f64::NAN, |z| finite(z[axis] * 1e3))
+}
+
+/// One axis (0 x, 1 y) of the capture point ξ (actual and reference) with the ZMP (true,
+/// sensed, reference), mm over ms: ξ should lead the ZMP and stay in the reachable region.
+fn zmp_and_capture_point(p: &mut egui_plot::PlotUi, w: Win, rec: &Recording, axis: usize) {
+    let at = |v: &Vec<[f64; 2]>, i: usize| v.get(i).map_or(f64::NAN, |z| finite(z[axis] * 1e3));
+    p.line(Line::new("ZMP ref", series(rec, w, |i| at(&rec.zmp_ref, i))).color(ZMP_REF));
+    p.line(Line::new("ZMP true", series(rec, w, |i| at(&rec.zmp, i))).color(ZMP_TRUE));
+    p.line(
+        Line::new("ZMP sensed", series(rec, w, |i| sensed_mm(rec, i, axis)))
+            .color(ZMP_TRUE.gamma_multiply(0.6))
+            .style(LineStyle::dashed_dense()),
+    );
+    p.line(Line::new("ξ ref", series(rec, w, |i| at(&rec.capture_point_ref, i))).color(XI_REF));
+    p.line(
+        Line::new(
+            "ξ capture point",
+            series(rec, w, |i| at(&rec.capture_point, i)),
+        )
+        .color(XI),
+    );
+}
+
+/// Plot colours matching the 3D view's palette: ZMP reference blue, ZMP orange, capture point
+/// purple, its reference light purple.
+const ZMP_REF: Color32 = Color32::from_rgb(13, 89, 217);
+const ZMP_TRUE: Color32 = Color32::from_rgb(242, 115, 0);
+const XI: Color32 = Color32::from_rgb(128, 0, 158);
+const XI_REF: Color32 = Color32::from_rgb(189, 153, 235);
 
 /// Signed distance of the ZMP to the support polygon's edge, mm (negative outside).
 fn margin_mm(rec: &Recording, i: usize) -> f64 {
