@@ -155,8 +155,9 @@ fn figures_writes_every_figure_and_the_metrics() {
         ("fig8b_pid_sagittal.png", 1280, 800),
         ("fig9a_fuzzy_perspective.png", 1280, 800),
         ("fig9b_fuzzy_sagittal.png", 1280, 800),
-        ("fig10_pid_zmp_top.png", 1280, 800),
-        ("fig11_fuzzy_zmp_top.png", 1280, 800),
+        ("fig10_pid_zmp_top.png", 1280, 950),
+        ("fig11_fuzzy_zmp_top.png", 1280, 950),
+        ("boundary.png", 1440, 1140),
         ("fig5a_mf_input1.png", 800, 500),
         ("fig5b_mf_input2.png", 800, 500),
         ("fig6_mf_output.png", 800, 500),
@@ -165,11 +166,35 @@ fn figures_writes_every_figure_and_the_metrics() {
     for (f, w, h) in expected {
         check_png(&dir.join(f), w, h);
     }
+    // The top views draw the capture point (actual: purple, reference: light purple) in the
+    // rendered panels (above the legend strip, which has them too); the boundary figure has
+    // one line colour per controller.
+    let has = |img: &image::RgbaImage, rows: u32, c: [u8; 3], tol: i32, at_least: usize| {
+        let n = img
+            .enumerate_pixels()
+            .filter(|(_, y, p)| {
+                *y < rows && (0..3).all(|k| (i32::from(p.0[k]) - i32::from(c[k])).abs() <= tol)
+            })
+            .count();
+        assert!(n >= at_least, "{c:?}: {n} pixels");
+    };
+    for f in ["fig10_pid_zmp_top.png", "fig11_fuzzy_zmp_top.png"] {
+        let img = check_png(&dir.join(f), 1280, 950);
+        has(&img, 800, [128, 0, 158], 6, 50);
+        has(&img, 800, [189, 153, 235], 6, 50);
+    }
+    let b = check_png(&dir.join("boundary.png"), 1440, 1140);
+    for c in [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40]] {
+        has(&b, 1140, c, 2, 200);
+    }
     let md = std::fs::read_to_string(dir.join("metrics.md")).expect("metrics.md");
-    assert!(md.contains("| metric | pid | fuzzy |"), "{md}");
+    assert!(
+        md.contains("| metric | baseline | zmp_only | pid | fuzzy |"),
+        "{md}"
+    );
     assert!(md.contains(env!("CARGO_PKG_VERSION")), "{md}");
     assert!(md.contains("hash `"), "{md}");
-    assert_eq!(md.matches(": **").count(), 3, "three claims: {md}");
+    assert_eq!(md.matches(": **").count(), 4, "four claims: {md}");
     for (f, ..) in expected {
         assert!(md.contains(f), "metrics.md lists {f}");
     }

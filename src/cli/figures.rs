@@ -2,7 +2,7 @@
 //! as PNG files, plus `metrics.md`. Needs the `gui` feature (the renderer).
 
 use super::CliResult;
-use super::experiment::{load_scenario, metric_rows, parse_local, run_one};
+use super::experiment::{load_scenario, metric_rows, parse_local, run_all, run_one};
 use anyhow::{Context, bail};
 use halfstep::dynamics::Data;
 use halfstep::fuzzy::Variable;
@@ -13,7 +13,7 @@ use halfstep::pose::scene_input_into;
 use halfstep::render::offscreen::{Offscreen, write_png};
 use halfstep::scenario::{LocalKind, Scenario};
 use halfstep::scene::{BodyStyle, Bounds, Camera, SceneInput, View, build_scene, parse_size};
-use halfstep::sim::Recording;
+use halfstep::sim::{Controller, Recording};
 use image::{Rgba, RgbaImage};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -230,13 +230,12 @@ pub fn figures_cmd(path: Option<&Path>, dir: &Path) -> CliResult {
     let model = sc.build_model()?;
     let reference = Arc::new(gait::reference(&sc, &model).context("reference motion")?);
     let mut written = Vec::new();
-    let mut runs: Vec<(&str, Metrics)> = Vec::new();
     for (local, fig_sticks, fig_zmp) in [
         (LocalKind::Pid, "fig8", "fig10"),
         (LocalKind::Fuzzy, "fig9", "fig11"),
     ] {
         let name = local_name(local);
-        let (sim, m) = run_one(&sc, &model, Arc::clone(&reference), local)?;
+        let (sim, _) = run_one(&sc, &model, Arc::clone(&reference), local)?;
         let rec = &sim.recording;
         if rec.is_empty() {
             bail!("the {name} run recorded no samples");
@@ -315,8 +314,18 @@ pub fn figures_cmd(path: Option<&Path>, dir: &Path) -> CliResult {
         let img = side_by_side(full, zoom, pw, zh)?;
         save(&with_top_view_legend(&img, &input.palette, pw), &file)?;
         written.push(file);
-        runs.push((name, m));
     }
+    // metrics.md: the four controllers of the ablation on the same reference.
+    let all = run_all(&sc, &model, &reference)?;
+    let runs: Vec<(&str, Metrics)> = Controller::ALL.iter().map(|c| c.name()).zip(all).collect();
+
+    // The small-disturbance boundary: amplitude vs final perturbed error, per sign pattern.
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let b = halfstep::boundary::boundary(&sc, &halfstep::boundary::default_amplitudes(), threads)
+        .context("boundary sweep")?;
+    let file = dir.join("boundary.png");
+    save(&plot_boundary(&b), &file)?;
+    written.push(file);
 
     // Figs. 5–7: the fuzzy regulator's membership functions and transfer surface.
     let fis = halfstep::sim::load_fis(&sc)?;
@@ -441,7 +450,10 @@ fn metrics_md(
     files: &[std::path::PathBuf],
 ) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "# halfstep figures: PID vs fuzzy local regulator\n");
+    let _ = writeln!(
+        s,
+        "# halfstep figures: baseline, ZMP only, PID and fuzzy local regulator\n"
+    );
     let _ = writeln!(
         s,
         "halfstep {}, scenario `{}` hash `{}`, fuzzy system `{}`.\n",
@@ -466,7 +478,8 @@ fn metrics_md(
         }
         s.push('\n');
     }
-    if let [(_, pid), (_, fuzzy)] = runs {
+    let by_name = |n: &str| runs.iter().find(|r| r.0 == n).map(|r| &r.1);
+    if let (Some(pid), Some(fuzzy)) = (by_name("pid"), by_name("fuzzy")) {
         let c = metrics::claims(pid, fuzzy);
         let _ = writeln!(s, "\n## The paper's claims\n");
         for (ok, label) in [
@@ -481,6 +494,10 @@ fn metrics_md(
             (
                 c.fuzzy_calmer_zmp,
                 "the fuzzy run's ZMP is calmer (smaller RMS ZMP velocity and total variation)",
+            ),
+            (
+                c.fuzzy_smaller_effort,
+                "the fuzzy run's corrective effort (sum of squared corrections over time) is smaller",
             ),
         ] {
             let _ = writeln!(
@@ -505,6 +522,8 @@ fn describe(file: &str) -> &'static str {
         "stick diagram, reference (blue) vs actual (dark grey); left: start, right: end of the half-step"
     } else if file.starts_with("fig10") || file.starts_with("fig11") {
         "top view at the end: left both feet (support polygon green, CoM magenta, 10 cm grid), right zoomed on the ZMP traces (1 cm grid); reference ZMP blue, actual ZMP orange, actual capture point ξ purple, reference ξ light purple over the half-step (current points: discs / rings), reachable region (support sole and the swing sole at its planned landing) thin dark purple outline; legend below the panels"
+    } else if file.starts_with("boundary") {
+        "small-disturbance boundary: final perturbed-joint error norm (deg, y) over the perturbation amplitude (deg, x), one panel per sign pattern of joints 9, 15, 16, 22, one line per controller (baseline, zmp_only, pid, fuzzy); discs: small (balance kept, error diminishing), rings: kept but not diminishing, crosses: balance lost; solid / dashed vertical lines: the largest balance-kept / small amplitude"
     } else if file.starts_with("fig7") {
         "transfer surface output(input 1 → right, input 2 → up) as a heat map; colour bar on the right, black line: output 0"
     } else if file.starts_with("fig5") || file.starts_with("fig6") {
@@ -935,6 +954,214 @@ fn plot_surface(xs: &[f64], ys: &[f64], z: &[f64]) -> RgbaImage {
     img
 }
 
+/// One boundary panel's size, px, and the legend strip under the four.
+const BOUNDARY_PANEL: (u32, u32) = (720, 500);
+const BOUNDARY_LEGEND: u32 = 140;
+
+/// The smallest of 1, 2, 4, 6, 8 × 10^k at or above `v` (1 for non-positive or non-finite
+/// `v`): a range whose quarters are short tick labels.
+fn nice_ceil(v: f64) -> f64 {
+    if !(v.is_finite() && v > 0.0) {
+        return 1.0;
+    }
+    let e = 10f64.powf(v.log10().floor());
+    [1.0, 2.0, 4.0, 6.0, 8.0, 10.0]
+        .into_iter()
+        .map(|m| m * e)
+        .find(|&c| c >= v * (1.0 - 1e-12))
+        .unwrap_or(10.0 * e)
+}
+
+/// A sign as text: `+` or `-`.
+fn sign_text(v: f64) -> &'static str {
+    if v < 0.0 { "-" } else { "+" }
+}
+
+/// The boundary figure: for each sign pattern (a panel titled with the signs of joints 9, 15,
+/// 16, 22) the final perturbed-joint error norm (deg) over the amplitude (deg), one line per
+/// controller; filled discs: small (balance kept, error diminishing), rings: balance kept but
+/// not small, crosses: balance lost (drawn at the panel's top when off the scale); the largest
+/// balance-kept amplitude a solid vertical line, the largest small one a dashed line, in the
+/// controller's colour. A legend under the panels.
+fn plot_boundary(b: &halfstep::boundary::Boundary) -> RgbaImage {
+    let (pw, ph) = BOUNDARY_PANEL;
+    let (w, h) = (2 * pw, 2 * ph + BOUNDARY_LEGEND);
+    let mut img = RgbaImage::from_pixel(w, h, Rgba([255, 255, 255, 255]));
+    let amp_max = b
+        .amplitudes_deg
+        .iter()
+        .copied()
+        .filter(|a| a.is_finite())
+        .fold(0.0_f64, f64::max);
+    let xr = [0.0, if amp_max > 0.0 { amp_max } else { 1.0 }];
+    let colour = |k: usize| SERIES[k % SERIES.len()];
+    for (pi, pat) in b.patterns.iter().enumerate() {
+        let (ox, oy) = (
+            f64::from((pi as u32 % 2) * pw),
+            f64::from((pi as u32 / 2) * ph),
+        );
+        // The y scale holds every balance-kept run's error; lost runs beyond it are drawn on
+        // the top edge.
+        let kept_max = pat
+            .curves
+            .iter()
+            .flat_map(|c| &c.points)
+            .filter(|p| p.balance_kept && p.final_error_deg.is_finite())
+            .map(|p| p.final_error_deg)
+            .fold(0.0_f64, f64::max);
+        let yr = [0.0, nice_ceil(kept_max * 1.1)];
+        let ax = Axes {
+            left: ox + 90.0,
+            top: oy + 60.0,
+            right: ox + f64::from(pw) - 30.0,
+            bottom: oy + f64::from(ph) - 70.0,
+            x: xr,
+            y: yr,
+        };
+        let title = format!(
+            "SIGNS OF JOINTS 9,15,16,22: {} {} {} {}",
+            sign_text(pat.signs[0]),
+            sign_text(pat.signs[1]),
+            sign_text(pat.signs[2]),
+            sign_text(pat.signs[3])
+        );
+        text(&mut img, ax.left as i64, oy as i64 + 8, &title, BLACK);
+        text(
+            &mut img,
+            ax.left as i64 - 70,
+            ax.top as i64 - 28,
+            "FINAL PERTURBED ERROR NORM (DEG)",
+            BLACK,
+        );
+        let xl = "AMPLITUDE (DEG)";
+        text(
+            &mut img,
+            ((ax.left + ax.right) / 2.0) as i64 - text_width(xl) / 2,
+            ax.bottom as i64 + 40,
+            xl,
+            BLACK,
+        );
+        let yt = ticks(yr);
+        ax.draw(&mut img, &ticks(xr), &yt, &yt[1..]);
+        let clamp_y = |v: f64| {
+            if v.is_finite() {
+                v.clamp(yr[0], yr[1])
+            } else {
+                yr[1]
+            }
+        };
+        for (k, c) in pat.curves.iter().enumerate() {
+            let col = colour(k);
+            // Largest amplitudes: balance kept (solid) and small (dashed), offset by a pixel
+            // per controller so equal ones stay visible side by side.
+            let off = k as f64 * 2.0 - 3.0;
+            if let Some(a) = c.balance_deg {
+                let x = ax.px(a, 0.0)[0] + off;
+                line(&mut img, [x, ax.top], [x, ax.bottom], 1.5, col);
+            }
+            if let Some(a) = c.small_deg {
+                let x = ax.px(a, 0.0)[0] + off;
+                dashed(&mut img, [x, ax.top], [x, ax.bottom], col);
+            }
+            // The curve through the balance-kept runs up to the first loss.
+            let kept: Vec<[f64; 2]> = c
+                .points
+                .iter()
+                .take_while(|p| p.balance_kept)
+                .filter(|p| p.final_error_deg.is_finite())
+                .map(|p| ax.px(p.amplitude_deg, clamp_y(p.final_error_deg)))
+                .collect();
+            for s in kept.windows(2) {
+                line(&mut img, s[0], s[1], 2.0, col);
+            }
+            for p in &c.points {
+                let q = ax.px(p.amplitude_deg, clamp_y(p.final_error_deg));
+                point_marker(&mut img, q, p.balance_kept, p.small, col);
+            }
+        }
+    }
+    // Legend strip: the controllers' colours, the markers and the vertical lines.
+    let y0 = f64::from(2 * ph) + 16.0;
+    let x0 = 20.0;
+    for (k, c) in b
+        .patterns
+        .first()
+        .map(|p| p.curves.as_slice())
+        .unwrap_or(&[])
+        .iter()
+        .enumerate()
+    {
+        let y = y0 + k as f64 * 28.0;
+        line(
+            &mut img,
+            [x0, y + 7.0],
+            [x0 + 40.0, y + 7.0],
+            3.0,
+            colour(k),
+        );
+        text(&mut img, x0 as i64 + 52, y as i64, c.controller, BLACK);
+    }
+    let x1 = x0 + 300.0;
+    let marks: [(&str, bool, bool); 3] = [
+        ("SMALL: BALANCE KEPT, ERROR DIMINISHING", true, true),
+        ("BALANCE KEPT, ERROR NOT DIMINISHING", true, false),
+        ("BALANCE LOST (AT THE TOP WHEN OFF SCALE)", false, false),
+    ];
+    for (k, (label, kept, small)) in marks.into_iter().enumerate() {
+        let y = y0 + k as f64 * 28.0;
+        point_marker(&mut img, [x1 + 20.0, y + 7.0], kept, small, BLACK);
+        text(&mut img, x1 as i64 + 52, y as i64, label, BLACK);
+    }
+    let x2 = x1 + 560.0;
+    line(
+        &mut img,
+        [x2 + 20.0, y0 - 4.0],
+        [x2 + 20.0, y0 + 18.0],
+        1.5,
+        BLACK,
+    );
+    text(
+        &mut img,
+        x2 as i64 + 40,
+        y0 as i64,
+        "LARGEST BALANCE-KEPT AMPLITUDE",
+        BLACK,
+    );
+    dashed(
+        &mut img,
+        [x2 + 20.0, y0 + 24.0],
+        [x2 + 20.0, y0 + 46.0],
+        BLACK,
+    );
+    text(
+        &mut img,
+        x2 as i64 + 40,
+        y0 as i64 + 28,
+        "LARGEST SMALL AMPLITUDE",
+        BLACK,
+    );
+    img
+}
+
+/// A run's marker at pixel `q`: a filled disc when small, a ring when balance is kept but the
+/// error does not diminish, a cross when balance is lost.
+fn point_marker(img: &mut RgbaImage, q: [f64; 2], kept: bool, small: bool, c: Rgb) {
+    const R: f64 = 5.0;
+    if !kept {
+        line(img, [q[0] - R, q[1] - R], [q[0] + R, q[1] + R], 2.0, c);
+        line(img, [q[0] - R, q[1] + R], [q[0] + R, q[1] - R], 2.0, c);
+    } else if small {
+        line(img, q, q, 2.0 * R, c);
+    } else {
+        let n = 16;
+        for k in 0..n {
+            let t = |k: usize| k as f64 / n as f64 * std::f64::consts::TAU;
+            let p = |t: f64| [q[0] + R * t.cos(), q[1] + R * t.sin()];
+            line(img, p(t(k)), p(t(k + 1)), 1.5, c);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -968,6 +1195,16 @@ mod tests {
         text(&mut img, 0, 0, "-1.5", BLACK);
         assert_eq!(img.get_pixel(1, 1).0[0], 255);
         assert_eq!(text_width("-1.5"), 4 * 12 - 3);
+    }
+
+    #[test]
+    fn nice_ranges_have_short_quarters() {
+        assert_eq!(nice_ceil(7.3), 8.0);
+        assert_eq!(nice_ceil(27.0), 40.0);
+        assert_eq!(nice_ceil(0.15), 0.2);
+        assert_eq!(nice_ceil(1.0), 1.0);
+        assert_eq!(nice_ceil(f64::NAN), 1.0);
+        assert_eq!(nice_ceil(-3.0), 1.0);
     }
 
     #[test]
