@@ -286,6 +286,23 @@ mod tests {
     }
 
     #[test]
+    fn a_diverging_run_counts_as_balance_lost() {
+        // An unstable ZMP gain on an ideal sensor: the runs diverge or fall; no panic.
+        let mut sc = Scenario::paper();
+        sc.sensing = Default::default();
+        for r in sc.control.zmp_pid.kp.iter_mut() {
+            (r.max, r.initial) = (50.0, 50.0);
+        }
+        let b = boundary(&sc, &[1.0], 2).unwrap();
+        for p in &b.patterns {
+            for c in p.curves.iter().filter(|c| c.controller != "baseline") {
+                assert_eq!(c.balance_deg, None, "{}", c.controller);
+                assert!(!c.points[0].balance_kept);
+            }
+        }
+    }
+
+    #[test]
     fn largest_is_before_the_first_failure() {
         let p = |a, ok| Point {
             amplitude_deg: a,

@@ -143,15 +143,17 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
     );
     // Once lost, balance stays lost for the run's outcome: the first state that is not `Kept`,
     // or the final fall / divergence that followed it.
+    // `rec.end` holds a divergence or fall found past the last recorded sample.
     let balance = match rec
         .balance
         .iter()
         .copied()
+        .chain(std::iter::once(rec.end))
         .find(|b| !matches!(b, Balance::Kept))
     {
         None => Balance::Kept,
-        Some(first) => match rec.balance.last().copied() {
-            Some(last @ (Balance::Fallen { .. } | Balance::Diverged { .. })) => last,
+        Some(first) => match rec.end {
+            last @ (Balance::Fallen { .. } | Balance::Diverged { .. }) => last,
             _ => first,
         },
     };

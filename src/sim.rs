@@ -205,7 +205,7 @@ pub fn gain_names(sc: &Scenario) -> Vec<String> {
 }
 
 /// Every sample of a run.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Recording {
     /// Sample time, s.
     pub dt: f64,
@@ -249,9 +249,42 @@ pub struct Recording {
     pub support: Vec<Polygon>,
     /// Balance state.
     pub balance: Vec<Balance>,
+    /// The balance state when the run stopped or reached its last sample: a divergence or a fall
+    /// found while integrating past the last recorded sample is only here.
+    pub end: Balance,
     /// Where the ground joints were moved while the foot tipped (`None` while it is flat): the
     /// joint angles of such a sample are relative to that pivot (see [`model_for_sample`]).
     pub pivot_m: Vec<Option<[f64; 3]>>,
+}
+
+impl Default for Recording {
+    fn default() -> Self {
+        Recording {
+            dt: 0.0,
+            t: Vec::new(),
+            q: Vec::new(),
+            v: Vec::new(),
+            q_ref: Vec::new(),
+            u_ref: Vec::new(),
+            du_zmp: Vec::new(),
+            du_local: Vec::new(),
+            gains: Vec::new(),
+            gain_names: Vec::new(),
+            zmp: Vec::new(),
+            zmp_sensed: Vec::new(),
+            zmp_ref: Vec::new(),
+            com: Vec::new(),
+            com_vel: Vec::new(),
+            capture_point: Vec::new(),
+            capture_point_ref: Vec::new(),
+            omega: 0.0,
+            reach_region: Polygon::default(),
+            support: Vec::new(),
+            balance: Vec::new(),
+            end: Balance::Kept,
+            pivot_m: Vec::new(),
+        }
+    }
 }
 
 impl Recording {
@@ -526,6 +559,7 @@ impl Simulation {
             reach_region: reference.reach_region,
             support: Vec::with_capacity(cap),
             balance: Vec::with_capacity(cap),
+            end: Balance::Kept,
             pivot_m: Vec::with_capacity(cap),
         };
         let sole = gait::standing_sole(&model);
@@ -654,6 +688,12 @@ impl Simulation {
         if self.done() {
             return Ok(());
         }
+        let r = self.step_inner();
+        self.recording.end = self.st.balance;
+        r
+    }
+
+    fn step_inner(&mut self) -> Result<()> {
         let i = self.st.i;
         let t = self.time();
         let r = Arc::clone(&self.reference);
@@ -969,6 +1009,7 @@ impl Simulation {
         }
         self.st = s.state.clone();
         self.recording.truncate(s.rec_len);
+        self.recording.end = self.st.balance;
         Ok(())
     }
 

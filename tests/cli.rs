@@ -236,7 +236,70 @@ fn bad_scenarios_and_arguments_exit_2() {
         &halfstep(&["run", "/nonexistent/s.toml"], None),
         "/nonexistent/s.toml",
     );
+    // The sensor model and the boundary's amplitudes (issue 11).
+    for (from, to, needle) in [
+        (
+            "zmp_cutoff_hz = 20.0",
+            "zmp_cutoff_hz = 500.0",
+            "sensing.zmp_cutoff_hz",
+        ),
+        (
+            "zmp_cutoff_hz = 20.0",
+            "zmp_cutoff_hz = -3.0",
+            "sensing.zmp_cutoff_hz",
+        ),
+        (
+            "zmp_delay_samples = 1",
+            "zmp_delay_samples = -1",
+            "bad.toml:",
+        ),
+    ] {
+        std::fs::write(&p, text.replace(from, to)).unwrap();
+        assert_bad(&halfstep(&["compare", p.to_str().unwrap()], None), needle);
+    }
+    std::fs::write(
+        &p,
+        text.replace("zmp_delay_samples = 1", "zmp_delay_samples = -1"),
+    )
+    .unwrap();
+    assert_bad(
+        &halfstep(&["run", p.to_str().unwrap()], None),
+        "zmp_delay_samples",
+    );
+    for bad in ["", "2,1", "1,1", "x", "0,1"] {
+        assert_bad(
+            &halfstep(&["boundary", "--amplitudes", bad], None),
+            "--amplitudes",
+        );
+    }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn boundary_json_has_four_patterns_of_four_controllers() {
+    let b = json(&halfstep(
+        &["boundary", "--amplitudes", "0.5,5", "--json"],
+        None,
+    ));
+    assert_eq!(b["amplitudes_deg"], serde_json::json!([0.5, 5.0]));
+    let pats = b["patterns"].as_array().unwrap();
+    assert_eq!(pats.len(), 4);
+    assert_eq!(pats[0]["signs"], serde_json::json!([1.0, -1.0, 1.0, -1.0]));
+    for p in pats {
+        for c in ["baseline", "zmp_only", "pid", "fuzzy"] {
+            let o = &p[c];
+            assert!(
+                o["balance_deg"].is_number() || o["balance_deg"].is_null(),
+                "{c}"
+            );
+            assert!(
+                o["small_deg"].is_number() || o["small_deg"].is_null(),
+                "{c}"
+            );
+            assert_eq!(o["final_error_deg"].as_array().unwrap().len(), 2, "{c}");
+        }
+    }
+    assert!(b["scenario_hash"].is_string() && b["halfstep_version"].is_string());
 }
 
 #[test]
