@@ -729,6 +729,9 @@ fn scenario_panel(ui: &mut Ui, app: &mut App) {
     }
 }
 
+/// One column of the metrics panel: its rows ([`metric_rows`]) or the error that stopped the run.
+type Column = Result<Vec<(&'static str, String)>, String>;
+
 /// The metrics panel's rows: label with unit, and the value of `m` as text ("-" when not
 /// finite or absent).
 fn metric_rows(m: &crate::metrics::Metrics) -> Vec<(&'static str, String)> {
@@ -819,11 +822,11 @@ fn metrics_panel(ui: &mut Ui, app: &mut App, view: &View3d) {
     } else {
         None
     };
-    let rows_extra: [Option<Result<Vec<(&str, String)>, String>>; 2] = match &ablation {
+    let rows_extra: [Option<Column>; 2] = match &ablation {
         Some([b, z]) => [b, z].map(|r| Some(r.as_ref().map(metric_rows).map_err(Clone::clone))),
         None => [None, None],
     };
-    let cols: [(&str, Option<Result<Vec<(&str, String)>, String>>); 4] = [
+    let cols: [(&str, Option<Column>); 4] = [
         (Controller::Baseline.name(), rows_extra[0].clone()),
         (Controller::ZmpOnly.name(), rows_extra[1].clone()),
         (Controller::Pid.name(), rows_p.map(Ok)),
