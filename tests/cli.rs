@@ -317,3 +317,27 @@ fn bench_json_has_the_keys() {
         assert!(v[k].as_f64().unwrap() > 0.0, "{k}");
     }
 }
+
+/// The golden output of `compare --json` on the built-in scenario (issue 12: restructuring must
+/// not change behaviour). Only `halfstep_version` may differ. Regenerate it — only when a change
+/// of the results is intended, and say so in the commit — with
+/// `halfstep compare --json > tests/golden/compare.json`.
+#[test]
+fn compare_json_matches_the_golden_file() {
+    let strip = |s: &str| {
+        let v = "\"halfstep_version\":\"";
+        match s.find(v) {
+            Some(i) => {
+                let rest = &s[i + v.len()..];
+                let end = rest.find('"').unwrap_or(0);
+                format!("{}{}", &s[..i + v.len()], &rest[end..])
+            }
+            None => s.to_string(),
+        }
+    };
+    let o = halfstep(&["compare", "--json"], None);
+    assert!(o.status.success());
+    let got = strip(String::from_utf8_lossy(&o.stdout).trim());
+    let want = strip(include_str!("golden/compare.json").trim());
+    assert_eq!(got, want, "compare --json changed: see the doc comment");
+}
