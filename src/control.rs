@@ -253,14 +253,14 @@ impl LocalPid {
 }
 
 /// Adds each twin's share of the support joint's correction: `du[to] += sign · du[from]`
-/// (the source values are read before any twin is written).
+/// (the source values are read before any twin is written; any number of twins).
 pub fn apply_twins(twins: &[Twin], du: &mut [f64; NJ]) {
-    let mut add = [0.0; 8];
-    for (k, t) in twins.iter().take(8).enumerate() {
-        add[k] = t.sign * du[t.from - 1];
+    let mut add = [0.0; NJ];
+    for t in twins {
+        add[t.to - 1] += t.sign * du[t.from - 1];
     }
-    for (k, t) in twins.iter().take(8).enumerate() {
-        du[t.to - 1] += add[k];
+    for (d, a) in du.iter_mut().zip(add) {
+        *d += a;
     }
 }
 

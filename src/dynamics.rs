@@ -7,7 +7,7 @@
 //! in link `i`'s frame; the root wrench is in the world frame about the world origin (on the
 //! ground). No function here allocates.
 
-use crate::model::Model;
+use crate::model::{Model, Shape};
 use crate::spatial::{Abi, Force, M3, Motion, Se3, V3, sin_cos};
 
 /// A set of joints by index (0-based), as a bit mask; the humanoid has 54 < 64 joints.
@@ -20,10 +20,6 @@ impl JointSet {
     /// Joints with indices `0..n`.
     pub fn first(n: usize) -> JointSet {
         JointSet(if n >= 64 { u64::MAX } else { (1u64 << n) - 1 })
-    }
-    /// Set from indices.
-    pub fn from_indices(ix: &[usize]) -> JointSet {
-        JointSet(ix.iter().fold(0, |m, &i| m | (1u64 << i)))
     }
     /// Membership.
     #[inline(always)]
@@ -825,4 +821,24 @@ pub fn com_velocity_from_data(model: &Model, data: &mut Data) -> V3 {
     }
     data.com_vel = sv * (1.0 / model.total_mass_kg);
     data.com_vel
+}
+
+/// Standing height at q = 0: the highest point of any link's shape, m.
+pub fn standing_height_m(model: &Model) -> f64 {
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, &vec![0.0; model.nv()]);
+    let mut top = 0.0f64;
+    for (i, l) in model.links.iter().enumerate() {
+        let x = &data.o_m_i[i];
+        match l.shape {
+            Some(Shape::Capsule { a_m, b_m, radius_m }) => {
+                top = top
+                    .max(x.point(a_m).z + radius_m)
+                    .max(x.point(b_m).z + radius_m)
+            }
+            Some(Shape::Box { center_m, half_m }) => top = top.max(x.point(center_m).z + half_m.z),
+            None => {}
+        }
+    }
+    top
 }

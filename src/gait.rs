@@ -284,15 +284,33 @@ struct Solver<'a> {
     /// Per half-sample time: the prescribed lower body's share of the ground reaction and the
     /// pelvis's pose, velocity and acceleration (they do not depend on the trunk).
     lower: Vec<(Force, Se3, Motion, Motion)>,
+    /// The upper body is links `upper..nv` (the subtree of the first compensating joint).
+    upper: usize,
+    /// The link the upper body hangs from (the pelvis in the paper's tree).
+    pelvis: usize,
 }
 
-/// Joints 1–27 (indices 0..27): the legs and the pelvis, below the trunk.
-const LOWER: usize = 27;
-/// Index of the pelvis link (15).
-const PELVIS: usize = 14;
+/// The split of the tree that the semi-inverse method uses: the upper body is the subtree of
+/// the first compensating joint and must be the last links (`upper..nv`), its parent link (the
+/// pelvis) below it; the rest (legs and pelvis) is prescribed. Returns (upper, pelvis).
+fn upper_body(model: &Model, comp: [usize; 2]) -> Result<(usize, usize)> {
+    let root = comp[0].min(comp[1]);
+    let bad = |msg: String| Error::input("gait.compensating", msg);
+    let pelvis = model.parents[root]
+        .ok_or_else(|| bad("the compensating joints have no parent link".into()))?;
+    for i in root + 1..model.nv() {
+        if !model.ancestors(i).contains(&(root as u16)) {
+            return Err(bad(format!(
+                "joint {} follows the upper body (joint {}) in the tree but does not hang from it",
+                i + 1,
+                root + 1
+            )));
+        }
+    }
+    Ok((root, pelvis))
+}
 
 impl Solver<'_> {
-    /// The compensating accelerations at time t for compensating state (qc, vc).
     /// Tabulates the lower body at every half sample of a half-step of `n` samples.
     fn tabulate(&mut self, n: usize, dt: f64) {
         self.half_dt = dt / 2.0;
@@ -306,17 +324,15 @@ impl Solver<'_> {
                 &self.q,
                 &self.v,
                 &self.a,
-                0..LOWER,
+                0..self.upper,
             );
-            self.lower.push((
-                w,
-                self.data.o_m_i[PELVIS],
-                self.data.v[PELVIS],
-                self.data.a[PELVIS],
-            ));
+            let p = self.pelvis;
+            self.lower
+                .push((w, self.data.o_m_i[p], self.data.v[p], self.data.a[p]));
         }
     }
 
+    /// The compensating accelerations at time t for compensating state (qc, vc).
     fn accel(&mut self, t: f64, qc: [f64; 2], vc: [f64; 2]) -> Result<[f64; 2]> {
         let (m, p) = (self.model, self.p);
         p.fill(t, &mut self.q, &mut self.v, &mut self.a);
@@ -328,16 +344,17 @@ impl Solver<'_> {
         let kk = (t / self.half_dt).round() as usize;
         let w0 = match self.lower.get(kk) {
             Some(&(w, o, v, a)) if (kk as f64 * self.half_dt - t).abs() < 1e-9 => {
-                self.data.o_m_i[PELVIS] = o;
-                self.data.v[PELVIS] = v;
-                self.data.a[PELVIS] = a;
+                let pl = self.pelvis;
+                self.data.o_m_i[pl] = o;
+                self.data.v[pl] = v;
+                self.data.a[pl] = a;
                 w + dynamics::root_wrench_range(
                     m,
                     &mut self.data,
                     &self.q,
                     &self.v,
                     &self.a,
-                    LOWER..m.nv(),
+                    self.upper..m.nv(),
                 )
             }
             _ => {
@@ -446,6 +463,7 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
     let p = Prescription::new(sc, model)?;
     let n = sc.samples();
     let dt = sc.timing.sample_s;
+    let (upper, pelvis) = upper_body(model, p.comp)?;
     let mut s = Solver {
         model,
         p: &p,
@@ -455,6 +473,8 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
         a: vec![0.0; NJ],
         half_dt: dt / 2.0,
         lower: Vec::with_capacity(2 * n + 1),
+        upper,
+        pelvis,
     };
     s.tabulate(n, dt);
     // Periodicity residual of the mirrored gait: pitch (k = 0) periodic, roll (k = 1) antiperiodic.

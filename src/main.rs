@@ -3,7 +3,7 @@
 mod cli;
 
 use clap::{Parser, Subcommand};
-use halfstep::fuzzy::cli::FisCmd;
+use cli::fis::FisCmd;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -157,7 +157,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
             amplitudes,
             json,
         } => cli::experiment::boundary_cmd(scenario.as_deref(), amplitudes.as_deref(), json),
-        Cmd::Fis { cmd } => Ok(halfstep::fuzzy::cli::run(&cmd, &mut std::io::stdout())?),
+        Cmd::Fis { cmd } => Ok(cli::fis::run(&cmd, &mut std::io::stdout())?),
         Cmd::Bench { json, quick } => cli::bench::bench_cmd(json, quick),
         #[cfg(feature = "gui")]
         Cmd::Screenshot {

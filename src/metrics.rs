@@ -132,15 +132,11 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
     let mut d = Data::new(model);
     let m_end = crate::sim::model_for_sample(model, rec, last);
     dynamics::forward_kinematics(&m_end, &mut d, q);
-    let (pelvis, head) = (
-        d.o_m_i[14].p,
-        d.o_m_i[47].point(model.links[47].inertia.com_m),
-    );
+    let (pl, hd) = (model.pelvis, model.head);
+    let head_com = model.links[hd].inertia.com_m;
+    let (pelvis, head) = (d.o_m_i[pl].p, d.o_m_i[hd].point(head_com));
     dynamics::forward_kinematics(model, &mut d, qr);
-    let (pelvis_r, head_r) = (
-        d.o_m_i[14].p,
-        d.o_m_i[47].point(model.links[47].inertia.com_m),
-    );
+    let (pelvis_r, head_r) = (d.o_m_i[pl].p, d.o_m_i[hd].point(head_com));
     // Once lost, balance stays lost for the run's outcome: the first state that is not `Kept`,
     // or the final fall / divergence that followed it.
     // `rec.end` holds a divergence or fall found past the last recorded sample.

@@ -219,6 +219,10 @@ pub struct Model {
     pub support_foot: [usize; 2],
     /// Index of the swing foot body (link 24) and the swing toes (link 27).
     pub swing_foot: [usize; 2],
+    /// Index of the pelvis link (link 15, `pelvis` in the body file's naming).
+    pub pelvis: usize,
+    /// Index of the head-carrying link (link 48, the trunk link named `…head`).
+    pub head: usize,
     /// Total mass, kg.
     pub total_mass_kg: f64,
 }
@@ -258,6 +262,11 @@ impl Model {
         let find = |name: &str| links.iter().position(|l| l.name == name).unwrap_or(0);
         let support_foot = [find("foot_r"), find("toes_r")];
         let swing_foot = [find("foot_l"), find("toes_l")];
+        let pelvis = find("pelvis");
+        let head = links
+            .iter()
+            .position(|l| l.name.ends_with("head"))
+            .unwrap_or(n.saturating_sub(1));
         let total_mass_kg = links.iter().map(|l| l.inertia.mass_kg).sum();
         Ok(Model {
             armature_kgm2: joints.iter().map(|j| j.actuator.armature_kgm2()).collect(),
@@ -302,6 +311,8 @@ impl Model {
             offsets: joints.iter().map(|j| j.placement.p).collect(),
             support_foot,
             swing_foot,
+            pelvis,
+            head,
             total_mass_kg,
             joints,
             links,
@@ -1006,30 +1017,6 @@ pub fn paper_humanoid() -> Model {
         Actuator::Ideal
     })
     .expect("built-in humanoid is valid")
-}
-
-impl Model {
-    /// Standing height at q = 0: the highest point of any link's shape, m.
-    pub fn standing_height_m(&self) -> f64 {
-        let mut data = crate::dynamics::Data::new(self);
-        crate::dynamics::forward_kinematics(self, &mut data, &vec![0.0; self.nv()]);
-        let mut top = 0.0f64;
-        for (i, l) in self.links.iter().enumerate() {
-            let x = &data.o_m_i[i];
-            match l.shape {
-                Some(Shape::Capsule { a_m, b_m, radius_m }) => {
-                    top = top
-                        .max(x.point(a_m).z + radius_m)
-                        .max(x.point(b_m).z + radius_m)
-                }
-                Some(Shape::Box { center_m, half_m }) => {
-                    top = top.max(x.point(center_m).z + half_m.z)
-                }
-                None => {}
-            }
-        }
-        top
-    }
 }
 
 #[cfg(test)]

@@ -244,7 +244,7 @@ pub struct Twin {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FuzzyConfig {
-    /// A MATLAB .fis or fuzzylite .fll file (relative to the scenario; `builtin:paper` for the
+    /// A MATLAB .fis or fuzzylite .fll file (relative to the scenario; `builtin:paper-regulator` for the
     /// built-in default). Ignored when `inline` is given.
     #[serde(default)]
     pub file: Option<String>,

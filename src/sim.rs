@@ -484,6 +484,10 @@ pub struct Simulation {
 }
 
 const FALL_TILT_RAD: f64 = 20.0 * std::f64::consts::PI / 180.0;
+/// A joint angle beyond this has run away (about 16 turns), rad.
+const DIVERGED_ANGLE_RAD: f64 = 100.0;
+/// A joint speed beyond this has run away, rad/s (the swing leg's fastest is ~10 rad/s).
+const DIVERGED_SPEED_RAD_S: f64 = 1.0e3;
 
 impl Simulation {
     /// Builds the model and the reference, and starts the perturbed run with the scenario's
@@ -742,12 +746,8 @@ impl Simulation {
         self.s_meas = self.scenario.timing.sample_s;
         self.st.i += 1;
         let t1 = self.time();
-        let finite = self
-            .st
-            .q
-            .iter()
-            .chain(&self.st.v)
-            .all(|x| x.is_finite() && x.abs() < 1e4);
+        let finite = self.st.q.iter().all(|x| x.abs() < DIVERGED_ANGLE_RAD)
+            && self.st.v.iter().all(|x| x.abs() < DIVERGED_SPEED_RAD_S);
         if !finite {
             self.st.balance = Balance::Diverged { at_s: t1 };
             self.st.stopped = true;

@@ -130,7 +130,7 @@ pub fn model_cmd(json_out: bool) -> CliResult {
     let m = plain_model();
     let mut d = Data::new(&m);
     let com = dynamics::center_of_mass(&m, &mut d, &vec![0.0; NJ]);
-    let height = m.standing_height_m();
+    let height = halfstep::dynamics::standing_height_m(&m);
     let axis = |a: halfstep::spatial::Axis| match a {
         halfstep::spatial::Axis::X => "x",
         halfstep::spatial::Axis::Y => "y",

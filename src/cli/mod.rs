@@ -5,6 +5,7 @@ pub mod core;
 pub mod experiment;
 #[cfg(feature = "gui")]
 pub mod figures;
+pub mod fis;
 
 /// A CLI failure: printed as one line `halfstep: …`, exit code 2.
 pub type CliResult<T = ()> = anyhow::Result<T>;

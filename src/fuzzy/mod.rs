@@ -1,7 +1,8 @@
 //! A general Mamdani (and Sugeno) fuzzy inference engine, numerically following MATLAB's
 //! Fuzzy Logic Toolbox (`evalfis`), with `.fis` and fuzzylite `.fll` input/output.
 //!
-//! - [`Fis`] is the editable description (serde: inline in a scenario, see [`FisSource`]).
+//! - [`Fis`] is the editable description (serde: a file or inline in a scenario, see
+//!   `scenario::FuzzyConfig` and `sim::load_fis`).
 //! - [`Fis::compile`] builds an [`Evaluator`]: output-MF tables sampled on the output grid,
 //!   rules flattened and grouped; [`Evaluator::eval`] then allocates nothing.
 //!
@@ -15,7 +16,6 @@
 //! - when no rule fires for an output (its aggregated set is zero everywhere, or the Sugeno
 //!   weights sum to zero), the crisp output is the midpoint of the output range.
 
-pub mod cli;
 pub mod fll;
 pub mod matlab;
 pub mod mf;
@@ -224,38 +224,6 @@ pub struct Fis {
     pub outputs: Vec<Variable>,
     /// The rule base.
     pub rules: Vec<Rule>,
-}
-
-/// Where a scenario gets its fuzzy system: exactly one of a `.fis`/`.fll`/`.toml`/`.json`
-/// `file` (relative paths resolved against the scenario's folder) or an inline `system`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct FisSource {
-    /// Path to a system file.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub file: Option<String>,
-    /// The system inline.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub system: Option<Fis>,
-}
-
-impl FisSource {
-    /// The system, read from `file` (relative to `base_dir`) or taken from `system`;
-    /// neither means [`Fis::paper_default`]; both is an error.
-    pub fn resolve(&self, base_dir: &Path) -> Result<Fis> {
-        match (&self.file, &self.system) {
-            (Some(_), Some(_)) => Err(Error::input(
-                "fuzzy",
-                "give either `file` or `system`, not both",
-            )),
-            (Some(f), None) => Fis::load(base_dir.join(f)),
-            (None, Some(s)) => {
-                s.validate()?;
-                Ok(s.clone())
-            }
-            (None, None) => Ok(Fis::paper_default()),
-        }
-    }
 }
 
 impl Fis {

@@ -339,10 +339,6 @@ connective = "or"
         p
     );
     assert!(toml::from_str::<Fis>(&format!("{text}\nbogus = 1")).is_err());
-    let src: FisSource = toml::from_str("file = \"x.fis\"").unwrap();
-    assert_eq!(src.file.as_deref(), Some("x.fis"));
-    let src: FisSource = toml::from_str("").unwrap();
-    assert_eq!(src.resolve(Path::new(".")).unwrap(), p);
 }
 
 #[test]

@@ -1,8 +1,8 @@
-//! The `halfstep fis ...` subcommands, as library functions (main.rs only dispatches).
+//! The `halfstep fis ...` subcommands over the library's fuzzy engine.
 
-use super::Fis;
-use crate::{Error, Result};
 use clap::Subcommand;
+use halfstep::fuzzy::Fis;
+use halfstep::{Error, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
