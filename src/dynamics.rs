@@ -65,30 +65,43 @@ impl Polygon {
     /// Signed distance from `p` to the polygon's boundary: positive inside (the margin), negative
     /// outside, m. An empty polygon gives −∞.
     pub fn signed_distance(&self, p: [f64; 2]) -> f64 {
-        let n = self.len;
-        if n < 3 {
+        if self.len < 3 {
             return f64::NEG_INFINITY;
         }
-        let mut inside = true;
-        let mut dmin = f64::INFINITY;
+        let n = self.len;
+        let inside = (0..n).all(|k| {
+            let (a, b) = (self.pts[k], self.pts[(k + 1) % n]);
+            (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]) >= 0.0
+        });
+        let d = self
+            .nearest_boundary_point(p)
+            .map_or(f64::INFINITY, |e| e.2);
+        if inside { d } else { -d }
+    }
+
+    /// The point of the boundary nearest to `p`: (that point, the index k of its edge from
+    /// vertex k to k + 1, the distance, m). `None` for an empty polygon.
+    pub fn nearest_boundary_point(&self, p: [f64; 2]) -> Option<([f64; 2], usize, f64)> {
+        let n = self.len;
+        let mut best: Option<([f64; 2], usize, f64)> = None;
         for k in 0..n {
             let a = self.pts[k];
             let b = self.pts[(k + 1) % n];
             let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
             let (wx, wy) = (p[0] - a[0], p[1] - a[1]);
             let len2 = ex * ex + ey * ey;
-            if ex * wy - ey * wx < 0.0 {
-                inside = false;
-            }
             let t = if len2 > 0.0 {
                 ((wx * ex + wy * ey) / len2).clamp(0.0, 1.0)
             } else {
                 0.0
             };
             let (dx, dy) = (wx - t * ex, wy - t * ey);
-            dmin = dmin.min((dx * dx + dy * dy).sqrt());
+            let d = (dx * dx + dy * dy).sqrt();
+            if best.is_none_or(|b| d < b.2) {
+                best = Some(([a[0] + t * ex, a[1] + t * ey], k, d));
+            }
         }
-        if inside { dmin } else { -dmin }
+        best
     }
     /// Convex hull (Andrew's monotone chain) of `pts`, counter-clockwise; at most `MAX_POLY` kept.
     pub fn convex_hull(pts: &mut [[f64; 2]]) -> Polygon {
@@ -805,6 +818,18 @@ pub fn zmp_after_aba(model: &Model, data: &mut Data, q: &[f64]) -> Option<[f64; 
     data.root_wrench = root;
     data.com = s * (1.0 / model.total_mass_kg);
     zmp_from_wrench(&root)
+}
+
+/// Height of the lowest sole point of `links` (world z, m) from the link poses already in
+/// `data` (after [`forward_kinematics`] or anything that runs it); +∞ when they have no sole.
+pub fn lowest_sole_z_m(model: &Model, data: &Data, links: &[usize]) -> f64 {
+    links
+        .iter()
+        .flat_map(|&l| {
+            let o = data.o_m_i[l];
+            model.links[l].sole_m.iter().map(move |p| o.point(*p).z)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The centre of mass's velocity (world, m/s) from the link poses and velocities already in

@@ -187,11 +187,13 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         ));
     }
     // The swing foot over the later part, in one pass: the first sample on the ground (past
-    // the first 40 %, so not the toe-off) and the lowest point over the second half.
+    // the first 40 %, so not the toe-off: the simulation's rule) and the lowest point over the
+    // second half.
     let (mut touchdown, mut swing_min) = (None, f64::INFINITY);
-    for i in n * 2 / 5..n {
+    let from = crate::sim::touchdown_search_start(rec.samples.max(n.saturating_sub(1)));
+    for i in from.min(n / 2)..n {
         let h = crate::pose::recorded_swing_sole_height_m(model, &mut d, rec, i);
-        if touchdown.is_none() && h <= 0.0 {
+        if touchdown.is_none() && i >= from && h <= 0.0 {
             touchdown = Some(i);
         }
         if i >= n / 2 && h.is_finite() {

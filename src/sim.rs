@@ -209,6 +209,8 @@ pub fn gain_names(sc: &Scenario) -> Vec<String> {
 pub struct Recording {
     /// Sample time, s.
     pub dt: f64,
+    /// Samples of the planned half-step (the recording has at most `samples + 1`).
+    pub samples: usize,
     /// Time of each sample, s.
     pub t: Vec<f64>,
     /// Joint angles, rad (`len × 54`).
@@ -261,6 +263,7 @@ impl Default for Recording {
     fn default() -> Self {
         Recording {
             dt: 0.0,
+            samples: 0,
             t: Vec::new(),
             q: Vec::new(),
             v: Vec::new(),
@@ -543,6 +546,7 @@ impl Simulation {
         let cap = n + 1;
         let recording = Recording {
             dt: sc.timing.sample_s,
+            samples: n,
             t: Vec::with_capacity(cap),
             q: Vec::with_capacity(cap * NJ),
             v: Vec::with_capacity(cap * NJ),
@@ -760,7 +764,7 @@ impl Simulation {
         if self.scenario.timing.end_at_touchdown
             && !self.st.stopped
             && self.st.touchdown.is_none()
-            && self.st.i * 5 > self.n * 2
+            && self.st.i >= touchdown_search_start(self.n)
             && self.swing_sole_lowest_m() <= 0.0
         {
             self.st.touchdown = Some(self.st.i);
@@ -770,14 +774,7 @@ impl Simulation {
 
     /// Height of the swing foot's lowest sole point from the current frames, m.
     fn swing_sole_lowest_m(&self) -> f64 {
-        let m = &self.model;
-        m.swing_foot
-            .iter()
-            .flat_map(|&l| {
-                let o = self.data.o_m_i[l];
-                m.links[l].sole_m.iter().map(move |p| o.point(*p).z)
-            })
-            .fold(f64::INFINITY, f64::min)
+        dynamics::lowest_sole_z_m(&self.model, &self.data, &self.model.swing_foot)
     }
 
     /// When the swing foot reached the ground and ended the half-step, s (None: it did not, or
@@ -823,14 +820,9 @@ impl Simulation {
                 // Unilateral contact: if the foot has turned back into the ground, it lands flat
                 // again (a plastic impact on the freed joint) and is held once more. The run keeps
                 // reporting that balance was lost.
-                let low = self.model.support_foot.iter().flat_map(|&l| {
-                    let o = self.data.o_m_i[l];
-                    self.model.links[l]
-                        .sole_m
-                        .iter()
-                        .map(move |p| o.point(*p).z)
-                });
-                if low.fold(f64::INFINITY, f64::min) < -1e-6 {
+                let low =
+                    dynamics::lowest_sole_z_m(&self.model, &self.data, &self.model.support_foot);
+                if low < -1e-6 {
                     self.st.q[joint] = 0.0;
                     self.st.v[joint] = 0.0;
                     self.st.balance = Balance::Kept;
@@ -1075,6 +1067,13 @@ pub fn model_for_sample<'a>(
     }
 }
 
+/// The first sample at which the swing foot's reaching the ground counts as the touch-down (heel
+/// strike) in a half-step of `samples` samples: past its first 40 %, so that the toe-off does
+/// not count. The simulation, the metrics and the poses share this rule.
+pub fn touchdown_search_start(samples: usize) -> usize {
+    samples * 2 / 5 + 1
+}
+
 /// The outcome of a balance state in words.
 pub fn outcome_text(b: Balance) -> String {
     match b {
@@ -1090,23 +1089,12 @@ pub fn outcome_text(b: Balance) -> String {
 /// The point on the polygon's boundary nearest to `p`, and the ground joint whose axis runs along
 /// that edge (0: x-directed edge → roll joint 1, 1: y-directed edge → pitch joint 2).
 fn nearest_edge(poly: &Polygon, p: [f64; 2]) -> ([f64; 2], usize) {
-    let n = poly.len;
-    let mut best = (f64::INFINITY, [0.0; 2], 0);
-    for k in 0..n {
-        let a = poly.pts[k];
-        let b = poly.pts[(k + 1) % n];
-        let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
-        let len2 = ex * ex + ey * ey;
-        let t = if len2 > 0.0 {
-            (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let c = [a[0] + t * ex, a[1] + t * ey];
-        let d = (c[0] - p[0]).hypot(c[1] - p[1]);
-        if d < best.0 {
-            best = (d, c, if ex.abs() >= ey.abs() { 0 } else { 1 });
+    match poly.nearest_boundary_point(p) {
+        Some((c, k, _)) => {
+            let (a, b) = (poly.pts[k], poly.pts[(k + 1) % poly.len]);
+            let along_x = (b[0] - a[0]).abs() >= (b[1] - a[1]).abs();
+            (c, if along_x { 0 } else { 1 })
         }
+        None => (p, 0),
     }
-    (best.1, best.2)
 }
