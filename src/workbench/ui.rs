@@ -808,6 +808,12 @@ fn metrics_panel(ui: &mut Ui, app: &mut App, view: &View3d) {
     ));
     ui.separator();
     ui.heading("Four controllers");
+    // The two extra runs are simulated here, when the panel is shown (not during a drag).
+    let ablation = if app.ablation_cached() || !app.in_gesture() {
+        app.ablation().cloned()
+    } else {
+        None
+    };
     let (pid, fz) = match (&app.run, &app.other) {
         (Some(a), Some(b)) if a.kind == LocalKind::Pid => (Some(a), Some(b)),
         (Some(a), b) if a.kind == LocalKind::Fuzzy => (b.as_ref(), Some(a)),
@@ -815,17 +821,23 @@ fn metrics_panel(ui: &mut Ui, app: &mut App, view: &View3d) {
     };
     let rows_p = pid.map(|r| metric_rows(&r.metrics));
     let rows_f = fz.map(|r| metric_rows(&r.metrics));
-    let outcomes = [pid.map(|r| r.outcome()), fz.map(|r| r.outcome())];
-    // The two extra runs are simulated here, when the panel is shown (not during a drag).
-    let ablation = if app.ablation_cached() || !app.in_gesture() {
-        app.ablation().cloned()
-    } else {
-        None
-    };
     let rows_extra: [Option<Column>; 2] = match &ablation {
         Some([b, z]) => [b, z].map(|r| Some(r.as_ref().map(metric_rows).map_err(Clone::clone))),
         None => [None, None],
     };
+    let extra_outcome = |k: usize| match &ablation {
+        Some(a) => match &a[k] {
+            Ok(m) => m.outcome.clone(),
+            Err(e) => format!("stopped: {e}"),
+        },
+        None => "...".into(),
+    };
+    let outcomes = [
+        extra_outcome(0),
+        extra_outcome(1),
+        pid.map_or("-".into(), |r| r.outcome()),
+        fz.map_or("-".into(), |r| r.outcome()),
+    ];
     let cols: [(&str, Option<Column>); 4] = [
         (Controller::Baseline.name(), rows_extra[0].clone()),
         (Controller::ZmpOnly.name(), rows_extra[1].clone()),
@@ -862,13 +874,7 @@ fn metrics_panel(ui: &mut Ui, app: &mut App, view: &View3d) {
                     ui.end_row();
                 }
                 ui.label("outcome");
-                for (k, (_, c)) in cols.iter().enumerate() {
-                    let text = match (k, c) {
-                        (2 | 3, _) => outcomes[k - 2].clone().unwrap_or_else(|| "-".into()),
-                        (_, Some(Err(e))) => format!("stopped: {e}"),
-                        (_, Some(Ok(_))) => "-".into(),
-                        (_, None) => "...".into(),
-                    };
+                for text in &outcomes {
                     ui.label(text);
                 }
                 ui.end_row();
