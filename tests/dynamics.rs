@@ -133,8 +133,25 @@ fn zmp_function_matches_rnea_root_wrench() {
         let w2 = d.root_wrench;
         assert!((w.f - w2.f).norm() < 1e-9 && (w.n - w2.n).norm() < 1e-9);
         assert!((p1[0] - p2[0]).abs() < 1e-12 && (p1[1] - p2[1]).abs() < 1e-12);
-        // Dynamic ZMP from the centroidal formula: n_O = Σ c × m(a_c − g) + dL/dt; compare f.
-        dynamics::center_of_mass(&m, &mut d, &q);
+        // The ground reaction's force from Newton's law on the centre of mass: f = M (c̈ − g),
+        // c̈ by a central difference of c along the path q + v t + a t²/2.
+        let h = 1e-4;
+        let path = |t: f64| -> Vec<f64> {
+            (0..NJ)
+                .map(|j| q[j] + v[j] * t + 0.5 * a[j] * t * t)
+                .collect()
+        };
+        let c0 = dynamics::center_of_mass(&m, &mut d, &q);
+        let cp = dynamics::center_of_mass(&m, &mut d, &path(h));
+        let cm = dynamics::center_of_mass(&m, &mut d, &path(-h));
+        let cdd = (cp + cm - c0 * 2.0) * (1.0 / (h * h));
+        let f = (cdd - m.gravity) * m.total_mass_kg;
+        let scale = 1.0 + w.f.norm();
+        assert!(
+            (f - w.f).norm() < 1e-5 * scale,
+            "f from the CoM {f:?} vs root wrench {:?}",
+            w.f
+        );
     }
 }
 
@@ -287,7 +304,8 @@ fn crba_cholesky_agrees_with_aba() {
                 worst_chol = worst_chol.max((a2[i] - a[i]).abs());
             }
         }
-        eprintln!("DBG aba {worst_aba:e} chol {worst_chol:e}");
-        assert!(worst_chol < 1e-8);
+        // Measured: bare tree (cond(M) ≈ 3.5e6) 1.2e-9 / 8.8e-10; with armature 5e-12 / 6e-12.
+        assert!(worst_aba < 1e-8, "ABA(RNEA(a)) − a: {worst_aba:e}");
+        assert!(worst_chol < 1e-8, "CRBA + Cholesky: {worst_chol:e}");
     }
 }
