@@ -26,7 +26,9 @@ pub enum Error {
     /// An I/O failure on a named path.
     #[error("{path}: {source}")]
     Io {
+        /// The file or directory.
         path: String,
+        /// What the operating system said.
         #[source]
         source: std::io::Error,
     },

@@ -6,6 +6,7 @@
 
 // Numeric kernels index several arrays in step, as the equations do; the sin/cos coefficients are
 // FreeBSD's exact literals; `!(x > 0.0)` is used on purpose so that NaN is rejected too.
+#![warn(missing_docs)]
 #![allow(
     clippy::needless_range_loop,
     clippy::excessive_precision,

@@ -30,11 +30,21 @@ pub const IDENTITY: M3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 pub enum Solid {
     /// A capsule (cylinder with hemispherical ends) from `a_m` to `b_m` of radius `radius_m`;
     /// `a_m` and `b_m` are the centres of the end caps, typically the two joints of a link.
-    Capsule { a_m: V3, b_m: V3, radius_m: f64 },
+    Capsule {
+        /// Centre of one end cap (world), m.
+        a_m: V3,
+        /// Centre of the other end cap (world), m.
+        b_m: V3,
+        /// Radius, m.
+        radius_m: f64,
+    },
     /// A box centred at `center_m`, local axes given by `rotation` (columns), half sizes in metres.
     Box {
+        /// Centre (world), m.
         center_m: V3,
+        /// Local axes as the columns of a rotation matrix.
         rotation: M3,
+        /// Half sizes along the local axes, m.
         half_extents_m: V3,
     },
 }
