@@ -50,7 +50,7 @@ pub struct Metrics {
     /// half-step.
     pub swing_touchdown_s: Option<f64>,
     /// Ringing of the true ZMP at the sampling rate: the RMS of its second difference
-    /// z[i+1] − 2 z[i] + z[i−1], the larger of x and y, mm (the ZMP's own slow motion hardly
+    /// `z[i+1] − 2 z[i] + z[i−1]`, the larger of x and y, mm (the ZMP's own slow motion hardly
     /// counts: 0.003 mm with no regulator on the paper scenario).
     pub zmp_ringing_mm: f64,
     /// Lag-1 autocorrelation of the true ZMP's sample-to-sample steps, the smaller of x and y
