@@ -536,16 +536,23 @@ impl App {
             LocalKind::Fuzzy => LocalKind::Pid,
         };
         let fork = self.fork.clone();
-        let main = match self.simulate_kind(&self.scenario, kind, fork.as_ref()) {
+        // The two regulators are independent: one thread each (the edit -> new recordings path
+        // is timed by `benches/workbench.rs`; on this 2-core machine this halves it).
+        let (main, other) = {
+            let (app, sc, f) = (&*self, &self.scenario, fork.as_ref());
+            std::thread::scope(|s| {
+                let h = s.spawn(move || app.simulate_kind(sc, other_kind, f));
+                let main = app.simulate_kind(sc, kind, f);
+                (main, h.join().ok().and_then(|r| r.ok()))
+            })
+        };
+        let main = match main {
             Ok(r) => r,
             Err(e) => {
                 self.status = format!("error: {e}");
                 return false;
             }
         };
-        let other = self
-            .simulate_kind(&self.scenario, other_kind, fork.as_ref())
-            .ok();
         if let Some(prev) = self.run.take()
             && !(self.pin_ghost && self.ghost.is_some())
         {
