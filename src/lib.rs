@@ -20,6 +20,7 @@ pub mod dynamics;
 pub mod error;
 pub mod fuzzy;
 pub mod gait;
+pub mod io;
 pub mod metrics;
 pub mod model;
 pub mod pose;

@@ -15,23 +15,11 @@ pub fn plain_model() -> Model {
         .expect("plain model")
 }
 
-/// Writes a file atomically (temp file in the same directory, then rename).
+/// [`halfstep::io::write_atomic`] (the one atomic write, which removes its temporary file on
+/// failure) with the path in the error.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .with_context(|| format!("{}: not a file path", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", path.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(())
+    halfstep::io::write_atomic(path, bytes)
+        .with_context(|| format!("cannot write {}", path.display()))
 }
 
 /// `halfstep export-urdf [-o FILE]`.
