@@ -2,8 +2,9 @@
 
 mod cli;
 
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
 use cli::fis::FisCmd;
+use halfstep::sim::Controller;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -45,13 +46,13 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
-    /// Simulate the perturbed half-step with one local regulator and print its metrics.
+    /// Simulate the perturbed half-step with one controller (the ablation: baseline, zmp_only, pid, fuzzy) and print its metrics.
     Run {
         /// Scenario file (default: the built-in paper scenario).
         scenario: Option<PathBuf>,
         /// Controller: baseline (u_ref only), zmp_only, pid or fuzzy (default: the scenario's local regulator).
-        #[arg(long)]
-        controller: Option<String>,
+        #[arg(long, value_enum, ignore_case = true)]
+        controller: Option<ControllerArg>,
         /// Write every sample as CSV.
         #[arg(long)]
         csv: Option<PathBuf>,
@@ -59,7 +60,7 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
-    /// Run both local regulators on the same scenario and check the paper's three claims.
+    /// Run the ablation (baseline, zmp_only, pid, fuzzy) on the same scenario and check the paper's claims.
     Compare {
         /// Scenario file (default: the built-in paper scenario).
         scenario: Option<PathBuf>,
@@ -89,24 +90,24 @@ enum Cmd {
     Screenshot {
         /// Scenario file (default: the built-in paper scenario).
         scenario: Option<PathBuf>,
-        /// Local regulator: pid or fuzzy (default: the scenario's).
-        #[arg(long)]
-        controller: Option<String>,
+        /// Controller: baseline, zmp_only, pid or fuzzy (default: the scenario's local regulator).
+        #[arg(long, value_enum, ignore_case = true)]
+        controller: Option<ControllerArg>,
         /// Time in seconds, `start` or `end`; the nearest recorded sample is drawn.
         #[arg(long)]
         time: String,
         /// View: perspective, sagittal, frontal or top.
-        #[arg(long, default_value = "perspective")]
-        view: String,
+        #[arg(long, value_enum, ignore_case = true, default_value = "perspective")]
+        view: ViewArg,
         /// Image size WxH, pixels.
         #[arg(long, default_value = "1280x800")]
         size: String,
         /// Actual body style: solid, ghost, stick or hidden.
-        #[arg(long, default_value = "solid")]
-        actual: String,
+        #[arg(long, value_enum, ignore_case = true, default_value = "solid")]
+        actual: StyleArg,
         /// Reference body style: solid, ghost, stick or hidden.
-        #[arg(long, default_value = "ghost")]
-        reference: String,
+        #[arg(long, value_enum, ignore_case = true, default_value = "ghost")]
+        reference: StyleArg,
         /// Output PNG file.
         #[arg(short = 'o', long = "output")]
         o: PathBuf,
@@ -130,6 +131,91 @@ enum Cmd {
     },
 }
 
+/// `--controller`: which terms of Eq. 1 run.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ControllerArg {
+    /// u_ref only.
+    #[value(name = "baseline")]
+    Baseline,
+    /// u_ref + Δu_ZMP.
+    #[value(name = "zmp_only")]
+    ZmpOnly,
+    /// + the local PID.
+    #[value(name = "pid")]
+    Pid,
+    /// + the fuzzy local regulator.
+    #[value(name = "fuzzy")]
+    Fuzzy,
+}
+
+impl ControllerArg {
+    fn get(self) -> Controller {
+        match self {
+            ControllerArg::Baseline => Controller::Baseline,
+            ControllerArg::ZmpOnly => Controller::ZmpOnly,
+            ControllerArg::Pid => Controller::Pid,
+            ControllerArg::Fuzzy => Controller::Fuzzy,
+        }
+    }
+}
+
+/// `--view`: a camera preset.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ViewArg {
+    Perspective,
+    Sagittal,
+    Frontal,
+    Top,
+}
+
+impl ViewArg {
+    fn get(self) -> halfstep::scene::View {
+        use halfstep::scene::View;
+        match self {
+            ViewArg::Perspective => View::Perspective,
+            ViewArg::Sagittal => View::Sagittal,
+            ViewArg::Frontal => View::Frontal,
+            ViewArg::Top => View::Top,
+        }
+    }
+}
+
+/// `--actual`, `--reference`: how a body is drawn.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum StyleArg {
+    Solid,
+    Ghost,
+    Stick,
+    #[value(alias = "none")]
+    Hidden,
+}
+
+impl StyleArg {
+    fn get(self) -> halfstep::scene::BodyStyle {
+        use halfstep::scene::BodyStyle;
+        match self {
+            StyleArg::Solid => BodyStyle::Solid,
+            StyleArg::Ghost => BodyStyle::Ghost,
+            StyleArg::Stick => BodyStyle::Stick,
+            StyleArg::Hidden => BodyStyle::Hidden,
+        }
+    }
+}
+
+/// A clap usage error as one line (`halfstep: invalid value 'x' for '--view <VIEW>' [possible
+/// values: …]`), like every other bad input.
+fn one_line(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    text.lines()
+        .map(str::trim)
+        .filter(|l| {
+            !l.is_empty() && !l.starts_with("Usage:") && !l.starts_with("For more information")
+        })
+        .map(|l| l.trim_start_matches("error: "))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 fn run(cmd: Cmd) -> cli::CliResult {
     match cmd {
         Cmd::ExportUrdf { o } => cli::core::export_urdf(o.as_deref()),
@@ -147,7 +233,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
             json,
         } => cli::experiment::run_cmd(
             scenario.as_deref(),
-            controller.as_deref(),
+            controller.map(ControllerArg::get),
             csv.as_deref(),
             json,
         ),
@@ -171,12 +257,12 @@ fn run(cmd: Cmd) -> cli::CliResult {
             o,
         } => cli::figures::screenshot_cmd(&cli::figures::ScreenshotArgs {
             scenario: scenario.as_deref(),
-            controller: controller.as_deref(),
+            controller: controller.map(ControllerArg::get),
             time: &time,
-            view: &view,
+            view: view.get(),
             size: &size,
-            actual: &actual,
-            reference: &reference,
+            actual: actual.get(),
+            reference: reference.get(),
             out: &o,
         }),
         #[cfg(feature = "gui")]
@@ -189,7 +275,14 @@ fn run(cmd: Cmd) -> cli::CliResult {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) if !e.use_stderr() => e.exit(), // --help, --version
+        Err(e) => {
+            eprintln!("halfstep: {}", one_line(&e));
+            return ExitCode::from(2);
+        }
+    };
     let Some(cmd) = cli.cmd else {
         return workbench();
     };

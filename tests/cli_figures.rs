@@ -216,19 +216,19 @@ fn bad_screenshot_inputs_exit_2_with_one_line() {
     assert_bad(
         &run(base(&["--size", "64x48", "--view", "diagonal"])),
         "view",
-        "unknown view",
+        "invalid value 'diagonal' for '--view",
     );
     assert_bad(
         &run(base(&["--size", "64x48", "--controller", "lqr"])),
         "controller",
-        "pid or fuzzy",
+        "[possible values: baseline, zmp_only, pid, fuzzy]",
     );
     assert_bad(&run(base(&["--size", "0x0"])), "size 0", "size");
     assert_bad(&run(base(&["--size", "wide"])), "size malformed", "size");
     assert_bad(
         &run(base(&["--size", "64x48", "--actual", "wire"])),
         "style",
-        "style",
+        "possible values: solid, ghost, stick, hidden",
     );
     let shot = |args: &[&str]| {
         let mut v = vec!["screenshot"];

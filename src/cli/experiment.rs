@@ -115,20 +115,9 @@ pub fn run_one(
     Ok((sim, m))
 }
 
-/// `--controller`: `baseline`, `zmp_only`, `pid`, `fuzzy`, or the scenario's regulator when
-/// absent.
-pub fn parse_local(s: Option<&str>, sc: &Scenario) -> CliResult<Controller> {
-    match s {
-        None => Ok(sc.control.local.into()),
-        Some(o) => Controller::ALL
-            .into_iter()
-            .find(|c| c.name() == o)
-            .ok_or_else(|| {
-                anyhow::anyhow!(
-                    "--controller: expected baseline, zmp_only, pid or fuzzy, got `{o}`"
-                )
-            }),
-    }
+/// `--controller`, or the scenario's local regulator when absent.
+pub fn controller_or_scenario(c: Option<Controller>, sc: &Scenario) -> Controller {
+    c.unwrap_or_else(|| sc.control.local.into())
 }
 
 /// Runs the four controllers of the ablation (baseline, zmp_only, pid, fuzzy) on one scenario,
@@ -163,12 +152,12 @@ fn metrics_json(m: &Metrics) -> serde_json::Value {
 /// `halfstep run [SCENARIO] [--controller pid|fuzzy] [--csv FILE] [--json]`.
 pub fn run_cmd(
     path: Option<&Path>,
-    controller: Option<&str>,
+    controller: Option<Controller>,
     csv: Option<&Path>,
     json_out: bool,
 ) -> CliResult {
     let sc = load_scenario(path)?;
-    let local = parse_local(controller, &sc)?;
+    let local = controller_or_scenario(controller, &sc);
     let model = sc.build_model()?;
     let reference = Arc::new(gait::reference(&sc, &model).context("reference motion")?);
     let (sim, m) = run_one(&sc, &model, reference, local)?;

@@ -2,7 +2,7 @@
 //! as PNG files, plus `metrics.md`. Needs the `gui` feature (the renderer).
 
 use super::CliResult;
-use super::experiment::{load_scenario, metric_rows, parse_local, run_all, run_one};
+use super::experiment::{controller_or_scenario, load_scenario, metric_rows, run_all, run_one};
 use anyhow::{Context, bail};
 use halfstep::dynamics::Data;
 use halfstep::fuzzy::Variable;
@@ -27,18 +27,18 @@ const FRAMING_SAMPLES: usize = 12;
 pub struct ScreenshotArgs<'a> {
     /// Scenario file (built-in paper scenario when absent).
     pub scenario: Option<&'a Path>,
-    /// `pid` / `fuzzy` (the scenario's regulator when absent).
-    pub controller: Option<&'a str>,
+    /// The controller (the scenario's local regulator when absent).
+    pub controller: Option<halfstep::sim::Controller>,
     /// Seconds, `start` or `end`.
     pub time: &'a str,
-    /// View preset name.
-    pub view: &'a str,
+    /// View preset.
+    pub view: View,
     /// `WxH`.
     pub size: &'a str,
-    /// Body styles.
-    pub actual: &'a str,
-    /// Body styles.
-    pub reference: &'a str,
+    /// How the actual body is drawn.
+    pub actual: BodyStyle,
+    /// How the reference body is drawn.
+    pub reference: BodyStyle,
     /// Output PNG.
     pub out: &'a Path,
 }
@@ -162,13 +162,11 @@ impl<'a> Drawer<'a> {
 /// `halfstep screenshot [SCENARIO] [--controller pid|fuzzy] --time T --view NAME --size WxH -o FILE`.
 pub fn screenshot_cmd(a: &ScreenshotArgs) -> CliResult {
     // Cheap checks first: nothing is simulated for a bad argument.
-    let view: View = a.view.parse()?;
-    let actual: BodyStyle = a.actual.parse().context("--actual")?;
-    let reference: BodyStyle = a.reference.parse().context("--reference")?;
+    let (view, actual, reference) = (a.view, a.actual, a.reference);
     let (w, h) = parse_size(a.size).context("--size")?;
     let when = parse_time(a.time)?;
     let sc = load_scenario(a.scenario)?;
-    let local = parse_local(a.controller, &sc)?;
+    let local = controller_or_scenario(a.controller, &sc);
     check_output_path(a.out)?;
     let mut off = open_offscreen()?;
     off.check_size(w, h).context("--size")?;
