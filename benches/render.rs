@@ -5,7 +5,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use halfstep::render::offscreen::Offscreen;
 use halfstep::scene::{
-    BodyPose, BodyStyle, Bounds, Camera, IDENTITY, JointAxis, Scene, SceneInput, Solid, V2, View,
+    BodyPose, BodyStyle, Bounds, Camera, IDENTITY, JointAxis, Scene, SceneInput, Solid, View, Xy,
     build_scene_into,
 };
 use std::hint::black_box;
@@ -70,7 +70,7 @@ fn body(dx: f64) -> BodyPose {
 fn input() -> SceneInput {
     // A 1 s half-step recorded at 1 kHz: 1000 points per trace.
     let n = 1000;
-    let zmp_ref: Vec<V2> = (0..n)
+    let zmp_ref: Vec<Xy> = (0..n)
         .map(|i| {
             let t = f64::from(i) / f64::from(n - 1);
             [-0.05 + 0.2 * t, -0.09 + 0.18 * t]

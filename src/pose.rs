@@ -52,14 +52,7 @@ pub fn body_pose_into(model: &Model, data: &mut Data, q: &[f64], pose: &mut Body
 /// metres: about 0 at heel strike, the start of double support.
 pub fn swing_sole_height_m(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
     dynamics::forward_kinematics(model, data, q);
-    model
-        .swing_foot
-        .iter()
-        .flat_map(|&l| {
-            let o = data.o_m_i[l];
-            model.links[l].sole_m.iter().map(move |p| o.point(*p).z)
-        })
-        .fold(f64::INFINITY, f64::min)
+    dynamics::lowest_sole_z_m(model, data, &model.swing_foot)
 }
 
 /// [`swing_sole_height_m`] of the actual motion at sample `i` of `rec`, posed with the pivoted
@@ -79,11 +72,12 @@ pub fn recorded_swing_sole_height_m(
 
 /// The first sample of the configurations `q` (rows of 54, as in [`Recording::q`]) at which
 /// the swing foot reaches the ground (lowest sole point at z ≤ 0: touch-down, the start of
-/// double support, as the simulation detects it), looking past the first 40 % only so the
-/// toe-off does not count. For a reference motion (the plain model).
+/// double support, as the simulation detects it), from
+/// [`touchdown_search_start`](crate::sim::touchdown_search_start) on so the toe-off does not
+/// count. For a reference motion (the plain model) of `samples + 1` rows.
 pub fn touchdown_sample(model: &Model, data: &mut Data, q: &[f64]) -> Option<usize> {
     let n = q.len() / crate::model::NJ;
-    (n * 2 / 5..n).find(|&i| {
+    (crate::sim::touchdown_search_start(n.saturating_sub(1))..n).find(|&i| {
         let q = Recording::row(q, i);
         q.iter().all(|v| v.is_finite()) && swing_sole_height_m(model, data, q) <= 0.0
     })
@@ -158,16 +152,11 @@ pub fn scene_input_into(
         // of the previous call are reused.
         let mut k = 0;
         for &l in model.support_foot.iter().chain(&model.swing_foot) {
-            let o = dd.o_m_i[l];
-            let sole = &mm.links[l].sole_m;
-            if sole
-                .iter()
-                .map(|p| o.point(*p).z)
-                .fold(f64::INFINITY, f64::min)
-                >= 0.005
-            {
+            if dynamics::lowest_sole_z_m(mm, dd, std::slice::from_ref(&l)) >= 0.005 {
                 continue;
             }
+            let o = dd.o_m_i[l];
+            let sole = &mm.links[l].sole_m;
             if soles.len() <= k {
                 soles.push(Vec::new());
             }

@@ -7,7 +7,7 @@ use halfstep::Error;
 use halfstep::render::offscreen::Offscreen;
 use halfstep::scene::{
     BodyPose, BodyStyle, Bounds, Camera, IDENTITY, Line2d, Palette, Rgba, Scene, SceneInput, Solid,
-    V2, View, build_scene,
+    View, Xy, build_scene,
 };
 use std::sync::{Mutex, OnceLock};
 
@@ -118,7 +118,7 @@ fn body_at(x: f64, y: f64) -> BodyPose {
     }
 }
 
-fn sole(cx: f64, cy: f64) -> Vec<V2> {
+fn sole(cx: f64, cy: f64) -> Vec<Xy> {
     vec![
         [cx - 0.07, cy - 0.05],
         [cx + 0.15, cy - 0.05],
@@ -129,13 +129,13 @@ fn sole(cx: f64, cy: f64) -> Vec<V2> {
 
 fn zmp_input() -> SceneInput {
     let n = 200;
-    let zmp_ref: Vec<V2> = (0..n)
+    let zmp_ref: Vec<Xy> = (0..n)
         .map(|i| {
             let t = i as f64 / (n - 1) as f64;
             [-0.05 + 0.2 * t, -0.09 + 0.18 * t]
         })
         .collect();
-    let zmp_act: Vec<V2> = zmp_ref
+    let zmp_act: Vec<Xy> = zmp_ref
         .iter()
         .enumerate()
         .map(|(i, p)| [p[0] + 0.01 * (i as f64 * 0.08).sin(), p[1] + 0.03])
@@ -163,7 +163,7 @@ fn check_traces(o: &mut Offscreen, input: &SceneInput, view: View, w: u32, h: u3
     assert_eq!(img.len(), (w * h * 4) as usize);
     let p = Palette::default();
     let (c_ref, c_act) = (srgb8(p.zmp_ref), srgb8(p.zmp_actual));
-    let proj = |q: &V2| cam.project([q[0], q[1], 0.0], w, h).unwrap();
+    let proj = |q: &Xy| cam.project([q[0], q[1], 0.0], w, h).unwrap();
     for (trace, c, name) in [
         (&input.zmp_ref_trace, c_ref, "reference"),
         (&input.zmp_actual_trace, c_act, "actual"),
