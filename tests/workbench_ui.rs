@@ -4,7 +4,7 @@
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use halfstep::workbench::{App, ui};
+use halfstep::workbench::{App, Status, ui};
 
 fn harness(app: App) -> Harness<'static, App> {
     Harness::builder()
@@ -70,8 +70,8 @@ fn out_of_range_edits_are_refused_visibly() {
     h.run();
     assert_eq!(h.state().scenario, sc);
     assert!(
-        h.state().status.starts_with("error"),
-        "{}",
+        matches!(h.state().status, Status::Error(_)),
+        "{:?}",
         h.state().status
     );
     // Beyond the field's range: clamped.
@@ -116,22 +116,48 @@ fn editing_a_rule_changes_the_fuzzy_run() {
     h.get_by_label("Fuzzy editor").click();
     h.run();
     let before = zmp_sum(h.state());
-    // Rule "error NB and error_change NB" gives NB; make it PB.
-    h.get_by_label("rule NB NB").click();
+    let rules_before = h.state().fis().unwrap().rules.clone();
+    // Rule "error ZE and error_change ZE" (it fires whenever the joint is near its reference,
+    // so from the start of the half-step): make it give PB.
+    h.get_by_label("rule ZE ZE").click();
     h.run();
     // The popup's option (a selectable button), not the grid's header labels.
     h.get_by_role_and_label(egui::accesskit::Role::Button, "PB")
         .click();
     h.run();
     let fis = h.state().fis().unwrap();
+    let pb = fis.outputs[0]
+        .mfs
+        .iter()
+        .position(|m| m.name == "PB")
+        .unwrap() as i32
+        + 1;
+    let ze = |v: &halfstep::fuzzy::Variable| {
+        v.mfs.iter().position(|m| m.name == "ZE").unwrap() as i32 + 1
+    };
+    let (a, b) = (ze(&fis.inputs[0]), ze(&fis.inputs[1]));
     let r = fis
         .rules
         .iter()
-        .find(|r| r.antecedent == [1, 1])
-        .expect("rule NB NB");
-    assert_eq!(r.consequent, [5]);
+        .find(|r| r.antecedent == [a, b])
+        .expect("rule ZE ZE");
+    assert_eq!(r.consequent, [pb]);
+    let changed: Vec<_> = fis
+        .rules
+        .iter()
+        .filter(|r| !rules_before.contains(r))
+        .collect();
+    assert_eq!(changed.len(), 1, "only that rule changed: {changed:?}");
     assert!(h.state().scenario.control.fuzzy.inline.is_some());
-    let _ = before; // the NB/NB corner may not fire in this run; the edit itself is checked
+    assert_eq!(
+        h.state().run.as_ref().unwrap().kind,
+        halfstep::scenario::LocalKind::Fuzzy
+    );
+    assert_ne!(
+        zmp_sum(h.state()),
+        before,
+        "the fuzzy run was re-simulated with the new rule"
+    );
 }
 
 #[test]
@@ -257,7 +283,11 @@ fn sets_can_be_added_and_removed_with_their_rules() {
     let f = h.state().fis().unwrap();
     assert_eq!(f.inputs[0].mfs.len(), 4);
     assert_eq!(f.rules.len(), 20, "the rules using NS went with it");
-    assert!(h.state().status.contains("5 rules"), "{}", h.state().status);
+    assert!(
+        h.state().status.text().contains("5 rules"),
+        "{:?}",
+        h.state().status
+    );
     h.get_by_label("add set").click();
     h.run();
     let f = h.state().fis().unwrap();
@@ -284,7 +314,7 @@ fn panel_sizes_and_ab_choice_persist_through_the_settings() {
     // What a user resized to, saved and read back by a new workbench.
     let mut s = h.state().settings();
     s.panels = Some((first.left_px + 90.0, first.right_px + 40.0));
-    s.ghost = Some((false, "Ghost".into()));
+    s.ghost = Some((false, halfstep::workbench::files::GhostStyle::Ghost));
     s.window = Some((1440.0, 900.0));
     let json = serde_json::to_string(&s).unwrap();
     let mut app = App::paper();
@@ -307,6 +337,24 @@ fn panel_sizes_and_ab_choice_persist_through_the_settings() {
     bad.window = Some((1.0, 1e9));
     app.apply_settings(&bad);
     assert_eq!(app.layout, halfstep::workbench::Layout::default());
+    assert!(
+        matches!(&app.status, Status::Warning(w) if w.contains("panels") && w.contains("window")),
+        "{:?}",
+        app.status
+    );
+    // In the file: an unknown key, a broken field and a misspelt tab are each ignored with a
+    // warning; the rest still applies.
+    let text = r#"{"panels": [400.0, 300.0], "tab": "Nowhere", "camera": "wide", "zoom": 3}"#;
+    let (parsed, warnings) = halfstep::workbench::files::parse_settings(text);
+    assert_eq!(parsed.panels, Some((400.0, 300.0)));
+    assert_eq!((parsed.tab, parsed.camera), (None, None));
+    assert_eq!(warnings.len(), 3, "{warnings:?}");
+    assert!(
+        warnings.iter().any(|w| w.contains("`zoom`")),
+        "{warnings:?}"
+    );
+    let (d, w) = halfstep::workbench::files::parse_settings("not json");
+    assert!(d.panels.is_none() && w.len() == 1, "{w:?}");
 }
 
 #[test]
@@ -491,7 +539,7 @@ fn an_unstable_gain_shows_a_lost_run_on_the_timeline() {
         out.starts_with("balance lost at t = ") || out.starts_with("diverged at t = "),
         "{out}"
     );
-    assert!(app.status.contains(&out), "status: {}", app.status);
+    assert!(app.status.text().contains(&out), "status: {:?}", app.status);
     // The outcome is a visible label of the metrics panel, and nothing on screen is NaN.
     h.get_by_label(&format!("Pid: {out}"));
     assert!(h.query_by_label_contains("NaN").is_none());

@@ -1,10 +1,10 @@
 //! Files of the workbench: atomic saves, scenario open/save, CSV export, .fis/.fll import and
 //! export, the persisted settings and the recovery file.
 
-use super::App;
+use super::{App, Status, Tab};
 use crate::fuzzy::Fis;
 use crate::scenario::Scenario;
-use crate::scene::Camera;
+use crate::scene::{BodyStyle, Camera};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -28,31 +28,93 @@ pub struct Settings {
     /// Window size, logical px.
     pub window: Option<(f64, f64)>,
     /// Central tab.
-    pub tab: Option<String>,
+    pub tab: Option<Tab>,
     /// Scenario (left) and metrics (right) panel widths, logical px.
     pub panels: Option<(f32, f32)>,
-    /// Previous run shown (A/B), and its 3D style ("Stick", "Ghost", "Hidden").
-    pub ghost: Option<(bool, String)>,
+    /// Previous run shown (A/B), and its 3D style.
+    pub ghost: Option<(bool, GhostStyle)>,
 }
 
-/// The workbench's config directory: `$HALFSTEP_CONFIG_DIR`, else `$XDG_CONFIG_HOME/halfstep`,
-/// else `~/.config/halfstep`.
-pub fn config_dir() -> Option<PathBuf> {
-    if let Some(d) = std::env::var_os("HALFSTEP_CONFIG_DIR") {
-        return Some(PathBuf::from(d));
-    }
-    if let Some(d) = std::env::var_os("XDG_CONFIG_HOME") {
-        return Some(PathBuf::from(d).join("halfstep"));
-    }
-    std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".config").join("halfstep"))
+/// How the previous run is drawn in the 3D view, as the settings file spells it ("Stick",
+/// "Ghost", "Hidden"; the workbench offers these three of [`BodyStyle`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum GhostStyle {
+    /// Sticks.
+    Stick,
+    /// A see-through body.
+    Ghost,
+    /// Not drawn.
+    Hidden,
 }
 
-/// Reads the settings (defaults when absent or unreadable).
-pub fn load_settings(dir: &Path) -> Settings {
-    std::fs::read_to_string(dir.join("workbench.json"))
-        .ok()
-        .and_then(|s| serde_json::from_str(&s).ok())
-        .unwrap_or_default()
+impl GhostStyle {
+    /// The style of `b` (a solid body, not offered for the ghost, is saved as sticks).
+    pub fn of(b: BodyStyle) -> GhostStyle {
+        match b {
+            BodyStyle::Ghost => GhostStyle::Ghost,
+            BodyStyle::Hidden => GhostStyle::Hidden,
+            _ => GhostStyle::Stick,
+        }
+    }
+
+    /// The body style drawn.
+    pub fn body_style(self) -> BodyStyle {
+        match self {
+            GhostStyle::Stick => BodyStyle::Stick,
+            GhostStyle::Ghost => BodyStyle::Ghost,
+            GhostStyle::Hidden => BodyStyle::Hidden,
+        }
+    }
+}
+
+/// Reads the settings file of `dir`: defaults when it is absent; what is unreadable, broken or
+/// unknown in it is ignored, with one warning for each such thing.
+pub fn load_settings(dir: &Path) -> (Settings, Vec<String>) {
+    let path = dir.join("workbench.json");
+    match std::fs::read_to_string(&path) {
+        Ok(text) => parse_settings(&text),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => (Settings::default(), Vec::new()),
+        Err(e) => (
+            Settings::default(),
+            vec![format!("settings {} ignored: {e}", path.display())],
+        ),
+    }
+}
+
+/// Parses a settings file (JSON, as [`App::save_settings`] writes it) field by field: a field
+/// that does not parse keeps its default, an unknown one is skipped; each gives a warning.
+pub fn parse_settings(text: &str) -> (Settings, Vec<String>) {
+    let mut s = Settings::default();
+    let map = match serde_json::from_str::<serde_json::Map<String, serde_json::Value>>(text) {
+        Ok(m) => m,
+        Err(e) => return (s, vec![format!("settings file ignored: {e}")]),
+    };
+    fn set<T: serde::de::DeserializeOwned>(
+        v: serde_json::Value,
+        into: &mut T,
+    ) -> Result<(), serde_json::Error> {
+        *into = serde_json::from_value(v)?;
+        Ok(())
+    }
+    let mut warnings = Vec::new();
+    for (k, v) in map {
+        let r = match k.as_str() {
+            "last_scenario" => set(v, &mut s.last_scenario),
+            "camera" => set(v, &mut s.camera),
+            "window" => set(v, &mut s.window),
+            "tab" => set(v, &mut s.tab),
+            "panels" => set(v, &mut s.panels),
+            "ghost" => set(v, &mut s.ghost),
+            _ => {
+                warnings.push(format!("unknown setting `{k}` ignored"));
+                continue;
+            }
+        };
+        if let Err(e) = r {
+            warnings.push(format!("setting `{k}` ignored: {e}"));
+        }
+    }
+    (s, warnings)
 }
 
 impl App {
@@ -70,54 +132,58 @@ impl App {
                 c.orthographic,
             )),
             window: self.layout.window,
-            tab: Some(format!("{:?}", self.tab)),
+            tab: Some(self.tab),
             panels: Some((self.layout.left_px, self.layout.right_px)),
-            ghost: Some((self.show_ghost, format!("{:?}", self.ghost_style))),
+            ghost: Some((self.show_ghost, GhostStyle::of(self.ghost_style))),
         }
     }
 
-    /// Applies persisted settings (camera, tab); the last scenario is opened by the caller.
+    /// Applies persisted settings (camera, tab, panels, window, A/B); the last scenario is
+    /// opened by the caller. Values out of range are ignored and the status line warns of them.
     pub fn apply_settings(&mut self, s: &Settings) {
-        if let Some((t, d, y, p, f, o)) = s.camera
-            && t.iter().all(|x| x.is_finite())
-            && d.is_finite()
-            && d > 0.0
-        {
-            self.camera = Camera {
-                target_m: t,
-                distance_m: d,
-                yaw_rad: y,
-                pitch_rad: p.clamp(-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2),
-                fov_y_rad: f.clamp(0.1, 2.5),
-                orthographic: o,
-            };
-        }
-        if let Some(t) = &s.tab {
-            for cand in super::ui::Tab::ALL {
-                if format!("{cand:?}") == *t {
-                    self.tab = cand;
-                }
+        let mut ignored: Vec<&str> = Vec::new();
+        if let Some((t, d, y, p, f, o)) = s.camera {
+            if !(t.iter().all(|x| x.is_finite()) && d.is_finite() && d > 0.0) {
+                ignored.push("camera");
+            } else {
+                self.camera = Camera {
+                    target_m: t,
+                    distance_m: d,
+                    yaw_rad: y,
+                    pitch_rad: p.clamp(-std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2),
+                    fov_y_rad: f.clamp(0.1, 2.5),
+                    orthographic: o,
+                };
             }
+        }
+        if let Some(t) = s.tab {
+            self.tab = t;
         }
         let sane = |w: f32| w.is_finite() && (80.0..=2000.0).contains(&w);
-        if let Some((l, r)) = s.panels
-            && sane(l)
-            && sane(r)
-        {
-            self.layout.left_px = l;
-            self.layout.right_px = r;
-        }
-        if let Some((w, h)) = s.window
-            && (200.0..=16384.0).contains(&w)
-            && (150.0..=16384.0).contains(&h)
-        {
-            self.layout.window = Some((w, h));
-        }
-        if let Some((show, style)) = &s.ghost {
-            self.show_ghost = *show;
-            if let Ok(st) = style.to_lowercase().parse() {
-                self.ghost_style = st;
+        if let Some((l, r)) = s.panels {
+            if sane(l) && sane(r) {
+                self.layout.left_px = l;
+                self.layout.right_px = r;
+            } else {
+                ignored.push("panels");
             }
+        }
+        if let Some((w, h)) = s.window {
+            if (200.0..=16384.0).contains(&w) && (150.0..=16384.0).contains(&h) {
+                self.layout.window = Some((w, h));
+            } else {
+                ignored.push("window");
+            }
+        }
+        if let Some((show, style)) = s.ghost {
+            self.show_ghost = show;
+            self.ghost_style = style.body_style();
+        }
+        if !ignored.is_empty() {
+            self.status = Status::Warning(format!(
+                "settings out of range ignored: {}",
+                ignored.join(", ")
+            ));
         }
     }
 
@@ -135,14 +201,14 @@ impl App {
         match Scenario::load(path) {
             Ok(sc) => {
                 if self.replace_scenario(sc, Some(path.to_path_buf())) {
-                    self.status = format!("opened {}", path.display());
+                    self.status = Status::Info(format!("opened {}", path.display()));
                     true
                 } else {
                     false
                 }
             }
             Err(e) => {
-                self.status = format!("error: {e}");
+                self.status = Status::Error(e.to_string());
                 false
             }
         }
@@ -155,11 +221,11 @@ impl App {
                 self.path = Some(path.to_path_buf());
                 self.dirty = false;
                 self.clear_recovery();
-                self.status = format!("saved {}", path.display());
+                self.status = Status::Info(format!("saved {}", path.display()));
                 true
             }
             Err(e) => {
-                self.status = format!("error: saving {}: {e}", path.display());
+                self.status = Status::Error(format!("saving {}: {e}", path.display()));
                 false
             }
         }
@@ -169,7 +235,7 @@ impl App {
     /// `range_only` the samples of [`App::range`].
     pub fn export_csv(&mut self, path: &Path, range_only: bool) -> bool {
         let Some(r) = &self.run else {
-            self.status = "error: nothing recorded".into();
+            self.status = Status::Error("nothing recorded".into());
             return false;
         };
         let range = if range_only {
@@ -182,11 +248,11 @@ impl App {
         let n = range.len();
         match write_atomic(path, r.rec.to_csv(&self.scenario, range).as_bytes()) {
             Ok(()) => {
-                self.status = format!("wrote {} ({n} samples)", path.display());
+                self.status = Status::Info(format!("wrote {} ({n} samples)", path.display()));
                 true
             }
             Err(e) => {
-                self.status = format!("error: {}: {e}", path.display());
+                self.status = Status::Error(format!("{}: {e}", path.display()));
                 false
             }
         }
@@ -200,13 +266,13 @@ impl App {
     /// Sets the fuzzy system inline in the scenario (an edit: validated, re-simulated, undoable).
     pub fn set_fis(&mut self, fis: &Fis, gesture: bool) -> bool {
         if let Err(e) = fis.validate() {
-            self.status = format!("error: {e}");
+            self.status = Status::Error(e.to_string());
             return false;
         }
         let v = match toml::Value::try_from(fis) {
             Ok(v) => v,
             Err(e) => {
-                self.status = format!("error: {e}");
+                self.status = Status::Error(e.to_string());
                 return false;
             }
         };
@@ -220,7 +286,7 @@ impl App {
         match Fis::load(path) {
             Ok(f) => self.set_fis(&f, false),
             Err(e) => {
-                self.status = format!("error: {e}");
+                self.status = Status::Error(e.to_string());
                 false
             }
         }
@@ -230,11 +296,11 @@ impl App {
     pub fn export_fis(&mut self, path: &Path) -> bool {
         match self.fis().and_then(|f| f.save(path)) {
             Ok(()) => {
-                self.status = format!("wrote {}", path.display());
+                self.status = Status::Info(format!("wrote {}", path.display()));
                 true
             }
             Err(e) => {
-                self.status = format!("error: {e}");
+                self.status = Status::Error(e.to_string());
                 false
             }
         }

@@ -1,8 +1,9 @@
 //! The workbench window: winit + egui-winit + egui-wgpu, the 3D view rendered with
 //! [`crate::render::Renderer`] into a texture shown by egui. Renders on demand only.
 
-use super::App;
+use super::options::{Options, SmokeTab};
 use super::ui::{self, View3d};
+use super::{App, Error, Status, Tab};
 use crate::dynamics::Data;
 use crate::render::Renderer;
 use crate::scenario::Scenario;
@@ -47,19 +48,16 @@ struct Shell {
     state: Option<egui_winit::State>,
     ctx: egui::Context,
     view: View3d,
-    error: Option<String>,
+    error: Option<Error>,
+    /// The environment's options, read once at start-up.
+    opts: Options,
     last: Instant,
     input: SceneInput,
     scene: Scene,
     data: Option<Data>,
     smoke: Option<usize>,
     stats: Stats,
-    /// Seconds to stay idle after the smoke frames (HALFSTEP_SMOKE_IDLE_S), to measure that an
-    /// idle workbench paints nothing and uses no CPU.
-    idle_s: Option<f64>,
     idle: Option<IdleProbe>,
-    /// Smoke mode cycles through the central tabs.
-    smoke_cycle: bool,
     /// Frames painted so far.
     paints: usize,
     /// When egui asked for its next repaint (None: only on input).
@@ -86,42 +84,49 @@ fn process_cpu_s() -> Option<f64> {
 
 /// Opens the workbench window on the paper scenario (or the last one) and runs until closed.
 /// Errors (no display, no adapter) come back as one line, never a panic.
-pub fn run() -> Result<(), String> {
+pub fn run() -> Result<(), Error> {
     if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
-        return Err("no display (neither DISPLAY nor WAYLAND_DISPLAY is set)".into());
+        return Err(Error::NoDisplay(
+            "neither DISPLAY nor WAYLAND_DISPLAY is set".into(),
+        ));
     }
+    let opts = Options::from_env();
     let event_loop = std::panic::catch_unwind(EventLoop::new)
-        .map_err(|_| "no display (the windowing system could not be opened)".to_string())?
-        .map_err(|e| format!("no display ({e})"))?;
+        .map_err(|_| Error::NoDisplay("the windowing system could not be opened".into()))?
+        .map_err(|e| Error::NoDisplay(e.to_string()))?;
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
         Box::new(event_loop.owned_display_handle()),
     ));
     let mut app = App::paper();
-    let dir = super::files::config_dir();
-    if let Some(d) = &dir {
-        let s = super::files::load_settings(d);
+    app.no_dialog = opts.no_dialog;
+    if let Some(d) = &opts.config_dir {
+        let (s, mut warnings) = super::files::load_settings(d);
         app.config_dir = Some(d.clone());
         app.apply_settings(&s);
+        if let Status::Warning(w) = &app.status {
+            warnings.push(w.clone());
+        }
         if let Some(p) = &s.last_scenario
             && p.exists()
             && let Ok(sc) = Scenario::load(p)
         {
             app.replace_scenario(sc, Some(p.clone()));
         }
+        if !warnings.is_empty() {
+            app.status = Status::Warning(warnings.join("; "));
+        }
         let rec = d.join("recovery.toml");
         if rec.exists() {
             app.recovery_found = Some(rec);
         }
     }
-    let smoke = std::env::var("HALFSTEP_SMOKE_FRAMES")
-        .ok()
-        .and_then(|s| s.parse().ok());
-    // Smoke mode may scrub another tab: HALFSTEP_SMOKE_TAB=plots|fuzzy|3d|cycle.
-    if let Ok(t) = std::env::var("HALFSTEP_SMOKE_TAB") {
-        app.tab = match t.as_str() {
-            "plots" => ui::Tab::Plots,
-            "fuzzy" => ui::Tab::Fuzzy,
-            _ => ui::Tab::View3d,
+    let smoke = opts.smoke_frames;
+    // Smoke mode may scrub another tab (HALFSTEP_SMOKE_TAB).
+    if let Some(t) = opts.smoke_tab {
+        app.tab = match t {
+            SmokeTab::Plots => Tab::Plots,
+            SmokeTab::Fuzzy => Tab::Fuzzy,
+            SmokeTab::View3d | SmokeTab::Cycle => Tab::View3d,
         };
     }
     let mut shell = Shell {
@@ -139,11 +144,8 @@ pub fn run() -> Result<(), String> {
         data: None,
         smoke,
         stats: Stats::default(),
-        idle_s: std::env::var("HALFSTEP_SMOKE_IDLE_S")
-            .ok()
-            .and_then(|s| s.parse().ok()),
         idle: None,
-        smoke_cycle: std::env::var("HALFSTEP_SMOKE_TAB").as_deref() == Ok("cycle"),
+        opts,
         paints: 0,
         wake_at: None,
         clear: egui::Color32::BLACK,
@@ -151,7 +153,7 @@ pub fn run() -> Result<(), String> {
     event_loop.set_control_flow(ControlFlow::Wait);
     event_loop
         .run_app(&mut shell)
-        .map_err(|e| format!("window system error ({e})"))?;
+        .map_err(|e| Error::EventLoop(e.to_string()))?;
     if let Some(e) = shell.error {
         return Err(e);
     }
@@ -175,7 +177,7 @@ pub fn run() -> Result<(), String> {
 }
 
 impl Shell {
-    fn init(&mut self, el: &ActiveEventLoop) -> Result<(), String> {
+    fn init(&mut self, el: &ActiveEventLoop) -> Result<(), Error> {
         let attrs = Window::default_attributes()
             .with_title("halfstep workbench")
             .with_inner_size({
@@ -184,12 +186,15 @@ impl Shell {
             });
         let window = Arc::new(
             el.create_window(attrs)
-                .map_err(|e| format!("no window ({e})"))?,
+                .map_err(|e| Error::NoWindow(e.to_string()))?,
         );
-        let surface = self
-            .instance
-            .create_surface(window.clone())
-            .map_err(|e| format!("no graphics surface ({e})"))?;
+        let surface =
+            self.instance
+                .create_surface(window.clone())
+                .map_err(|e| Error::NoGraphics {
+                    what: "surface",
+                    msg: e.to_string(),
+                })?;
         let adapter =
             pollster::block_on(self.instance.request_adapter(&wgpu::RequestAdapterOptions {
                 power_preference: wgpu::PowerPreference::HighPerformance,
@@ -197,7 +202,10 @@ impl Shell {
                 compatible_surface: Some(&surface),
                 apply_limit_buckets: false,
             }))
-            .map_err(|e| format!("no graphics adapter ({e})"))?;
+            .map_err(|e| Error::NoGraphics {
+                what: "adapter",
+                msg: e.to_string(),
+            })?;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("halfstep workbench"),
             required_features: wgpu::Features::empty(),
@@ -206,7 +214,10 @@ impl Shell {
             memory_hints: wgpu::MemoryHints::Performance,
             trace: Default::default(),
         }))
-        .map_err(|e| format!("no graphics device ({e})"))?;
+        .map_err(|e| Error::NoGraphics {
+            what: "device",
+            msg: e.to_string(),
+        })?;
         device.on_uncaptured_error(Arc::new(|e: wgpu::Error| {
             eprintln!("halfstep: graphics device error: {e}");
         }));
@@ -218,12 +229,14 @@ impl Shell {
             .copied()
             .find(|f| !f.is_srgb())
             .or_else(|| caps.formats.first().copied())
-            .ok_or("the graphics surface offers no format")?;
+            .ok_or(Error::Surface("the graphics surface offers no format"))?;
         let mut config = surface
             .get_default_config(&adapter, size.width.max(1), size.height.max(1))
-            .ok_or("the graphics surface is not supported by the adapter")?;
+            .ok_or(Error::Surface(
+                "the graphics surface is not supported by the adapter",
+            ))?;
         config.format = format;
-        config.present_mode = if std::env::var_os("HALFSTEP_NO_VSYNC").is_some() {
+        config.present_mode = if self.opts.no_vsync {
             wgpu::PresentMode::AutoNoVsync
         } else {
             wgpu::PresentMode::AutoVsync
@@ -233,14 +246,11 @@ impl Shell {
             egui_wgpu::Renderer::new(&device, format, egui_wgpu::RendererOptions::default());
         // MSAA costs much on a CPU adapter: 4x on GPUs, 1x on lavapipe/llvmpipe unless asked.
         let cpu = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
-        let samples = std::env::var("HALFSTEP_MSAA")
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(if cpu { 1 } else { 4 });
+        let samples = self.opts.msaa.unwrap_or(if cpu { 1 } else { 4 });
         let scene_r = Renderer::new(&device, VIEW_FORMAT, samples);
         // egui's anti-aliasing feathers every edge with extra thin triangles (3x the triangles
         // of the plots), which a CPU rasteriser pays for: off there unless HALFSTEP_FEATHER=1.
-        if cpu && std::env::var_os("HALFSTEP_FEATHER").is_none() {
+        if cpu && !self.opts.feather {
             self.ctx.tessellation_options_mut(|o| o.feathering = false);
         }
         // The panels' background comes from the frame's clear instead of a window-sized
@@ -288,16 +298,16 @@ impl Shell {
             let n = self.app.len().max(1);
             self.app.set_cursor((self.app.cursor + 1) % n);
             // HALFSTEP_SMOKE_TAB=cycle: a new central tab every 20 frames (first-show costs too).
-            if self.smoke_cycle && *left % 20 == 0 {
-                let k = ui::Tab::ALL
+            if self.opts.smoke_tab == Some(SmokeTab::Cycle) && *left % 20 == 0 {
+                let k = Tab::ALL
                     .iter()
                     .position(|t| *t == self.app.tab)
                     .unwrap_or(0);
-                self.app.tab = ui::Tab::ALL[(k + 1) % ui::Tab::ALL.len()];
+                self.app.tab = Tab::ALL[(k + 1) % Tab::ALL.len()];
             }
             if *left == 0 {
                 self.smoke = None;
-                match self.idle_s {
+                match self.opts.smoke_idle_s {
                     Some(idle) => {
                         let now = Instant::now();
                         let settle = now + Duration::from_millis(500);
@@ -332,7 +342,7 @@ impl Shell {
             }
         }
         // HALFSTEP_FRAME_PROF: wait for the device after each pass to attribute its time (slower).
-        let prof = std::env::var_os("HALFSTEP_FRAME_PROF").is_some();
+        let prof = self.opts.frame_prof;
         let t_tess = Instant::now();
         let jobs = self.ctx.tessellate(out.shapes, out.pixels_per_point);
         let tess_ms = t_tess.elapsed().as_secs_f64() * 1e3;
@@ -506,13 +516,13 @@ impl Shell {
         }
         let ms = t0.elapsed().as_secs_f64() * 1e3;
         self.view.frame_ms = ms;
-        if std::env::var_os("HALFSTEP_FRAME_LOG").is_some() {
+        if self.opts.frame_log {
             eprintln!(
                 "frame {ms:.1} ms: ui {t_ui:.1}, acquire+egui+present {:.1}",
                 t_acq.elapsed().as_secs_f64() * 1e3
             );
         }
-        if self.smoke.is_some() || std::env::var_os("HALFSTEP_FRAME_STATS").is_some() {
+        if self.smoke.is_some() || self.opts.frame_stats {
             self.stats.frames.push(ms);
         }
         // On demand: the next frame only when egui or playback asks for one.

@@ -1,0 +1,775 @@
+//! The workbench's state, [`App`], independent of any window and of egui: scenario, undo/redo,
+//! the cached model and reference, the two runs, the A/B ghost, fork point, cursor, range,
+//! playback, layout. Tests drive it directly or through the panels.
+
+use super::files;
+use crate::dynamics::Data;
+use crate::gait::{self, Reference};
+use crate::metrics::{self, Metrics};
+use crate::model::Model;
+use crate::scenario::{LocalKind, Scenario};
+use crate::scene::{BodyStyle, Camera, SceneInput, View};
+use crate::sim::{Balance, Controller, Recording, Simulation, outcome_text};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// One simulated half-step.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    /// Which local regulator ran.
+    pub kind: LocalKind,
+    /// The model it ran on (poses its samples, also after a body edit).
+    pub model: Arc<Model>,
+    /// Every sample.
+    pub rec: Recording,
+    /// The final balance state.
+    pub balance: Balance,
+    /// Metrics of the run.
+    pub metrics: Metrics,
+    /// First sample where the ZMP left the zone.
+    pub left_zone: Option<usize>,
+    /// First sample where balance was lost (tipping, fallen or diverged).
+    pub lost: Option<usize>,
+    /// First sample where the swing foot reaches the ground: the start of double support
+    /// (the run ends there); None when it does not within the half-step.
+    pub double_support: Option<usize>,
+    /// The planned start of double support: the end of the reference half-step (or where the
+    /// reference swing foot reaches the ground, if earlier); None when the run stopped before.
+    pub double_support_ref: Option<usize>,
+    /// The error that stopped the run early, if any.
+    pub error: Option<String>,
+}
+
+impl RunResult {
+    /// The outcome in words.
+    pub fn outcome(&self) -> String {
+        match &self.error {
+            Some(e) => format!("stopped: {e}"),
+            None => outcome_text(self.balance),
+        }
+    }
+}
+
+/// The central tabs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Tab {
+    /// The 3D view.
+    View3d,
+    /// Time plots.
+    Plots,
+    /// The fuzzy editor.
+    Fuzzy,
+}
+
+impl Tab {
+    /// Every tab.
+    pub const ALL: [Tab; 3] = [Tab::View3d, Tab::Plots, Tab::Fuzzy];
+    /// The tab's title.
+    pub fn label(self) -> &'static str {
+        match self {
+            Tab::View3d => "3D view",
+            Tab::Plots => "Plots",
+            Tab::Fuzzy => "Fuzzy editor",
+        }
+    }
+}
+
+/// What the status line says: a message and how serious it is.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Something done or found (an outcome, a file written).
+    Info(String),
+    /// Something ignored or doubtful (a broken setting); the work goes on.
+    Warning(String),
+    /// Something refused or failed (an edit out of range, a file that cannot be written).
+    Error(String),
+}
+
+impl Default for Status {
+    fn default() -> Self {
+        Status::Info(String::new())
+    }
+}
+
+impl Status {
+    /// The message, without its kind.
+    pub fn text(&self) -> &str {
+        match self {
+            Status::Info(t) | Status::Warning(t) | Status::Error(t) => t,
+        }
+    }
+
+    /// True for [`Status::Error`].
+    pub fn is_error(&self) -> bool {
+        matches!(self, Status::Error(_))
+    }
+}
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Status::Info(t) => f.write_str(t),
+            Status::Warning(t) => write!(f, "warning: {t}"),
+            Status::Error(t) => write!(f, "error: {t}"),
+        }
+    }
+}
+
+/// Playback state of the time panel.
+#[derive(Clone, Debug)]
+pub struct Playback {
+    /// Playing.
+    pub playing: bool,
+    /// Speed factor (1/16 … 4).
+    pub speed: f64,
+    /// Loop at the end.
+    pub looping: bool,
+    /// Playback time, s (fractional sample position).
+    pub t: f64,
+    /// Sample where playback stops ("run to cursor"), if any.
+    pub stop_at: Option<usize>,
+}
+
+/// The speeds offered.
+pub const SPEEDS: [f64; 7] = [1.0 / 16.0, 1.0 / 8.0, 0.25, 0.5, 1.0, 2.0, 4.0];
+
+/// The whole workbench state, independent of any window.
+pub struct App {
+    /// The scenario being edited.
+    pub scenario: Scenario,
+    /// The file it came from / is saved to.
+    pub path: Option<PathBuf>,
+    /// Unsaved edits exist.
+    pub dirty: bool,
+    undo: Vec<Scenario>,
+    redo: Vec<Scenario>,
+    /// Scenario before the edit gesture in progress (a drag), for one undo step per gesture.
+    gesture_base: Option<Scenario>,
+    model: Option<Arc<Model>>,
+    reference: Option<Arc<Reference>>,
+    /// Hash of what the cached reference depends on ([`App::reference_key`]); None: none cached.
+    ref_key: Option<u64>,
+    /// The reference's start of double support: where its swing foot lands, else its end.
+    planned_touchdown: usize,
+    /// The run with the scenario's regulator.
+    pub run: Option<RunResult>,
+    /// The same scenario with the other regulator (for the metrics comparison).
+    pub other: Option<RunResult>,
+    /// The metrics of the ablation's two other controllers (baseline, zmp_only) on the current
+    /// scenario, computed lazily by [`App::ablation`] (only when the metrics panel asks) and
+    /// dropped by every re-simulation; each is an error message when its run failed.
+    ablation: Option<[std::result::Result<Metrics, String>; 2]>,
+    /// The previous run (A/B ghost).
+    pub ghost: Option<RunResult>,
+    /// Show the ghost in the plots and the 3D view.
+    pub show_ghost: bool,
+    /// How the ghost body is drawn in the 3D view.
+    pub ghost_style: BodyStyle,
+    /// Edits apply from this sample on (fork), with the run before it kept.
+    pub fork: Option<(usize, Scenario)>,
+    /// Cursor: sample index into `run`.
+    pub cursor: usize,
+    /// The selected time range, first and last sample (for the CSV export of a range).
+    pub range: (usize, usize),
+    /// Keep the ghost: re-simulations do not replace the previous run (A/B against a pinned run).
+    pub pin_ghost: bool,
+    /// Playback.
+    pub play: Playback,
+    /// The status line: the last message and its kind.
+    pub status: Status,
+    /// Time of the last re-simulation, ms (both regulators).
+    pub last_sim_ms: f64,
+    /// 3D camera.
+    pub camera: Camera,
+    /// Something changed that the 3D view must redraw.
+    pub scene_dirty: bool,
+    /// The typed-path field of the file panel.
+    pub typed_path: String,
+    /// Screenshot size.
+    pub shot_size: (u32, u32),
+    /// A quit was requested with unsaved edits: ask.
+    pub confirm_quit: bool,
+    /// The user confirmed quitting.
+    pub quit: bool,
+    /// A recovery file was found at start-up.
+    pub recovery_found: Option<PathBuf>,
+    /// Screenshot request for the window layer: (width, height, path).
+    pub screenshot_request: Option<(u32, u32, PathBuf)>,
+    /// Which fuzzy variable the editor shows (0,1 inputs, 2 output).
+    pub fuzzy_var: usize,
+    /// Which regulated joint's firing the rule grid shows (index into the local joints).
+    pub fuzzy_joint: usize,
+    /// Which central tab is shown.
+    pub tab: Tab,
+    /// Never open a file dialog: Open/Save/Export need the typed path (`HALFSTEP_NO_DIALOG`).
+    pub no_dialog: bool,
+    /// Where persistent state and the recovery file go (None: nowhere, e.g. in tests).
+    pub config_dir: Option<PathBuf>,
+    /// Panel and window sizes, persisted between sessions.
+    pub layout: Layout,
+}
+
+/// The sizes the user gave the workbench's panels and window (persisted).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Layout {
+    /// Width of the scenario panel (left), logical px.
+    pub left_px: f32,
+    /// Width of the metrics panel (right), logical px.
+    pub right_px: f32,
+    /// Window inner size, logical px.
+    pub window: Option<(f64, f64)>,
+}
+
+impl Default for Layout {
+    fn default() -> Self {
+        Layout {
+            left_px: 330.0,
+            right_px: 360.0,
+            window: None,
+        }
+    }
+}
+
+impl App {
+    /// A workbench on `sc`, simulated.
+    pub fn new(sc: Scenario) -> App {
+        let mut app = App {
+            scenario: sc,
+            path: None,
+            dirty: false,
+            undo: Vec::new(),
+            redo: Vec::new(),
+            gesture_base: None,
+            model: None,
+            reference: None,
+            ref_key: None,
+            planned_touchdown: 0,
+            run: None,
+            other: None,
+            ablation: None,
+            ghost: None,
+            show_ghost: true,
+            ghost_style: BodyStyle::Stick,
+            fork: None,
+            cursor: 0,
+            range: (0, usize::MAX),
+            pin_ghost: false,
+            play: Playback {
+                playing: false,
+                speed: 1.0,
+                looping: false,
+                t: 0.0,
+                stop_at: None,
+            },
+            status: Status::default(),
+            last_sim_ms: 0.0,
+            camera: Camera::preset(View::Perspective),
+            scene_dirty: true,
+            typed_path: String::new(),
+            shot_size: (1920, 1080),
+            confirm_quit: false,
+            quit: false,
+            recovery_found: None,
+            screenshot_request: None,
+            fuzzy_var: 0,
+            fuzzy_joint: 0,
+            tab: Tab::View3d,
+            no_dialog: false,
+            config_dir: None,
+            layout: Layout::default(),
+        };
+        app.resimulate();
+        app
+    }
+
+    /// Asks to quit: at once when nothing is unsaved, else through the dialog.
+    pub fn request_quit(&mut self) {
+        if self.dirty {
+            self.confirm_quit = true;
+        } else {
+            self.quit = true;
+        }
+    }
+
+    /// The paper scenario.
+    pub fn paper() -> App {
+        App::new(Scenario::paper())
+    }
+
+    /// Number of samples of the current run.
+    pub fn len(&self) -> usize {
+        self.run.as_ref().map_or(0, |r| r.rec.len())
+    }
+
+    /// True when there is no recording.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Sample time, s.
+    pub fn dt(&self) -> f64 {
+        self.scenario.timing.sample_s
+    }
+
+    /// Sets the cursor (clamped) and stops nothing.
+    pub fn set_cursor(&mut self, i: usize) {
+        let i = i.min(self.len().saturating_sub(1));
+        if i != self.cursor {
+            self.cursor = i;
+            self.scene_dirty = true;
+        }
+        self.play.t = self.cursor as f64 * self.dt();
+        self.play.stop_at = None;
+    }
+
+    /// The cursor's time, ms.
+    pub fn cursor_ms(&self) -> f64 {
+        self.cursor as f64 * self.dt() * 1e3
+    }
+
+    /// "Run to cursor": plays the half-step from the start and stops at the current cursor.
+    pub fn run_to_cursor(&mut self) {
+        self.play.stop_at = Some(self.cursor);
+        self.play.t = 0.0;
+        self.cursor = 0;
+        self.scene_dirty = true;
+        self.play.playing = true;
+    }
+
+    /// Advances playback by `elapsed_s` of wall time; returns whether the cursor moved.
+    pub fn tick(&mut self, elapsed_s: f64) -> bool {
+        if !self.play.playing || self.is_empty() {
+            return false;
+        }
+        let end = (self.len() - 1) as f64 * self.dt();
+        self.play.t += elapsed_s * self.play.speed;
+        if self.play.t > end {
+            if self.play.looping {
+                self.play.t = 0.0;
+            } else {
+                self.play.t = end;
+                self.play.playing = false;
+            }
+        }
+        let mut i = (self.play.t / self.dt()).floor() as usize;
+        if let Some(stop) = self.play.stop_at
+            && i >= stop
+        {
+            i = stop;
+            self.play.t = stop as f64 * self.dt();
+            self.play.playing = false;
+            self.play.stop_at = None;
+        }
+        let moved = i != self.cursor;
+        if moved {
+            self.cursor = i.min(self.len() - 1);
+            self.scene_dirty = true;
+        }
+        moved
+    }
+
+    /// The model (built on the first simulation).
+    pub fn model(&self) -> Option<&Model> {
+        self.model.as_deref()
+    }
+
+    /// Fills `input` with what the 3D view shows at the cursor: the run's actual and reference
+    /// bodies, soles, support polygon, ZMP traces and zone, and the previous run (when shown)
+    /// in [`App::ghost_style`]. False when there is nothing to show.
+    pub fn scene_input_into(&self, data: &mut Data, input: &mut SceneInput) -> bool {
+        let Some(run) = &self.run else { return false };
+        if run.rec.is_empty() {
+            return false;
+        }
+        crate::pose::scene_input_into(
+            &run.model,
+            data,
+            &run.rec,
+            self.cursor,
+            self.scenario.control.zone_mm,
+            input,
+        );
+        match self.ghost.as_ref().filter(|_| self.show_ghost) {
+            Some(g) if self.ghost_style != BodyStyle::Hidden => {
+                crate::pose::previous_into(&g.model, data, &g.rec, self.cursor, input);
+                input.previous_style = self.ghost_style;
+            }
+            _ => {
+                input.previous_style = BodyStyle::Hidden;
+                input.zmp_previous_trace.clear();
+            }
+        }
+        true
+    }
+
+    /// Renders the 3D view at the cursor offscreen at `w × h` px with the current camera and
+    /// saves it as a PNG (atomically), on `off`'s device.
+    pub fn screenshot_with(
+        &self,
+        off: &mut crate::render::offscreen::Offscreen,
+        w: u32,
+        h: u32,
+        path: &std::path::Path,
+    ) -> crate::Result<()> {
+        let model = self
+            .model()
+            .ok_or_else(|| crate::Error::input("screenshot", "no model"))?;
+        let mut input = SceneInput::default();
+        if !self.scene_input_into(&mut Data::new(model), &mut input) {
+            return Err(crate::Error::input("screenshot", "no recording to show"));
+        }
+        let scene = crate::scene::build_scene(&input);
+        let rgba = off.render_rgba(&scene, &self.camera, w, h)?;
+        let png = crate::render::offscreen::encode_png(w, h, &rgba)?;
+        files::write_atomic(path, &png).map_err(|source| crate::Error::Io {
+            path: path.display().to_string(),
+            source,
+        })
+    }
+
+    /// [`App::screenshot_with`] on a new headless device; the status line says what happened.
+    pub fn screenshot(&mut self, w: u32, h: u32, path: &std::path::Path) -> bool {
+        let r = crate::render::offscreen::Offscreen::new()
+            .and_then(|mut off| self.screenshot_with(&mut off, w, h, path));
+        self.status = match &r {
+            Ok(()) => Status::Info(format!("wrote {} ({w}×{h})", path.display())),
+            Err(e) => Status::Error(format!("screenshot: {e}")),
+        };
+        r.is_ok()
+    }
+
+    /// A hash of what the reference depends on: body, actuator, gait, ZMP path, the timing's
+    /// duration, sample time and substeps, and the base directory (paths in the scenario are
+    /// relative to it); None when these cannot be serialised (then nothing is reused).
+    fn reference_key(sc: &Scenario) -> Option<u64> {
+        use std::hash::{Hash, Hasher};
+        let t = &sc.timing;
+        let bytes = serde_json::to_vec(&(
+            &sc.body,
+            &sc.actuator,
+            &sc.gait,
+            &sc.zmp_reference,
+            t.duration_s,
+            t.sample_s,
+            t.substeps,
+            &sc.base_dir,
+        ))
+        .ok()?;
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        bytes.hash(&mut h);
+        Some(h.finish())
+    }
+
+    /// Runs the half-step of `sc` with `controller` (from the fork point on, when forked) on the
+    /// cached model and reference: the simulation at its end and the error that stopped it.
+    fn run_controller(
+        &self,
+        sc: &Scenario,
+        controller: Controller,
+        fork: Option<&(usize, Scenario)>,
+    ) -> crate::Result<(Simulation, Option<String>)> {
+        let (Some(model), Some(reference)) = (&self.model, &self.reference) else {
+            return Err(crate::Error::input("simulation", "no model"));
+        };
+        let local = |s: &Scenario| {
+            let mut s = s.clone();
+            if let Some(k) = controller.local() {
+                s.control.local = k;
+            }
+            s
+        };
+        let sc = local(sc);
+        let mut sim;
+        match fork {
+            Some((at, base)) if *at > 0 => {
+                let b = local(base);
+                sim = Simulation::with_reference(
+                    &b,
+                    (**model).clone(),
+                    reference.clone(),
+                    controller,
+                )?;
+                while !sim.done() && sim.sample() < *at {
+                    sim.step()?;
+                }
+                sim.retune(&sc)?;
+            }
+            _ => {
+                sim = Simulation::with_reference(
+                    &sc,
+                    (**model).clone(),
+                    reference.clone(),
+                    controller,
+                )?;
+            }
+        }
+        let error = sim.run().err().map(|e| e.to_string());
+        Ok((sim, error))
+    }
+
+    /// The metrics of the baseline (u_ref only) and zmp_only (u_ref + Δu_ZMP) runs of the
+    /// current scenario (from the fork point on, like the two regulators' runs), or for each
+    /// the message of the error that refused it. Simulated on the first call after a
+    /// re-simulation and cached until the next one, so an edit's re-simulation does not pay for
+    /// them; None when there is no model yet.
+    pub fn ablation(&mut self) -> Option<&[std::result::Result<Metrics, String>; 2]> {
+        if self.ablation.is_none() {
+            let model = self.model.clone()?;
+            let fork = self.fork.clone();
+            let perturbed = self.scenario.perturbation.joint_indices();
+            let one = |c: Controller| {
+                self.run_controller(&self.scenario, c, fork.as_ref())
+                    .map(|(sim, _)| {
+                        metrics::metrics(
+                            &model,
+                            &sim.recording,
+                            self.scenario.control.zone_mm,
+                            &perturbed,
+                        )
+                    })
+                    .map_err(|e| e.to_string())
+            };
+            self.ablation = Some([one(Controller::Baseline), one(Controller::ZmpOnly)]);
+        }
+        self.ablation.as_ref()
+    }
+
+    /// Whether [`App::ablation`] has its runs cached (false: its next call simulates them).
+    pub fn ablation_cached(&self) -> bool {
+        self.ablation.is_some()
+    }
+
+    /// An edit gesture (a drag) is in progress.
+    pub fn in_gesture(&self) -> bool {
+        self.gesture_base.is_some()
+    }
+
+    fn simulate_kind(
+        &self,
+        sc: &Scenario,
+        kind: LocalKind,
+        fork: Option<&(usize, Scenario)>,
+    ) -> crate::Result<RunResult> {
+        let Some(model) = &self.model else {
+            return Err(crate::Error::input("simulation", "no model"));
+        };
+        let (mut sim, error) = self.run_controller(sc, kind.into(), fork)?;
+        let rec = std::mem::take(&mut sim.recording);
+        let perturbed = sc.perturbation.joint_indices();
+        let m = metrics::metrics(model, &rec, sc.control.zone_mm, &perturbed);
+        let zone = sc.control.zone_mm * 1e-3;
+        let left_zone = rec.zmp.iter().zip(&rec.zmp_ref).position(|(a, r)| {
+            (a[0] - r[0]).abs() > zone || (a[1] - r[1]).abs() > zone || !a[0].is_finite()
+        });
+        let lost = rec.balance.iter().position(|b| !matches!(b, Balance::Kept));
+        // Touch-down: where the swing sole reaches the ground (the run ends there, see
+        // `timing.end_at_touchdown`), as the metrics found it; planned: the reference's.
+        let double_support = m
+            .swing_touchdown_s
+            .and_then(|t| rec.t.iter().position(|&ti| ti == t));
+        let double_support_ref = Some(self.planned_touchdown).filter(|&i| i < rec.len());
+        Ok(RunResult {
+            kind,
+            model: model.clone(),
+            balance: sim.balance(),
+            rec,
+            metrics: m,
+            left_zone,
+            lost,
+            double_support,
+            double_support_ref,
+            error,
+        })
+    }
+
+    /// Re-simulates the half-step with the current scenario (both regulators), keeping the
+    /// previous run as the ghost. Returns false (with a status message) when the scenario is
+    /// refused.
+    pub fn resimulate(&mut self) -> bool {
+        let t0 = Instant::now();
+        if let Err(e) = self.scenario.validate() {
+            self.status = Status::Error(e.to_string());
+            return false;
+        }
+        let key = Self::reference_key(&self.scenario);
+        if key.is_none() || key != self.ref_key || self.model.is_none() {
+            let built = self.scenario.build_model().and_then(|m| {
+                let r = gait::reference(&self.scenario, &m)?;
+                Ok((m, r))
+            });
+            match built {
+                Ok((m, r)) => {
+                    self.planned_touchdown =
+                        crate::pose::touchdown_sample(&m, &mut Data::new(&m), &r.q)
+                            .unwrap_or(r.len - 1);
+                    self.model = Some(Arc::new(m));
+                    self.reference = Some(Arc::new(r));
+                    self.ref_key = key;
+                }
+                Err(e) => {
+                    self.status = Status::Error(e.to_string());
+                    return false;
+                }
+            }
+        }
+        let kind = self.scenario.control.local;
+        let other_kind = match kind {
+            LocalKind::Pid => LocalKind::Fuzzy,
+            LocalKind::Fuzzy => LocalKind::Pid,
+        };
+        let fork = self.fork.clone();
+        // The two regulators are independent: one thread each (the edit -> new recordings path
+        // is timed by `benches/workbench.rs`; on this 2-core machine this halves it).
+        let (main, other) = {
+            let (app, sc, f) = (&*self, &self.scenario, fork.as_ref());
+            std::thread::scope(|s| {
+                let h = s.spawn(move || app.simulate_kind(sc, other_kind, f));
+                let main = app.simulate_kind(sc, kind, f);
+                (main, h.join().ok().and_then(|r| r.ok()))
+            })
+        };
+        let main = match main {
+            Ok(r) => r,
+            Err(e) => {
+                self.status = Status::Error(e.to_string());
+                return false;
+            }
+        };
+        if let Some(prev) = self.run.take()
+            && !(self.pin_ghost && self.ghost.is_some())
+        {
+            self.ghost = Some(prev);
+        }
+        self.status = Status::Info(main.outcome());
+        self.run = Some(main);
+        self.other = other;
+        self.ablation = None;
+        self.last_sim_ms = t0.elapsed().as_secs_f64() * 1e3;
+        let n = self.len();
+        if self.cursor >= n {
+            self.cursor = n.saturating_sub(1);
+        }
+        let last = n.saturating_sub(1);
+        self.range = (self.range.0.min(last), self.range.1.min(last));
+        self.scene_dirty = true;
+        true
+    }
+
+    /// Applies an edited scenario: validated and simulated, or refused (the scenario stays as
+    /// it was and the status line says why). `gesture` true while a drag is in progress: all
+    /// the changes of one gesture make one undo step.
+    pub fn apply_edit(&mut self, before: Scenario, gesture: bool) -> bool {
+        if self.scenario == before {
+            return true;
+        }
+        let ok = self.resimulate();
+        if !ok {
+            self.scenario = before;
+            return false;
+        }
+        if gesture {
+            if self.gesture_base.is_none() {
+                self.gesture_base = Some(before);
+            }
+        } else {
+            let base = self.gesture_base.take().unwrap_or(before);
+            self.push_undo(base);
+        }
+        self.dirty = true;
+        self.write_recovery();
+        true
+    }
+
+    /// Ends an edit gesture (pointer released): one undo step for it.
+    pub fn end_gesture(&mut self) {
+        if let Some(base) = self.gesture_base.take()
+            && base != self.scenario
+        {
+            self.push_undo(base);
+        }
+    }
+
+    fn push_undo(&mut self, s: Scenario) {
+        self.undo.push(s);
+        if self.undo.len() > 200 {
+            self.undo.remove(0);
+        }
+        self.redo.clear();
+    }
+
+    /// Undo steps available.
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+    /// Redo steps available.
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    /// Undoes one edit.
+    pub fn undo(&mut self) {
+        self.end_gesture();
+        if let Some(s) = self.undo.pop() {
+            let cur = std::mem::replace(&mut self.scenario, s);
+            self.redo.push(cur);
+            self.dirty = true;
+            self.resimulate();
+        }
+    }
+
+    /// Redoes one edit.
+    pub fn redo(&mut self) {
+        if let Some(s) = self.redo.pop() {
+            let cur = std::mem::replace(&mut self.scenario, s);
+            self.undo.push(cur);
+            self.dirty = true;
+            self.resimulate();
+        }
+    }
+
+    /// Replaces the scenario (a file opened): undo history kept, so opening can be undone.
+    pub fn replace_scenario(&mut self, sc: Scenario, path: Option<PathBuf>) -> bool {
+        let before = std::mem::replace(&mut self.scenario, sc);
+        if !self.resimulate() {
+            self.scenario = before;
+            return false;
+        }
+        self.push_undo(before);
+        self.path = path;
+        self.dirty = false;
+        self.fork = None;
+        self.ghost = None;
+        true
+    }
+
+    /// Forks at the cursor: later edits apply from here on, the run before it kept.
+    pub fn fork_here(&mut self) {
+        self.fork = Some((self.cursor, self.scenario.clone()));
+        self.status = Status::Info(format!(
+            "edits now apply from t = {:.0} ms",
+            self.cursor_ms()
+        ));
+    }
+
+    /// Drops the fork: edits apply from t = 0 again.
+    pub fn unfork(&mut self) {
+        self.fork = None;
+        self.resimulate();
+    }
+
+    /// Writes the recovery file (unsaved edits), when a config dir is set.
+    pub fn write_recovery(&self) {
+        if let Some(d) = &self.config_dir {
+            let _ =
+                files::write_atomic(&d.join("recovery.toml"), self.scenario.to_toml().as_bytes());
+        }
+    }
+
+    /// Removes the recovery file (after a save or a clean quit).
+    pub fn clear_recovery(&self) {
+        if let Some(d) = &self.config_dir {
+            let _ = std::fs::remove_file(d.join("recovery.toml"));
+        }
+    }
+}

@@ -1,0 +1,231 @@
+//! The metrics panel: the outcome, the four controllers' metrics, fork and A/B, screenshot size.
+
+use super::{RED, fmt};
+use crate::scenario::LocalKind;
+use crate::sim::Controller;
+use crate::workbench::App;
+use crate::workbench::ui::View3d;
+use egui::{Color32, RichText, Ui};
+
+/// One column of the metrics panel: its rows ([`metric_rows`]) or the error that stopped the run.
+type Column = Result<Vec<(&'static str, String)>, String>;
+
+/// The metrics panel's rows: label with unit, and the value of `m` as text ("-" when not
+/// finite or absent).
+fn metric_rows(m: &crate::metrics::Metrics) -> Vec<(&'static str, String)> {
+    let ms = |t: Option<f64>| t.map_or(f64::NAN, |t| t * 1e3);
+    vec![
+        ("ZMP dev. max [mm]", fmt(m.zmp_dev_max_mm)),
+        ("ZMP dev. RMS [mm]", fmt(m.zmp_dev_rms_mm)),
+        ("outside zone [ms]", fmt(m.time_outside_zone_s * 1e3)),
+        ("ZMP margin min [mm]", fmt(m.zmp_margin_min_mm)),
+        ("ZMP ringing [mm]", fmt(m.zmp_ringing_mm)),
+        ("ZMP step lag-1 [-]", fmt(m.zmp_step_lag1)),
+        ("ξ dev. max [mm]", fmt(m.capture_point_dev_max_mm)),
+        ("ξ margin min [mm]", fmt(m.capture_point_margin_min_mm)),
+        (
+            "ξ left region at [ms]",
+            m.capture_point_left_region_s
+                .map_or("never".into(), |t| fmt(t * 1e3)),
+        ),
+        ("final joint err. [deg]", fmt(m.final_joint_error_deg)),
+        (
+            "final perturbed err. [deg]",
+            fmt(m.final_perturbed_joint_error_deg),
+        ),
+        (
+            "perturbed err. start to end [deg]",
+            format!(
+                "{} to {}",
+                fmt(m.perturbed_error_initial_deg),
+                fmt(m.perturbed_error_final_deg)
+            ),
+        ),
+        (
+            "perturbed err. diminishing",
+            if m.perturbed_error_diminishing {
+                "yes"
+            } else {
+                "no"
+            }
+            .into(),
+        ),
+        ("final pelvis err. [mm]", fmt(m.final_pelvis_error_mm)),
+        ("effort [-]", fmt(m.effort)),
+        ("ZMP vel. RMS [mm/s]", fmt(m.zmp_velocity_rms_mm_s)),
+        ("swing touch-down [ms]", fmt(ms(m.swing_touchdown_s))),
+        ("swing foot lowest [mm]", fmt(m.swing_sole_min_mm)),
+    ]
+}
+
+/// The metrics panel (right).
+pub fn ui(ui: &mut Ui, app: &mut App, view: &View3d) {
+    ui.heading("Outcome");
+    if let Some(r) = &app.run {
+        let c = if r.lost.is_some() || r.error.is_some() {
+            RED
+        } else {
+            Color32::from_rgb(90, 190, 90)
+        };
+        ui.colored_label(c, format!("{:?}: {}", r.kind, r.outcome()));
+    }
+    ui.label(format!(
+        "re-simulation: {:.0} ms (both regulators)",
+        app.last_sim_ms
+    ));
+    ui.label(format!(
+        "frame: {:.1} ms, 3D: {:.1} ms",
+        view.frame_ms, view.render_ms
+    ));
+    ui.separator();
+    four_controllers(ui, app);
+    ui.separator();
+    fork_and_ab(ui, app);
+    ui.separator();
+    screenshot_size(ui, app);
+}
+
+/// The metrics of baseline, zmp_only, pid and fuzzy side by side, with their outcomes.
+fn four_controllers(ui: &mut Ui, app: &mut App) {
+    ui.heading("Four controllers");
+    // The two extra runs are simulated here, when the panel is shown (not during a drag).
+    let ablation = if app.ablation_cached() || !app.in_gesture() {
+        app.ablation().cloned()
+    } else {
+        None
+    };
+    let (pid, fz) = match (&app.run, &app.other) {
+        (Some(a), Some(b)) if a.kind == LocalKind::Pid => (Some(a), Some(b)),
+        (Some(a), b) if a.kind == LocalKind::Fuzzy => (b.as_ref(), Some(a)),
+        (a, _) => (a.as_ref(), None),
+    };
+    let rows_p = pid.map(|r| metric_rows(&r.metrics));
+    let rows_f = fz.map(|r| metric_rows(&r.metrics));
+    let rows_extra: [Option<Column>; 2] = match &ablation {
+        Some([b, z]) => [b, z].map(|r| Some(r.as_ref().map(metric_rows).map_err(Clone::clone))),
+        None => [None, None],
+    };
+    let extra_outcome = |k: usize| match &ablation {
+        Some(a) => match &a[k] {
+            Ok(m) => m.outcome.clone(),
+            Err(e) => format!("stopped: {e}"),
+        },
+        None => "...".into(),
+    };
+    let outcomes = [
+        extra_outcome(0),
+        extra_outcome(1),
+        pid.map_or("-".into(), |r| r.outcome()),
+        fz.map_or("-".into(), |r| r.outcome()),
+    ];
+    let cols: [(&str, Option<Column>); 4] = [
+        (Controller::Baseline.name(), rows_extra[0].clone()),
+        (Controller::ZmpOnly.name(), rows_extra[1].clone()),
+        (Controller::Pid.name(), rows_p.map(Ok)),
+        (Controller::Fuzzy.name(), rows_f.map(Ok)),
+    ];
+    let labels: Vec<&str> = cols
+        .iter()
+        .find_map(|c| match &c.1 {
+            Some(Ok(r)) => Some(r.iter().map(|row| row.0).collect()),
+            _ => None,
+        })
+        .unwrap_or_default();
+    egui::ScrollArea::horizontal()
+        .id_salt("metrics scroll")
+        .auto_shrink([false, true])
+        .max_width(ui.available_width())
+        .show(ui, |ui| {
+            egui::Grid::new("metrics").striped(true).show(ui, |ui| {
+                ui.label("");
+                for (name, _) in &cols {
+                    ui.label(RichText::new(*name).strong());
+                }
+                ui.end_row();
+                for (k, label) in labels.iter().enumerate() {
+                    ui.label(*label);
+                    for (_, c) in &cols {
+                        ui.label(match c {
+                            Some(Ok(r)) => r.get(k).map_or("-".into(), |v| v.1.clone()),
+                            Some(Err(_)) => "error".into(),
+                            None => "...".into(),
+                        });
+                    }
+                    ui.end_row();
+                }
+                ui.label("outcome");
+                for text in &outcomes {
+                    ui.label(text);
+                }
+                ui.end_row();
+            });
+        });
+    ui.small("baseline: u_ref only; zmp_only: u_ref + Δu_ZMP; pid, fuzzy: + the local regulator");
+}
+
+/// The fork point and the A/B choices (show, pin, style of the previous run).
+fn fork_and_ab(ui: &mut Ui, app: &mut App) {
+    ui.heading("Fork and A/B");
+    match &app.fork {
+        Some((at, _)) => {
+            ui.label(format!(
+                "edits apply from t = {:.0} ms",
+                *at as f64 * app.dt() * 1e3
+            ));
+            if ui.button("edits apply from t = 0 again").clicked() {
+                app.unfork();
+            }
+        }
+        None => {
+            if ui
+                .button("Apply from here")
+                .on_hover_text("later edits take effect at the cursor; the run before it is kept")
+                .clicked()
+            {
+                app.fork_here();
+            }
+        }
+    }
+    if ui
+        .checkbox(&mut app.show_ghost, "show the previous run (A/B)")
+        .changed()
+    {
+        app.scene_dirty = true;
+    }
+    ui.checkbox(&mut app.pin_ghost, "keep it (edits no longer replace it)")
+        .on_hover_text("compare several edits against one pinned run");
+    ui.horizontal(|ui| {
+        ui.label("in the 3D view as");
+        use crate::scene::BodyStyle;
+        for (st, name) in [
+            (BodyStyle::Stick, "sticks"),
+            (BodyStyle::Ghost, "ghost"),
+            (BodyStyle::Hidden, "hidden"),
+        ] {
+            if ui.radio_value(&mut app.ghost_style, st, name).changed() {
+                app.scene_dirty = true;
+            }
+        }
+    });
+    if let Some(g) = &app.ghost {
+        ui.small(format!("ghost: {:?}, {}", g.kind, g.outcome()));
+    }
+}
+
+/// The size of the 3D view's screenshot.
+fn screenshot_size(ui: &mut Ui, app: &mut App) {
+    ui.heading("Screenshot size");
+    ui.horizontal(|ui| {
+        ui.add(
+            egui::DragValue::new(&mut app.shot_size.0)
+                .range(16..=8192)
+                .suffix(" px"),
+        );
+        ui.label("x");
+        ui.add(
+            egui::DragValue::new(&mut app.shot_size.1)
+                .range(16..=8192)
+                .suffix(" px"),
+        );
+    });
+}

@@ -1,0 +1,69 @@
+//! The workbench's panels, one file each, every one a `ui(ui, app)` function drawing from and
+//! editing an [`App`] (the egui demo's manner), and the small widgets they share.
+
+pub mod fuzzy;
+pub mod metrics;
+pub mod plots;
+pub mod scenario;
+pub mod time;
+pub mod top_bar;
+pub mod view3d;
+
+use crate::workbench::App;
+use egui::{Color32, Ui};
+use egui_plot::Legend;
+
+/// Plot legends: small, see-through, in the order the lines were added (NB … PB).
+pub(crate) fn legend() -> Legend {
+    Legend::default()
+        .text_style(egui::TextStyle::Small)
+        .background_alpha(0.5)
+        .follow_insertion_order(true)
+}
+
+pub(crate) const RED: Color32 = Color32::from_rgb(230, 80, 70);
+pub(crate) const ORANGE: Color32 = Color32::from_rgb(240, 160, 40);
+
+pub(crate) fn toggle_play(app: &mut App) {
+    if !app.play.playing && app.cursor + 1 >= app.len() {
+        app.set_cursor(0);
+    }
+    app.play.playing = !app.play.playing;
+    app.play.t = app.cursor as f64 * app.dt();
+}
+
+/// A numeric field with a unit, clamped to `range`. Returns (changed, dragging).
+pub(crate) fn num(
+    ui: &mut Ui,
+    name: &str,
+    v: &mut f64,
+    range: std::ops::RangeInclusive<f64>,
+    speed: f64,
+    unit: &str,
+) -> (bool, bool) {
+    let r = ui.add(
+        egui::DragValue::new(v)
+            .range(range)
+            .speed(speed)
+            .suffix(unit)
+            .max_decimals(6),
+    );
+    let val = *v;
+    r.widget_info(|| {
+        let mut i = egui::WidgetInfo::drag_value(true, val);
+        i.label = Some(format!("{name}{unit}"));
+        i
+    });
+    if !v.is_finite() {
+        *v = 0.0;
+    }
+    (r.changed(), r.dragged())
+}
+
+pub(crate) fn fmt(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2}")
+    } else {
+        "-".into()
+    }
+}
