@@ -603,6 +603,11 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
 }
 
 /// Solves a 4×4 linear system by Gaussian elimination with partial pivoting.
+///
+/// Hand-written on purpose (issue 12 asked for nalgebra here): nalgebra's `Matrix4::lu().solve`
+/// gives the same answer to ~1e-15 relative, but those last bits move 72 values of
+/// `compare --json` (tried 2026-12-15), and the restructuring must leave that output
+/// byte-identical (tests/golden/compare.json). The same holds for the 2×2 of `accel`.
 fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4]) -> Option<[f64; 4]> {
     for c in 0..4 {
         let piv = (c..4).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;

@@ -168,6 +168,7 @@ enum ViewArg {
     Top,
 }
 
+#[cfg_attr(not(feature = "gui"), allow(dead_code))]
 impl ViewArg {
     fn get(self) -> halfstep::scene::View {
         use halfstep::scene::View;
@@ -190,6 +191,7 @@ enum StyleArg {
     Hidden,
 }
 
+#[cfg_attr(not(feature = "gui"), allow(dead_code))]
 impl StyleArg {
     fn get(self) -> halfstep::scene::BodyStyle {
         use halfstep::scene::BodyStyle;

@@ -12,19 +12,23 @@ pub fn link_name(model: &Model, i: usize) -> String {
     format!("l{:02}_{}", i + 1, model.links[i].name)
 }
 
+/// URDF's roll-pitch-yaw of a rotation, R = Rz(yaw) Ry(pitch) Rx(roll) (nalgebra's convention).
 fn rpy(r: &M3) -> [f64; 3] {
-    // R = Rz(yaw) Ry(pitch) Rx(roll)
-    let m = &r.m;
-    let pitch = (-m[2][0]).clamp(-1.0, 1.0).asin();
-    let roll = m[2][1].atan2(m[2][2]);
-    let yaw = m[1][0].atan2(m[0][0]);
+    let m = nalgebra::Matrix3::from_fn(|i, j| r.m[i][j]);
+    let (roll, pitch, yaw) = nalgebra::Rotation3::from_matrix_unchecked(m).euler_angles();
     [roll, pitch, yaw]
 }
 
+/// The rotation of URDF's roll-pitch-yaw.
 fn from_rpy(r: [f64; 3]) -> M3 {
-    M3::rotation(V3::new(0.0, 0.0, 1.0), r[2])
-        .mul(&M3::rotation(V3::new(0.0, 1.0, 0.0), r[1]))
-        .mul(&M3::rotation(V3::new(1.0, 0.0, 0.0), r[0]))
+    let m = nalgebra::Rotation3::from_euler_angles(r[0], r[1], r[2]);
+    let mut out = M3::IDENTITY;
+    for i in 0..3 {
+        for j in 0..3 {
+            out.m[i][j] = m[(i, j)];
+        }
+    }
+    out
 }
 
 /// The model as a URDF document.

@@ -99,7 +99,7 @@ fn inertia_about_origin(r: &M3, i_com: &M3, c: V3, m: f64) -> M3 {
     out
 }
 
-/// Forward dynamics by CRBA and a dense Cholesky factorisation (`M a = τ − h`): the same answer as
+/// Forward dynamics by CRBA and a dense Cholesky factorisation (nalgebra's; `M a = τ − h`): the same answer as
 /// [`aba`](super::aba) with no held joints, by another route (a cross-check; ABA is faster). Into `data.qdd`.
 pub fn forward_dynamics_crba<'a>(
     model: &Model,
@@ -119,38 +119,19 @@ pub fn forward_dynamics_crba<'a>(
         data.qdd[i] = tau[i] - data.tau[i];
     }
     crba(model, data, q);
-    data.chol.copy_from_slice(&data.mass_matrix);
-    let m = &mut data.chol;
-    // In-place Cholesky M = L Lᵀ (lower triangle).
-    for j in 0..n {
-        let mut s = m[j * n + j];
-        for k in 0..j {
-            s -= m[j * n + k] * m[j * n + k];
+    // nalgebra's Cholesky on the workspace's own matrix (taken out and put back: no allocation).
+    let mut m = std::mem::replace(&mut data.chol, nalgebra::DMatrix::zeros(0, 0));
+    m.copy_from_slice(&data.mass_matrix); // symmetric: row- and column-major agree
+    match m.cholesky() {
+        Some(ch) => {
+            ch.solve_mut(&mut nalgebra::DVectorViewMut::from_slice(&mut data.qdd, n));
+            data.chol = ch.unpack();
         }
-        let l = s.max(f64::MIN_POSITIVE).sqrt();
-        m[j * n + j] = l;
-        for i in j + 1..n {
-            let mut s = m[i * n + j];
-            for k in 0..j {
-                s -= m[i * n + k] * m[j * n + k];
-            }
-            m[i * n + j] = s / l;
+        None => {
+            // Not positive definite (cannot happen for a physical tree): no answer.
+            data.qdd.fill(f64::NAN);
+            data.chol = nalgebra::DMatrix::zeros(n, n);
         }
-    }
-    let b = &mut data.qdd;
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= m[i * n + k] * b[k];
-        }
-        b[i] = s / m[i * n + i];
-    }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= m[k * n + i] * b[k];
-        }
-        b[i] = s / m[i * n + i];
     }
     &data.qdd
 }

@@ -89,7 +89,7 @@ pub struct Data {
     sw: Vec<Motion>,
     abi0: Vec<Abi>,
     sc: Vec<(f64, f64)>,
-    chol: Vec<f64>,
+    chol: nalgebra::DMatrix<f64>,
 }
 
 impl Data {
@@ -122,7 +122,7 @@ impl Data {
                 .map(|l| Abi::from_inertia(&l.inertia))
                 .collect(),
             sc: vec![(0.0, 1.0); n],
-            chol: vec![0.0; n * n],
+            chol: nalgebra::DMatrix::zeros(n, n),
         }
     }
 }
