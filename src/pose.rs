@@ -198,3 +198,54 @@ pub fn scene_input_into(
     let com_ref = dynamics::center_of_mass(model, data, Recording::row(&rec.q_ref, i));
     input.com_ref_m = Some(com_ref.to_array());
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::NJ;
+    use crate::scenario::Scenario;
+    use crate::sim::touchdown_search_start;
+
+    /// The touch-down is the first sample from the shared search start on (not before: the
+    /// toe-off) whose lowest swing-sole point is on the ground; non-finite samples are skipped.
+    #[test]
+    fn touchdown_sample_is_the_first_grounded_sample_from_the_search_start() {
+        let sc = Scenario::paper();
+        let model = sc.build_model().unwrap();
+        let r = crate::gait::reference(&sc, &model).unwrap();
+        let mut d = Data::new(&model);
+        // A late reference posture: swing foot ahead, a few mm above the ground.
+        let late = Recording::row(&r.q, r.len * 9 / 10).to_vec();
+        let mut h = |q: &[f64]| swing_sole_height_m(&model, &mut d, q);
+        assert!(h(&late) > 0.0);
+        // The same posture tipped about the ground pitch joint until the swing foot is down.
+        let tipped = [0.05, -0.05]
+            .map(|dq| {
+                let mut q = late.clone();
+                q[1] += dq;
+                q
+            })
+            .into_iter()
+            .min_by(|a, b| h(a).total_cmp(&h(b)))
+            .unwrap();
+        assert!(h(&tipped) <= 0.0, "tipping grounds the swing foot");
+        // 10 samples (11 rows): the search starts at row 5.
+        let samples = 10;
+        let start = touchdown_search_start(samples);
+        assert_eq!(start, 5);
+        let mut q = Vec::new();
+        for i in 0..=samples {
+            let row = match i {
+                i if i == start - 1 || i == 7 || i == 9 => &tipped,
+                _ => &late,
+            };
+            q.extend_from_slice(row);
+        }
+        let mut d = Data::new(&model);
+        assert_eq!(touchdown_sample(&model, &mut d, &q), Some(7));
+        q[7 * NJ] = f64::NAN;
+        assert_eq!(touchdown_sample(&model, &mut d, &q), Some(9));
+        q[9 * NJ] = f64::NAN;
+        assert_eq!(touchdown_sample(&model, &mut d, &q), None);
+    }
+}
