@@ -280,6 +280,183 @@ pub fn claims(pid: &Metrics, fuzzy: &Metrics) -> Claims {
     }
 }
 
+/// One row of the metrics table that the CLI (`run`, `compare`, `figures`' metrics.md) and the
+/// workbench's metrics panel both show: what it measures, its unit, and a run's value as text.
+#[derive(Clone, Copy, Debug)]
+pub struct Row {
+    /// What is measured (e.g. "ZMP deviation max"; parts of a combined row may carry their own
+    /// unit in it).
+    pub label: &'static str,
+    /// The unit ("mm", "s", …), empty when the value has none.
+    pub unit: &'static str,
+    /// The value of a run as text; "-" where it is not finite.
+    pub value: fn(&Metrics) -> String,
+}
+
+impl Row {
+    /// The label with its unit, as the tables print it: "ZMP deviation max (mm)".
+    pub fn heading(&self) -> String {
+        if self.unit.is_empty() {
+            self.label.to_string()
+        } else {
+            format!("{} ({})", self.label, self.unit)
+        }
+    }
+}
+
+/// `v` with `prec` decimals, "-" when not finite.
+fn num(v: f64, prec: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.prec$}")
+    } else {
+        "-".into()
+    }
+}
+
+/// The metrics table's rows, in order (the outcome, a sentence, is not one of them).
+pub fn rows() -> &'static [Row] {
+    const ROWS: &[Row] = &[
+        Row {
+            label: "ZMP deviation max",
+            unit: "mm",
+            value: |m| num(m.zmp_dev_max_mm, 2),
+        },
+        Row {
+            label: "ZMP deviation RMS",
+            unit: "mm",
+            value: |m| num(m.zmp_dev_rms_mm, 2),
+        },
+        Row {
+            label: "  x max / RMS",
+            unit: "mm",
+            value: |m| {
+                format!(
+                    "{} / {}",
+                    num(m.zmp_dev_x_max_mm, 2),
+                    num(m.zmp_dev_x_rms_mm, 2)
+                )
+            },
+        },
+        Row {
+            label: "  y max / RMS",
+            unit: "mm",
+            value: |m| {
+                format!(
+                    "{} / {}",
+                    num(m.zmp_dev_y_max_mm, 2),
+                    num(m.zmp_dev_y_rms_mm, 2)
+                )
+            },
+        },
+        Row {
+            label: "time outside the zone",
+            unit: "s",
+            value: |m| num(m.time_outside_zone_s, 3),
+        },
+        Row {
+            label: "least ZMP margin",
+            unit: "mm",
+            value: |m| num(m.zmp_margin_min_mm, 1),
+        },
+        Row {
+            label: "final joint error, all",
+            unit: "deg",
+            value: |m| num(m.final_joint_error_deg, 3),
+        },
+        Row {
+            label: "final joint error, perturbed",
+            unit: "deg",
+            value: |m| num(m.final_perturbed_joint_error_deg, 3),
+        },
+        Row {
+            label: "final pelvis / head error",
+            unit: "mm",
+            value: |m| {
+                format!(
+                    "{} / {}",
+                    num(m.final_pelvis_error_mm, 1),
+                    num(m.final_head_error_mm, 1)
+                )
+            },
+        },
+        Row {
+            label: "corrective effort",
+            unit: "sum du^2 dt",
+            value: |m| num(m.effort, 4),
+        },
+        Row {
+            label: "ZMP velocity RMS",
+            unit: "mm/s",
+            value: |m| num(m.zmp_velocity_rms_mm_s, 1),
+        },
+        Row {
+            label: "ZMP total variation",
+            unit: "mm",
+            value: |m| num(m.zmp_total_variation_mm, 1),
+        },
+        Row {
+            label: "ZMP ringing: 2nd difference RMS",
+            unit: "mm",
+            value: |m| num(m.zmp_ringing_mm, 3),
+        },
+        Row {
+            label: "ZMP steps' lag-1 autocorrelation",
+            unit: "",
+            value: |m| {
+                if m.zmp_step_lag1.is_finite() {
+                    format!("{:+.2}", m.zmp_step_lag1)
+                } else {
+                    "-".into()
+                }
+            },
+        },
+        Row {
+            label: "capture point: dev max (mm) / margin",
+            unit: "mm",
+            value: |m| {
+                format!(
+                    "{} / {}",
+                    num(m.capture_point_dev_max_mm, 0),
+                    num(m.capture_point_margin_min_mm, 0)
+                )
+            },
+        },
+        Row {
+            label: "capture point left the region",
+            unit: "s",
+            value: |m| {
+                m.capture_point_left_region_s
+                    .map_or("never".into(), |t| num(t, 3))
+            },
+        },
+        Row {
+            label: "perturbed error start -> end",
+            unit: "deg",
+            value: |m| {
+                format!(
+                    "{} -> {}{}",
+                    num(m.perturbed_error_initial_deg, 1),
+                    num(m.perturbed_error_final_deg, 1),
+                    if m.perturbed_error_diminishing {
+                        " (small)"
+                    } else {
+                        ""
+                    }
+                )
+            },
+        },
+        Row {
+            label: "swing foot: touch-down (s) / lowest",
+            unit: "mm",
+            value: |m| {
+                let t = m.swing_touchdown_s.map_or("none".into(), |t| num(t, 3));
+                format!("{t} / {}", num(m.swing_sole_min_mm, 1))
+            },
+        },
+    ];
+    ROWS
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -157,17 +157,27 @@ impl FuzzyLocal {
         self.k_fuzzy.step(inside);
         for (k, &j) in self.joints.iter().enumerate() {
             let e = err[j];
-            let de = if self.started { e - self.prev[k] } else { 0.0 };
+            let x = fuzzy_inputs(
+                [self.scales[0], self.scales[1]],
+                e,
+                self.started.then(|| self.prev[k]),
+            );
             self.prev[k] = e;
-            let out = self
-                .eval
-                .eval1(&[self.scales[0] * e, self.scales[1] * de])?;
+            let out = self.eval.eval1(&x)?;
             self.last_output[k] = out;
             du[j] += self.k_fuzzy.value * self.scales[2] * out;
         }
         self.started = true;
         Ok(())
     }
+}
+
+/// The fuzzy regulator's two inputs for one joint: the scaled error and the scaled error change,
+/// `[scales[0]·e, scales[1]·(e − e_prev)]` (the change is 0 on the first sample, `prev_err`
+/// None); `scales` are the scenario's `error_scale` and `error_change_scale`, `err` in rad.
+pub fn fuzzy_inputs(scales: [f64; 2], err: f64, prev_err: Option<f64>) -> [f64; 2] {
+    let de = prev_err.map_or(0.0, |p| err - p);
+    [scales[0] * err, scales[1] * de]
 }
 
 /// Loads the scenario's fuzzy system.

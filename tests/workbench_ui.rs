@@ -557,14 +557,16 @@ fn the_metrics_panel_compares_four_controllers_and_simulates_the_extra_two_lazil
     for col in ["baseline", "zmp_only", "pid", "fuzzy"] {
         h.get_by_label(col);
     }
+    // The rows are the library's table, the one the CLI prints too.
+    for row in halfstep::metrics::rows() {
+        h.get_by_label(&row.heading());
+    }
     for row in [
-        "ZMP ringing [mm]",
-        "ZMP step lag-1 [-]",
-        "ξ dev. max [mm]",
-        "ξ margin min [mm]",
-        "ξ left region at [ms]",
-        "perturbed err. start to end [deg]",
-        "perturbed err. diminishing",
+        "ZMP ringing: 2nd difference RMS (mm)",
+        "ZMP steps' lag-1 autocorrelation",
+        "capture point: dev max (mm) / margin (mm)",
+        "capture point left the region (s)",
+        "perturbed error start -> end (deg)",
     ] {
         h.get_by_label(row);
     }

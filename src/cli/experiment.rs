@@ -183,118 +183,18 @@ pub fn run_cmd(
 }
 
 /// A labelled metric formatter.
-pub type MetricRow = (&'static str, Box<dyn Fn(&Metrics) -> String>);
+pub type MetricRow = (String, Box<dyn Fn(&Metrics) -> String>);
 
-/// The metric rows shown by `run`, `compare` and `figures`' metrics.md, in order.
+/// The metric rows shown by `run`, `compare` and `figures`' metrics.md, in order: the outcome,
+/// then the library's table ([`halfstep::metrics::rows`], which the workbench shows too).
 pub fn metric_rows() -> Vec<MetricRow> {
-    vec![
-        ("outcome", Box::new(|m: &Metrics| m.outcome.clone())),
-        (
-            "ZMP deviation max (mm)",
-            Box::new(|m: &Metrics| format!("{:.2}", m.zmp_dev_max_mm)),
-        ),
-        (
-            "ZMP deviation RMS (mm)",
-            Box::new(|m: &Metrics| format!("{:.2}", m.zmp_dev_rms_mm)),
-        ),
-        (
-            "  x max / RMS (mm)",
-            Box::new(|m: &Metrics| {
-                format!("{:.2} / {:.2}", m.zmp_dev_x_max_mm, m.zmp_dev_x_rms_mm)
-            }),
-        ),
-        (
-            "  y max / RMS (mm)",
-            Box::new(|m: &Metrics| {
-                format!("{:.2} / {:.2}", m.zmp_dev_y_max_mm, m.zmp_dev_y_rms_mm)
-            }),
-        ),
-        (
-            "time outside the zone (s)",
-            Box::new(|m: &Metrics| format!("{:.3}", m.time_outside_zone_s)),
-        ),
-        (
-            "least ZMP margin (mm)",
-            Box::new(|m: &Metrics| format!("{:.1}", m.zmp_margin_min_mm)),
-        ),
-        (
-            "final joint error, all (deg)",
-            Box::new(|m: &Metrics| format!("{:.3}", m.final_joint_error_deg)),
-        ),
-        (
-            "final joint error, perturbed (deg)",
-            Box::new(|m: &Metrics| format!("{:.3}", m.final_perturbed_joint_error_deg)),
-        ),
-        (
-            "final pelvis / head error (mm)",
-            Box::new(|m: &Metrics| {
-                format!(
-                    "{:.1} / {:.1}",
-                    m.final_pelvis_error_mm, m.final_head_error_mm
-                )
-            }),
-        ),
-        (
-            "corrective effort (sum du^2 dt)",
-            Box::new(|m: &Metrics| format!("{:.4}", m.effort)),
-        ),
-        (
-            "ZMP velocity RMS (mm/s)",
-            Box::new(|m: &Metrics| format!("{:.1}", m.zmp_velocity_rms_mm_s)),
-        ),
-        (
-            "ZMP total variation (mm)",
-            Box::new(|m: &Metrics| format!("{:.1}", m.zmp_total_variation_mm)),
-        ),
-        (
-            "ZMP ringing: 2nd difference RMS (mm)",
-            Box::new(|m: &Metrics| format!("{:.3}", m.zmp_ringing_mm)),
-        ),
-        (
-            "ZMP steps' lag-1 autocorrelation",
-            Box::new(|m: &Metrics| format!("{:+.2}", m.zmp_step_lag1)),
-        ),
-        (
-            "capture point: dev max (mm) / margin (mm)",
-            Box::new(|m: &Metrics| {
-                format!(
-                    "{:.0} / {:.0}",
-                    m.capture_point_dev_max_mm, m.capture_point_margin_min_mm
-                )
-            }),
-        ),
-        (
-            "capture point left the region (s)",
-            Box::new(|m: &Metrics| {
-                m.capture_point_left_region_s
-                    .map_or("never".into(), |t| format!("{t:.3}"))
-            }),
-        ),
-        (
-            "perturbed error start -> end (deg)",
-            Box::new(|m: &Metrics| {
-                format!(
-                    "{:.1} -> {:.1}{}",
-                    m.perturbed_error_initial_deg,
-                    m.perturbed_error_final_deg,
-                    if m.perturbed_error_diminishing {
-                        " (small)"
-                    } else {
-                        ""
-                    }
-                )
-            }),
-        ),
-        (
-            "swing foot: touch-down (s) / lowest (mm)",
-            Box::new(|m: &Metrics| {
-                let t = m
-                    .swing_touchdown_s
-                    .map_or("none".into(), |t| format!("{t:.3}"));
-                format!("{t} / {:.1}", m.swing_sole_min_mm)
-            }),
-        ),
-    ]
+    let mut v: Vec<MetricRow> = vec![("outcome".into(), Box::new(|m: &Metrics| m.outcome.clone()))];
+    v.extend(
+        halfstep::metrics::rows()
+            .iter()
+            .map(|r| -> MetricRow { (r.heading(), Box::new(r.value)) }),
+    );
+    v
 }
 
 fn print_metrics(cols: &[(&str, &Metrics)]) {

@@ -14,8 +14,11 @@ use egui_plot::{Line, Plot, VLine};
 fn fuzzy_inputs(app: &App, rec: &Recording, i: usize, j: usize) -> [f64; 2] {
     let f = &app.scenario.control.fuzzy;
     let e = |i: usize| Recording::row(&rec.q_ref, i)[j - 1] - Recording::row(&rec.q, i)[j - 1];
-    let de = if i > 0 { e(i) - e(i - 1) } else { 0.0 };
-    [f.error_scale * e(i), f.error_change_scale * de]
+    crate::sim::fuzzy_inputs(
+        [f.error_scale, f.error_change_scale],
+        e(i),
+        (i > 0).then(|| e(i - 1)),
+    )
 }
 
 /// The fuzzy editor tab.

@@ -1,61 +1,22 @@
 //! The metrics panel: the outcome, the four controllers' metrics, fork and A/B, screenshot size.
 
-use super::{RED, fmt};
+use super::RED;
 use crate::scenario::LocalKind;
 use crate::sim::Controller;
 use crate::workbench::App;
 use crate::workbench::ui::View3d;
 use egui::{Color32, RichText, Ui};
 
-/// One column of the metrics panel: its rows ([`metric_rows`]) or the error that stopped the run.
-type Column = Result<Vec<(&'static str, String)>, String>;
+/// One column of the metrics panel: its values in the order of [`crate::metrics::rows`], or
+/// the error that stopped the run.
+type Column = Result<Vec<String>, String>;
 
-/// The metrics panel's rows: label with unit, and the value of `m` as text ("-" when not
-/// finite or absent).
-fn metric_rows(m: &crate::metrics::Metrics) -> Vec<(&'static str, String)> {
-    let ms = |t: Option<f64>| t.map_or(f64::NAN, |t| t * 1e3);
-    vec![
-        ("ZMP dev. max [mm]", fmt(m.zmp_dev_max_mm)),
-        ("ZMP dev. RMS [mm]", fmt(m.zmp_dev_rms_mm)),
-        ("outside zone [ms]", fmt(m.time_outside_zone_s * 1e3)),
-        ("ZMP margin min [mm]", fmt(m.zmp_margin_min_mm)),
-        ("ZMP ringing [mm]", fmt(m.zmp_ringing_mm)),
-        ("ZMP step lag-1 [-]", fmt(m.zmp_step_lag1)),
-        ("ξ dev. max [mm]", fmt(m.capture_point_dev_max_mm)),
-        ("ξ margin min [mm]", fmt(m.capture_point_margin_min_mm)),
-        (
-            "ξ left region at [ms]",
-            m.capture_point_left_region_s
-                .map_or("never".into(), |t| fmt(t * 1e3)),
-        ),
-        ("final joint err. [deg]", fmt(m.final_joint_error_deg)),
-        (
-            "final perturbed err. [deg]",
-            fmt(m.final_perturbed_joint_error_deg),
-        ),
-        (
-            "perturbed err. start to end [deg]",
-            format!(
-                "{} to {}",
-                fmt(m.perturbed_error_initial_deg),
-                fmt(m.perturbed_error_final_deg)
-            ),
-        ),
-        (
-            "perturbed err. diminishing",
-            if m.perturbed_error_diminishing {
-                "yes"
-            } else {
-                "no"
-            }
-            .into(),
-        ),
-        ("final pelvis err. [mm]", fmt(m.final_pelvis_error_mm)),
-        ("effort [-]", fmt(m.effort)),
-        ("ZMP vel. RMS [mm/s]", fmt(m.zmp_velocity_rms_mm_s)),
-        ("swing touch-down [ms]", fmt(ms(m.swing_touchdown_s))),
-        ("swing foot lowest [mm]", fmt(m.swing_sole_min_mm)),
-    ]
+/// A run's values of the metrics table ([`crate::metrics::rows`], the CLI's table too).
+fn metric_rows(m: &crate::metrics::Metrics) -> Vec<String> {
+    crate::metrics::rows()
+        .iter()
+        .map(|r| (r.value)(m))
+        .collect()
 }
 
 /// The metrics panel (right).
@@ -124,13 +85,7 @@ fn four_controllers(ui: &mut Ui, app: &mut App) {
         (Controller::Pid.name(), rows_p.map(Ok)),
         (Controller::Fuzzy.name(), rows_f.map(Ok)),
     ];
-    let labels: Vec<&str> = cols
-        .iter()
-        .find_map(|c| match &c.1 {
-            Some(Ok(r)) => Some(r.iter().map(|row| row.0).collect()),
-            _ => None,
-        })
-        .unwrap_or_default();
+    let labels: Vec<String> = crate::metrics::rows().iter().map(|r| r.heading()).collect();
     egui::ScrollArea::horizontal()
         .id_salt("metrics scroll")
         .auto_shrink([false, true])
@@ -143,10 +98,10 @@ fn four_controllers(ui: &mut Ui, app: &mut App) {
                 }
                 ui.end_row();
                 for (k, label) in labels.iter().enumerate() {
-                    ui.label(*label);
+                    ui.label(label);
                     for (_, c) in &cols {
                         ui.label(match c {
-                            Some(Ok(r)) => r.get(k).map_or("-".into(), |v| v.1.clone()),
+                            Some(Ok(r)) => r.get(k).map_or("-".into(), Clone::clone),
                             Some(Err(_)) => "error".into(),
                             None => "...".into(),
                         });

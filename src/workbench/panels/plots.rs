@@ -172,37 +172,16 @@ const ZMP_TRUE: Color32 = Color32::from_rgb(242, 115, 0);
 const XI: Color32 = Color32::from_rgb(128, 0, 158);
 const XI_REF: Color32 = Color32::from_rgb(189, 153, 235);
 
-/// Signed distance of the ZMP to the support polygon's edge, mm (negative outside).
+/// Signed distance of the ZMP to the support polygon's edge, mm (negative outside; NaN when
+/// there is no polygon or no finite ZMP): [`crate::dynamics::Polygon::signed_distance`].
 fn margin_mm(rec: &Recording, i: usize) -> f64 {
-    let p = rec.zmp[i];
-    let pts = rec.support[i].points();
-    let n = pts.len();
-    if n < 3 || !p[0].is_finite() {
+    let (Some(p), Some(poly)) = (rec.zmp.get(i), rec.support.get(i)) else {
+        return f64::NAN;
+    };
+    if poly.points().len() < 3 || !p[0].is_finite() {
         return f64::NAN;
     }
-    let mut d = f64::INFINITY;
-    let mut inside = true;
-    // Winding-agnostic: inside when all cross products share a sign.
-    let mut sign = 0.0;
-    for k in 0..n {
-        let a = pts[k];
-        let b = pts[(k + 1) % n];
-        let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
-        let cr = ex * (p[1] - a[1]) - ey * (p[0] - a[0]);
-        if sign == 0.0 {
-            sign = cr.signum();
-        } else if cr.signum() != sign && cr != 0.0 {
-            inside = false;
-        }
-        let l2 = ex * ex + ey * ey;
-        let t = if l2 > 0.0 {
-            (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        d = d.min((a[0] + t * ex - p[0]).hypot(a[1] + t * ey - p[1]));
-    }
-    if inside { d * 1e3 } else { -d * 1e3 }
+    poly.signed_distance(*p) * 1e3
 }
 
 /// One axis (0 x, 1 y) of the ZMP: reference, zone, true, sensed and the previous run's, mm.
