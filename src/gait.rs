@@ -477,6 +477,13 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
         pelvis,
     };
     s.tabulate(n, dt);
+    let (x, iterations) = shoot(&mut s, n, dt)?;
+    record(&mut s, n, dt, x, iterations)
+}
+
+/// The shooting on the compensating joints' initial state (pitch, roll, their rates) for a
+/// periodic half-step; returns it and the Newton iterations taken.
+fn shoot(s: &mut Solver, n: usize, dt: f64) -> Result<([f64; 4], usize)> {
     // Periodicity residual of the mirrored gait: pitch (k = 0) periodic, roll (k = 1) antiperiodic.
     let residual =
         |x0: [f64; 4], xt: [f64; 4]| [xt[0] - x0[0], xt[1] + x0[1], xt[2] - x0[2], xt[3] + x0[3]];
@@ -524,7 +531,13 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
         }
         r = residual(x, s.run(n, dt, x, |_, _, _| {})?);
     }
-    // Final pass: record every sample.
+    Ok((x, iterations))
+}
+
+/// The final pass from the shot initial state `x`: every sample's state, controls, ZMP, CoM and
+/// capture point.
+fn record(s: &mut Solver, n: usize, dt: f64, x: [f64; 4], iterations: usize) -> Result<Reference> {
+    let (model, p) = (s.model, s.p);
     let len = n + 1;
     let mut qs = vec![0.0; len * NJ];
     let mut vs = vec![0.0; len * NJ];

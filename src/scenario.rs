@@ -368,6 +368,9 @@ impl Scenario {
     }
 
     /// Checks every field (ranges, lengths, joint numbers); what `from_toml` runs after parsing.
+    ///
+    /// Long on purpose (~220 lines): a flat list of checks, one per field and in the file's
+    /// order, each naming its field; nothing to gain from splitting it.
     pub fn validate(&self) -> Result<()> {
         let pos = |v: f64, what: &str| -> Result<()> {
             if v.is_finite() && v > 0.0 {

@@ -122,6 +122,9 @@ fn attr_f(node: roxmltree::Node, name: &str, what: &str) -> Result<f64> {
 /// Reads a URDF of the subset [`to_urdf`] writes: revolute joints about x, y or z, a tree rooted at
 /// one fixed link, joints in parent-before-child order. Actuators are `Ideal` except on joints
 /// named `*ground*` (none).
+///
+/// Long on purpose (~150 lines): one pass over the XML's links, then its joints, each element's
+/// errors named with the file and the element, in document order.
 pub fn from_urdf(text: &str, file: &str) -> Result<Model> {
     let doc = roxmltree::Document::parse(text)
         .map_err(|e| Error::input(format!("{file}:{}", e.pos().row), e.to_string()))?;

@@ -65,6 +65,9 @@ fn ident_ok(s: &str) -> bool {
 
 /// The system as `.fll` text. Fails when a name is not a fuzzylite identifier (letters,
 /// digits, `_`, `.`) or a rule cannot be expressed (no consequent; OR of don't-cares only).
+///
+/// Long on purpose (~130 lines): it writes the format's sections in the order fuzzylite reads
+/// them, one after the other; split up, the format would be scattered over several functions.
 pub fn to_fll_string(fis: &Fis) -> Result<String> {
     let what = format!("{} (.fll)", fis.name);
     for v in fis.inputs.iter().chain(&fis.outputs) {
@@ -209,6 +212,9 @@ enum Sect {
 }
 
 /// Parses `.fll` text; `file` names the source in errors (`file:line: what was wrong`).
+///
+/// Long on purpose (~240 lines): one pass over the lines, one `match` arm per keyword of the
+/// grammar, with the line number for every error; the grammar reads top to bottom here.
 pub fn from_fll_str(text: &str, file: &str) -> Result<Fis> {
     let perr = |line: usize, msg: String| Error::parse(file, line, msg);
     let mut name = String::new();

@@ -137,6 +137,10 @@ struct VarDraft {
 /// Parses `.fis` text; `file` names the source in errors (`file:line: what was wrong`).
 /// The result is not yet [`Fis::validate`]d beyond what the format itself implies
 /// (counts, MF indices in rules).
+///
+/// Long on purpose (~300 lines): one pass over the lines of the three section kinds
+/// (`[System]`, `[Input*]`/`[Output*]`, `[Rules]`), with MATLAB's keys and the line number for
+/// every error in one place; split up, the format would be scattered.
 pub fn from_fis_str(text: &str, file: &str) -> Result<Fis> {
     let perr = |line: usize, msg: String| Error::parse(file, line, msg);
     let mut sect = Section::None;

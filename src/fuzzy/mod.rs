@@ -579,6 +579,8 @@ pub struct Evaluator {
 }
 
 impl Evaluator {
+    /// Compiles `fis` (~120 lines: sample every output MF on the grid, flatten and group the
+    /// rules; one place so that the evaluation's layout is read in one go).
     fn build(fis: &Fis) -> Evaluator {
         let n = if fis.kind == FisType::Mamdani {
             fis.resolution

@@ -17,6 +17,8 @@ pub(super) struct JointSpec {
 }
 
 /// Joints 1–27: the ground contact, the support leg (reversed chain) and the swing leg.
+///
+/// Long on purpose: it is the PAPER-NOTES joint table written out, one row per joint.
 pub(super) fn leg_joints(d: &Dims, js: &mut Vec<JointSpec>) {
     use Axis::{X, Y, Z};
     use Role::*;
