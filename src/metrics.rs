@@ -155,51 +155,15 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
     };
     let nf = n.max(1) as f64;
     let (ringing, lag1) = ringing(&rec.zmp);
-    let pert_norm = |i: usize| {
-        let (q, qr) = (Recording::row(&rec.q, i), Recording::row(&rec.q_ref, i));
-        perturbed
-            .iter()
-            .map(|&j| (q[j] - qr[j]).powi(2))
-            .sum::<f64>()
-            .sqrt()
-            .to_degrees()
-    };
-    let (e0, e1) = if n > 0 {
-        (pert_norm(0), pert_norm(last))
-    } else {
-        (0.0, 0.0)
-    };
-    let late_max = (n / 2..n).map(pert_norm).fold(0.0, f64::max);
-    let (mut cp_dev, mut cp_margin, mut cp_left) = (0.0f64, f64::INFINITY, None);
-    for i in 0..rec.capture_point.len() {
-        let (x, r) = (rec.capture_point[i], rec.capture_point_ref[i]);
-        cp_dev = cp_dev.max((x[0] - r[0]).hypot(x[1] - r[1]) * 1e3);
-        let m = rec.reach_region.signed_distance(x) * 1e3;
-        cp_margin = cp_margin.min(m);
-        if m < 0.0 && cp_left.is_none() {
-            cp_left = Some(rec.t[i]);
-        }
-    }
+    let (e0, e1, late_max) = perturbed_errors(rec, perturbed);
+    let (cp_dev, cp_margin, cp_left) = capture_point_metrics(rec);
     let mut outcome = outcome_text(balance);
     if let Some(t) = cp_left {
         outcome.push_str(&format!(
             "; capture point left the reachable region at t = {t:.3} s"
         ));
     }
-    // The swing foot over the later part, in one pass: the first sample on the ground (past
-    // the first 40 %, so not the toe-off: the simulation's rule) and the lowest point over the
-    // second half.
-    let (mut touchdown, mut swing_min) = (None, f64::INFINITY);
-    let from = crate::sim::touchdown_search_start(rec.samples.max(n.saturating_sub(1)));
-    for i in from.min(n / 2)..n {
-        let h = crate::pose::recorded_swing_sole_height_m(model, &mut d, rec, i);
-        if touchdown.is_none() && i >= from && h <= 0.0 {
-            touchdown = Some(i);
-        }
-        if i >= n / 2 && h.is_finite() {
-            swing_min = swing_min.min(h);
-        }
-    }
+    let (touchdown, swing_min) = swing_foot(model, &mut d, rec);
     Metrics {
         balance_kept: matches!(balance, Balance::Kept),
         outcome,
@@ -231,6 +195,61 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         perturbed_error_final_deg: e1,
         perturbed_error_diminishing: n > 1 && e1 < e0 && late_max < e0,
     }
+}
+
+/// The swing foot over the later part, in one pass: the first sample on the ground (past the
+/// first 40 %, so not the toe-off: the simulation's rule) and its lowest sole point over the
+/// second half, m.
+fn swing_foot(model: &Model, d: &mut Data, rec: &Recording) -> (Option<usize>, f64) {
+    let n = rec.len();
+    let (mut touchdown, mut swing_min) = (None, f64::INFINITY);
+    let from = crate::sim::touchdown_search_start(rec.samples.max(n.saturating_sub(1)));
+    for i in from.min(n / 2)..n {
+        let h = crate::pose::recorded_swing_sole_height_m(model, d, rec, i);
+        if touchdown.is_none() && i >= from && h <= 0.0 {
+            touchdown = Some(i);
+        }
+        if i >= n / 2 && h.is_finite() {
+            swing_min = swing_min.min(h);
+        }
+    }
+    (touchdown, swing_min)
+}
+
+/// The perturbed joints' error norm (deg): at the start, at the end, and its largest value over
+/// the second half of the run.
+fn perturbed_errors(rec: &Recording, perturbed: &[usize]) -> (f64, f64, f64) {
+    let n = rec.len();
+    let norm = |i: usize| {
+        let (q, qr) = (Recording::row(&rec.q, i), Recording::row(&rec.q_ref, i));
+        perturbed
+            .iter()
+            .map(|&j| (q[j] - qr[j]).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            .to_degrees()
+    };
+    if n == 0 {
+        return (0.0, 0.0, 0.0);
+    }
+    let late_max = (n / 2..n).map(norm).fold(0.0, f64::max);
+    (norm(0), norm(n - 1), late_max)
+}
+
+/// The capture point's largest deviation from ξ_ref (mm), its least margin to the reachable
+/// region (mm) and when it first left it (s).
+fn capture_point_metrics(rec: &Recording) -> (f64, f64, Option<f64>) {
+    let (mut dev, mut margin, mut left) = (0.0f64, f64::INFINITY, None);
+    for i in 0..rec.capture_point.len() {
+        let (x, r) = (rec.capture_point[i], rec.capture_point_ref[i]);
+        dev = dev.max((x[0] - r[0]).hypot(x[1] - r[1]) * 1e3);
+        let m = rec.reach_region.signed_distance(x) * 1e3;
+        margin = margin.min(m);
+        if m < 0.0 && left.is_none() {
+            left = Some(rec.t[i]);
+        }
+    }
+    (dev, margin, left)
 }
 
 /// The ZMP's ringing at the sampling rate: (RMS of the second difference, mm, the larger of x
@@ -314,6 +333,8 @@ fn num(v: f64, prec: usize) -> String {
 }
 
 /// The metrics table's rows, in order (the outcome, a sentence, is not one of them).
+///
+/// Long on purpose: it is the table itself, one entry per row.
 pub fn rows() -> &'static [Row] {
     const ROWS: &[Row] = &[
         Row {
