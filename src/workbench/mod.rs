@@ -8,6 +8,7 @@ pub mod files;
 pub mod options;
 pub mod panels;
 pub mod plot_data;
+pub mod state;
 pub mod ui;
 pub mod window;
 

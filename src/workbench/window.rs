@@ -281,48 +281,26 @@ impl Shell {
         Ok(())
     }
 
+    // ~125 lines: one frame's stages in the order they run (input, UI, 3D, egui pass, present,
+    // stats); the stages that stand alone are the functions at the end of this file.
     fn paint(&mut self, el: &ActiveEventLoop) {
         let t0 = Instant::now();
         self.paints += 1;
         self.wake_at = None;
-        let (Some(window), Some(state), Some(gpu)) = (&self.window, &mut self.state, &mut self.gpu)
-        else {
+        if self.window.is_none() || self.state.is_none() || self.gpu.is_none() {
             return;
-        };
+        }
         let now = Instant::now();
         let elapsed = now.duration_since(self.last).as_secs_f64().min(0.25);
         self.last = now;
         self.app.tick(elapsed);
-        if let Some(left) = &mut self.smoke {
-            // Smoke mode: scrub one sample per frame, then quit.
-            let n = self.app.len().max(1);
-            self.app.set_cursor((self.app.cursor + 1) % n);
-            // HALFSTEP_SMOKE_TAB=cycle: a new central tab every 20 frames (first-show costs too).
-            if self.opts.smoke_tab == Some(SmokeTab::Cycle) && *left % 20 == 0 {
-                let k = Tab::ALL
-                    .iter()
-                    .position(|t| *t == self.app.tab)
-                    .unwrap_or(0);
-                self.app.tab = Tab::ALL[(k + 1) % Tab::ALL.len()];
-            }
-            if *left == 0 {
-                self.smoke = None;
-                match self.opts.smoke_idle_s {
-                    Some(idle) => {
-                        let now = Instant::now();
-                        let settle = now + Duration::from_millis(500);
-                        self.idle = Some(IdleProbe {
-                            settle,
-                            end: settle + Duration::from_secs_f64(idle),
-                            start: None,
-                        });
-                    }
-                    None => el.exit(),
-                }
-                return;
-            }
-            *left -= 1;
+        if self.smoke_step(el) {
+            return;
         }
+        let (Some(window), Some(state), Some(gpu)) = (&self.window, &mut self.state, &mut self.gpu)
+        else {
+            return;
+        };
         let raw = state.take_egui_input(window);
         let app = &mut self.app;
         let view = &mut self.view;
@@ -356,76 +334,11 @@ impl Shell {
         if want[0] > 0 && (self.app.scene_dirty || gpu.tex.as_ref().is_none_or(|t| t.size != want))
         {
             let t3 = Instant::now();
-            if gpu.tex.as_ref().is_none_or(|t| t.size != want) {
-                let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-                    label: Some("3d view"),
-                    size: wgpu::Extent3d {
-                        width: want[0],
-                        height: want[1],
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: VIEW_FORMAT,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                        | wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                });
-                let tv = texture.create_view(&wgpu::TextureViewDescriptor::default());
-                let id = match &gpu.tex {
-                    Some(old) => {
-                        gpu.egui.update_egui_texture_from_wgpu_texture(
-                            &gpu.device,
-                            &tv,
-                            wgpu::FilterMode::Linear,
-                            old.id,
-                        );
-                        old.id
-                    }
-                    None => {
-                        gpu.egui
-                            .register_native_texture(&gpu.device, &tv, wgpu::FilterMode::Linear)
-                    }
-                };
-                gpu.tex = Some(ViewTex {
-                    _texture: texture,
-                    view: tv,
-                    id,
-                    size: want,
-                });
+            if ensure_view_texture(gpu, want) {
                 window.request_redraw();
             }
-            if let Some(model) = self.app.model() {
-                let data = self.data.get_or_insert_with(|| Data::new(model));
-                if self.app.scene_input_into(data, &mut self.input) {
-                    build_scene_into(&self.input, &mut self.scene);
-                    if let Some(tex) = &gpu.tex {
-                        gpu.scene.render(
-                            &gpu.device,
-                            &gpu.queue,
-                            &mut encoder,
-                            &tex.view,
-                            tex.size[0],
-                            tex.size[1],
-                            &self.scene,
-                            &self.app.camera,
-                        );
-                    }
-                }
-            }
-            self.app.scene_dirty = false;
-            if prof {
-                let done = std::mem::replace(
-                    &mut encoder,
-                    gpu.device
-                        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                            label: Some("frame"),
-                        }),
-                );
-                gpu.queue.submit([done.finish()]);
-                let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
-            }
+            let parts = (&mut self.data, &mut self.input, &mut self.scene);
+            render_view(gpu, &mut encoder, &mut self.app, parts, prof);
             self.view.render_ms = t3.elapsed().as_secs_f64() * 1e3;
         }
         if let Some((w, h, path)) = self.app.screenshot_request.take() {
@@ -457,36 +370,7 @@ impl Shell {
         let mut cmds = gpu
             .egui
             .update_buffers(&gpu.device, &gpu.queue, &mut encoder, &jobs, &sd);
-        {
-            let mut pass = encoder
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("egui"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &target,
-                        resolve_target: None,
-                        depth_slice: None,
-                        ops: wgpu::Operations {
-                            // The surface is not sRGB: egui writes gamma-encoded values.
-                            load: wgpu::LoadOp::Clear({
-                                let c = self.clear;
-                                wgpu::Color {
-                                    r: f64::from(c.r()) / 255.0,
-                                    g: f64::from(c.g()) / 255.0,
-                                    b: f64::from(c.b()) / 255.0,
-                                    a: 1.0,
-                                }
-                            }),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                })
-                .forget_lifetime();
-            gpu.egui.render(&mut pass, &jobs, &sd);
-        }
+        egui_pass(gpu, &mut encoder, &target, self.clear, &jobs, &sd);
         cmds.push(encoder.finish());
         let t_sub = Instant::now();
         gpu.queue.submit(cmds);
@@ -498,18 +382,8 @@ impl Shell {
         window.pre_present_notify();
         gpu.queue.present(frame);
         if prof {
-            let ntri: usize = jobs
-                .iter()
-                .map(|j| match &j.primitive {
-                    egui::epaint::Primitive::Mesh(m) => m.indices.len() / 3,
-                    _ => 0,
-                })
-                .sum();
-            eprintln!(
-                "frame parts: ui {t_ui:.1} ms, tessellate {tess_ms:.1} ({ntri} triangles), 3D {:.1}, egui pass {egui_ms:.1}, present {:.1}",
-                self.view.render_ms,
-                t_pres.elapsed().as_secs_f64() * 1e3
-            );
+            let parts = [t_ui, tess_ms, self.view.render_ms, egui_ms];
+            print_parts(&jobs, parts, t_pres.elapsed().as_secs_f64() * 1e3);
         }
         for id in textures.free.drain() {
             gpu.egui.free_texture(&id);
@@ -536,6 +410,43 @@ impl Shell {
         } else if delay < Duration::from_secs(3600) {
             self.wake_at = Some(Instant::now() + delay);
         }
+    }
+
+    /// Smoke mode (HALFSTEP_SMOKE_FRAMES): scrubs one sample per frame (and cycles the tabs with
+    /// HALFSTEP_SMOKE_TAB=cycle); after the last frame starts the idle probe or quits. True when
+    /// this frame paints nothing more.
+    fn smoke_step(&mut self, el: &ActiveEventLoop) -> bool {
+        if let Some(left) = &mut self.smoke {
+            // Smoke mode: scrub one sample per frame, then quit.
+            let n = self.app.len().max(1);
+            self.app.set_cursor((self.app.cursor + 1) % n);
+            // HALFSTEP_SMOKE_TAB=cycle: a new central tab every 20 frames (first-show costs too).
+            if self.opts.smoke_tab == Some(SmokeTab::Cycle) && *left % 20 == 0 {
+                let k = Tab::ALL
+                    .iter()
+                    .position(|t| *t == self.app.tab)
+                    .unwrap_or(0);
+                self.app.tab = Tab::ALL[(k + 1) % Tab::ALL.len()];
+            }
+            if *left == 0 {
+                self.smoke = None;
+                match self.opts.smoke_idle_s {
+                    Some(idle) => {
+                        let now = Instant::now();
+                        let settle = now + Duration::from_millis(500);
+                        self.idle = Some(IdleProbe {
+                            settle,
+                            end: settle + Duration::from_secs_f64(idle),
+                            start: None,
+                        });
+                    }
+                    None => el.exit(),
+                }
+                return true;
+            }
+            *left -= 1;
+        }
+        false
     }
 
     /// The idle probe's next deadline; reports and exits at its end.
@@ -634,4 +545,144 @@ impl ApplicationHandler for Shell {
             }
         }
     }
+}
+
+/// Makes the 3D view's texture `want` px large (re-registered under the same egui id when it
+/// exists); true when it was (re)created.
+fn ensure_view_texture(gpu: &mut Gpu, want: [u32; 2]) -> bool {
+    if gpu.tex.as_ref().is_some_and(|t| t.size == want) {
+        return false;
+    }
+    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("3d view"),
+        size: wgpu::Extent3d {
+            width: want[0],
+            height: want[1],
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: VIEW_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
+    let tv = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let id = match &gpu.tex {
+        Some(old) => {
+            gpu.egui.update_egui_texture_from_wgpu_texture(
+                &gpu.device,
+                &tv,
+                wgpu::FilterMode::Linear,
+                old.id,
+            );
+            old.id
+        }
+        None => gpu
+            .egui
+            .register_native_texture(&gpu.device, &tv, wgpu::FilterMode::Linear),
+    };
+    gpu.tex = Some(ViewTex {
+        _texture: texture,
+        view: tv,
+        id,
+        size: want,
+    });
+    true
+}
+
+/// egui's pass onto the frame's `target`, cleared to `clear` first.
+fn egui_pass(
+    gpu: &mut Gpu,
+    encoder: &mut wgpu::CommandEncoder,
+    target: &wgpu::TextureView,
+    clear: egui::Color32,
+    jobs: &[egui::ClippedPrimitive],
+    sd: &egui_wgpu::ScreenDescriptor,
+) {
+    let mut pass = encoder
+        .begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("egui"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                resolve_target: None,
+                depth_slice: None,
+                ops: wgpu::Operations {
+                    // The surface is not sRGB: egui writes gamma-encoded values.
+                    load: wgpu::LoadOp::Clear({
+                        let c = clear;
+                        wgpu::Color {
+                            r: f64::from(c.r()) / 255.0,
+                            g: f64::from(c.g()) / 255.0,
+                            b: f64::from(c.b()) / 255.0,
+                            a: 1.0,
+                        }
+                    }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+        .forget_lifetime();
+    gpu.egui.render(&mut pass, jobs, sd);
+}
+
+/// Renders the 3D view of `app` at its cursor into the view texture (with `prof`, waits for the
+/// device to finish it) and marks the scene clean.
+fn render_view(
+    gpu: &mut Gpu,
+    encoder: &mut wgpu::CommandEncoder,
+    app: &mut App,
+    (data, input, scene): (&mut Option<Data>, &mut SceneInput, &mut Scene),
+    prof: bool,
+) {
+    if let Some(model) = app.model() {
+        let data = data.get_or_insert_with(|| Data::new(model));
+        if app.scene_input_into(data, input) {
+            build_scene_into(input, scene);
+            if let Some(tex) = &gpu.tex {
+                gpu.scene.render(
+                    &gpu.device,
+                    &gpu.queue,
+                    encoder,
+                    &tex.view,
+                    tex.size[0],
+                    tex.size[1],
+                    scene,
+                    &app.camera,
+                );
+            }
+        }
+    }
+    app.scene_dirty = false;
+    if prof {
+        let done = std::mem::replace(
+            encoder,
+            gpu.device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("frame"),
+                }),
+        );
+        gpu.queue.submit([done.finish()]);
+        let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+    }
+}
+
+/// HALFSTEP_FRAME_PROF's line: the frame's parts (ui, tessellation, 3D, egui pass; present),
+/// ms, and the triangles egui drew.
+fn print_parts(jobs: &[egui::ClippedPrimitive], parts: [f64; 4], present_ms: f64) {
+    let [t_ui, tess_ms, render_ms, egui_ms] = parts;
+    let ntri: usize = jobs
+        .iter()
+        .map(|j| match &j.primitive {
+            egui::epaint::Primitive::Mesh(m) => m.indices.len() / 3,
+            _ => 0,
+        })
+        .sum();
+    eprintln!(
+        "frame parts: ui {t_ui:.1} ms, tessellate {tess_ms:.1} ({ntri} triangles), 3D {render_ms:.1}, egui pass {egui_ms:.1}, present {present_ms:.1}"
+    );
 }
