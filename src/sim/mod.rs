@@ -1,0 +1,449 @@
+//! The stepwise simulation of the perturbed half-step (Eq. 1): `u = u_ref + Δu_ZMP + Δu_local`
+//! at every sample, forward dynamics with the actuators and the held support foot, and a
+//! [`Recording`] of every sample.
+//!
+//! Per sample tᵢ: the ZMP measured at tᵢ (the ground reaction under the control of the previous
+//! sample, as a force plate reads it) gives ΔZMP; the regulators update; u is held over the sample
+//! while the integrator advances (RK4 or semi-implicit Euler, `substeps` steps); the new ZMP and
+//! the balance state are evaluated. While the ZMP is strictly inside the sole, joints 1–6 are held
+//! exactly (hybrid ABA). When it reaches the edge, the ground joint whose axis runs along that
+//! edge (1: roll, 2: pitch) is freed about a pivot on the edge: the run reports "balance lost at
+//! t = …" and goes on until the foot has tipped 20° ("fell") or the half-step ends. A non-finite
+//! or runaway state stops the run with "diverged at t = …".
+
+mod local;
+mod recording;
+mod step;
+
+pub use local::{FuzzyLocal, LocalRegulator, fuzzy_inputs, gain_names, load_fis};
+pub use recording::Recording;
+
+use crate::control::{LocalPid, ScheduledGain, ZmpRegulator, ZoneTest, apply_twins};
+use crate::dynamics::{self, Data, JointSet, Polygon};
+use crate::error::{Error, Result};
+use crate::fuzzy::{Evaluator, Fis};
+use crate::gait::{self, Reference};
+use crate::model::{Model, NJ};
+use crate::scenario::{LocalKind, Method, Scenario};
+use crate::sensing::ZmpSensor;
+use crate::spatial::V3;
+use std::fmt::Write as _;
+use std::sync::Arc;
+
+/// The balance state at a sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Balance {
+    /// The support foot is flat and held; the ZMP is inside the sole.
+    Kept,
+    /// The foot tips about an edge since `since_s` (freed ground joint index).
+    Tipping {
+        /// When the ZMP reached the edge, s.
+        since_s: f64,
+        /// The freed ground joint (0: roll, 1: pitch).
+        joint: usize,
+    },
+    /// The foot has tipped beyond 20°: the fall is evident.
+    Fallen {
+        /// When balance was lost, s.
+        lost_s: f64,
+        /// When the tilt passed 20°, s.
+        at_s: f64,
+    },
+    /// The state became non-finite or ran away.
+    Diverged {
+        /// When, s.
+        at_s: f64,
+    },
+}
+
+/// Which terms of Eq. 1 run: the ablation of issue 11. `u = u_ref` (baseline), `+ Δu_ZMP`
+/// (zmp_only), `+ Δu_local` with the PID or the fuzzy local regulator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Controller {
+    /// u_ref only: no regulator at all.
+    Baseline,
+    /// u_ref + Δu_ZMP (Table 1), no local regulator.
+    ZmpOnly,
+    /// u_ref + Δu_ZMP + the local PID (Table 2).
+    Pid,
+    /// u_ref + Δu_ZMP + the fuzzy local regulator (Eqs. 5–6).
+    Fuzzy,
+}
+
+impl Controller {
+    /// All four, in the order the tables show them.
+    pub const ALL: [Controller; 4] = [
+        Controller::Baseline,
+        Controller::ZmpOnly,
+        Controller::Pid,
+        Controller::Fuzzy,
+    ];
+    /// The stable name (JSON keys, CLI): `baseline`, `zmp_only`, `pid`, `fuzzy`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Controller::Baseline => "baseline",
+            Controller::ZmpOnly => "zmp_only",
+            Controller::Pid => "pid",
+            Controller::Fuzzy => "fuzzy",
+        }
+    }
+    /// The local regulator it runs, if any.
+    pub fn local(self) -> Option<LocalKind> {
+        match self {
+            Controller::Pid => Some(LocalKind::Pid),
+            Controller::Fuzzy => Some(LocalKind::Fuzzy),
+            _ => None,
+        }
+    }
+    /// Whether Δu_ZMP runs.
+    pub fn zmp(self) -> bool {
+        !matches!(self, Controller::Baseline)
+    }
+}
+
+impl From<LocalKind> for Controller {
+    fn from(k: LocalKind) -> Controller {
+        match k {
+            LocalKind::Pid => Controller::Pid,
+            LocalKind::Fuzzy => Controller::Fuzzy,
+        }
+    }
+}
+
+/// The state that a snapshot holds (everything but the recording).
+#[derive(Clone, Debug)]
+struct State {
+    i: usize,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    zmp_reg: ZmpRegulator,
+    local: LocalRegulator,
+    balance: Balance,
+    zmp_meas: [f64; 2],
+    /// Δu_ZMP runs (not in the baseline).
+    zmp_on: bool,
+    sensor: ZmpSensor,
+    zone: ZoneTest,
+    /// What the sensor gave for the current sample's true ZMP.
+    zmp_sensed: [f64; 2],
+    pivot: Option<V3>,
+    stopped: bool,
+    /// The sample at which the swing foot reached the ground (the run ends after recording it).
+    touchdown: Option<usize>,
+}
+
+/// A cheap copy of a simulation at a sample, to fork from.
+#[derive(Clone, Debug)]
+pub struct Snapshot {
+    state: State,
+    rec_len: usize,
+}
+
+impl Snapshot {
+    /// The sample index it was taken at.
+    pub fn sample(&self) -> usize {
+        self.state.i
+    }
+}
+
+/// The stepwise simulation.
+pub struct Simulation {
+    /// The scenario it runs.
+    pub scenario: Scenario,
+    base_model: Model,
+    model: Model,
+    /// The reference half-step (shared between forks and between the two regulators).
+    pub reference: Arc<Reference>,
+    data: Data,
+    st: State,
+    /// Every sample so far.
+    pub recording: Recording,
+    n: usize,
+    k: [Vec<f64>; 4],
+    tmp_q: Vec<f64>,
+    tmp_v: Vec<f64>,
+    tau: Vec<f64>,
+    u: [f64; NJ],
+    sole: Polygon,
+    com: V3,
+    com_vel: V3,
+    /// Which terms of Eq. 1 run.
+    controller: Controller,
+    /// Slope of u_ref over the current sample, per s.
+    u_slope: [f64; NJ],
+    /// Time into the sample at which the ZMP is measured (the sample's end).
+    s_meas: f64,
+}
+
+const FALL_TILT_RAD: f64 = 20.0 * std::f64::consts::PI / 180.0;
+/// A joint angle beyond this has run away (about 16 turns), rad.
+const DIVERGED_ANGLE_RAD: f64 = 100.0;
+/// A joint speed beyond this has run away, rad/s (the swing leg's fastest is ~10 rad/s).
+const DIVERGED_SPEED_RAD_S: f64 = 1.0e3;
+
+impl Simulation {
+    /// Builds the model and the reference, and starts the perturbed run with the scenario's
+    /// local regulator.
+    pub fn new(sc: &Scenario) -> Result<Simulation> {
+        let model = sc.build_model()?;
+        let reference = Arc::new(gait::reference(sc, &model)?);
+        Simulation::with_reference(sc, model, reference, sc.control.local)
+    }
+
+    /// Starts a run on a given model and reference with the chosen controller (a [`LocalKind`]
+    /// for the full Eq. 1, or a [`Controller`] for the ablation's runs).
+    pub fn with_reference(
+        sc: &Scenario,
+        model: Model,
+        reference: Arc<Reference>,
+        controller: impl Into<Controller>,
+    ) -> Result<Simulation> {
+        let controller = controller.into();
+        let n = sc.samples();
+        if reference.len != n + 1 {
+            return Err(Error::input(
+                "reference",
+                "does not match the scenario's timing",
+            ));
+        }
+        let mut q = Reference::row(&reference.q, 0).to_vec();
+        for (k, off) in &sc.perturbation.offsets_deg {
+            let j: usize = k
+                .parse()
+                .map_err(|_| Error::input("perturbation", "bad key"))?;
+            q[j - 1] += off.to_radians();
+            let (lo, hi) = model.joints[j - 1].limits_rad;
+            if q[j - 1] < lo || q[j - 1] > hi {
+                return Err(Error::input(
+                    format!("perturbation.offsets_deg.\"{k}\""),
+                    format!(
+                        "joint {j} starts at {:.1} deg, beyond its limits [{:.0}, {:.0}] deg",
+                        q[j - 1].to_degrees(),
+                        lo.to_degrees(),
+                        hi.to_degrees()
+                    ),
+                ));
+            }
+        }
+        let v = Reference::row(&reference.v, 0).to_vec();
+        let local = match controller.local() {
+            None => LocalRegulator::Off,
+            Some(LocalKind::Pid) => LocalRegulator::Pid(LocalPid::new(&sc.control)?),
+            Some(LocalKind::Fuzzy) => LocalRegulator::Fuzzy(Box::new(FuzzyLocal::new(sc, None)?)),
+        };
+        let gain_names = gain_names(sc);
+        let cap = n + 1;
+        let recording = Recording {
+            dt: sc.timing.sample_s,
+            samples: n,
+            t: Vec::with_capacity(cap),
+            q: Vec::with_capacity(cap * NJ),
+            v: Vec::with_capacity(cap * NJ),
+            q_ref: Vec::with_capacity(cap * NJ),
+            u_ref: Vec::with_capacity(cap * NJ),
+            du_zmp: Vec::with_capacity(cap * NJ),
+            du_local: Vec::with_capacity(cap * NJ),
+            gains: Vec::with_capacity(cap * gain_names.len()),
+            gain_names,
+            zmp: Vec::with_capacity(cap),
+            zmp_sensed: Vec::with_capacity(cap),
+            zmp_ref: Vec::with_capacity(cap),
+            com: Vec::with_capacity(cap),
+            com_vel: Vec::with_capacity(cap),
+            capture_point: Vec::with_capacity(cap),
+            capture_point_ref: Vec::with_capacity(cap),
+            omega: reference.omega,
+            reach_region: reference.reach_region,
+            support: Vec::with_capacity(cap),
+            balance: Vec::with_capacity(cap),
+            end: Balance::Kept,
+            pivot_m: Vec::with_capacity(cap),
+        };
+        let sole = gait::standing_sole(&model);
+        let data = Data::new(&model);
+        let mut sim = Simulation {
+            scenario: sc.clone(),
+            base_model: model.clone(),
+            model,
+            reference,
+            data,
+            st: State {
+                i: 0,
+                q,
+                v,
+                zmp_reg: ZmpRegulator::new(&sc.control)?,
+                local,
+                balance: Balance::Kept,
+                zmp_meas: [0.0; 2],
+                zmp_on: controller.zmp(),
+                sensor: ZmpSensor::new(&sc.sensing, sc.timing.sample_s, [0.0; 2]),
+                zone: ZoneTest::new(&sc.control),
+                zmp_sensed: [0.0; 2],
+                pivot: None,
+                stopped: false,
+                touchdown: None,
+            },
+            recording,
+            n,
+            k: std::array::from_fn(|_| vec![0.0; NJ]),
+            tmp_q: vec![0.0; NJ],
+            tmp_v: vec![0.0; NJ],
+            tau: vec![0.0; NJ],
+            u: [0.0; NJ],
+            sole,
+            com: V3::ZERO,
+            com_vel: V3::ZERO,
+            controller,
+            u_slope: [0.0; NJ],
+            s_meas: 0.0,
+        };
+        // The ZMP at t = 0 under the reference control.
+        sim.u.copy_from_slice(Reference::row(&sim.reference.u, 0));
+        sim.st.zmp_meas = sim.measure_zmp()?;
+        // The sensor has been reading the standing robot: in steady state at the first ZMP.
+        sim.st.sensor = ZmpSensor::new(&sc.sensing, sc.timing.sample_s, sim.st.zmp_meas);
+        sim.st.zmp_sensed = sim.st.sensor.measure(sim.st.zmp_meas);
+        Ok(sim)
+    }
+
+    /// Current time, s.
+    pub fn time(&self) -> f64 {
+        self.st.i as f64 * self.scenario.timing.sample_s
+    }
+    /// Current sample index.
+    pub fn sample(&self) -> usize {
+        self.st.i
+    }
+    /// True when the half-step is over or the run stopped.
+    pub fn done(&self) -> bool {
+        self.st.stopped || self.st.i > self.n
+    }
+    /// The current balance state.
+    pub fn balance(&self) -> Balance {
+        self.st.balance
+    }
+    /// The model in use (re-pivoted while the foot tips).
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Steps until time `t` (s) is reached or the run stops.
+    pub fn run_to(&mut self, t: f64) -> Result<()> {
+        let target = (t / self.scenario.timing.sample_s).round() as usize;
+        while !self.done() && self.st.i <= target.min(self.n) {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Runs the whole half-step.
+    pub fn run(&mut self) -> Result<()> {
+        while !self.done() {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// A copy of the current state (the recording is kept up to here on restore).
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            state: self.st.clone(),
+            rec_len: self.recording.len(),
+        }
+    }
+
+    /// Returns to a snapshot: the state is restored and the recording cut back to it.
+    pub fn restore(&mut self, s: &Snapshot) -> Result<()> {
+        if s.state.pivot != self.st.pivot {
+            self.model = match s.state.pivot {
+                Some(p) => self.base_model.with_ground_pivot(p)?,
+                None => self.base_model.clone(),
+            };
+            self.data = Data::new(&self.model);
+        }
+        self.st = s.state.clone();
+        self.recording.truncate(s.rec_len);
+        self.recording.end = self.st.balance;
+        Ok(())
+    }
+
+    /// Replaces the scenario's control parameters from the current sample on (live tuning):
+    /// the regulators are rebuilt with the new gains, keeping their integrator and history state
+    /// where the structure matches.
+    pub fn retune(&mut self, sc: &Scenario) -> Result<()> {
+        let mut zmp_reg = ZmpRegulator::new(&sc.control)?;
+        for (new, old) in zmp_reg.joints.iter_mut().zip(&self.st.zmp_reg.joints) {
+            if new.joint == old.joint {
+                new.state = old.state;
+            }
+        }
+        let local = match self.controller.local() {
+            None => LocalRegulator::Off,
+            Some(LocalKind::Pid) => {
+                let mut p = LocalPid::new(&sc.control)?;
+                if let LocalRegulator::Pid(old) = &self.st.local {
+                    for (n, o) in p.joints.iter_mut().zip(&old.joints) {
+                        if n.0 == o.0 {
+                            n.2 = o.2;
+                        }
+                    }
+                }
+                LocalRegulator::Pid(p)
+            }
+            Some(LocalKind::Fuzzy) => {
+                let history = match &self.st.local {
+                    LocalRegulator::Fuzzy(o) => Some((o.prev.clone(), o.started)),
+                    _ => None,
+                };
+                LocalRegulator::Fuzzy(Box::new(FuzzyLocal::new(sc, history)?))
+            }
+        };
+        self.st.zmp_reg = zmp_reg;
+        self.st.local = local;
+        self.st.zone.zone_mm = sc.control.zone_mm;
+        self.st.zone.hysteresis_mm = sc.control.zone_hysteresis_mm;
+        self.scenario.control = sc.control.clone();
+        self.recording.gain_names = gain_names(sc);
+        Ok(())
+    }
+
+    /// The outcome in words: "balance kept", "balance lost at t = 0.31 s", "diverged at t = …".
+    pub fn outcome(&self) -> String {
+        outcome_text(self.st.balance)
+    }
+}
+
+/// The model that sample `i` of a recording was simulated with: `model` itself, or a copy with
+/// the ground joints moved to the pivot the foot was tipping about.
+pub fn model_for_sample<'a>(
+    model: &'a Model,
+    rec: &Recording,
+    i: usize,
+) -> std::borrow::Cow<'a, Model> {
+    match rec.pivot_m.get(i).copied().flatten() {
+        Some(p) => match model.with_ground_pivot(V3::from_array(p)) {
+            Ok(m) => std::borrow::Cow::Owned(m),
+            Err(_) => std::borrow::Cow::Borrowed(model),
+        },
+        None => std::borrow::Cow::Borrowed(model),
+    }
+}
+
+/// The first sample at which the swing foot's reaching the ground counts as the touch-down (heel
+/// strike) in a half-step of `samples` samples: past its first 40 %, so that the toe-off does
+/// not count. The simulation, the metrics and the poses share this rule.
+pub fn touchdown_search_start(samples: usize) -> usize {
+    samples * 2 / 5 + 1
+}
+
+/// The outcome of a balance state in words.
+pub fn outcome_text(b: Balance) -> String {
+    match b {
+        Balance::Kept => "balance kept".into(),
+        Balance::Tipping { since_s, .. } => format!("balance lost at t = {since_s:.3} s"),
+        Balance::Fallen { lost_s, at_s } => format!(
+            "balance lost at t = {lost_s:.3} s; fell (foot tilted 20 deg at t = {at_s:.3} s)"
+        ),
+        Balance::Diverged { at_s } => format!("diverged at t = {at_s:.3} s"),
+    }
+}

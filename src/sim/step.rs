@@ -1,0 +1,346 @@
+//! One control sample of the simulation: the regulators, the integration, the measured ZMP and
+//! the balance state.
+
+use super::*;
+
+impl Simulation {
+    /// The held joints in the current balance state.
+    fn held(&self) -> JointSet {
+        match self.st.balance {
+            Balance::Tipping { joint, .. } => JointSet(JointSet::first(6).0 & !(1u64 << joint)),
+            _ => JointSet::first(6),
+        }
+    }
+
+    /// Joint torques at time `s` into the sample for input `u + s·slope` at velocity `v`.
+    fn torques(
+        model: &Model,
+        u: &[f64; NJ],
+        slope: &[f64; NJ],
+        s: f64,
+        v: &[f64],
+        tau: &mut [f64],
+    ) {
+        for j in 0..NJ {
+            tau[j] = model.gain[j] * (u[j] + s * slope[j]) - model.damping_nms[j] * v[j];
+        }
+    }
+
+    /// The ZMP (and the CoM, into `self.com`) at the current state under `self.u`: ABA, then the
+    /// ground reaction from the link accelerations it found.
+    pub(super) fn measure_zmp(&mut self) -> Result<[f64; 2]> {
+        let held = self.held();
+        Self::torques(
+            &self.model,
+            &self.u,
+            &self.u_slope,
+            self.s_meas,
+            &self.st.v,
+            &mut self.tau,
+        );
+        dynamics::aba(
+            &self.model,
+            &mut self.data,
+            &self.st.q,
+            &self.st.v,
+            &self.tau,
+            held,
+        );
+        let z = dynamics::zmp_after_aba(&self.model, &mut self.data, &self.st.q);
+        self.com = self.data.com;
+        self.com_vel = dynamics::com_velocity_from_data(&self.model, &mut self.data);
+        z.ok_or_else(|| {
+            Error::input(
+                "simulation",
+                format!("the foot leaves the ground at t = {:.3} s", self.time()),
+            )
+        })
+    }
+
+    /// Records sample i's control and state, then integrates to sample i + 1.
+    pub fn step(&mut self) -> Result<()> {
+        if self.done() {
+            return Ok(());
+        }
+        let r = self.step_inner();
+        self.recording.end = self.st.balance;
+        r
+    }
+
+    fn step_inner(&mut self) -> Result<()> {
+        let i = self.st.i;
+        let t = self.time();
+        let r = Arc::clone(&self.reference);
+        let q_ref = Reference::row(&r.q, i);
+        let zr = r.zmp_ref[i];
+        // The regulators read the sensed ZMP (scenario `[sensing]`; ideal: the true one).
+        let zs = self.st.zmp_sensed;
+        let dev_mm = [(zr[0] - zs[0]) * 1e3, (zr[1] - zs[1]) * 1e3];
+        let outside = self.st.zone.update(dev_mm);
+        let inside = self.st.zone.inside();
+        let mut du_zmp = [0.0; NJ];
+        let mut du_loc = [0.0; NJ];
+        let mut err = [0.0; NJ];
+        for j in 0..NJ {
+            err[j] = q_ref[j] - self.st.q[j];
+        }
+        if self.st.zmp_on {
+            self.st.zmp_reg.update(dev_mm, outside, &mut du_zmp);
+        }
+        match &mut self.st.local {
+            LocalRegulator::Off => {}
+            LocalRegulator::Pid(p) => p.update(&err, inside, &mut du_loc),
+            LocalRegulator::Fuzzy(f) => f.update(&err, inside, &mut du_loc)?,
+        }
+        apply_twins(&self.scenario.control.twins, &mut du_zmp);
+        apply_twins(&self.scenario.control.twins, &mut du_loc);
+        let u_ref = Reference::row(&r.u, i);
+        for j in 0..NJ {
+            self.u[j] = u_ref[j] + du_zmp[j] + du_loc[j];
+        }
+        self.record(t, q_ref, u_ref, &du_zmp, &du_loc);
+        if i == self.n || self.st.touchdown == Some(i) {
+            self.st.i += 1;
+            self.st.stopped |= self.st.touchdown.is_some();
+            return Ok(());
+        }
+        let sub = self.scenario.timing.substeps;
+        let h = self.scenario.timing.sample_s / sub as f64;
+        let u_next = Reference::row(&r.u, i + 1);
+        for j in 0..NJ {
+            self.u_slope[j] = (u_next[j] - u_ref[j]) / self.scenario.timing.sample_s;
+        }
+        for k in 0..sub {
+            self.integrate(h, k as f64 * h);
+        }
+        self.s_meas = self.scenario.timing.sample_s;
+        self.st.i += 1;
+        let t1 = self.time();
+        let finite = self.st.q.iter().all(|x| x.abs() < DIVERGED_ANGLE_RAD)
+            && self.st.v.iter().all(|x| x.abs() < DIVERGED_SPEED_RAD_S);
+        if !finite {
+            self.st.balance = Balance::Diverged { at_s: t1 };
+            self.st.stopped = true;
+            return Ok(());
+        }
+        self.update_balance(t1)?;
+        self.st.zmp_sensed = self.st.sensor.measure(self.st.zmp_meas);
+        // Heel strike: the half-step ends when the swing foot reaches the ground (after the
+        // first 40 %, past the toe-off). The ABA of the ZMP measurement left the frames current.
+        if self.scenario.timing.end_at_touchdown
+            && !self.st.stopped
+            && self.st.touchdown.is_none()
+            && self.st.i >= touchdown_search_start(self.n)
+            && self.swing_sole_lowest_m() <= 0.0
+        {
+            self.st.touchdown = Some(self.st.i);
+        }
+        Ok(())
+    }
+
+    /// Height of the swing foot's lowest sole point from the current frames, m.
+    fn swing_sole_lowest_m(&self) -> f64 {
+        dynamics::lowest_sole_z_m(&self.model, &self.data, &self.model.swing_foot)
+    }
+
+    /// When the swing foot reached the ground and ended the half-step, s (None: it did not, or
+    /// `timing.end_at_touchdown` is off).
+    pub fn touchdown_s(&self) -> Option<f64> {
+        self.st
+            .touchdown
+            .map(|i| i as f64 * self.scenario.timing.sample_s)
+    }
+
+    fn update_balance(&mut self, t1: f64) -> Result<()> {
+        match self.measure_zmp() {
+            Ok(z) => self.st.zmp_meas = z,
+            Err(_) => {
+                self.st.balance = Balance::Diverged { at_s: t1 };
+                self.st.stopped = true;
+                return Ok(());
+            }
+        }
+        match self.st.balance {
+            Balance::Kept => {
+                let margin = self.sole.signed_distance(self.st.zmp_meas);
+                if margin <= 0.0 {
+                    // Tip about the nearest edge: free the ground joint along it, pivot on the edge.
+                    let (pivot, joint) = nearest_edge(&self.sole, self.st.zmp_meas);
+                    self.model = self
+                        .base_model
+                        .with_ground_pivot(V3::new(pivot[0], pivot[1], 0.0))?;
+                    self.st.pivot = Some(V3::new(pivot[0], pivot[1], 0.0));
+                    // Data caches the links' articulated inertias; link 3's frame moved.
+                    self.data = Data::new(&self.model);
+                    self.st.balance = Balance::Tipping { since_s: t1, joint };
+                }
+            }
+            Balance::Tipping { since_s, joint } if self.st.q[joint].abs() > FALL_TILT_RAD => {
+                self.st.balance = Balance::Fallen {
+                    lost_s: since_s,
+                    at_s: t1,
+                };
+                self.st.stopped = true;
+            }
+            Balance::Tipping { joint, .. } => {
+                // Unilateral contact: if the foot has turned back into the ground, it lands flat
+                // again (a plastic impact on the freed joint) and is held once more. The run keeps
+                // reporting that balance was lost.
+                let low =
+                    dynamics::lowest_sole_z_m(&self.model, &self.data, &self.model.support_foot);
+                if low < -1e-6 {
+                    self.st.q[joint] = 0.0;
+                    self.st.v[joint] = 0.0;
+                    self.st.balance = Balance::Kept;
+                    self.st.zmp_meas = self.measure_zmp().unwrap_or(self.st.zmp_meas);
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn record(
+        &mut self,
+        t: f64,
+        q_ref: &[f64],
+        u_ref: &[f64],
+        du_zmp: &[f64; NJ],
+        du_loc: &[f64; NJ],
+    ) {
+        let rec = &mut self.recording;
+        rec.t.push(t);
+        rec.q.extend_from_slice(&self.st.q);
+        rec.v.extend_from_slice(&self.st.v);
+        rec.q_ref.extend_from_slice(q_ref);
+        rec.u_ref.extend_from_slice(u_ref);
+        rec.du_zmp.extend_from_slice(du_zmp);
+        rec.du_local.extend_from_slice(du_loc);
+        for z in &self.st.zmp_reg.joints {
+            if self.st.zmp_on {
+                rec.gains.extend_from_slice(&[
+                    z.gains.kp.value,
+                    z.gains.ki.value,
+                    z.gains.kd.value,
+                ]);
+            } else {
+                rec.gains.extend_from_slice(&[f64::NAN; 3]);
+            }
+        }
+        match &self.st.local {
+            LocalRegulator::Off => {
+                for _ in &self.scenario.control.local_joints {
+                    rec.gains.extend_from_slice(&[f64::NAN; 3]);
+                }
+                rec.gains.push(f64::NAN);
+            }
+            LocalRegulator::Pid(p) => {
+                for (_, g, _) in &p.joints {
+                    rec.gains
+                        .extend_from_slice(&[g.kp.value, g.ki.value, g.kd.value]);
+                }
+                rec.gains.push(f64::NAN);
+            }
+            LocalRegulator::Fuzzy(f) => {
+                for _ in &f.joints {
+                    rec.gains.extend_from_slice(&[f64::NAN; 3]);
+                }
+                rec.gains.push(f.k_fuzzy.value);
+            }
+        }
+        rec.zmp.push(self.st.zmp_meas);
+        rec.zmp_sensed.push(self.st.zmp_sensed);
+        rec.zmp_ref.push(self.reference.zmp_ref[self.st.i]);
+        rec.com.push(self.com);
+        rec.com_vel.push(self.com_vel);
+        rec.capture_point.push(crate::capture::capture_point(
+            self.com,
+            self.com_vel,
+            self.reference.omega,
+        ));
+        rec.capture_point_ref
+            .push(self.reference.capture_point[self.st.i]);
+        let support = match self.st.balance {
+            Balance::Kept => self.sole,
+            _ => dynamics::support_polygon(&self.model, &self.data, &self.model.support_foot),
+        };
+        rec.support.push(support);
+        rec.balance.push(self.st.balance);
+        rec.pivot_m.push(self.st.pivot.map(V3::to_array));
+    }
+
+    /// One integrator step of length h starting `s0` seconds into the sample: the corrections are
+    /// held over the sample, u_ref (a known feed-forward) is interpolated linearly to the next
+    /// sample's value.
+    fn integrate(&mut self, h: f64, s0: f64) {
+        let held = self.held();
+        let m = &self.model;
+        match self.scenario.integrator.method {
+            Method::SemiImplicitEuler => {
+                Self::torques(m, &self.u, &self.u_slope, s0, &self.st.v, &mut self.tau);
+                let a = dynamics::aba(m, &mut self.data, &self.st.q, &self.st.v, &self.tau, held);
+                for j in 0..NJ {
+                    self.st.v[j] += h * a[j];
+                    self.st.q[j] += h * self.st.v[j];
+                }
+            }
+            Method::Rk4 => {
+                // Stage c: the state x0 + c·h·k_prev at time s0 + c·h; weights 1, 2, 2, 1.
+                const C: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
+                const W: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
+                let (q0, v0) = (&self.st.q, &self.st.v);
+                let [acc_q, acc_v, kq, kv, ..] = &mut self.k;
+                acc_q.fill(0.0);
+                acc_v.fill(0.0);
+                kq.fill(0.0);
+                kv.fill(0.0);
+                for stage in 0..4 {
+                    let c = C[stage] * h;
+                    for j in 0..NJ {
+                        self.tmp_q[j] = q0[j] + c * kq[j];
+                        self.tmp_v[j] = v0[j] + c * kv[j];
+                    }
+                    Self::torques(
+                        m,
+                        &self.u,
+                        &self.u_slope,
+                        s0 + c,
+                        &self.tmp_v,
+                        &mut self.tau,
+                    );
+                    let a =
+                        dynamics::aba(m, &mut self.data, &self.tmp_q, &self.tmp_v, &self.tau, held);
+                    for j in 0..NJ {
+                        acc_q[j] += W[stage] * self.tmp_v[j];
+                        acc_v[j] += W[stage] * a[j];
+                    }
+                    kq.copy_from_slice(&self.tmp_v);
+                    kv.copy_from_slice(a);
+                }
+                for j in 0..NJ {
+                    self.st.q[j] += h / 6.0 * acc_q[j];
+                    self.st.v[j] += h / 6.0 * acc_v[j];
+                }
+            }
+        }
+        // Held joints stay exactly where they are.
+        for j in 0..6 {
+            if held.contains(j) {
+                self.st.v[j] = 0.0;
+            }
+        }
+    }
+}
+
+/// The point on the polygon's boundary nearest to `p`, and the ground joint whose axis runs along
+/// that edge (0: x-directed edge → roll joint 1, 1: y-directed edge → pitch joint 2).
+fn nearest_edge(poly: &Polygon, p: [f64; 2]) -> ([f64; 2], usize) {
+    match poly.nearest_boundary_point(p) {
+        Some((c, k, _)) => {
+            let (a, b) = (poly.pts[k], poly.pts[(k + 1) % poly.len]);
+            let along_x = (b[0] - a[0]).abs() >= (b[1] - a[1]).abs();
+            (c, if along_x { 0 } else { 1 })
+        }
+        None => (p, 0),
+    }
+}
