@@ -16,6 +16,9 @@ pub(super) struct JointSpec {
     pub(super) role: Role,
 }
 
+/// A joint table row: name, parent, axis, position at q = 0, kind, role.
+type Row = (&'static str, Option<usize>, Axis, V3, &'static str, Role);
+
 /// Joints 1–27: the ground contact, the support leg (reversed chain) and the swing leg.
 ///
 /// Long on purpose: it is the PAPER-NOTES joint table written out, one row per joint.
@@ -26,7 +29,7 @@ pub(super) fn leg_joints(d: &Dims, js: &mut Vec<JointSpec>) {
     let (r, l) = (0.0, d.hip_w);
     let at = |y: f64, z: f64| V3::new(0.0, y, z);
     let (toe_r, toe_l) = (V3::new(d.x_toe, r, d.z_toe), V3::new(d.x_toe, l, d.z_toe));
-    let rows: [(&'static str, Option<usize>, Axis, V3, &'static str, Role); 27] = [
+    let rows: [Row; 27] = [
         // 1-3 ground contact under the support ankle
         ("ground_roll", None, X, o, "ground", GroundContact),
         ("ground_pitch", Some(0), Y, o, "ground", GroundContact),

@@ -2,8 +2,8 @@
 //! at every sample, forward dynamics with the actuators and the held support foot, and a
 //! [`Recording`] of every sample.
 //!
-//! Per sample tᵢ: the ZMP measured at tᵢ (the ground reaction under the control of the previous
-//! sample, as a force plate reads it) gives ΔZMP; the regulators update; u is held over the sample
+//! Per sample tᵢ: the ZMP at tᵢ (the ground reaction under the control of the previous sample),
+//! read through the sensor model (`[sensing]`: low-pass, delay, noise), gives ΔZMP; the regulators update; u is held over the sample
 //! while the integrator advances (RK4 or semi-implicit Euler, `substeps` steps); the new ZMP and
 //! the balance state are evaluated. While the ZMP is strictly inside the sole, joints 1–6 are held
 //! exactly (hybrid ABA). When it reaches the edge, the ground joint whose axis runs along that

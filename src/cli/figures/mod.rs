@@ -308,13 +308,13 @@ fn controller_figures(
 ) -> CliResult<Vec<std::path::PathBuf>> {
     let mut written = Vec::new();
     let name = local_name(local);
-    let (sim, _) = run_one(&sc, &model, Arc::clone(&reference), local)?;
+    let (sim, _) = run_one(sc, model, Arc::clone(reference), local)?;
     let rec = &sim.recording;
     if rec.is_empty() {
         bail!("the {name} run recorded no samples");
     }
     let last = rec.len() - 1;
-    let mut d = Drawer::new(&model, rec, sc.control.zone_mm);
+    let mut d = Drawer::new(model, rec, sc.control.zone_mm);
 
     // Figs. 8–9: stick diagrams, reference (blue) vs actual (dark), start | end.
     let (st_a, st_r) = (BodyStyle::Stick, BodyStyle::Stick);
@@ -558,6 +558,7 @@ fn describe(file: &str) -> &'static str {
 
 #[cfg(test)]
 mod tests {
+    use super::plots::*;
     use super::*;
 
     #[test]
