@@ -633,3 +633,44 @@ impl App {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_reference_is_reused_for_control_edits_and_solved_again_for_body_edits() {
+        let sc = Scenario::paper();
+        let key = App::reference_key(&sc);
+        assert!(key.is_some());
+        let mut control = sc.clone();
+        control.control.local_pid.kp[0].max += 1.0;
+        control.control.zone_mm += 1.0;
+        assert_eq!(
+            App::reference_key(&control),
+            key,
+            "control is not part of the key"
+        );
+        let mut body = sc.clone();
+        body.body.mass_kg += 1.0;
+        assert_ne!(App::reference_key(&body), key);
+        let mut timing = sc.clone();
+        timing.timing.sample_s *= 0.5;
+        assert_ne!(App::reference_key(&timing), key);
+
+        let mut app = App::new(sc);
+        let first = app.reference.clone().expect("a reference");
+        app.scenario.control.local_pid.kp[0].max += 1.0;
+        assert!(app.resimulate());
+        assert!(
+            Arc::ptr_eq(&first, app.reference.as_ref().unwrap()),
+            "reused"
+        );
+        app.scenario.body.mass_kg += 1.0;
+        assert!(app.resimulate());
+        assert!(
+            !Arc::ptr_eq(&first, app.reference.as_ref().unwrap()),
+            "solved again"
+        );
+    }
+}
