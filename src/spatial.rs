@@ -3,6 +3,9 @@
 //! A motion is `(lin, ang)`, a force `(f, n)`; an [`Se3`] `(r, p)` maps coordinates of frame B to
 //! frame A: `x_A = r x_B + p`. `act` moves a quantity from B to A, `act_inv` from A to B.
 //! Everything is `f64`, `Copy`, and allocation-free.
+//!
+//! One file (~880 lines) on purpose: these are the hot path's kernels, read and tuned together.
+//! They stay hand-written rather than nalgebra: see `benches/spatial.rs` and the figures below.
 
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 

@@ -1,4 +1,6 @@
 //! fuzzylite `.fll` text files (the FuzzyLite Language), for the subset MATLAB can express.
+//! (One file for the format, writer, parser and their tests, ~750 lines: the two directions are
+//! read against each other.)
 //!
 //! Mapping to MATLAB terms:
 //! - `Gaussian mean sd` is `gaussmf [sd mean]` (fuzzylite writes centre first, the reverse of

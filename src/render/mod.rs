@@ -201,6 +201,9 @@ enum Depth {
 impl Renderer {
     /// Builds pipelines for targets of `format` with `samples`-fold MSAA (1 or 4 are portable).
     /// Non-sRGB formats get sRGB-encoded output from the shaders, so colours match either way.
+    ///
+    /// Long on purpose (~210 lines): wgpu's descriptors for the bind group, the buffers and the
+    /// four pipelines, written out field by field as wgpu asks for them.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32) -> Self {
         let samples = samples.max(1);
         let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
