@@ -5,7 +5,14 @@
 //! Everything is `f64`, `Copy`, and allocation-free.
 //!
 //! One file (~880 lines) on purpose: these are the hot path's kernels, read and tuned together.
-//! They stay hand-written rather than nalgebra: see `benches/spatial.rs` and the figures below.
+//! They stay hand-written rather than nalgebra. Measured (`cargo bench --bench spatial`,
+//! 2026-12-15, this 2-core machine, load ≈ 2, one run, median over a 54-link chain):
+//! composing placements 205 ns hand-written / 196 ns nalgebra (Matrix3, Vector3); a motion to the
+//! child 356 / 351 ns; a force to the parent 313 / 299 ns — equal within this machine's noise
+//! (±5 %). So speed does not decide it; what does: the algorithms' kernels are specialised to a
+//! joint about a principal axis from (sin, cos) (`Axis::rot_mul`, `post_mul`, `conj`), which
+//! nalgebra has no counterpart for, and a rewrite would move the last bits of every result
+//! (tests/golden/compare.json).
 
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
