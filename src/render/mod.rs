@@ -1,6 +1,9 @@
 //! The wgpu renderer: draws a [`Scene`] seen by a [`Camera`] into any texture view, in the
 //! workbench window and offscreen alike (see [`offscreen`]).
 //!
+//! One file (~780 lines) on purpose: the renderer's pipelines, buffers and passes are set up
+//! and used together; `offscreen` holds the headless device and the PNG path.
+//!
 //! It owns its pipelines, meshes and growable instance buffers; per frame it uploads the scene
 //! and records one render pass: ground (painter's order), opaque solids (depth), depth-tested
 //! lines and markers, ghosts (a depth-only pre-pass then one blended layer, so each pixel shows
