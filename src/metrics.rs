@@ -274,7 +274,8 @@ pub fn ringing(zmp: &[[f64; 2]]) -> (f64, f64) {
     (rms, lag1)
 }
 
-/// The paper's three claims (Section 3.3) checked on a PID run and a fuzzy run.
+/// The paper's claims (Section 3.3: balance, final posture, calmer ZMP, smaller forces) checked on a
+/// PID run and a fuzzy run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct Claims {
     /// Both runs keep the ZMP inside the support polygon to the end.
