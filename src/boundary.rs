@@ -50,6 +50,19 @@ pub struct Point {
     pub final_error_deg: f64,
 }
 
+impl Point {
+    /// A run that failed or diverged before it could be measured: balance lost.
+    fn failed(amplitude_deg: f64) -> Point {
+        Point {
+            amplitude_deg,
+            balance_kept: false,
+            small: false,
+            capture_kept: false,
+            final_error_deg: f64::NAN,
+        }
+    }
+}
+
 /// One controller on one pattern.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Curve {
@@ -144,13 +157,7 @@ fn one(sc: &Scenario, model: &Model, r: &Arc<Reference>, c: Controller, amp: f64
             capture_kept: m.capture_point_left_region_s.is_none(),
             final_error_deg: m.perturbed_error_final_deg,
         },
-        Err(_) => Point {
-            amplitude_deg: amp,
-            balance_kept: false,
-            small: false,
-            capture_kept: false,
-            final_error_deg: f64::NAN,
-        },
+        Err(_) => Point::failed(amp),
     }
 }
 
@@ -235,15 +242,7 @@ pub fn boundary(sc: &Scenario, amplitudes_deg: &[f64], threads: usize) -> Result
                 .map(|(c, ctl)| {
                     let base = (p * Controller::ALL.len() + c) * na;
                     let pts: Vec<Point> = (0..na)
-                        .map(|a| {
-                            points[base + a].unwrap_or(Point {
-                                amplitude_deg: amplitudes_deg[a],
-                                balance_kept: false,
-                                small: false,
-                                capture_kept: false,
-                                final_error_deg: f64::NAN,
-                            })
-                        })
+                        .map(|a| points[base + a].unwrap_or(Point::failed(amplitudes_deg[a])))
                         .collect();
                     Curve {
                         controller: ctl.name(),

@@ -133,10 +133,8 @@ pub struct ZmpJoint {
 /// Δu_ZMP (Eqs. 2–3) with Table 1's schedule: gains grow outside the zone, shrink inside.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ZmpRegulator {
-    /// The compensating joints.
+    /// The compensating joints (the zone test is [`ZoneTest`]'s).
     pub joints: Vec<ZmpJoint>,
-    /// Zone half-width, mm.
-    pub zone_mm: f64,
 }
 
 impl ZmpRegulator {
@@ -155,10 +153,7 @@ impl ZmpRegulator {
                 });
             }
         }
-        Ok(ZmpRegulator {
-            joints,
-            zone_mm: c.zone_mm,
-        })
+        Ok(ZmpRegulator { joints })
     }
     /// One sample: `dev_mm` = ZMP reference − sensed (x, y), mm; `outside` = that direction is
     /// outside the zone (see [`ZoneTest`]); adds Δu_ZMP into `du`. Table 1's gains are per mm of

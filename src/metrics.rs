@@ -123,12 +123,6 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         .sum::<f64>()
         .sqrt()
         .to_degrees();
-    let err_pert = perturbed
-        .iter()
-        .map(|&j| (q[j] - qr[j]).powi(2))
-        .sum::<f64>()
-        .sqrt()
-        .to_degrees();
     let mut d = Data::new(model);
     let m_end = crate::sim::model_for_sample(model, rec, last);
     dynamics::forward_kinematics(&m_end, &mut d, q);
@@ -176,7 +170,7 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         time_outside_zone_s: outside as f64 * dt,
         zmp_margin_min_mm: margin,
         final_joint_error_deg: err_all,
-        final_perturbed_joint_error_deg: err_pert,
+        final_perturbed_joint_error_deg: e1,
         final_pelvis_error_mm: (pelvis - pelvis_r).norm() * 1e3,
         final_head_error_mm: (head - head_r).norm() * 1e3,
         effort,

@@ -2,6 +2,8 @@
 //! small-disturbance boundary on the shipped scenarios. Each assertion is a result the README
 //! reports; they fail if a change to the model or the tuning moves the result.
 
+mod common;
+use common::scenario;
 use halfstep::boundary::{self, PATTERNS};
 use halfstep::capture;
 use halfstep::dynamics::{self, Data};
@@ -10,17 +12,7 @@ use halfstep::metrics::{self, Metrics};
 use halfstep::model::Model;
 use halfstep::scenario::Scenario;
 use halfstep::sim::{Controller, Recording, Simulation};
-use std::path::Path;
 use std::sync::Arc;
-
-fn scenario(name: &str) -> Scenario {
-    Scenario::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenarios")
-            .join(name),
-    )
-    .unwrap()
-}
 
 struct Setup {
     sc: Scenario,

@@ -1,21 +1,14 @@
 //! The paper's experiment on the shipped scenarios: balance, the three claims, reproducibility,
 //! convergence, forking, and bad input.
 
+mod common;
+use common::scenario;
 use halfstep::gait;
 use halfstep::metrics::{self, Metrics};
 use halfstep::scenario::{LocalKind, Scenario};
 use halfstep::sim::{Balance, Simulation};
 use std::path::Path;
 use std::sync::Arc;
-
-fn scenario(name: &str) -> Scenario {
-    Scenario::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("scenarios")
-            .join(name),
-    )
-    .unwrap()
-}
 
 fn run(sc: &Scenario, local: LocalKind) -> (Simulation, Metrics) {
     let model = sc.build_model().unwrap();

@@ -33,15 +33,6 @@ pub type Xyz = [f64; 3];
 pub type Xy = [f64; 2];
 /// A rotation matrix, row-major: `rotation[row][col]`; its columns are the local axes in world.
 pub type Rot3 = [[f64; 3]; 3];
-/// Former name of [`Xyz`], kept so older paths compile.
-#[doc(hidden)]
-pub type V3 = Xyz;
-/// Former name of [`Xy`], kept so older paths compile.
-#[doc(hidden)]
-pub type V2 = Xy;
-/// Former name of [`Rot3`], kept so older paths compile.
-#[doc(hidden)]
-pub type M3 = Rot3;
 /// An RGBA colour: sRGB components and straight alpha, all in 0..=1.
 pub type Rgba = [f32; 4];
 
