@@ -18,6 +18,13 @@ pub enum FisCmd {
         #[arg(required = true)]
         inputs: Vec<f64>,
     },
+    /// Evaluate many points: one line of inputs per line of stdin (blank-separated), one line of
+    /// outputs per line of stdout, evaluated in order (fuzzylite's `lock-previous` sees the
+    /// previous line). `nan` is printed for a NaN output.
+    Batch {
+        /// System file (.fis, .fll, .toml or .json).
+        file: PathBuf,
+    },
     /// Write the transfer surface over the first two inputs as CSV (`in1,in2,out...`);
     /// further inputs are held at the midpoints of their ranges.
     Surface {
@@ -52,6 +59,7 @@ pub fn run(cmd: &FisCmd, out: &mut dyn Write) -> Result<()> {
             }
             Ok(())
         }
+        FisCmd::Batch { file } => batch(file, &mut std::io::stdin().lock(), out),
         FisCmd::Surface { file, n, csv } => surface_csv(file, *n, csv),
         FisCmd::Convert { input, output } => Fis::load(input)?.save(output),
     }
@@ -131,4 +139,44 @@ pub fn surface_csv(file: &Path, n: usize, csv: &Path) -> Result<()> {
         path: csv.display().to_string(),
         source,
     })
+}
+
+/// `fis batch`: evaluates the lines of `input` in order, writing one line of outputs each.
+pub fn batch(file: &Path, input: &mut dyn std::io::BufRead, out: &mut dyn Write) -> Result<()> {
+    let fis = Fis::load(file)?;
+    let mut ev = fis.compile()?;
+    let io = |e: std::io::Error| Error::Io {
+        path: "<stdio>".into(),
+        source: e,
+    };
+    let mut y = vec![0.0; ev.n_outputs()];
+    let mut x = Vec::with_capacity(ev.n_inputs());
+    let mut line = String::new();
+    let mut ln = 0;
+    loop {
+        line.clear();
+        if input.read_line(&mut line).map_err(io)? == 0 {
+            return Ok(());
+        }
+        ln += 1;
+        x.clear();
+        for t in line.split_whitespace() {
+            x.push(t.parse::<f64>().map_err(|_| {
+                Error::parse("<stdin>", ln, format!("'{t}' is not a number"))
+            })?);
+        }
+        if x.is_empty() {
+            continue;
+        }
+        if x.len() != ev.n_inputs() {
+            return Err(Error::parse(
+                "<stdin>",
+                ln,
+                format!("{} values for {} inputs", x.len(), ev.n_inputs()),
+            ));
+        }
+        ev.eval(&x, &mut y)?;
+        let row: Vec<String> = y.iter().map(|v| format!("{v}")).collect();
+        writeln!(out, "{}", row.join(" ")).map_err(io)?;
+    }
 }

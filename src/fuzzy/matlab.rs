@@ -8,7 +8,7 @@
 
 use super::{
     AggMethod, AndMethod, Connective, DEFAULT_RESOLUTION, Defuzz, Fis, FisType, ImpMethod, Mf,
-    MfKind, OrMethod, Rule, Variable,
+    MfKind, OrMethod, Rule, SNorm, TNorm, Variable,
 };
 use crate::{Error, Result};
 use std::fmt::Write;
@@ -80,29 +80,16 @@ pub fn to_fis_string(fis: &Fis) -> String {
 }
 
 pub(crate) fn and_name(m: AndMethod) -> &'static str {
-    match m {
-        AndMethod::Min => "min",
-        AndMethod::Prod => "prod",
-    }
+    m.fis_name()
 }
 pub(crate) fn or_name(m: OrMethod) -> &'static str {
-    match m {
-        OrMethod::Max => "max",
-        OrMethod::Probor => "probor",
-    }
+    m.fis_name()
 }
 pub(crate) fn imp_name(m: ImpMethod) -> &'static str {
-    match m {
-        ImpMethod::Min => "min",
-        ImpMethod::Prod => "prod",
-    }
+    m.fis_name()
 }
 pub(crate) fn agg_name(m: AggMethod) -> &'static str {
-    match m {
-        AggMethod::Max => "max",
-        AggMethod::Sum => "sum",
-        AggMethod::Probor => "probor",
-    }
+    m.fis_name()
 }
 pub(crate) fn defuzz_name(m: Defuzz) -> &'static str {
     match m {
@@ -247,33 +234,20 @@ pub fn from_fis_str(text: &str, file: &str) -> Result<Fis> {
                     "NumRules" => n_rules = Some(count()?),
                     "NumSamplePoints" => resolution = count()?,
                     "AndMethod" => {
-                        and_m = Some(match q()? {
-                            "min" => AndMethod::Min,
-                            "prod" => AndMethod::Prod,
-                            v => return Err(unsupported(v)),
-                        })
+                        let v = q()?;
+                        and_m = Some(TNorm::from_fis_name(v).ok_or_else(|| unsupported(v))?)
                     }
                     "OrMethod" => {
-                        or_m = Some(match q()? {
-                            "max" => OrMethod::Max,
-                            "probor" => OrMethod::Probor,
-                            v => return Err(unsupported(v)),
-                        })
+                        let v = q()?;
+                        or_m = Some(SNorm::from_fis_name(v).ok_or_else(|| unsupported(v))?)
                     }
                     "ImpMethod" => {
-                        imp_m = Some(match q()? {
-                            "min" => ImpMethod::Min,
-                            "prod" => ImpMethod::Prod,
-                            v => return Err(unsupported(v)),
-                        })
+                        let v = q()?;
+                        imp_m = Some(TNorm::from_fis_name(v).ok_or_else(|| unsupported(v))?)
                     }
                     "AggMethod" => {
-                        agg_m = Some(match q()? {
-                            "max" => AggMethod::Max,
-                            "sum" => AggMethod::Sum,
-                            "probor" => AggMethod::Probor,
-                            v => return Err(unsupported(v)),
-                        })
+                        let v = q()?;
+                        agg_m = Some(SNorm::from_fis_name(v).ok_or_else(|| unsupported(v))?)
                     }
                     "DefuzzMethod" => {
                         def_m = Some(match q()? {
@@ -314,7 +288,7 @@ pub fn from_fis_str(text: &str, file: &str) -> Result<Fis> {
                                 format!("Range needs 2 numbers, got {}", r.len()),
                             ));
                         }
-                        if r[0] >= r[1] {
+                        if r[0] > r[1] {
                             return Err(perr(ln, format!("empty range [{} {}]", r[0], r[1])));
                         }
                         v.range = Some([r[0], r[1]]);
@@ -382,7 +356,7 @@ pub fn from_fis_str(text: &str, file: &str) -> Result<Fis> {
             {
                 return Err(perr(ln, format!("NumMFs={n} but {} MF lines", mfs.len())));
             }
-            vars.push(Variable { name, range, mfs });
+            vars.push(Variable::new(name, range, mfs));
         }
         Ok(vars)
     };
@@ -446,6 +420,9 @@ pub fn from_fis_str(text: &str, file: &str) -> Result<Fis> {
         inputs,
         outputs,
         rules,
+        dialect: super::Dialect::Matlab,
+        activation: super::Activation::General,
+        blocks: Vec::new(),
     })
 }
 
@@ -471,13 +448,20 @@ fn bracket_nums(v: &str) -> std::result::Result<Vec<f64>, String> {
         .collect()
 }
 
-/// `'name':'kind',[p1 p2 ...]`
+/// `'name':'kind',[p1 p2 ...]`, whitespace allowed around `:` and `,`.
 fn parse_mf(v: &str) -> std::result::Result<Mf, String> {
     let bad = || format!("expected 'name':'type',[params], got '{v}'");
-    let rest = v.strip_prefix('\'').ok_or_else(bad)?;
-    let (name, rest) = rest.split_once("':'").ok_or_else(bad)?;
-    let (kind, rest) = rest.split_once("',").ok_or_else(bad)?;
+    let quoted = |s: &str| -> Option<(String, String)> {
+        let s = s.trim_start().strip_prefix('\'')?;
+        let (q, rest) = s.split_once('\'')?;
+        Some((q.to_string(), rest.to_string()))
+    };
+    let (name, rest) = quoted(v).ok_or_else(bad)?;
+    let rest = rest.trim_start().strip_prefix(':').ok_or_else(bad)?;
+    let (kind, rest) = quoted(rest).ok_or_else(bad)?;
+    let rest = rest.trim_start().strip_prefix(',').ok_or_else(bad)?;
     let kind = MfKind::from_name(kind.trim())
+        .filter(|k| k.is_matlab())
         .ok_or_else(|| format!("unknown membership function type '{kind}'"))?;
     let params = bracket_nums(rest)?;
     let mf = Mf::new(name, kind, params);
@@ -496,29 +480,33 @@ fn parse_mf(v: &str) -> std::result::Result<Mf, String> {
 
 /// `a1 .. an, c1 .. cm (w) : k` with k = 1 (AND) or 2 (OR).
 fn parse_rule(line: &str, n_in: usize, n_out: usize) -> std::result::Result<Rule, String> {
+    // MATLAB's readfis reads the indices as numbers: `1.000` is 1.
     let ints = |s: &str| -> std::result::Result<Vec<i32>, String> {
-        s.split_whitespace()
+        s.split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|t| !t.is_empty())
             .map(|t| {
-                t.parse::<i32>()
-                    .map_err(|_| format!("rule: '{t}' is not an MF index"))
+                t.parse::<f64>()
+                    .ok()
+                    .filter(|v| v.fract() == 0.0 && v.abs() < 1e6)
+                    .map(|v| v as i32)
+                    .ok_or_else(|| format!("rule: '{t}' is not an MF index"))
             })
             .collect()
     };
     let (left, conn) = line
         .rsplit_once(':')
         .ok_or_else(|| format!("rule '{line}': expected 'inputs, outputs (weight) : 1|2'"))?;
-    let connective = match conn.trim() {
-        "1" => Connective::And,
-        "2" => Connective::Or,
-        c => {
+    let connective = match conn.trim().parse::<f64>() {
+        Ok(v) if v == 1.0 => Connective::And,
+        Ok(v) if v == 2.0 => Connective::Or,
+        _ => {
             return Err(format!(
-                "rule connective must be 1 (AND) or 2 (OR), got '{c}'"
+                "rule connective must be 1 (AND) or 2 (OR), got '{}'",
+                conn.trim()
             ));
         }
     };
-    let (left, w) = left
-        .split_once('(')
-        .ok_or_else(|| format!("rule '{line}': missing (weight)"))?;
+    let (left, w) = left.split_once('(').unwrap_or((left, "1)"));
     let w = w
         .trim()
         .strip_suffix(')')
@@ -560,6 +548,7 @@ fn parse_rule(line: &str, n_in: usize, n_out: usize) -> std::result::Result<Rule
         consequent,
         weight,
         connective,
+        ..Rule::new(vec![], vec![])
     })
 }
 

@@ -14,6 +14,12 @@ use serde::{Deserialize, Serialize};
 /// - `dsigmf` `[a1 c1 a2 c2]`: `|sigmf(a1,c1) - sigmf(a2,c2)|`
 /// - `psigmf` `[a1 c1 a2 c2]`: `sigmf(a1,c1) * sigmf(a2,c2)`
 /// - `constant` `[k]` and `linear` `[a1 .. an k]`: Sugeno outputs only (`k`, `a·inputs + k`)
+/// - `smf`/`zmf` `[a b]`, `pimf` `[a b c d]`, `linsmf`/`linzmf` `[a b]`: MATLAB's S, Z, Pi and
+///   linear S/Z shapes (fuzzylite's SShape, ZShape, PiShape)
+/// - fuzzylite's own terms in its parameter order (see `terms.rs`): `ramp` `[start end]`,
+///   `concave` `[inflection end]`, `cosine` `[centre width]`, `spike` `[centre width]`,
+///   `rectangle`/`arc`/`semiellipse` `[start end]`, `binary` `[start direction]`, `discrete`
+///   `[x1 y1 x2 y2 ...]`, `function` (no parameters; [`Mf::formula`])
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum MfKind {
@@ -37,7 +43,66 @@ pub enum MfKind {
     Constant,
     /// Sugeno linear output, params `[a1 .. an k]` (one coefficient per input, then the constant).
     Linear,
+    /// MATLAB `smf` (fuzzylite `SShape`), params `[a b]`.
+    Smf,
+    /// MATLAB `zmf` (fuzzylite `ZShape`), params `[a b]`.
+    Zmf,
+    /// MATLAB `pimf` (fuzzylite `PiShape`), params `[a b c d]`.
+    Pimf,
+    /// MATLAB `linsmf`, params `[a b]`: 0 up to `a`, linear to 1 at `b`.
+    Linsmf,
+    /// MATLAB `linzmf`, params `[a b]`: 1 up to `a`, linear to 0 at `b`.
+    Linzmf,
+    /// fuzzylite `Ramp`, params `[start end]`.
+    Ramp,
+    /// fuzzylite `Concave`, params `[inflection end]`.
+    Concave,
+    /// fuzzylite `Cosine`, params `[centre width]`.
+    Cosine,
+    /// fuzzylite `Spike`, params `[centre width]`.
+    Spike,
+    /// fuzzylite `Rectangle`, params `[start end]`.
+    Rectangle,
+    /// fuzzylite `Binary`, params `[start direction]`.
+    Binary,
+    /// fuzzylite `Arc`, params `[start end]`.
+    Arc,
+    /// fuzzylite `SemiEllipse`, params `[start end]`.
+    Semiellipse,
+    /// fuzzylite `Discrete`, params `[x1 y1 x2 y2 ...]` (x ascending; linear in between).
+    Discrete,
+    /// fuzzylite `Function`: the expression in [`Mf::formula`] of `x` and the variables.
+    Function,
 }
+
+/// Every kind, in menu order.
+pub const ALL_KINDS: [MfKind; 25] = [
+    MfKind::Trimf,
+    MfKind::Trapmf,
+    MfKind::Gaussmf,
+    MfKind::Gauss2mf,
+    MfKind::Gbellmf,
+    MfKind::Sigmf,
+    MfKind::Dsigmf,
+    MfKind::Psigmf,
+    MfKind::Smf,
+    MfKind::Zmf,
+    MfKind::Pimf,
+    MfKind::Linsmf,
+    MfKind::Linzmf,
+    MfKind::Ramp,
+    MfKind::Concave,
+    MfKind::Cosine,
+    MfKind::Spike,
+    MfKind::Rectangle,
+    MfKind::Binary,
+    MfKind::Arc,
+    MfKind::Semiellipse,
+    MfKind::Discrete,
+    MfKind::Function,
+    MfKind::Constant,
+    MfKind::Linear,
+];
 
 impl MfKind {
     /// MATLAB's name of the kind (`"gaussmf"`, ...).
@@ -53,24 +118,62 @@ impl MfKind {
             MfKind::Psigmf => "psigmf",
             MfKind::Constant => "constant",
             MfKind::Linear => "linear",
+            MfKind::Smf => "smf",
+            MfKind::Zmf => "zmf",
+            MfKind::Pimf => "pimf",
+            MfKind::Linsmf => "linsmf",
+            MfKind::Linzmf => "linzmf",
+            MfKind::Ramp => "ramp",
+            MfKind::Concave => "concave",
+            MfKind::Cosine => "cosine",
+            MfKind::Spike => "spike",
+            MfKind::Rectangle => "rectangle",
+            MfKind::Binary => "binary",
+            MfKind::Arc => "arc",
+            MfKind::Semiellipse => "semiellipse",
+            MfKind::Discrete => "discrete",
+            MfKind::Function => "function",
         }
     }
 
     /// The kind with MATLAB name `s`, if any.
     pub fn from_name(s: &str) -> Option<Self> {
-        Some(match s {
-            "gaussmf" => MfKind::Gaussmf,
-            "gauss2mf" => MfKind::Gauss2mf,
-            "trimf" => MfKind::Trimf,
-            "trapmf" => MfKind::Trapmf,
-            "gbellmf" => MfKind::Gbellmf,
-            "sigmf" => MfKind::Sigmf,
-            "dsigmf" => MfKind::Dsigmf,
-            "psigmf" => MfKind::Psigmf,
-            "constant" => MfKind::Constant,
-            "linear" => MfKind::Linear,
-            _ => return None,
-        })
+        ALL_KINDS.into_iter().find(|k| k.name() == s)
+    }
+
+    /// True for MATLAB's own kinds (those a `.fis` file can hold).
+    pub fn is_matlab(self) -> bool {
+        matches!(
+            self,
+            MfKind::Trimf
+                | MfKind::Trapmf
+                | MfKind::Gaussmf
+                | MfKind::Gauss2mf
+                | MfKind::Gbellmf
+                | MfKind::Sigmf
+                | MfKind::Dsigmf
+                | MfKind::Psigmf
+                | MfKind::Smf
+                | MfKind::Zmf
+                | MfKind::Pimf
+                | MfKind::Linsmf
+                | MfKind::Linzmf
+                | MfKind::Constant
+                | MfKind::Linear
+        )
+    }
+
+    /// True for the monotonic kinds fuzzylite's Tsukamoto inference inverts.
+    pub fn is_monotonic(self) -> bool {
+        matches!(
+            self,
+            MfKind::Ramp
+                | MfKind::Sigmf
+                | MfKind::Smf
+                | MfKind::Zmf
+                | MfKind::Concave
+                | MfKind::Arc
+        )
     }
 
     /// Number of parameters the kind takes; `None` for `linear` (one per input plus one).
@@ -79,14 +182,29 @@ impl MfKind {
             MfKind::Gaussmf | MfKind::Sigmf => 2,
             MfKind::Trimf | MfKind::Gbellmf => 3,
             MfKind::Gauss2mf | MfKind::Trapmf | MfKind::Dsigmf | MfKind::Psigmf => 4,
+            MfKind::Pimf => 4,
+            MfKind::Smf
+            | MfKind::Zmf
+            | MfKind::Linsmf
+            | MfKind::Linzmf
+            | MfKind::Ramp
+            | MfKind::Concave
+            | MfKind::Cosine
+            | MfKind::Spike
+            | MfKind::Rectangle
+            | MfKind::Binary
+            | MfKind::Arc
+            | MfKind::Semiellipse => 2,
             MfKind::Constant => 1,
-            MfKind::Linear => return None,
+            MfKind::Function => 0,
+            MfKind::Linear | MfKind::Discrete => return None,
         })
     }
 
-    /// True for the Sugeno-only output kinds (`constant`, `linear`).
+    /// True for the Sugeno-only output kinds (`constant`, `linear`, and fuzzylite's
+    /// `function`): values, not curves on the universe.
     pub fn is_sugeno_output(self) -> bool {
-        matches!(self, MfKind::Constant | MfKind::Linear)
+        matches!(self, MfKind::Constant | MfKind::Linear | MfKind::Function)
     }
 }
 
@@ -100,6 +218,19 @@ pub struct Mf {
     pub kind: MfKind,
     /// Parameters in MATLAB order (see [`MfKind`]).
     pub params: Vec<f64>,
+    /// fuzzylite's height: the membership is scaled by it (default 1).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub height: f64,
+    /// The expression of a `function` term (fuzzylite syntax), else `None`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub formula: Option<String>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn is_one(h: &f64) -> bool {
+    *h == 1.0
 }
 
 impl Mf {
@@ -109,6 +240,8 @@ impl Mf {
             name: name.into(),
             kind,
             params,
+            height: 1.0,
+            formula: None,
         }
     }
 
@@ -126,7 +259,19 @@ impl Mf {
             MfKind::Trimf => &[0, 1, 2],
             MfKind::Trapmf => &[0, 1, 2, 3],
             MfKind::Gauss2mf | MfKind::Dsigmf | MfKind::Psigmf => &[1, 3],
-            MfKind::Constant | MfKind::Linear => &[],
+            MfKind::Pimf => &[0, 1, 2, 3],
+            MfKind::Smf
+            | MfKind::Zmf
+            | MfKind::Linsmf
+            | MfKind::Linzmf
+            | MfKind::Ramp
+            | MfKind::Concave
+            | MfKind::Rectangle
+            | MfKind::Arc
+            | MfKind::Semiellipse
+            | MfKind::Binary => &[0, 1],
+            MfKind::Cosine | MfKind::Spike => &[0],
+            MfKind::Constant | MfKind::Linear | MfKind::Discrete | MfKind::Function => &[],
         }
     }
 
@@ -140,7 +285,19 @@ impl Mf {
             MfKind::Gbellmf => at(2),
             MfKind::Trapmf => Some(0.5 * (at(1)? + at(2)?)),
             MfKind::Gauss2mf | MfKind::Dsigmf | MfKind::Psigmf => Some(0.5 * (at(1)? + at(3)?)),
-            MfKind::Constant | MfKind::Linear => None,
+            MfKind::Pimf => Some(0.5 * (at(1)? + at(2)?)),
+            MfKind::Smf
+            | MfKind::Zmf
+            | MfKind::Linsmf
+            | MfKind::Linzmf
+            | MfKind::Ramp
+            | MfKind::Concave
+            | MfKind::Rectangle
+            | MfKind::Arc
+            | MfKind::Semiellipse
+            | MfKind::Binary => Some(0.5 * (at(0)? + at(1)?)),
+            MfKind::Cosine | MfKind::Spike => at(0),
+            MfKind::Constant | MfKind::Linear | MfKind::Discrete | MfKind::Function => None,
         }
     }
 
@@ -170,7 +327,9 @@ impl Mf {
                 *v = c + (*v - c) * factor;
             } else {
                 match self.kind {
-                    MfKind::Gaussmf | MfKind::Gauss2mf => *v *= factor,
+                    MfKind::Gaussmf | MfKind::Gauss2mf | MfKind::Cosine | MfKind::Spike => {
+                        *v *= factor
+                    }
                     MfKind::Gbellmf if i == 0 => *v *= factor,
                     MfKind::Sigmf | MfKind::Dsigmf | MfKind::Psigmf => *v /= factor,
                     _ => {}
@@ -183,7 +342,28 @@ impl Mf {
     /// unordered feet). `n_inputs` sizes `linear`.
     pub fn check(&self, n_inputs: usize) -> Option<String> {
         let p = &self.params;
-        let want = self.kind.n_params().unwrap_or(n_inputs + 1);
+        if self.kind == MfKind::Discrete {
+            let ok = p.len() >= 2 && p.len() % 2 == 0;
+            let sorted = p.chunks(2).zip(p.chunks(2).skip(1)).all(|(a, b)| a[0] <= b[0]);
+            if !(ok && sorted) {
+                return Some(format!(
+                    "discrete '{}' takes pairs x y with x ascending, got {} numbers",
+                    self.name,
+                    p.len()
+                ));
+            }
+        }
+        if self.kind == MfKind::Function && self.formula.is_none() {
+            return Some(format!("function '{}' has no formula", self.name));
+        }
+        if !self.height.is_finite() {
+            return Some(format!("'{}' has a non-finite height", self.name));
+        }
+        let want = self.kind.n_params().unwrap_or(if self.kind == MfKind::Discrete {
+            p.len()
+        } else {
+            n_inputs + 1
+        });
         if p.len() != want {
             return Some(format!(
                 "{} '{}' takes {} parameters, got {}",
@@ -193,7 +373,8 @@ impl Mf {
                 p.len()
             ));
         }
-        if p.iter().any(|v| !v.is_finite()) {
+        let binary_dir = |i: usize, v: &f64| self.kind == MfKind::Binary && i == 1 && v.is_infinite();
+        if p.iter().enumerate().any(|(i, v)| !v.is_finite() && !binary_dir(i, v)) {
             return Some(format!(
                 "{} '{}' has a non-finite parameter",
                 self.kind.name(),
@@ -215,9 +396,17 @@ impl Mf {
     /// Degree of membership of `x`, in [0, 1], as MATLAB's function of the same name computes
     /// it. For `constant`/`linear` use [`Mf::sugeno_value`]; here they return 0.
     /// Assumes [`Mf::check`] passed (it never panics, but may return NaN otherwise).
+    /// A `function` term evaluates to NaN here: the [`super::Evaluator`] evaluates it.
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
-        eval_kind(self.kind, &self.params, x)
+        let y = eval_kind(self.kind, &self.params, x);
+        if self.height == 1.0 { y } else { self.height * y }
+    }
+
+    /// fuzzylite's Tsukamoto inverse: the `x` where this monotonic set reaches degree `y`
+    /// (NaN for the other kinds).
+    pub fn tsukamoto(&self, y: f64) -> f64 {
+        super::terms::tsukamoto(self.kind, &self.params, self.height, y)
     }
 
     /// The crisp value of a Sugeno output term for the given (clamped) inputs.
@@ -304,6 +493,7 @@ pub(crate) fn eval_kind(kind: MfKind, p: &[f64], x: f64) -> f64 {
         MfKind::Dsigmf => (sig(x, p[0], p[1]) - sig(x, p[2], p[3])).abs(),
         MfKind::Psigmf => sig(x, p[0], p[1]) * sig(x, p[2], p[3]),
         MfKind::Constant | MfKind::Linear => 0.0,
+        _ => super::terms::eval_more(kind, p, x),
     }
 }
 

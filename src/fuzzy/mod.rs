@@ -18,11 +18,16 @@
 
 mod eval;
 pub mod fll;
+mod fll_write;
+mod function;
 pub mod matlab;
 pub mod mf;
+pub mod norms;
+mod terms;
 
 pub use eval::{Evaluator, Surface, defuzz, linspace};
 pub use mf::{Mf, MfKind};
+pub use norms::{Activation, Block, Comparator, Dialect, Hedge, SNorm, TNorm, VarOpts};
 
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -39,51 +44,14 @@ pub enum FisType {
     Sugeno,
 }
 
-/// AND method (t-norm). MATLAB `AndMethod`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum AndMethod {
-    /// `min(a, b)`.
-    #[default]
-    Min,
-    /// `a * b`.
-    Prod,
-}
-
+/// AND method (t-norm). MATLAB `AndMethod` (Octave's toolkit adds the other t-norms).
+pub type AndMethod = TNorm;
 /// OR method (s-norm). MATLAB `OrMethod`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum OrMethod {
-    /// `max(a, b)`.
-    #[default]
-    Max,
-    /// Probabilistic OR `a + b - a b`.
-    Probor,
-}
-
-/// Implication method: how a rule's strength `w` shapes its output set. MATLAB `ImpMethod`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum ImpMethod {
-    /// Clip: `min(w, mu(x))`.
-    #[default]
-    Min,
-    /// Scale: `w * mu(x)`.
-    Prod,
-}
-
-/// Aggregation of the rules' output sets. MATLAB `AggMethod`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum AggMethod {
-    /// Pointwise maximum.
-    #[default]
-    Max,
-    /// Pointwise sum (may exceed 1).
-    Sum,
-    /// Pointwise probabilistic OR.
-    Probor,
-}
+pub type OrMethod = SNorm;
+/// Implication method (a t-norm of the rule strength `w` and the output set). MATLAB `ImpMethod`.
+pub type ImpMethod = TNorm;
+/// Aggregation of the rules' output sets (an s-norm). MATLAB `AggMethod`.
+pub type AggMethod = SNorm;
 
 /// Defuzzification. MATLAB `DefuzzMethod` (as `defuzz.m`, on the sampled output grid).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -135,6 +103,10 @@ pub struct Variable {
     pub range: [f64; 2],
     /// Membership functions; rules refer to them by 1-based position.
     pub mfs: Vec<Mf>,
+    /// Options beyond MATLAB's model (fuzzylite: per-output aggregation, defuzzifier,
+    /// default, lock-previous, lock-range).
+    #[serde(default, skip_serializing_if = "VarOpts::is_default")]
+    pub opts: VarOpts,
 }
 
 impl Variable {
@@ -144,6 +116,7 @@ impl Variable {
             name: name.into(),
             range,
             mfs,
+            opts: VarOpts::default(),
         }
     }
 }
@@ -172,6 +145,23 @@ pub struct Rule {
     /// AND or OR of the antecedent terms (default AND).
     #[serde(default, skip_serializing_if = "is_and")]
     pub connective: Connective,
+    /// fuzzylite hedges per antecedent entry, as written (`not` included when there are
+    /// others); empty when none.
+    #[serde(default, skip_serializing_if = "no_hedges")]
+    pub hedges: Vec<Vec<Hedge>>,
+    /// fuzzylite hedges per consequent entry, applied to the rule's degree; empty when none.
+    #[serde(default, skip_serializing_if = "no_hedges")]
+    pub consequent_hedges: Vec<Vec<Hedge>>,
+    /// The rule block (0: the system's operators; k: `Fis::blocks[k - 1]`).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub block: usize,
+}
+
+fn no_hedges(h: &[Vec<Hedge>]) -> bool {
+    h.iter().all(|v| v.is_empty())
+}
+fn is_zero(b: &usize) -> bool {
+    *b == 0
 }
 
 impl Rule {
@@ -182,6 +172,9 @@ impl Rule {
             consequent,
             weight: 1.0,
             connective: Connective::And,
+            hedges: Vec::new(),
+            consequent_hedges: Vec::new(),
+            block: 0,
         }
     }
 }
@@ -226,6 +219,15 @@ pub struct Fis {
     pub outputs: Vec<Variable>,
     /// The rule base.
     pub rules: Vec<Rule>,
+    /// Which tool's semantics apply where MATLAB and fuzzylite differ (see [`Dialect`]).
+    #[serde(default, skip_serializing_if = "Dialect::is_matlab")]
+    pub dialect: Dialect,
+    /// Activation of block 0's rules (fuzzylite; MATLAB: General).
+    #[serde(default, skip_serializing_if = "Activation::is_general")]
+    pub activation: Activation,
+    /// Further rule blocks (fuzzylite); block `k` of a rule is `blocks[k - 1]`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub blocks: Vec<Block>,
 }
 
 impl Fis {
@@ -340,6 +342,9 @@ impl Fis {
             inputs: vec![var("error", e), var("error_change", de)],
             outputs: vec![var("du", u)],
             rules,
+            dialect: Dialect::Matlab,
+            activation: Activation::General,
+            blocks: Vec::new(),
         }
     }
 
@@ -360,14 +365,20 @@ impl Fis {
                 "a system needs at least one output".into(),
             );
         }
-        if self.kind == FisType::Mamdani && self.resolution < 2 {
-            return bad(
-                self.name.clone(),
-                format!("resolution must be at least 2, got {}", self.resolution),
-            );
+        let matlab = self.dialect.is_matlab();
+        for o in 0..self.outputs.len() {
+            if !self.output_defuzz(o).is_sugeno() && self.output_resolution(o) < 2 {
+                return bad(
+                    self.name.clone(),
+                    format!(
+                        "resolution must be at least 2, got {}",
+                        self.output_resolution(o)
+                    ),
+                );
+            }
         }
         let sugeno = self.kind == FisType::Sugeno;
-        if sugeno != self.defuzz_method.is_sugeno() {
+        if matlab && sugeno != self.defuzz_method.is_sugeno() {
             return bad(
                 self.name.clone(),
                 format!(
@@ -386,10 +397,10 @@ impl Fis {
                     v.name
                 );
                 let [lo, hi] = v.range;
-                if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
                     return bad(what, format!("empty or invalid range [{lo}, {hi}]"));
                 }
-                if v.mfs.is_empty() {
+                if v.mfs.is_empty() && matlab {
                     return bad(what, "has no membership functions".into());
                 }
                 for mf in &v.mfs {
@@ -397,6 +408,9 @@ impl Fis {
                         return bad(what, msg);
                     }
                     let so = mf.kind.is_sugeno_output();
+                    if !matlab {
+                        continue;
+                    }
                     if so && !(is_out && sugeno) {
                         return bad(
                             what,
@@ -440,6 +454,17 @@ impl Fis {
             if !(0.0..=1.0).contains(&r.weight) {
                 return bad(what, format!("weight {} is not in [0, 1]", r.weight));
             }
+            if r.block > self.blocks.len() {
+                return bad(what, format!("names rule block {}, which does not exist", r.block));
+            }
+            for (h, n, side) in [
+                (&r.hedges, self.inputs.len(), "antecedent"),
+                (&r.consequent_hedges, self.outputs.len(), "consequent"),
+            ] {
+                if !h.is_empty() && h.len() != n {
+                    return bad(what, format!("has {} {side} hedge lists for {n}", h.len()));
+                }
+            }
             for (idx, vars, side) in [
                 (&r.antecedent, &self.inputs, "input"),
                 (&r.consequent, &self.outputs, "output"),
@@ -457,7 +482,7 @@ impl Fis {
                             ),
                         );
                     }
-                    if side == "output" && sugeno && i < 0 {
+                    if matlab && side == "output" && sugeno && i < 0 {
                         return bad(what, "NOT in a Sugeno consequent is not supported".into());
                     }
                 }
@@ -466,10 +491,52 @@ impl Fis {
         Ok(())
     }
 
+    /// Output `o`'s defuzzifier (its own, else the system's).
+    pub fn output_defuzz(&self, o: usize) -> Defuzz {
+        self.outputs
+            .get(o)
+            .and_then(|v| v.opts.defuzz)
+            .unwrap_or(self.defuzz_method)
+    }
+
+    /// Output `o`'s aggregation (its own, else the system's).
+    pub fn output_agg(&self, o: usize) -> AggMethod {
+        self.outputs
+            .get(o)
+            .and_then(|v| v.opts.aggregation)
+            .unwrap_or(self.agg_method)
+    }
+
+    /// Output `o`'s number of sample points (its own, else the system's).
+    pub fn output_resolution(&self, o: usize) -> usize {
+        self.outputs
+            .get(o)
+            .and_then(|v| v.opts.resolution)
+            .unwrap_or(self.resolution)
+    }
+
+    /// True when output `o` is weighted (Sugeno / Tsukamoto), not defuzzified from a set.
+    pub fn output_is_weighted(&self, o: usize) -> bool {
+        self.output_defuzz(o).is_sugeno()
+    }
+
+    /// Rule block `b`'s AND, OR, implication and activation (0: the system's own).
+    pub fn block_ops(&self, b: usize) -> (AndMethod, OrMethod, ImpMethod, Activation) {
+        match b.checked_sub(1).and_then(|k| self.blocks.get(k)) {
+            Some(k) => (k.and_method, k.or_method, k.imp_method, k.activation),
+            None => (
+                self.and_method,
+                self.or_method,
+                self.imp_method,
+                self.activation,
+            ),
+        }
+    }
+
     /// Validates and builds the evaluator (tables on the output grid, flattened rules).
     pub fn compile(&self) -> Result<Evaluator> {
         self.validate()?;
-        Ok(Evaluator::build(self))
+        Evaluator::build(self)
     }
 
     /// Reads a system by extension: `.fis` (MATLAB), `.fll` (fuzzylite), `.toml`, `.json`

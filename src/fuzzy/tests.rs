@@ -33,6 +33,9 @@ fn one_in(rules: Vec<Rule>) -> Fis {
             vec![tri("a", 0.0, 0.0, 2.0), tri("b", 2.0, 4.0, 4.0)],
         )],
         rules,
+        dialect: Dialect::Matlab,
+        activation: Activation::General,
+        blocks: Vec::new(),
     }
 }
 
