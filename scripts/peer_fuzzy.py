@@ -34,10 +34,11 @@ def missing(what):
     print(f"peer_fuzzy: skip: {what}")
 
 
-def batch(exe, path, rows):
+def batch(exe, path, rows, dialect=None):
     """halfstep's outputs for rows (lists of floats); (outputs, None) or (None, error line)."""
     text = "\n".join(" ".join(repr(float(v)) for v in r) for r in rows) + "\n"
-    p = subprocess.run([exe, "fis", "batch", path], input=text, capture_output=True, text=True)
+    cmd = [exe, "fis", "batch", path] + (["--dialect", dialect] if dialect else [])
+    p = subprocess.run(cmd, input=text, capture_output=True, text=True)
     if p.returncode != 0:
         return None, (p.stderr.strip().splitlines() or ["(no message)"])[-1]
     out = [[float(t) for t in line.split()] for line in p.stdout.splitlines() if line.strip()]
@@ -194,7 +195,7 @@ def octave_suite(exe, tmp, files, report):
             res["files"][label] = "octave error: " + open(pout + ".err").read().strip()
             continue
         want = [[float(t) for t in l.split()] for l in open(pout) if l.strip()]
-        got, err = batch(exe, path, pts)
+        got, err = batch(exe, path, pts, "octave")
         if err is not None:
             res["fail"] += 1
             res["files"][label] = "halfstep error: " + err

@@ -1,7 +1,7 @@
 //! The `halfstep fis ...` subcommands over the library's fuzzy engine.
 
 use clap::Subcommand;
-use halfstep::fuzzy::Fis;
+use halfstep::fuzzy::{Dialect, Fis};
 use halfstep::{Error, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -24,6 +24,10 @@ pub enum FisCmd {
     Batch {
         /// System file (.fis, .fll, .toml or .json).
         file: PathBuf,
+        /// Evaluate with another tool's semantics than the file's: matlab, octave (Octave's
+        /// fuzzy-logic-toolkit) or fuzzylite.
+        #[arg(long)]
+        dialect: Option<String>,
     },
     /// Write the transfer surface over the first two inputs as CSV (`in1,in2,out...`);
     /// further inputs are held at the midpoints of their ranges.
@@ -59,7 +63,9 @@ pub fn run(cmd: &FisCmd, out: &mut dyn Write) -> Result<()> {
             }
             Ok(())
         }
-        FisCmd::Batch { file } => batch(file, &mut std::io::stdin().lock(), out),
+        FisCmd::Batch { file, dialect } => {
+            batch(file, dialect.as_deref(), &mut std::io::stdin().lock(), out)
+        }
         FisCmd::Surface { file, n, csv } => surface_csv(file, *n, csv),
         FisCmd::Convert { input, output } => Fis::load(input)?.save(output),
     }
@@ -142,8 +148,26 @@ pub fn surface_csv(file: &Path, n: usize, csv: &Path) -> Result<()> {
 }
 
 /// `fis batch`: evaluates the lines of `input` in order, writing one line of outputs each.
-pub fn batch(file: &Path, input: &mut dyn std::io::BufRead, out: &mut dyn Write) -> Result<()> {
-    let fis = Fis::load(file)?;
+pub fn batch(
+    file: &Path,
+    dialect: Option<&str>,
+    input: &mut dyn std::io::BufRead,
+    out: &mut dyn Write,
+) -> Result<()> {
+    let mut fis = Fis::load(file)?;
+    if let Some(d) = dialect {
+        fis.dialect = match d {
+            "matlab" => Dialect::Matlab,
+            "octave" => Dialect::Octave,
+            "fuzzylite" => Dialect::Fuzzylite,
+            d => {
+                return Err(Error::input(
+                    "--dialect",
+                    format!("unknown dialect '{d}' (matlab, octave or fuzzylite)"),
+                ));
+            }
+        };
+    }
     let mut ev = fis.compile()?;
     let io = |e: std::io::Error| Error::Io {
         path: "<stdio>".into(),

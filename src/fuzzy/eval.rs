@@ -40,6 +40,8 @@ struct Target {
     h: (u32, u32),
     /// Implication of the rule's block.
     imp: TNorm,
+    /// Complemented (MATLAB's negative consequent index).
+    neg: bool,
 }
 
 /// How a weighted output turns a term and its degree `w` into a value (fuzzylite).
@@ -83,6 +85,7 @@ struct CBlock {
 pub struct Evaluator {
     fis: Fis,
     matlab: bool,
+    octave: bool,
     outs: Vec<COut>,
     blocks: Vec<CBlock>,
     /// Output grids, output after output (`COut::off`, `COut::n`).
@@ -119,6 +122,8 @@ pub struct Evaluator {
     values: Vec<f64>,
     fscratch: Vec<f64>,
     prev: Vec<f64>,
+    /// Octave's Sugeno singletons (location, height).
+    singles: Vec<(f64, f64)>,
 }
 
 fn grid_point(lo: f64, hi: f64, k: usize, n: usize, matlab: bool) -> f64 {
@@ -141,6 +146,7 @@ impl Evaluator {
     pub(super) fn build(fis: &Fis) -> Result<Evaluator> {
         use super::function::Formula;
         let matlab = fis.dialect.is_matlab();
+        let octave = fis.dialect == Dialect::Octave;
         let names: Vec<&str> = fis
             .inputs
             .iter()
@@ -297,22 +303,36 @@ impl Evaluator {
             for (oi, &c) in r.consequent.iter().enumerate() {
                 if c != 0 {
                     let mut h = r.consequent_hedges.get(oi).cloned().unwrap_or_default();
-                    h.extend(acc.iter().copied());
+                    if !matlab {
+                        h.extend(acc.iter().copied());
+                    }
                     acc = h;
                     let m = c.unsigned_abs() as usize - 1;
-                    let table = if outs[oi].n == 0 {
+                    let n = outs[oi].n;
+                    let mut table = if n == 0 {
                         0
                     } else if c > 0 {
                         plain_off[oi][m]
                     } else {
                         comp_off[oi][m]
                     };
+                    // Octave's hedges of a Mamdani consequent shape the output set.
+                    let hedge_set = matlab && n > 0 && !acc.is_empty();
+                    if hedge_set {
+                        let p = plain_off[oi][m] as usize;
+                        table = tables.len() as u32;
+                        for k in 0..n {
+                            let v = Hedge::chain(&acc, tables[p + k]);
+                            tables.push(if c < 0 { 1.0 - v } else { v });
+                        }
+                    }
                     targets.push(Target {
                         out: oi as u32,
                         table,
                         term: m as u32,
-                        h: push_hedges(Some(&acc)),
+                        h: push_hedges(if hedge_set { None } else { Some(&acc) }),
                         imp,
+                        neg: c < 0,
                     });
                 }
             }
@@ -348,6 +368,8 @@ impl Evaluator {
         Ok(Evaluator {
             fis: fis.clone(),
             matlab,
+            octave,
+            singles: Vec::with_capacity(targets.len()),
             blocks,
             agg: vec![0.0; n_agg],
             grids,
@@ -645,15 +667,20 @@ impl Evaluator {
         let x = &self.grids[off..off + n];
         let mu = &self.agg[off..off + n];
         let [lo, hi] = self.fis.outputs[oi].range;
-        if self.matlab {
+        if self.octave {
+            defuzz_octave(self.outs[oi].defuzz, x, mu)
+        } else if self.matlab {
             defuzz(self.outs[oi].defuzz, x, mu).unwrap_or(0.5 * (lo + hi))
         } else {
             defuzz_fuzzylite(self.outs[oi].defuzz, x, mu)
         }
     }
 
-    /// MATLAB's Sugeno output `oi`.
+    /// MATLAB's Sugeno output `oi` (Octave's: [`Evaluator::sugeno_octave`]).
     fn sugeno(&mut self, oi: usize) -> f64 {
+        if self.octave {
+            return self.sugeno_octave(oi);
+        }
         let var = &self.fis.outputs[oi];
         let (mut sw, mut swz) = (0.0, 0.0);
         for (ri, &(a, b)) in self.rule_targets.iter().enumerate() {
@@ -671,6 +698,43 @@ impl Evaluator {
             Defuzz::Wtsum => swz,
             _ if sw > 0.0 => swz / sw,
             _ => 0.5 * (lo + hi),
+        }
+    }
+
+    /// Octave's Sugeno output `oi`: the fired rules' singletons (hedged, complemented
+    /// heights), those at one location combined by the aggregation, then wtaver / wtsum.
+    fn sugeno_octave(&mut self, oi: usize) -> f64 {
+        self.singles.clear();
+        for (ri, &(a, b)) in self.rule_targets.iter().enumerate() {
+            if self.strength[ri] == 0.0 {
+                continue;
+            }
+            for t in &self.targets[a as usize..b as usize] {
+                if t.out as usize == oi {
+                    let h = self.target_degree(ri, t).unwrap_or(0.0);
+                    let h = if t.neg { 1.0 - h } else { h };
+                    let z = self.fis.outputs[oi].mfs[t.term as usize].sugeno_value(&self.x);
+                    self.singles.push((z, h));
+                }
+            }
+        }
+        self.singles.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        let agg = self.outs[oi].agg;
+        let (mut sw, mut swz) = (0.0, 0.0);
+        let mut k = 0;
+        while k < self.singles.len() {
+            let (z, mut w) = self.singles[k];
+            k += 1;
+            while k < self.singles.len() && self.singles[k].0 == z {
+                w = agg.apply(w, self.singles[k].1);
+                k += 1;
+            }
+            sw += w;
+            swz += w * z;
+        }
+        match self.outs[oi].defuzz {
+            Defuzz::Wtsum => swz,
+            _ => swz / sw,
         }
     }
 
@@ -1043,5 +1107,32 @@ pub fn defuzz_fuzzylite(method: Defuzz, x: &[f64], mu: &[f64]) -> f64 {
             }
         }
         Defuzz::Wtaver | Defuzz::Wtsum => f64::NAN,
+    }
+}
+
+/// Octave's fuzzy-logic-toolkit `defuzz` on the samples `x` with memberships `mu`: centroid
+/// by the trapezoidal rule, MOM the mean and SOM/LOM the smallest/largest `x` of the maximal
+/// points; the bisector as MATLAB's. NaN when the set is empty.
+pub fn defuzz_octave(method: Defuzz, x: &[f64], mu: &[f64]) -> f64 {
+    match method {
+        Defuzz::Centroid => {
+            let (mut a, mut m) = (0.0, 0.0);
+            for k in 1..x.len().min(mu.len()) {
+                let dx = x[k] - x[k - 1];
+                a += dx * (mu[k] + mu[k - 1]) / 2.0;
+                m += dx * (x[k] * mu[k] + x[k - 1] * mu[k - 1]) / 2.0;
+            }
+            m / a
+        }
+        Defuzz::Som | Defuzz::Lom => {
+            let max = mu.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let at = x.iter().zip(mu).filter(|(_, m)| **m == max).map(|(x, _)| *x);
+            if method == Defuzz::Som {
+                at.fold(f64::INFINITY, f64::min)
+            } else {
+                at.fold(f64::NEG_INFINITY, f64::max)
+            }
+        }
+        _ => defuzz(method, x, mu).unwrap_or(f64::NAN),
     }
 }

@@ -56,13 +56,17 @@ fn options_and_sugeno_round_trip() {
     f.rules[1].connective = Connective::Or;
     f.rules[2].antecedent = vec![0, -4];
     f.rules[3].antecedent = vec![0, 0];
-    f.rules[4].consequent = vec![-2];
+    f.rules[4].consequent_hedges = vec![vec![Hedge::Very]];
     f.inputs[0].mfs[0] = Mf::new("L", MfKind::Gauss2mf, vec![0.01, -0.1, 0.02, -0.08]);
     f.inputs[0].mfs[1] = Mf::new("M", MfKind::Dsigmf, vec![100.0, -0.06, 100.0, -0.02]);
     f.inputs[1].mfs[0] = Mf::new("P", MfKind::Psigmf, vec![-2000.0, -0.003, 100.0, -0.01]);
     f.validate().unwrap();
     let back = strip(from_fll_str(&to_fll_string(&f).unwrap(), "t.fll").unwrap());
     assert_eq!(back, f);
+    let mut c = f.clone();
+    c.rules[5].consequent = vec![-2];
+    let e = to_fll_string(&c).unwrap_err().to_string();
+    assert!(e.contains("rule 6") && e.contains("complemented"), "{e}");
 
     let mut s = f.clone();
     s.kind = FisType::Sugeno;
@@ -106,7 +110,7 @@ fn malformed_files_name_the_line() {
     );
     assert!(e(bad).contains(&format!("x.fll:{l}:")));
     let l = line_of("range: -0.1 0.1");
-    let m = e(good.replacen("range: -0.1 0.1", "range: 0.1 0.1", 1));
+    let m = e(good.replacen("range: -0.1 0.1", "range: 0.1 -0.1", 1));
     assert!(
         m.starts_with(&format!("x.fll:{l}:")) && m.contains("empty range"),
         "{m}"

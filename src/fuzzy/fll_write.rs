@@ -95,6 +95,10 @@ fn rule_text(fis: &Fis, ri: usize, r: &Rule) -> Result<String> {
             .get(i.unsigned_abs() as usize - 1)
             .map(|m| format!("{} is {pre}{}", v.name, m.name))
     };
+    let octave = |h: &Vec<Vec<Hedge>>| h.iter().flatten().any(|h| h.octave_tenths().is_some());
+    if octave(&r.hedges) || octave(&r.consequent_hedges) {
+        return Err(rerr("Octave's numeric hedges cannot be written to .fll"));
+    }
     let mut ante = Vec::new();
     for (k, &i) in r.antecedent.iter().enumerate() {
         if i != 0 {
@@ -112,7 +116,8 @@ fn rule_text(fis: &Fis, ri: usize, r: &Rule) -> Result<String> {
     let mut cons = Vec::new();
     for (k, &i) in r.consequent.iter().enumerate() {
         if i != 0 {
-            if i < 0 && !fis.dialect.is_matlab() {
+            if i < 0 {
+                // fuzzylite's `not` in a conclusion hedges the degree, not the set.
                 return Err(rerr("a complemented consequent cannot be written to .fll"));
             }
             cons.push(

@@ -8,7 +8,7 @@
 
 use super::{
     AggMethod, AndMethod, Connective, DEFAULT_RESOLUTION, Defuzz, Fis, FisType, ImpMethod, Mf,
-    MfKind, OrMethod, Rule, SNorm, TNorm, Variable,
+    Hedge, MfKind, OrMethod, Rule, SNorm, TNorm, Variable,
 };
 use crate::{Error, Result};
 use std::fmt::Write;
@@ -18,6 +18,78 @@ fn fmt_nums(v: &[f64]) -> String {
         .map(|x| format!("{x}"))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// The system as MATLAB's `.fis` format can hold it (MATLAB dialect), or an error naming
+/// what it cannot hold: fuzzylite-only terms, heights, hedges, rule blocks, activation methods,
+/// per-output aggregations or defuzzifiers that differ, hybrid or Tsukamoto outputs, the
+/// nilpotent and normalised norms. A fuzzylite system gets MATLAB's 101 sample points.
+pub fn matlab_form(fis: &Fis) -> Result<Fis> {
+    let no = |m: String| Err(Error::input(format!("{} (.fis)", fis.name), m));
+    if fis.dialect.is_matlab() {
+        return Ok(fis.clone());
+    }
+    for v in fis.inputs.iter().chain(&fis.outputs) {
+        for m in &v.mfs {
+            if !m.kind.is_matlab() {
+                return no(format!(
+                    "term '{}' of '{}': {} is not supported by .fis",
+                    m.name,
+                    v.name,
+                    m.kind.name()
+                ));
+            }
+            if m.height != 1.0 {
+                return no(format!("term '{}': a height is not supported by .fis", m.name));
+            }
+        }
+    }
+    if !fis.blocks.is_empty() || !fis.activation.is_general() {
+        return no("several rule blocks or an activation method are not supported by .fis".into());
+    }
+    let word_hedge = |h: &Vec<Vec<Hedge>>| h.iter().flatten().any(|h| h.octave_tenths().is_none());
+    if fis.rules.iter().any(|r| word_hedge(&r.hedges) || word_hedge(&r.consequent_hedges)) {
+        return no("hedges other than a lone 'not' are not supported by .fis".into());
+    }
+    let n = fis.outputs.len();
+    let d0 = fis.output_defuzz(0);
+    let a0 = fis.output_agg(0);
+    let weighted = fis.output_is_weighted(0);
+    for o in 0..n {
+        if fis.output_defuzz(o) != d0 || (!weighted && fis.output_agg(o) != a0) {
+            return no("outputs with different defuzzifiers or aggregations are not supported by .fis".into());
+        }
+        let v = &fis.outputs[o];
+        if weighted && (v.opts.tsukamoto == Some(true) || !v.mfs.iter().all(|m| m.kind.is_sugeno_output())) {
+            return no(format!("output '{}': Tsukamoto outputs are not supported by .fis", v.name));
+        }
+        if !weighted && v.mfs.iter().any(|m| m.kind.is_sugeno_output()) {
+            return no(format!("output '{}': constant or linear terms of a Mamdani output are not supported by .fis", v.name));
+        }
+        if weighted && fis.rules.iter().any(|r| r.consequent.get(o).is_some_and(|&c| c < 0)) {
+            return no("a complemented Sugeno consequent is not supported by .fis".into());
+        }
+    }
+    let norms_ok = fis.and_method != TNorm::NilpotentMinimum
+        && fis.imp_method != TNorm::NilpotentMinimum
+        && !matches!(fis.or_method, SNorm::NilpotentMaximum | SNorm::NormalizedSum)
+        && (weighted || !matches!(a0, SNorm::NilpotentMaximum | SNorm::NormalizedSum));
+    if !norms_ok {
+        return no("the nilpotent and normalised norms are not supported by .fis".into());
+    }
+    let mut f = fis.clone();
+    f.dialect = super::Dialect::Matlab;
+    f.kind = if weighted { FisType::Sugeno } else { FisType::Mamdani };
+    f.defuzz_method = d0;
+    f.agg_method = if weighted { SNorm::Sum } else { a0 };
+    if weighted {
+        f.imp_method = TNorm::Prod;
+    }
+    f.resolution = DEFAULT_RESOLUTION;
+    for v in f.inputs.iter_mut().chain(f.outputs.iter_mut()) {
+        v.opts = Default::default();
+    }
+    Ok(f)
 }
 
 /// The system as `.fis` text.
@@ -61,9 +133,18 @@ pub fn to_fis_string(fis: &Fis) -> String {
         }
     }
     let _ = writeln!(s, "\n[Rules]");
+    // Octave's numeric hedges are written as its toolkit writes them (`2.30`).
+    let index = |i: i32, h: Option<&Vec<Hedge>>| match h.and_then(|h| h.first()?.octave_tenths()) {
+        Some(t) if i != 0 => format!("{}{}.{t:02}", if i < 0 { "-" } else { "" }, i.abs()),
+        _ => i.to_string(),
+    };
     for r in &fis.rules {
-        let ante: Vec<String> = r.antecedent.iter().map(|i| i.to_string()).collect();
-        let cons: Vec<String> = r.consequent.iter().map(|i| i.to_string()).collect();
+        let ante: Vec<String> = (r.antecedent.iter().enumerate())
+            .map(|(k, &i)| index(i, r.hedges.get(k)))
+            .collect();
+        let cons: Vec<String> = (r.consequent.iter().enumerate())
+            .map(|(k, &i)| index(i, r.consequent_hedges.get(k)))
+            .collect();
         let c = match r.connective {
             Connective::And => 1,
             Connective::Or => 2,
@@ -364,7 +445,7 @@ pub fn from_fis_str(text: &str, file: &str) -> Result<Fis> {
     let outputs = finish(outputs, "Output")?;
     let mut rules = Vec::new();
     for (ln, line) in rule_lines {
-        let r = parse_rule(line, n_in, n_out).map_err(|m| perr(ln, m))?;
+        let r = parse_rule(line, n_in, n_out, kind == Some(FisType::Sugeno)).map_err(|m| perr(ln, m))?;
         for (idx, vars, side) in [
             (&r.antecedent, &inputs, "input"),
             (&r.consequent, &outputs, "output"),
@@ -479,17 +560,29 @@ fn parse_mf(v: &str) -> std::result::Result<Mf, String> {
 }
 
 /// `a1 .. an, c1 .. cm (w) : k` with k = 1 (AND) or 2 (OR).
-fn parse_rule(line: &str, n_in: usize, n_out: usize) -> std::result::Result<Rule, String> {
-    // MATLAB's readfis reads the indices as numbers: `1.000` is 1.
-    let ints = |s: &str| -> std::result::Result<Vec<i32>, String> {
+fn parse_rule(
+    line: &str,
+    n_in: usize,
+    n_out: usize,
+    sugeno: bool,
+) -> std::result::Result<Rule, String> {
+    // MATLAB's readfis reads the indices as numbers: `1.000` is 1. Octave's toolkit reads the
+    // fraction as a hedge: `2.30` is MF 2 with hedge 3 (hundredths, as it rounds them).
+    let ints = |s: &str| -> std::result::Result<Vec<(i32, u8)>, String> {
         s.split(|c: char| c.is_whitespace() || c == ',')
             .filter(|t| !t.is_empty())
             .map(|t| {
-                t.parse::<f64>()
+                let v = t
+                    .parse::<f64>()
                     .ok()
-                    .filter(|v| v.fract() == 0.0 && v.abs() < 1e6)
-                    .map(|v| v as i32)
-                    .ok_or_else(|| format!("rule: '{t}' is not an MF index"))
+                    .filter(|v| v.is_finite() && v.abs() < 1e6)
+                    .ok_or_else(|| format!("rule: '{t}' is not an MF index"))?;
+                let i = v.trunc();
+                let tenths = (100.0 * (v.abs() - i.abs())).round();
+                if tenths >= 100.0 {
+                    return Err(format!("rule: '{t}' is not an MF index"));
+                }
+                Ok((i as i32, tenths as u8))
             })
             .collect()
     };
@@ -531,6 +624,21 @@ fn parse_rule(line: &str, n_in: usize, n_out: usize) -> std::result::Result<Rule
             (all[..n_in].to_vec(), all[n_in..].to_vec())
         }
     };
+    let hedges = |v: &[(i32, u8)], root: bool| -> Vec<Vec<Hedge>> {
+        if v.iter().all(|&(i, t)| t == 0 || i == 0) {
+            return Vec::new();
+        }
+        v.iter()
+            .map(|&(i, t)| match (i, t) {
+                (0, _) | (_, 0) => vec![],
+                _ if root => vec![Hedge::Root(t)],
+                _ => vec![Hedge::Power(t)],
+            })
+            .collect()
+    };
+    let (a_hedges, c_hedges) = (hedges(&antecedent, false), hedges(&consequent, sugeno));
+    let antecedent: Vec<i32> = antecedent.iter().map(|p| p.0).collect();
+    let consequent: Vec<i32> = consequent.iter().map(|p| p.0).collect();
     if antecedent.len() != n_in {
         return Err(format!(
             "rule has {} input indices, expected {n_in}",
@@ -548,7 +656,9 @@ fn parse_rule(line: &str, n_in: usize, n_out: usize) -> std::result::Result<Rule
         consequent,
         weight,
         connective,
-        ..Rule::new(vec![], vec![])
+        hedges: a_hedges,
+        consequent_hedges: c_hedges,
+        block: 0,
     })
 }
 
@@ -632,7 +742,7 @@ mod tests {
         assert!(e.starts_with(&format!("x.fis:{line}:")), "{e}");
         assert!(e.contains("MF 7"), "{e}");
         // Empty range.
-        let e = err_of(&good.replacen("Range=[-0.1 0.1]", "Range=[0.1 0.1]", 1));
+        let e = err_of(&good.replacen("Range=[-0.1 0.1]", "Range=[0.1 -0.1]", 1));
         assert!(
             e.starts_with("x.fis:16:") && e.contains("empty range"),
             "{e}"

@@ -220,7 +220,7 @@ pub struct Fis {
     /// The rule base.
     pub rules: Vec<Rule>,
     /// Which tool's semantics apply where MATLAB and fuzzylite differ (see [`Dialect`]).
-    #[serde(default, skip_serializing_if = "Dialect::is_matlab")]
+    #[serde(default, skip_serializing_if = "Dialect::is_default")]
     pub dialect: Dialect,
     /// Activation of block 0's rules (fuzzylite; MATLAB: General).
     #[serde(default, skip_serializing_if = "Activation::is_general")]
@@ -400,9 +400,6 @@ impl Fis {
                 if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
                     return bad(what, format!("empty or invalid range [{lo}, {hi}]"));
                 }
-                if v.mfs.is_empty() && matlab {
-                    return bad(what, "has no membership functions".into());
-                }
                 for mf in &v.mfs {
                     if let Some(msg) = mf.check(self.inputs.len()) {
                         return bad(what, msg);
@@ -568,7 +565,7 @@ impl Fis {
         let p = path.display().to_string();
         self.validate()?;
         let text = match ext(path).as_str() {
-            "fis" => matlab::to_fis_string(self),
+            "fis" => matlab::to_fis_string(&matlab::matlab_form(self)?),
             "fll" => fll::to_fll_string(self)?,
             "toml" => toml::to_string(self).map_err(|e| Error::input(&p, e.to_string()))?,
             "json" => {

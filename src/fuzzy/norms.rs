@@ -226,8 +226,10 @@ impl SNorm {
     }
 }
 
-/// A linguistic hedge of a rule proposition (fuzzylite), applied to a membership degree
-/// (antecedent) or to the rule's activation degree (consequent), last written first.
+/// A linguistic hedge of a rule proposition, applied to a membership degree (antecedent) or
+/// to the rule's activation degree (consequent; Octave's Mamdani: to the output set), last
+/// written first. `Power`/`Root` are Octave's toolkit's (a `.fis` index `2.30` is MF 2 with
+/// hedge 3: `mu^3`, and `height^(1/3)` in a Sugeno consequent).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Hedge {
@@ -241,6 +243,10 @@ pub enum Hedge {
     Extremely,
     /// `sqrt(x/2)` below 0.5, `1 - sqrt((1-x)/2)` above.
     Seldom,
+    /// Octave: `x^(k/10)`.
+    Power(u8),
+    /// Octave: `x^(10/k)`.
+    Root(u8),
 }
 
 impl Hedge {
@@ -265,10 +271,20 @@ impl Hedge {
                     1.0 - (0.5 * (1.0 - x)).sqrt()
                 }
             }
+            Hedge::Power(k) => x.powf(f64::from(k) / 10.0),
+            Hedge::Root(k) => x.powf(1.0 / (f64::from(k) / 10.0)),
         }
     }
 
-    /// The hedge's word in a rule.
+    /// Octave's hedge number (`k / 10`) of a `Power`/`Root` hedge.
+    pub fn octave_tenths(self) -> Option<u8> {
+        match self {
+            Hedge::Power(k) | Hedge::Root(k) => Some(k),
+            _ => None,
+        }
+    }
+
+    /// The hedge's word in a fuzzylite rule (empty for Octave's numeric hedges).
     pub fn word(self) -> &'static str {
         match self {
             Hedge::Not => "not",
@@ -276,6 +292,7 @@ impl Hedge {
             Hedge::Somewhat => "somewhat",
             Hedge::Extremely => "extremely",
             Hedge::Seldom => "seldom",
+            Hedge::Power(_) | Hedge::Root(_) => "",
         }
     }
 
@@ -405,11 +422,20 @@ pub enum Dialect {
     /// bisector; weighted defuzzifiers group the activated terms; an output no rule fires
     /// for is NaN, then the previous value (`lock-previous`), then `default`.
     Fuzzylite,
+    /// Octave's fuzzy-logic-toolkit `evalfis`: as MATLAB, except centroid by `trapz`,
+    /// SOM/LOM by `x`, Sugeno singletons at one location combined by `AggMethod`, and NaN
+    /// (not the midpoint) when no rule fires. Chosen explicitly (`fis batch --dialect octave`).
+    Octave,
 }
 
 impl Dialect {
-    /// True for [`Dialect::Matlab`].
+    /// True for MATLAB's family ([`Dialect::Matlab`], [`Dialect::Octave`]).
     pub fn is_matlab(&self) -> bool {
+        matches!(self, Dialect::Matlab | Dialect::Octave)
+    }
+
+    /// True for [`Dialect::Matlab`], the default.
+    pub fn is_default(&self) -> bool {
         *self == Dialect::Matlab
     }
 }

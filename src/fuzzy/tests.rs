@@ -127,10 +127,8 @@ fn and_or_not_dont_care_weight() {
         )
     };
     let or = |a, c| Rule {
-        antecedent: a,
-        consequent: vec![c],
-        weight: 1.0,
         connective: Connective::Or,
+        ..Rule::new(a, vec![c])
     };
     let mut f = one_in(vec![]);
     f.inputs = vec![io("x1"), io("x2")];
@@ -291,8 +289,12 @@ fn bad_systems_and_inputs_are_errors() {
     let e = f.compile().unwrap_err().to_string();
     assert!(e.contains("rule 1") && e.contains("MF 3"), "{e}");
     let mut f = ab();
-    f.outputs[0].range = [1.0, 1.0];
+    f.outputs[0].range = [1.0, 0.5];
     assert!(f.compile().unwrap_err().to_string().contains("range"));
+    // Equal ends are a point (MATLAB reads them): the output is that point.
+    let mut f = ab();
+    f.outputs[0].range = [1.0, 1.0];
+    assert_eq!(f.compile().unwrap().eval1(&[0.3]).unwrap(), 1.0);
     let mut f = ab();
     f.rules[0].consequent = vec![1, 1];
     assert!(f.compile().is_err());
