@@ -25,6 +25,9 @@ import sys
 import tempfile
 
 REQUIRE = os.environ.get("HALFSTEP_REQUIRE_PEERS") == "1"
+# The counts reached when this suite was written (pyfuzzylite 8.0.6, fuzzy-logic-toolkit
+# 0.4.6): fewer is a regression and fails the suite.
+EXPECT = {"fuzzylite_agree": 58, "octave_agree": 37, "octave_demos_agree": 6}
 
 
 def missing(what):
@@ -241,6 +244,17 @@ def main():
     if a.json:
         json.dump(report, open(a.json, "w"), indent=1)
     failed = report.get("fuzzylite", {}).get("fail", 0) + report.get("octave", {}).get("fail", 0)
+    got = {
+        "fuzzylite_agree": report.get("fuzzylite", {}).get("agree"),
+        "octave_agree": report.get("octave", {}).get("agree"),
+        "octave_demos_agree": sum(
+            1 for k, v in report.get("octave", {}).get("files", {}).items()
+            if k.startswith("octave demo") and v.startswith("agree")) if "octave" in report else None,
+    }
+    for k, want in EXPECT.items():
+        if got[k] is not None and got[k] < want:
+            print(f"peer_fuzzy: FAIL: {k} = {got[k]}, expected at least {want}")
+            failed += 1
     return 1 if failed else 0
 
 

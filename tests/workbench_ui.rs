@@ -583,3 +583,56 @@ fn the_metrics_panel_compares_four_controllers_and_simulates_the_extra_two_lazil
     assert!(app.resimulate());
     assert!(!app.ablation_cached());
 }
+
+/// A three-input system with a weighted (Takagi-Sugeno) output, written here as fuzzylite
+/// writes its files.
+const THREE_INPUTS_FLL: &str = "Engine: three
+InputVariable: a
+  range: 0 1
+  term: lo Triangle 0 0 1
+  term: hi Triangle 0 1 1
+InputVariable: b
+  range: 0 1
+  term: lo Triangle 0 0 1
+  term: hi Triangle 0 1 1
+InputVariable: c
+  range: 0 1
+  term: mid Gaussian 0.5 0.2
+OutputVariable: z
+  range: 0 10
+  aggregation: none
+  defuzzifier: WeightedAverage TakagiSugeno
+  default: nan
+  term: zero Constant 0
+  term: sum Linear 1 2 3 0
+RuleBlock:
+  conjunction: Minimum
+  rule: if a is lo and b is lo then z is zero
+  rule: if a is hi and c is mid then z is sum
+";
+
+#[test]
+fn a_three_input_sugeno_system_opens_for_viewing() {
+    let p = std::env::temp_dir().join(format!("halfstep-ui-three-{}.fll", std::process::id()));
+    std::fs::write(&p, THREE_INPUTS_FLL).unwrap();
+    let mut app = App::paper();
+    let regulator = app.fis().unwrap();
+    assert!(app.import_fis(&p), "opened, not refused");
+    assert!(matches!(&app.status, Status::Info(m) if m.contains("3 inputs")));
+    assert_eq!(app.fis().unwrap(), regulator, "the regulator is unchanged");
+    let mut h = harness(app);
+    h.run();
+    // Its membership functions are plotted, its rules listed (no grid for three inputs).
+    h.get_by_label("membership functions plot");
+    h.get_by_label("rule 1");
+    h.get_by_label("rule 2");
+    assert!(h.query_by_label("rule lo lo").is_none(), "no rule grid");
+    h.get_by_label("output: z").click();
+    h.run();
+    assert_eq!(h.state().fuzzy_var, 3);
+    h.get_by_label("close").click();
+    h.run();
+    assert!(h.state().fis_view.is_none());
+    // Back to the regulator and its rule grid.
+    h.get_by_label("rule ZE ZE");
+}

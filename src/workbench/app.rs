@@ -73,6 +73,9 @@ pub struct App {
     pub confirm_quit: bool,
     /// The user confirmed quitting.
     pub quit: bool,
+    /// An imported system that cannot be the regulator (not two inputs and one output),
+    /// shown in the fuzzy editor as far as it can be, not simulated.
+    pub fis_view: Option<crate::fuzzy::Fis>,
     /// A recovery file was found at start-up.
     pub recovery_found: Option<PathBuf>,
     /// Screenshot request for the window layer: (width, height, path).
@@ -130,6 +133,7 @@ impl App {
             shot_size: (1920, 1080),
             confirm_quit: false,
             quit: false,
+            fis_view: None,
             recovery_found: None,
             screenshot_request: None,
             fuzzy_var: 0,

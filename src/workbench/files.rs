@@ -281,10 +281,26 @@ impl App {
         self.apply_edit(before, gesture)
     }
 
-    /// Imports a .fis / .fll file as the fuzzy regulator.
+    /// Imports a .fis / .fll file as the fuzzy regulator; a system the regulator cannot use
+    /// (not two inputs and one output) is opened for viewing instead ([`App::fis_view`]).
     pub fn import_fis(&mut self, path: &Path) -> bool {
         match Fis::load(path) {
-            Ok(f) => self.set_fis(&f, false),
+            Ok(f) if f.inputs.len() == 2 && f.outputs.len() == 1 => {
+                self.fis_view = None;
+                self.set_fis(&f, false)
+            }
+            Ok(f) => {
+                self.status = Status::Info(format!(
+                    "opened {} to view: {} inputs and {} outputs (the regulator takes 2 and 1), \
+                     so it is not simulated",
+                    path.display(),
+                    f.inputs.len(),
+                    f.outputs.len()
+                ));
+                self.fis_view = Some(f);
+                self.tab = Tab::Fuzzy;
+                true
+            }
             Err(e) => {
                 self.status = Status::Error(e.to_string());
                 false

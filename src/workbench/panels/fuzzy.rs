@@ -23,13 +23,20 @@ fn fuzzy_inputs(app: &App, rec: &Recording, i: usize, j: usize) -> [f64; 2] {
 
 /// The fuzzy editor tab.
 pub fn ui(ui: &mut Ui, app: &mut App) {
-    let fis = match app.fis() {
+    // An imported system the regulator cannot use is shown (and editable here) without
+    // being simulated.
+    let viewing = app.fis_view.is_some();
+    let fis = match app.fis_view.clone().map_or_else(|| app.fis(), Ok) {
         Ok(f) => f,
         Err(e) => {
             ui.colored_label(RED, format!("fuzzy system: {e}"));
             return;
         }
     };
+    if viewing && view_notice(ui, &fis) {
+        app.fis_view = None;
+        return;
+    }
     let mut edited = fis.clone();
     let mut drag = false;
     let mut note: Option<String> = None;
@@ -63,6 +70,7 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
     let mut firing: Vec<Firing> = Vec::new();
     if let (Some(r), Ok(mut ev)) = (fz_run, fis.compile())
         && fis.inputs.len() == 2
+        && !viewing
     {
         let i = app.cursor.min(r.rec.len() - 1);
         for &j in &joints {
@@ -105,7 +113,11 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
             rules_column(&mut cols[1], &fis, &mut edited, &strengths, inputs);
         });
     }
-    if edited != fis
+    if viewing {
+        if edited != fis {
+            app.fis_view = Some(edited);
+        }
+    } else if edited != fis
         && app.set_fis(&edited, drag)
         && let Some(n) = note
     {
@@ -209,6 +221,13 @@ fn mf_column(
 ) {
     let k = app.fuzzy_var;
     mf_plot(ui, fis, k, edited, drag, inputs);
+    let values = var(fis, k).mfs.iter().filter(|m| m.kind.is_sugeno_output()).count();
+    if values > 0 {
+        ui.label(format!(
+            "{values} term(s) of this variable are values (constant, linear, function), not \
+             curves: not plotted, their parameters are below"
+        ));
+    }
     ui.small("drag a curve: move it · Shift+drag or right-drag: widen/narrow");
     ui.label(RichText::new("Membership functions (drag or type the parameters)").strong());
     let vm = var_mut(edited, k);
@@ -280,8 +299,78 @@ fn rules_column(ui: &mut Ui, fis: &Fis, edited: &mut Fis, strengths: &[f64], inp
         ui.label(RichText::new("Transfer surface (input 1 -> x, input 2 -> y)").strong());
         surface(ui, fis, inputs.map(|i| i.0));
     } else {
-        ui.label("rule grid and surface need two inputs");
+        ui.label(format!(
+            "the rule grid and the transfer surface need two inputs and an output; this \
+             system has {} and {}: its rules as a list",
+            fis.inputs.len(),
+            fis.outputs.len()
+        ));
+        rule_list(ui, fis, strengths);
     }
+}
+
+/// The notice above a viewed system: what it is and what the editor cannot show of it.
+/// True when the user closes it.
+fn view_notice(ui: &mut Ui, fis: &Fis) -> bool {
+    let weighted = (0..fis.outputs.len()).filter(|&o| fis.output_is_weighted(o)).count();
+    let mut cannot = vec!["not the regulator: not simulated".to_string()];
+    if fis.inputs.len() != 2 {
+        cannot.push("no rule grid or transfer surface (not two inputs)".into());
+    }
+    if weighted > 0 {
+        cannot.push(format!(
+            "{weighted} weighted (Sugeno/Tsukamoto) output(s): their terms are values, not curves"
+        ));
+    }
+    let mut close = false;
+    ui.horizontal_wrapped(|ui| {
+        ui.label(RichText::new(format!("Viewing '{}'", fis.name)).strong());
+        ui.label(cannot.join("; "));
+        close = ui.button("close").clicked();
+    });
+    close
+}
+
+/// Every rule as a line of text (`if x is A and y is not B then z is C (w)`), with its firing
+/// strength at the cursor when known.
+fn rule_list(ui: &mut Ui, fis: &Fis, strengths: &[f64]) {
+    let prop = |v: &crate::fuzzy::Variable, k: i32, h: Option<&Vec<crate::fuzzy::Hedge>>| {
+        let name = v
+            .mfs
+            .get(k.unsigned_abs() as usize - 1)
+            .map_or("?", |m| m.name.as_str());
+        let mut words: Vec<String> = h.into_iter().flatten().map(|h| h.word().into()).collect();
+        if k < 0 {
+            words.insert(0, "not".into());
+        }
+        words.retain(|w| !w.is_empty());
+        words.push(name.into());
+        format!("{} is {}", v.name, words.join(" "))
+    };
+    egui::ScrollArea::vertical()
+        .id_salt("rule list")
+        .max_height(420.0)
+        .show(ui, |ui| {
+            for (i, r) in fis.rules.iter().enumerate() {
+                let join = match r.connective {
+                    crate::fuzzy::Connective::And => " and ",
+                    crate::fuzzy::Connective::Or => " or ",
+                };
+                let side = |idx: &[i32], vars: &[crate::fuzzy::Variable], hs: &[Vec<_>]| {
+                    (idx.iter().enumerate())
+                        .filter(|(_, a)| **a != 0)
+                        .filter_map(|(k, &a)| Some(prop(vars.get(k)?, a, hs.get(k))))
+                        .collect::<Vec<_>>()
+                };
+                let ante = side(&r.antecedent, &fis.inputs, &r.hedges).join(join);
+                let cons = side(&r.consequent, &fis.outputs, &r.consequent_hedges).join(", ");
+                let s = strengths.get(i).map_or(String::new(), |s| format!("  [{s:.2}]"));
+                ui.label(format!("{}. if {ante} then {cons} ({}){s}", i + 1, r.weight))
+                    .widget_info(|| {
+                        egui::WidgetInfo::labeled(egui::Role::Label, true, format!("rule {}", i + 1))
+                    });
+            }
+        });
 }
 
 fn var(f: &Fis, k: usize) -> &crate::fuzzy::Variable {
@@ -442,7 +531,7 @@ fn mf_plot(ui: &mut Ui, fis: &Fis, k: usize, edited: &mut Fis, drag: &mut bool, 
         .allow_double_click_reset(false)
         .show(ui, |p| {
             let n = 201;
-            for mf in &v.mfs {
+            for mf in v.mfs.iter().filter(|m| !m.kind.is_sugeno_output()) {
                 let pts: Vec<[f64; 2]> = (0..n)
                     .map(|s| {
                         let x = v.range[0] + (v.range[1] - v.range[0]) * s as f64 / (n - 1) as f64;
