@@ -4,7 +4,7 @@
 //! for bad files. The systems are written here (no file of another collection is copied);
 //! the peer suite against fuzzylite's and Octave's own files is `scripts/peer_fuzzy.py`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn tmp(name: &str, text: &str) -> PathBuf {
@@ -29,7 +29,7 @@ fn run(args: &[&str], stdin: &str) -> Output {
 }
 
 /// `fis batch` rows for `stdin`.
-fn batch(file: &PathBuf, extra: &[&str], stdin: &str) -> Vec<Vec<f64>> {
+fn batch(file: &Path, extra: &[&str], stdin: &str) -> Vec<Vec<f64>> {
     let f = file.to_str().unwrap();
     let mut args = vec!["fis", "batch", f];
     args.extend_from_slice(extra);
@@ -42,7 +42,7 @@ fn batch(file: &PathBuf, extra: &[&str], stdin: &str) -> Vec<Vec<f64>> {
 }
 
 /// The one line a failing command prints, after checking exit status 2.
-fn error_line(file: &PathBuf) -> String {
+fn error_line(file: &Path) -> String {
     let o = run(&["fis", "eval", file.to_str().unwrap(), "0.5"], "");
     assert_eq!(o.status.code(), Some(2));
     let e = String::from_utf8_lossy(&o.stderr).into_owned();
@@ -232,18 +232,29 @@ fn no_rule_fired_follows_the_dialect() {
         batch(&f, &[], "0.5\n")[0][0],
         batch(&f, &["--dialect", "matlab"], "0.5\n")[0][0],
     );
-    assert!((a - 0.75).abs() < 1e-9 && (b - 0.75).abs() < 1e-3, "{a} {b}");
+    assert!(
+        (a - 0.75).abs() < 1e-9 && (b - 0.75).abs() < 1e-3,
+        "{a} {b}"
+    );
 }
 
 #[test]
 fn bad_files_name_the_file_line_and_problem() {
     // Truncated: the file ends inside the first output's definition.
-    let cut = FLL.find("  defuzzifier: WeightedAverage TakagiSugeno").unwrap();
+    let cut = FLL
+        .find("  defuzzifier: WeightedAverage TakagiSugeno")
+        .unwrap();
     let f = tmp("truncated.fll", &FLL[..cut]);
     let e = error_line(&f);
-    assert!(e.contains("truncated.fll:") && e.contains("defuzzifier"), "{e}");
+    assert!(
+        e.contains("truncated.fll:") && e.contains("defuzzifier"),
+        "{e}"
+    );
     // An MF with the wrong number of parameters.
-    let f = tmp("params.fll", &FLL.replace("lo Ramp 1.000 0.000", "lo Ramp 1.000"));
+    let f = tmp(
+        "params.fll",
+        &FLL.replace("lo Ramp 1.000 0.000", "lo Ramp 1.000"),
+    );
     let e = error_line(&f);
     assert!(e.contains("params.fll:6:") && e.contains("takes 2"), "{e}");
     let f = tmp("params.fis", &SUGENO_FIS.replace("[0 0 1]", "[0 1]"));
@@ -253,14 +264,26 @@ fn bad_files_name_the_file_line_and_problem() {
     let f = tmp("set.fll", &FLL.replace("then m is R", "then m is Q"));
     let e = error_line(&f);
     assert!(e.contains("set.fll:72:") && e.contains("'Q'"), "{e}");
-    let f = tmp("var.fll", &FLL.replace("if xin is lo then m", "if yin is lo then m"));
+    let f = tmp(
+        "var.fll",
+        &FLL.replace("if xin is lo then m", "if yin is lo then m"),
+    );
     let e = error_line(&f);
     assert!(e.contains("var.fll:71:") && e.contains("'yin'"), "{e}");
-    let f = tmp("set.fis", &SUGENO_FIS.replace("2.000 2.20, 2.000", "2 2, 3"));
+    let f = tmp(
+        "set.fis",
+        &SUGENO_FIS.replace("2.000 2.20, 2.000", "2 2, 3"),
+    );
     let e = error_line(&f);
     assert!(e.contains("set.fis:38:") && e.contains("MF 3"), "{e}");
     // A feature left out is named with its line.
-    let f = tmp("paren.fll", &FLL.replace("if xin is lo then m", "if (xin is lo) then m"));
+    let f = tmp(
+        "paren.fll",
+        &FLL.replace("if xin is lo then m", "if (xin is lo) then m"),
+    );
     let e = error_line(&f);
-    assert!(e.contains("paren.fll:71:") && e.contains("not supported"), "{e}");
+    assert!(
+        e.contains("paren.fll:71:") && e.contains("not supported"),
+        "{e}"
+    );
 }

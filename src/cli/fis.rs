@@ -185,9 +185,10 @@ pub fn batch(
         ln += 1;
         x.clear();
         for t in line.split_whitespace() {
-            x.push(t.parse::<f64>().map_err(|_| {
-                Error::parse("<stdin>", ln, format!("'{t}' is not a number"))
-            })?);
+            x.push(
+                t.parse::<f64>()
+                    .map_err(|_| Error::parse("<stdin>", ln, format!("'{t}' is not a number")))?,
+            );
         }
         if x.is_empty() {
             continue;

@@ -112,7 +112,10 @@ fn activation(val: &str) -> std::result::Result<Activation, String> {
         "Threshold" => {
             let (cmp, value) = match args.as_slice() {
                 [] => (Comparator::Gt, 0.0),
-                [v] => (Comparator::Gt, num(0, 0.0).map_err(|_| format!("bad '{v}'"))?),
+                [v] => (
+                    Comparator::Gt,
+                    num(0, 0.0).map_err(|_| format!("bad '{v}'"))?,
+                ),
                 [c, _] => (
                     Comparator::SYMBOLS
                         .iter()
@@ -189,7 +192,10 @@ pub(crate) fn parse_term(val: &str) -> std::result::Result<Mf, String> {
     let mut p = nums(&rest.join(" "))?;
     // Binary's direction is often +-inf.
     let binary_dir = |i: usize, x: &f64| ty == "Binary" && i == 1 && x.is_infinite();
-    if p.iter().enumerate().any(|(i, x)| !x.is_finite() && !binary_dir(i, x)) {
+    if p.iter()
+        .enumerate()
+        .any(|(i, x)| !x.is_finite() && !binary_dir(i, x))
+    {
         return Err(format!(
             "term '{name}': infinite or NaN parameters are not supported"
         ));
@@ -314,7 +320,10 @@ pub fn from_fll_str(text: &str, file: &str) -> Result<Fis> {
             "description" => continue,
             "enabled" => {
                 if !flag(key, val).map_err(e)? {
-                    return Err(perr(ln, "disabled variables or rule blocks are not supported".into()));
+                    return Err(perr(
+                        ln,
+                        "disabled variables or rule blocks are not supported".into(),
+                    ));
                 }
                 continue;
             }
@@ -333,7 +342,10 @@ pub fn from_fll_str(text: &str, file: &str) -> Result<Fis> {
                     return Err(perr(ln, format!("range needs two numbers, got '{val}'")));
                 }
                 if !r.iter().all(|x| x.is_finite()) {
-                    return Err(perr(ln, format!("infinite ranges are not supported ('{val}')")));
+                    return Err(perr(
+                        ln,
+                        format!("infinite ranges are not supported ('{val}')"),
+                    ));
                 }
                 if r[0] > r[1] {
                     return Err(perr(ln, format!("empty range {} {}", r[0], r[1])));
@@ -404,7 +416,10 @@ pub fn from_fll_str(text: &str, file: &str) -> Result<Fis> {
             if out_agg[oi].is_none() {
                 return Err(perr(
                     ln,
-                    format!("output '{}': an integral defuzzifier needs an aggregation", v.name),
+                    format!(
+                        "output '{}': an integral defuzzifier needs an aggregation",
+                        v.name
+                    ),
                 ));
             }
         }
@@ -427,7 +442,9 @@ pub fn from_fll_str(text: &str, file: &str) -> Result<Fis> {
         r.block = b;
         rules.push(r);
     }
-    let all_weighted = outputs.iter().all(|v| v.opts.defuzz.is_some_and(|d| d.is_sugeno()));
+    let all_weighted = outputs
+        .iter()
+        .all(|v| v.opts.defuzz.is_some_and(|d| d.is_sugeno()));
     let (b0, _) = blocks.first().cloned().unwrap_or((
         Block {
             name: String::new(),

@@ -5,12 +5,12 @@ use crate::fuzzy::{AggMethod, AndMethod, DEFAULT_RESOLUTION, ImpMethod, OrMethod
 
 /// A system read back from `.fll` with its fuzzylite options dropped (MATLAB dialect).
 fn strip(mut f: Fis) -> Fis {
-f.dialect = Dialect::Matlab;
-for v in f.inputs.iter_mut().chain(f.outputs.iter_mut()) {
-    v.opts = VarOpts::default();
-}
-f.blocks.clear();
-f
+    f.dialect = Dialect::Matlab;
+    for v in f.inputs.iter_mut().chain(f.outputs.iter_mut()) {
+        v.opts = VarOpts::default();
+    }
+    f.blocks.clear();
+    f
 }
 
 #[test]
@@ -33,7 +33,11 @@ fn gaussian_is_centre_then_width() {
         vec![0.0, 1.0, 2.0]
     );
     assert_eq!(parse_term("h Triangle 0 1 2 0.5").unwrap().height, 0.5);
-    assert!(parse_term("h Triangle 0 1").unwrap_err().contains("takes 3"));
+    assert!(
+        parse_term("h Triangle 0 1")
+            .unwrap_err()
+            .contains("takes 3")
+    );
 }
 
 #[test]
@@ -101,7 +105,11 @@ fn malformed_files_name_the_line() {
         m.starts_with(&format!("x.fll:{l}:")) && m.contains("XX"),
         "{m}"
     );
-    let bad = good.replacen("error_change is NB then", "error_change is bogus NB then", 1);
+    let bad = good.replacen(
+        "error_change is NB then",
+        "error_change is bogus NB then",
+        1,
+    );
     assert!(e(bad).starts_with(&format!("x.fll:{l}:")));
     let bad = good.replacen(
         "and error_change is NB then",

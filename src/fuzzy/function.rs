@@ -125,7 +125,11 @@ mod tests {
         let v = g.eval(0.0, &[1.0], &mut s);
         assert!((v - (1f64.sin() + 8.0 + 1.0 + 0.5)).abs() < 1e-12, "{v}");
         assert!(!g.only_x() && f.only_x());
-        assert!(Formula::compile("y + 1", &["a"]).unwrap_err().contains("'y'"));
+        assert!(
+            Formula::compile("y + 1", &["a"])
+                .unwrap_err()
+                .contains("'y'")
+        );
         assert!(Formula::compile("(1 +", &["a"]).is_err());
     }
 }

@@ -7,8 +7,8 @@
 //! which this reader understands.
 
 use super::{
-    AggMethod, AndMethod, Connective, DEFAULT_RESOLUTION, Defuzz, Fis, FisType, ImpMethod, Mf,
-    Hedge, MfKind, OrMethod, Rule, SNorm, TNorm, Variable,
+    AggMethod, AndMethod, Connective, DEFAULT_RESOLUTION, Defuzz, Fis, FisType, Hedge, ImpMethod,
+    Mf, MfKind, OrMethod, Rule, SNorm, TNorm, Variable,
 };
 use crate::{Error, Result};
 use std::fmt::Write;
@@ -40,7 +40,10 @@ pub fn matlab_form(fis: &Fis) -> Result<Fis> {
                 ));
             }
             if m.height != 1.0 {
-                return no(format!("term '{}': a height is not supported by .fis", m.name));
+                return no(format!(
+                    "term '{}': a height is not supported by .fis",
+                    m.name
+                ));
             }
         }
     }
@@ -48,7 +51,11 @@ pub fn matlab_form(fis: &Fis) -> Result<Fis> {
         return no("several rule blocks or an activation method are not supported by .fis".into());
     }
     let word_hedge = |h: &Vec<Vec<Hedge>>| h.iter().flatten().any(|h| h.octave_tenths().is_none());
-    if fis.rules.iter().any(|r| word_hedge(&r.hedges) || word_hedge(&r.consequent_hedges)) {
+    if fis
+        .rules
+        .iter()
+        .any(|r| word_hedge(&r.hedges) || word_hedge(&r.consequent_hedges))
+    {
         return no("hedges other than a lone 'not' are not supported by .fis".into());
     }
     let n = fis.outputs.len();
@@ -57,29 +64,52 @@ pub fn matlab_form(fis: &Fis) -> Result<Fis> {
     let weighted = fis.output_is_weighted(0);
     for o in 0..n {
         if fis.output_defuzz(o) != d0 || (!weighted && fis.output_agg(o) != a0) {
-            return no("outputs with different defuzzifiers or aggregations are not supported by .fis".into());
+            return no(
+                "outputs with different defuzzifiers or aggregations are not supported by .fis"
+                    .into(),
+            );
         }
         let v = &fis.outputs[o];
-        if weighted && (v.opts.tsukamoto == Some(true) || !v.mfs.iter().all(|m| m.kind.is_sugeno_output())) {
-            return no(format!("output '{}': Tsukamoto outputs are not supported by .fis", v.name));
+        if weighted
+            && (v.opts.tsukamoto == Some(true) || !v.mfs.iter().all(|m| m.kind.is_sugeno_output()))
+        {
+            return no(format!(
+                "output '{}': Tsukamoto outputs are not supported by .fis",
+                v.name
+            ));
         }
         if !weighted && v.mfs.iter().any(|m| m.kind.is_sugeno_output()) {
-            return no(format!("output '{}': constant or linear terms of a Mamdani output are not supported by .fis", v.name));
+            return no(format!(
+                "output '{}': constant or linear terms of a Mamdani output are not supported by .fis",
+                v.name
+            ));
         }
-        if weighted && fis.rules.iter().any(|r| r.consequent.get(o).is_some_and(|&c| c < 0)) {
+        if weighted
+            && fis
+                .rules
+                .iter()
+                .any(|r| r.consequent.get(o).is_some_and(|&c| c < 0))
+        {
             return no("a complemented Sugeno consequent is not supported by .fis".into());
         }
     }
     let norms_ok = fis.and_method != TNorm::NilpotentMinimum
         && fis.imp_method != TNorm::NilpotentMinimum
-        && !matches!(fis.or_method, SNorm::NilpotentMaximum | SNorm::NormalizedSum)
+        && !matches!(
+            fis.or_method,
+            SNorm::NilpotentMaximum | SNorm::NormalizedSum
+        )
         && (weighted || !matches!(a0, SNorm::NilpotentMaximum | SNorm::NormalizedSum));
     if !norms_ok {
         return no("the nilpotent and normalised norms are not supported by .fis".into());
     }
     let mut f = fis.clone();
     f.dialect = super::Dialect::Matlab;
-    f.kind = if weighted { FisType::Sugeno } else { FisType::Mamdani };
+    f.kind = if weighted {
+        FisType::Sugeno
+    } else {
+        FisType::Mamdani
+    };
     f.defuzz_method = d0;
     f.agg_method = if weighted { SNorm::Sum } else { a0 };
     if weighted {
@@ -445,7 +475,8 @@ pub fn from_fis_str(text: &str, file: &str) -> Result<Fis> {
     let outputs = finish(outputs, "Output")?;
     let mut rules = Vec::new();
     for (ln, line) in rule_lines {
-        let r = parse_rule(line, n_in, n_out, kind == Some(FisType::Sugeno)).map_err(|m| perr(ln, m))?;
+        let r = parse_rule(line, n_in, n_out, kind == Some(FisType::Sugeno))
+            .map_err(|m| perr(ln, m))?;
         for (idx, vars, side) in [
             (&r.antecedent, &inputs, "input"),
             (&r.consequent, &outputs, "output"),
@@ -590,8 +621,8 @@ fn parse_rule(
         .rsplit_once(':')
         .ok_or_else(|| format!("rule '{line}': expected 'inputs, outputs (weight) : 1|2'"))?;
     let connective = match conn.trim().parse::<f64>() {
-        Ok(v) if v == 1.0 => Connective::And,
-        Ok(v) if v == 2.0 => Connective::Or,
+        Ok(1.0) => Connective::And,
+        Ok(2.0) => Connective::Or,
         _ => {
             return Err(format!(
                 "rule connective must be 1 (AND) or 2 (OR), got '{}'",
@@ -663,102 +694,5 @@ fn parse_rule(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn paper_default_round_trips_exactly() {
-        let f = Fis::paper_default();
-        let back = from_fis_str(&to_fis_string(&f), "t.fis").unwrap();
-        assert_eq!(back, f);
-    }
-
-    #[test]
-    fn shipped_asset_is_paper_default() {
-        let text = include_str!("../../assets/paper-regulator.fis");
-        let f = from_fis_str(text, "assets/paper-regulator.fis").unwrap();
-        assert_eq!(f, Fis::paper_default());
-    }
-
-    /// Regenerates `assets/paper-regulator.fis` from [`Fis::paper_default`]:
-    /// `cargo test --no-default-features --lib write_paper_asset -- --ignored`.
-    #[test]
-    #[ignore]
-    fn write_paper_asset() {
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/paper-regulator.fis");
-        std::fs::write(path, to_fis_string(&Fis::paper_default())).unwrap();
-    }
-
-    #[test]
-    fn every_option_round_trips() {
-        let mut f = Fis::paper_default();
-        f.and_method = AndMethod::Prod;
-        f.or_method = OrMethod::Probor;
-        f.imp_method = ImpMethod::Prod;
-        f.agg_method = AggMethod::Probor;
-        f.defuzz_method = Defuzz::Som;
-        f.resolution = 257;
-        f.rules[3].weight = 0.25;
-        f.rules[4].connective = Connective::Or;
-        f.rules[5].antecedent = vec![-2, 0];
-        f.rules[6].consequent = vec![-3];
-        f.inputs[0].mfs[0] = Mf::new("L", MfKind::Trapmf, vec![-0.2, -0.1, -0.05, 0.0]);
-        f.inputs[0].mfs[1] = Mf::new("b", MfKind::Gbellmf, vec![0.02, 2.0, -0.05]);
-        f.inputs[1].mfs[0] = Mf::new("s", MfKind::Sigmf, vec![-3000.0, -0.003]);
-        f.inputs[1].mfs[1] = Mf::new("g2", MfKind::Gauss2mf, vec![0.001, -0.003, 0.001, -0.002]);
-        f.outputs[0].mfs[0] = Mf::new("t", MfKind::Trimf, vec![-1.0, -1.0, -0.5]);
-        f.validate().unwrap();
-        let text = to_fis_string(&f);
-        assert!(text.contains("NumSamplePoints=257"));
-        assert_eq!(from_fis_str(&text, "t.fis").unwrap(), f);
-    }
-
-    #[test]
-    fn reads_a_hand_written_matlab_file() {
-        let text = "[System]\nName='tipper'\nType='mamdani'\nVersion=2.0\nNumInputs=1\n\
-            NumOutputs=1\nNumRules=2\nAndMethod='min'\nOrMethod='max'\nImpMethod='min'\n\
-            AggMethod='max'\nDefuzzMethod='centroid'\n\n[Input1]\nName='service'\n\
-            Range=[0 10]\nNumMFs=2\nMF1='poor':'gaussmf',[1.5 0]\nMF2='good':'gaussmf',[1.5 10]\n\n\
-            [Output1]\nName='tip'\nRange=[0 30]\nNumMFs=2\nMF1='cheap':'trimf',[0 5 10]\n\
-            MF2='generous':'trimf',[20 25 30]\n\n[Rules]\n1, 1 (1) : 1\n2, 2 (0.5) : 2\n";
-        let f = from_fis_str(text, "tipper.fis").unwrap();
-        assert_eq!(f.inputs[0].mfs[1], Mf::gauss("good", 1.5, 10.0));
-        assert_eq!(f.rules[1].weight, 0.5);
-        assert_eq!(f.rules[1].connective, Connective::Or);
-        assert_eq!(f.resolution, 101);
-    }
-
-    fn err_of(text: &str) -> String {
-        from_fis_str(text, "x.fis").unwrap_err().to_string()
-    }
-
-    #[test]
-    fn malformed_files_name_the_line() {
-        let good = to_fis_string(&Fis::paper_default());
-        // A rule pointing at MF 7 of a 5-MF input: the rule's line is named.
-        let bad = good.replacen("1 1, 1 (1) : 1", "7 1, 1 (1) : 1", 1);
-        let line = good.lines().position(|l| l == "1 1, 1 (1) : 1").unwrap() + 1;
-        let e = err_of(&bad);
-        assert!(e.starts_with(&format!("x.fis:{line}:")), "{e}");
-        assert!(e.contains("MF 7"), "{e}");
-        // Empty range.
-        let e = err_of(&good.replacen("Range=[-0.1 0.1]", "Range=[0.1 -0.1]", 1));
-        assert!(
-            e.starts_with("x.fis:16:") && e.contains("empty range"),
-            "{e}"
-        );
-        // Unknown MF type.
-        let e = err_of(&good.replacen("'gaussmf'", "'blobmf'", 1));
-        assert!(e.contains("x.fis:18:") && e.contains("blobmf"), "{e}");
-        // Wrong parameter count.
-        let e = err_of(&good.replacen("MF1='NB':'gaussmf',[", "MF1='NB':'gaussmf',[1 ", 1));
-        assert!(e.contains("x.fis:18:") && e.contains("parameters"), "{e}");
-        // Garbage line.
-        let e = err_of(&good.replacen("NumRules=25", "NumRules 25", 1));
-        assert!(e.starts_with("x.fis:7:"), "{e}");
-        // Count mismatch.
-        let e = err_of(&good.replacen("NumRules=25", "NumRules=24", 1));
-        assert!(e.contains("NumRules=24"), "{e}");
-        assert!(err_of("").contains("no [System]"));
-    }
-}
+#[path = "matlab_tests.rs"]
+mod tests;

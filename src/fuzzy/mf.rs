@@ -343,8 +343,11 @@ impl Mf {
     pub fn check(&self, n_inputs: usize) -> Option<String> {
         let p = &self.params;
         if self.kind == MfKind::Discrete {
-            let ok = p.len() >= 2 && p.len() % 2 == 0;
-            let sorted = p.chunks(2).zip(p.chunks(2).skip(1)).all(|(a, b)| a[0] <= b[0]);
+            let ok = p.len() >= 2 && p.len().is_multiple_of(2);
+            let sorted = p
+                .chunks(2)
+                .zip(p.chunks(2).skip(1))
+                .all(|(a, b)| a[0] <= b[0]);
             if !(ok && sorted) {
                 return Some(format!(
                     "discrete '{}' takes pairs x y with x ascending, got {} numbers",
@@ -359,11 +362,14 @@ impl Mf {
         if !self.height.is_finite() {
             return Some(format!("'{}' has a non-finite height", self.name));
         }
-        let want = self.kind.n_params().unwrap_or(if self.kind == MfKind::Discrete {
-            p.len()
-        } else {
-            n_inputs + 1
-        });
+        let want = self
+            .kind
+            .n_params()
+            .unwrap_or(if self.kind == MfKind::Discrete {
+                p.len()
+            } else {
+                n_inputs + 1
+            });
         if p.len() != want {
             return Some(format!(
                 "{} '{}' takes {} parameters, got {}",
@@ -373,8 +379,12 @@ impl Mf {
                 p.len()
             ));
         }
-        let binary_dir = |i: usize, v: &f64| self.kind == MfKind::Binary && i == 1 && v.is_infinite();
-        if p.iter().enumerate().any(|(i, v)| !v.is_finite() && !binary_dir(i, v)) {
+        let binary_dir =
+            |i: usize, v: &f64| self.kind == MfKind::Binary && i == 1 && v.is_infinite();
+        if p.iter()
+            .enumerate()
+            .any(|(i, v)| !v.is_finite() && !binary_dir(i, v))
+        {
             return Some(format!(
                 "{} '{}' has a non-finite parameter",
                 self.kind.name(),
@@ -400,7 +410,11 @@ impl Mf {
     #[inline]
     pub fn eval(&self, x: f64) -> f64 {
         let y = eval_kind(self.kind, &self.params, x);
-        if self.height == 1.0 { y } else { self.height * y }
+        if self.height == 1.0 {
+            y
+        } else {
+            self.height * y
+        }
     }
 
     /// fuzzylite's Tsukamoto inverse: the `x` where this monotonic set reaches degree `y`

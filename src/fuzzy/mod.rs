@@ -16,6 +16,7 @@
 //! - when no rule fires for an output (its aggregated set is zero everywhere, or the Sugeno
 //!   weights sum to zero), the crisp output is the midpoint of the output range.
 
+mod defuzz;
 mod eval;
 pub mod fll;
 mod fll_write;
@@ -25,7 +26,8 @@ pub mod mf;
 pub mod norms;
 mod terms;
 
-pub use eval::{Evaluator, Surface, defuzz, linspace};
+pub use defuzz::{defuzz, defuzz_fuzzylite, defuzz_octave};
+pub use eval::{Evaluator, Surface, linspace};
 pub use mf::{Mf, MfKind};
 pub use norms::{Activation, Block, Comparator, Dialect, Hedge, SNorm, TNorm, VarOpts};
 
@@ -452,7 +454,10 @@ impl Fis {
                 return bad(what, format!("weight {} is not in [0, 1]", r.weight));
             }
             if r.block > self.blocks.len() {
-                return bad(what, format!("names rule block {}, which does not exist", r.block));
+                return bad(
+                    what,
+                    format!("names rule block {}, which does not exist", r.block),
+                );
             }
             for (h, n, side) in [
                 (&r.hedges, self.inputs.len(), "antecedent"),

@@ -214,7 +214,10 @@ mod tests {
         assert_eq!(eval_more(MfKind::Zmf, &[0.0, 2.0], 1.0), 0.5);
         assert_eq!(eval_more(MfKind::Pimf, &[0.0, 1.0, 2.0, 3.0], 1.5), 1.0);
         assert_eq!(eval_more(MfKind::Ramp, &[1.0, 0.0], 0.25), 0.75);
-        assert_eq!(eval_more(MfKind::Discrete, &[0.0, 0.0, 2.0, 1.0], 0.5), 0.25);
+        assert_eq!(
+            eval_more(MfKind::Discrete, &[0.0, 0.0, 2.0, 1.0], 0.5),
+            0.25
+        );
         assert_eq!(eval_more(MfKind::Discrete, &[0.0, 0.0, 2.0, 1.0], 5.0), 1.0);
         assert!((eval_more(MfKind::Cosine, &[0.0, 2.0], 0.5) - 0.5).abs() < 1e-12);
         assert_eq!(eval_more(MfKind::Concave, &[0.0, 1.0], 0.0), 0.5);

@@ -221,7 +221,11 @@ fn mf_column(
 ) {
     let k = app.fuzzy_var;
     mf_plot(ui, fis, k, edited, drag, inputs);
-    let values = var(fis, k).mfs.iter().filter(|m| m.kind.is_sugeno_output()).count();
+    let values = var(fis, k)
+        .mfs
+        .iter()
+        .filter(|m| m.kind.is_sugeno_output())
+        .count();
     if values > 0 {
         ui.label(format!(
             "{values} term(s) of this variable are values (constant, linear, function), not \
@@ -312,7 +316,9 @@ fn rules_column(ui: &mut Ui, fis: &Fis, edited: &mut Fis, strengths: &[f64], inp
 /// The notice above a viewed system: what it is and what the editor cannot show of it.
 /// True when the user closes it.
 fn view_notice(ui: &mut Ui, fis: &Fis) -> bool {
-    let weighted = (0..fis.outputs.len()).filter(|&o| fis.output_is_weighted(o)).count();
+    let weighted = (0..fis.outputs.len())
+        .filter(|&o| fis.output_is_weighted(o))
+        .count();
     let mut cannot = vec!["not the regulator: not simulated".to_string()];
     if fis.inputs.len() != 2 {
         cannot.push("no rule grid or transfer surface (not two inputs)".into());
@@ -364,11 +370,17 @@ fn rule_list(ui: &mut Ui, fis: &Fis, strengths: &[f64]) {
                 };
                 let ante = side(&r.antecedent, &fis.inputs, &r.hedges).join(join);
                 let cons = side(&r.consequent, &fis.outputs, &r.consequent_hedges).join(", ");
-                let s = strengths.get(i).map_or(String::new(), |s| format!("  [{s:.2}]"));
-                ui.label(format!("{}. if {ante} then {cons} ({}){s}", i + 1, r.weight))
-                    .widget_info(|| {
-                        egui::WidgetInfo::labeled(egui::Role::Label, true, format!("rule {}", i + 1))
-                    });
+                let s = strengths
+                    .get(i)
+                    .map_or(String::new(), |s| format!("  [{s:.2}]"));
+                ui.label(format!(
+                    "{}. if {ante} then {cons} ({}){s}",
+                    i + 1,
+                    r.weight
+                ))
+                .widget_info(|| {
+                    egui::WidgetInfo::labeled(egui::Role::Label, true, format!("rule {}", i + 1))
+                });
             }
         });
 }
