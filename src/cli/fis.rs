@@ -9,7 +9,8 @@ use std::path::{Path, PathBuf};
 /// `halfstep fis <command>`: evaluate, plot and convert fuzzy systems (.fis, .fll, .toml, .json).
 #[derive(Debug, Subcommand)]
 pub enum FisCmd {
-    /// Print the crisp output(s) for the given inputs, one per line (inputs are clamped to their ranges).
+    /// Print the crisp output(s) for the given inputs, one per line (inputs clamped to their ranges
+    /// as the file's dialect says: always for .fis, with `lock-range` for .fll).
     #[command(allow_negative_numbers = true)]
     Eval {
         /// System file (.fis, .fll, .toml or .json).

@@ -15,6 +15,9 @@
 //!   of its range (MATLAB's default 101);
 //! - when no rule fires for an output (its aggregated set is zero everywhere, or the Sugeno
 //!   weights sum to zero), the crisp output is the midpoint of the output range.
+//!
+//! A system read from `.fll` follows fuzzylite's conventions instead, and Octave's toolkit's
+//! can be asked for: see [`Dialect`] (and the README's "Fuzzy files from other tools").
 
 mod defuzz;
 mod eval;
@@ -95,7 +98,7 @@ pub enum Connective {
     Or,
 }
 
-/// An input or output variable: a name, a range `[lo, hi]` (lo < hi) and its sets.
+/// An input or output variable: a name, a range `[lo, hi]` (lo <= hi) and its sets.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Variable {
@@ -350,8 +353,9 @@ impl Fis {
         }
     }
 
-    /// Checks everything evaluation relies on: at least one input and output, non-empty
-    /// finite ranges, MF parameters, rule sizes and MF indices, weights in [0, 1],
+    /// Checks everything evaluation relies on: at least one input and output, finite ranges
+    /// with `lo <= hi` (equal ends: a point, as MATLAB reads them), MF parameters, rule sizes
+    /// and MF indices, weights in [0, 1],
     /// resolution >= 2, and that the MF kinds and defuzzifier fit the system type.
     pub fn validate(&self) -> Result<()> {
         let bad = |what: String, msg: String| Err(Error::input(what, msg));

@@ -63,6 +63,17 @@ impl FuzzyLocal {
             );
             self.prev[k] = e;
             let out = self.eval.eval1(&x)?;
+            if !out.is_finite() {
+                // A fuzzylite system answers its `default` (NaN unless set) when no rule fires.
+                return Err(crate::Error::input(
+                    "fuzzy regulator",
+                    format!(
+                        "output is {out} at inputs ({}, {}): no rule fired and the system's \
+                         default is NaN (set `default:` in the .fll)",
+                        x[0], x[1]
+                    ),
+                ));
+            }
             self.last_output[k] = out;
             du[j] += self.k_fuzzy.value * self.scales[2] * out;
         }
