@@ -27,7 +27,7 @@ import tempfile
 REQUIRE = os.environ.get("HALFSTEP_REQUIRE_PEERS") == "1"
 # The counts reached when this suite was written (pyfuzzylite 8.0.6, fuzzy-logic-toolkit
 # 0.4.6): fewer is a regression and fails the suite.
-EXPECT = {"fuzzylite_agree": 58, "octave_agree": 37, "octave_demos_agree": 6}
+EXPECT = {"fuzzylite_agree": 61, "octave_agree": 37, "octave_demos_agree": 6}
 
 
 def missing(what):

@@ -287,3 +287,32 @@ fn bad_files_name_the_file_line_and_problem() {
         "{e}"
     );
 }
+
+#[test]
+fn chained_rules_read_the_degrees_of_earlier_conclusions() {
+    let text = "Engine: chain\nInputVariable: x\n  range: 0 1\n  term: lo Ramp 1 0\n  \
+        term: hi Ramp 0 1\nOutputVariable: p\n  range: 0 1\n  aggregation: Maximum\n  \
+        defuzzifier: Centroid 100\n  default: nan\n  term: L Rectangle 0 0.5\n  \
+        term: R Rectangle 0.5 1\nOutputVariable: q\n  range: 0 1\n  aggregation: Maximum\n  \
+        defuzzifier: Centroid 100\n  default: nan\n  term: L Rectangle 0 0.5\n  \
+        term: R Rectangle 0.5 1\nRuleBlock:\n  conjunction: Minimum\n  disjunction: Maximum\n  \
+        implication: Minimum\n  rule: if x is lo then p is L\n  rule: if x is hi then p is R\n  \
+        rule: if p is very R then q is R\n  rule: if x is lo or x is hi then q is L\n";
+    let f = tmp("chain.fll", text);
+    let x = 0.3;
+    let rows = batch(&f, &[], &format!("{x}\n"));
+    // Two half-universe rectangles clipped at a and b: centroid (a/4 + 3b/4) / (a + b).
+    let c = |a: f64, b: f64| (0.25 * a + 0.75 * b) / (a + b);
+    assert!((rows[0][0] - c(1.0 - x, x)).abs() < 1e-9, "{rows:?}");
+    // q: R at `very` of p's R degree (x^2), L at max(lo, hi) (x named twice).
+    let want = c((1.0 - x).max(x), x * x);
+    assert!((rows[0][1] - want).abs() < 1e-9, "{rows:?} vs {want}");
+    // .fis cannot hold it, and says so.
+    let out = std::env::temp_dir().join(format!("halfstep-chain-{}.fis", std::process::id()));
+    let o = run(
+        &["fis", "convert", f.to_str().unwrap(), out.to_str().unwrap()],
+        "",
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not supported by .fis"));
+}

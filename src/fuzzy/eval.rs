@@ -20,6 +20,9 @@ struct CTerm {
     neg: bool,
     /// Range into `Evaluator::hedges` (fuzzylite).
     h: (u32, u32),
+    /// A term on an output variable (fuzzylite's chained systems): its index in the per-term
+    /// scratch, whose running aggregated degree it reads instead of `mu`.
+    out_term: Option<u32>,
 }
 
 /// A rule flattened for evaluation.
@@ -130,6 +133,8 @@ pub struct Evaluator {
     prev: Vec<f64>,
     /// Octave's Sugeno singletons (location, height).
     singles: Vec<(f64, f64)>,
+    /// Chained systems: the running aggregated degree of every output term (NaN: none yet).
+    chain_deg: Option<Vec<f64>>,
 }
 
 fn grid_point(lo: f64, hi: f64, k: usize, n: usize, matlab: bool) -> f64 {
@@ -280,6 +285,7 @@ impl Evaluator {
             (a, hedges.len() as u32)
         };
         let mut terms = Vec::new();
+        let mut chained = false;
         let mut rules = Vec::new();
         let mut rule_targets = Vec::new();
         let mut targets: Vec<Target> = Vec::new();
@@ -292,8 +298,24 @@ impl Evaluator {
                         mu: mu_off[ii] + a.unsigned_abs() - 1,
                         neg: a < 0,
                         h: push_hedges(r.hedges.get(ii)),
+                        out_term: None,
                     });
                 }
+            }
+            for e in &r.extra {
+                let m = e.mf.unsigned_abs() - 1;
+                let n_in = fis.inputs.len();
+                let (mu, out_term) = match e.var.checked_sub(n_in) {
+                    None => (mu_off[e.var] + m, None),
+                    Some(o) => (0, Some((outs[o].term_off as u32) + m)),
+                };
+                chained |= out_term.is_some();
+                terms.push(CTerm {
+                    mu,
+                    neg: e.mf < 0,
+                    h: push_hedges(Some(&e.hedges)),
+                    out_term,
+                });
             }
             rules.push(CRule {
                 start,
@@ -369,6 +391,13 @@ impl Evaluator {
                 }
             })
             .collect();
+        if chained && (0..=fis.blocks.len()).any(|b| !fis.block_ops(b).3.is_general()) {
+            return Err(Error::input(
+                &fis.name,
+                "rules on output variables with an activation other than General are not \
+                 supported",
+            ));
+        }
         let n_agg = outs.last().map_or(0, |c| c.off + c.n);
         let n_vals = fis.inputs.len() + fis.outputs.len();
         Ok(Evaluator {
@@ -376,6 +405,7 @@ impl Evaluator {
             matlab,
             octave,
             singles: Vec::with_capacity(targets.len()),
+            chain_deg: chained.then(|| vec![f64::NAN; term_off]),
             blocks,
             agg: vec![0.0; n_agg],
             grids,
@@ -494,12 +524,20 @@ impl Evaluator {
             let mf = &self.fis.inputs[i].mfs[(*m - self.mu_off[i]) as usize];
             self.mu[*m as usize] = mf.height * f.eval(self.x[i], &self.values, &mut self.fscratch);
         }
-        for (ri, r) in self.rules.iter().enumerate() {
+        if let Some(c) = self.chain_deg.as_mut() {
+            c.fill(f64::NAN);
+        }
+        for ri in 0..self.rules.len() {
+            let r = &self.rules[ri];
             let b = &self.blocks[r.block as usize];
             let ts = &self.terms[r.start as usize..r.end as usize];
             let mut w: f64 = if r.or { 0.0 } else { 1.0 };
             for t in ts {
-                let v = self.mu[t.mu as usize];
+                let v = match (t.out_term, &self.chain_deg) {
+                    (Some(g), Some(c)) if !c[g as usize].is_nan() => c[g as usize],
+                    (Some(_), _) => 0.0,
+                    (None, _) => self.mu[t.mu as usize],
+                };
                 let v = Hedge::chain(&self.hedges[t.h.0 as usize..t.h.1 as usize], v);
                 let v = if t.neg { 1.0 - v } else { v };
                 w = if r.or {
@@ -511,6 +549,20 @@ impl Evaluator {
             // An OR rule with only don't-cares fires 0, an AND one fires 1 (MATLAB).
             self.strength[ri] = w * r.weight;
             self.fired[ri] = true;
+            // Chained systems (General activation only): the rule's conclusions join their
+            // terms' running degrees as fuzzylite's fuzzy outputs do, in rule order.
+            if self.chain_deg.is_some() {
+                let (a, b) = self.rule_targets[ri];
+                for ti in a..b {
+                    let t = &self.targets[ti as usize];
+                    let d = self.target_degree(ri, t).unwrap_or(0.0);
+                    let o = &self.outs[t.out as usize];
+                    let (g, agg) = (o.term_off + t.term as usize, o.agg);
+                    if let Some(c) = self.chain_deg.as_mut() {
+                        c[g] = if c[g].is_nan() { d } else { agg.apply(c[g], d) };
+                    }
+                }
+            }
         }
         for b in 0..self.blocks.len() {
             if !self.blocks[b].activation.is_general() {

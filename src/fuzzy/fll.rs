@@ -10,7 +10,8 @@
 //! (General, First, Last, Highest, Lowest, Proportional, Threshold); several rule blocks;
 //! per-output aggregation and defuzzifier (integral with its resolution, weighted with
 //! `TakagiSugeno`/`Tsukamoto`/`Automatic`); `default` (NaN included), `lock-previous`,
-//! `lock-range`; the hedges `not`, `very`, `somewhat`, `extremely`, `seldom`, `any`.
+//! `lock-range`; the hedges `not`, `very`, `somewhat`, `extremely`, `seldom`, `any`; rules on
+//! output variables (chained systems) and naming an input twice ([`super::Rule::extra`]).
 //!
 //! Mapping to the MATLAB-ordered parameters of [`MfKind`]: `Gaussian mean sd` is
 //! `gaussmf [sd mean]`; `GaussianProduct meanA sdA meanB sdB` is `gauss2mf [sdA meanA sdB
@@ -20,8 +21,8 @@
 //! `ZShape`, `PiShape` are `smf`, `zmf`, `pimf`; the others keep fuzzylite's order.
 //!
 //! Left out, each with a one-line error naming the feature and the line: parentheses and
-//! mixed `and`/`or` in one rule, rules on output variables (chained systems), disabled
-//! variables or blocks, infinite ranges, hedges defined by functions, `NormFunction` norms.
+//! mixed `and`/`or` in one rule, disabled variables or blocks, infinite ranges, hedges
+//! defined by functions, `NormFunction` norms.
 
 use super::{
     Activation, Block, Comparator, Connective, Defuzz, Dialect, Fis, FisType, Hedge, Mf, MfKind,
@@ -512,12 +513,19 @@ fn parse_rule(
         None => 1.0,
     };
     let mut connective = None;
-    let (antecedent, hedges) = props(&tok[1..then], inputs, outputs, "input", &mut connective)?;
+    let mut extra = Vec::new();
+    let (antecedent, hedges) = props(
+        &tok[1..then],
+        inputs,
+        Some((outputs, &mut extra)),
+        "input",
+        &mut connective,
+    )?;
     let mut cc = None;
     let (consequent, consequent_hedges) = props(
         &tok[then + 1..with.unwrap_or(tok.len())],
         outputs,
-        &[],
+        None,
         "output",
         &mut cc,
     )?;
@@ -542,15 +550,18 @@ fn parse_rule(
         hedges: tidy(hedges),
         consequent_hedges: tidy(consequent_hedges),
         block: 0,
+        extra,
     })
 }
 
 /// The propositions `v is [hedges] term` joined by `and`/`or`: per variable its 1-based
 /// term index (negative for a lone `not` in an antecedent, 0 when absent or `any`) and hedges.
+/// In an antecedent, `extra` takes the terms on output variables (chained systems) and on an
+/// input named a second time; elsewhere (None) those are errors.
 fn props(
     tok: &[&str],
     vars: &[Variable],
-    others: &[Variable],
+    mut extra: Option<(&[Variable], &mut Vec<super::ExtraTerm>)>,
     side: &str,
     connective: &mut Option<Connective>,
 ) -> std::result::Result<(Vec<i32>, Vec<Vec<Hedge>>), String> {
@@ -565,18 +576,20 @@ fn props(
                 tok[i.min(tok.len())..].join(" ")
             ));
         };
-        let Some(vi) = vars.iter().position(|x| x.name == *v) else {
-            if others.iter().any(|x| x.name == *v) {
-                return Err(format!(
-                    "rules on output variables ('{v}': chained systems) are not supported"
-                ));
-            }
-            return Err(format!("unknown {side} variable '{v}'"));
+        // (variable list, index in it, index counting inputs then outputs, extra?)
+        let outs: Option<&[Variable]> = extra.as_ref().map(|e| e.0);
+        let (list, vi, var_k, is_extra) = match vars.iter().position(|x| x.name == *v) {
+            Some(vi) if !seen[vi] => (vars, vi, vi, false),
+            Some(vi) if outs.is_some() => (vars, vi, vi, true),
+            Some(_) => return Err(format!("{side} '{v}' appears twice in one rule")),
+            None => match outs.and_then(|o| o.iter().position(|x| x.name == *v).map(|p| (o, p))) {
+                Some((o, oi)) => (o, oi, vars.len() + oi, true),
+                None => return Err(format!("unknown {side} variable '{v}'")),
+            },
         };
-        if seen[vi] {
-            return Err(format!("{side} '{v}' appears twice in one rule"));
+        if !is_extra {
+            seen[vi] = true;
         }
-        seen[vi] = true;
         i += 2;
         let mut hs = Vec::new();
         while let Some(h) = tok.get(i).and_then(|w| Hedge::from_word(w)) {
@@ -591,21 +604,30 @@ fn props(
             }
         } else {
             // fuzzylite allows a name twice; its rules name the last such term.
-            let m = vars[vi]
+            let m = list[vi]
                 .mfs
                 .iter()
                 .rposition(|m| m.name == t)
                 .ok_or_else(|| format!("'{v}' has no term '{t}' (or '{t}' is an unknown hedge)"))?;
-            let k = m as i32 + 1;
+            let mut k = m as i32 + 1;
             // A lone `not` in an antecedent is MATLAB's NOT; in a consequent it is
             // fuzzylite's hedge on the degree.
             if side == "input" && hs == [Hedge::Not] {
-                idx[vi] = -k;
+                k = -k;
                 hs.clear();
+            }
+            if is_extra {
+                if let Some((_, e)) = extra.as_mut() {
+                    e.push(super::ExtraTerm {
+                        var: var_k,
+                        mf: k,
+                        hedges: hs,
+                    });
+                }
             } else {
                 idx[vi] = k;
+                hedges[vi] = hs;
             }
-            hedges[vi] = hs;
         }
         match tok.get(i) {
             None => return Ok((idx, hedges)),

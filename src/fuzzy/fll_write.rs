@@ -107,6 +107,21 @@ fn rule_text(fis: &Fis, ri: usize, r: &Rule) -> Result<String> {
             );
         }
     }
+    for e in &r.extra {
+        let Some(v) = fis.variable(e.var) else {
+            return Err(rerr("extra term of a variable that does not exist"));
+        };
+        let mut words: Vec<&str> = e.hedges.iter().map(|h| h.word()).collect();
+        if e.mf < 0 {
+            words.insert(0, "not");
+        }
+        let pre: String = words.iter().map(|w| format!("{w} ")).collect();
+        let m = v
+            .mfs
+            .get(e.mf.unsigned_abs() as usize - 1)
+            .ok_or_else(|| rerr("MF index out of range"))?;
+        ante.push(format!("{} is {pre}{}", v.name, m.name));
+    }
     if ante.is_empty() {
         if r.connective == Connective::Or {
             return Err(rerr("an OR of don't-cares only cannot be written to .fll"));

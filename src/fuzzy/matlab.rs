@@ -50,6 +50,11 @@ pub fn matlab_form(fis: &Fis) -> Result<Fis> {
     if !fis.blocks.is_empty() || !fis.activation.is_general() {
         return no("several rule blocks or an activation method are not supported by .fis".into());
     }
+    if fis.rules.iter().any(|r| !r.extra.is_empty()) {
+        return no(
+            "rules on output variables or naming an input twice are not supported by .fis".into(),
+        );
+    }
     let word_hedge = |h: &Vec<Vec<Hedge>>| h.iter().flatten().any(|h| h.octave_tenths().is_none());
     if fis
         .rules
@@ -690,6 +695,7 @@ fn parse_rule(
         hedges: a_hedges,
         consequent_hedges: c_hedges,
         block: 0,
+        extra: Vec::new(),
     })
 }
 

@@ -160,6 +160,24 @@ pub struct Rule {
     /// The rule block (0: the system's operators; k: `Fis::blocks[k - 1]`).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub block: usize,
+    /// fuzzylite: further antecedent terms the one-per-input form cannot hold (an output
+    /// variable, as chained systems test it, or an input named a second time), joined with
+    /// the same connective.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub extra: Vec<ExtraTerm>,
+}
+
+/// An extra antecedent term of a fuzzylite rule ([`Rule::extra`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExtraTerm {
+    /// The variable, counting the inputs first, then the outputs (as [`Fis::variable`]).
+    pub var: usize,
+    /// 1-based MF index, negative for NOT.
+    pub mf: i32,
+    /// Hedges as written.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub hedges: Vec<Hedge>,
 }
 
 fn no_hedges(h: &[Vec<Hedge>]) -> bool {
@@ -180,6 +198,7 @@ impl Rule {
             hedges: Vec::new(),
             consequent_hedges: Vec::new(),
             block: 0,
+            extra: Vec::new(),
         }
     }
 }
@@ -456,6 +475,15 @@ impl Fis {
             }
             if !(0.0..=1.0).contains(&r.weight) {
                 return bad(what, format!("weight {} is not in [0, 1]", r.weight));
+            }
+            for t in &r.extra {
+                let n = self.variable(t.var).map(|v| v.mfs.len());
+                if n.is_none_or(|n| t.mf == 0 || t.mf.unsigned_abs() as usize > n) {
+                    return bad(
+                        what,
+                        format!("extra term {} of variable {} does not exist", t.mf, t.var),
+                    );
+                }
             }
             if r.block > self.blocks.len() {
                 return bad(
