@@ -112,13 +112,16 @@ enum Cmd {
         #[arg(short = 'o', long = "output")]
         o: PathBuf,
     },
-    /// Write the paper's figures (Figs. 5–11) as PNGs and metrics.md into a directory (needs the `gui` feature).
+    /// Write the paper's figures (Figs. 5–11), the time series and the boundary as PNG and/or SVG, with metrics.md and figures.md, into a directory (needs the `gui` feature).
     Figures {
         /// Scenario file (default: the built-in paper scenario).
         scenario: Option<PathBuf>,
         /// Output directory (created).
         #[arg(short = 'o', long = "output")]
         o: PathBuf,
+        /// Which files each figure is written as: png, svg or both.
+        #[arg(long, value_enum, ignore_case = true, default_value = "both")]
+        format: FormatArg,
     },
     /// Time the core algorithms (median ns per call).
     Bench {
@@ -177,6 +180,29 @@ impl ViewArg {
             ViewArg::Sagittal => View::Sagittal,
             ViewArg::Frontal => View::Frontal,
             ViewArg::Top => View::Top,
+        }
+    }
+}
+
+/// `--format`: which files `figures` writes.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum FormatArg {
+    /// PNG only.
+    Png,
+    /// SVG only.
+    Svg,
+    /// PNG and SVG.
+    Both,
+}
+
+#[cfg(feature = "gui")]
+impl FormatArg {
+    fn get(self) -> cli::figures::Format {
+        use cli::figures::Format;
+        match self {
+            FormatArg::Png => Format::Png,
+            FormatArg::Svg => Format::Svg,
+            FormatArg::Both => Format::Both,
         }
     }
 }
@@ -268,7 +294,11 @@ fn run(cmd: Cmd) -> cli::CliResult {
             out: &o,
         }),
         #[cfg(feature = "gui")]
-        Cmd::Figures { scenario, o } => cli::figures::figures_cmd(scenario.as_deref(), &o),
+        Cmd::Figures {
+            scenario,
+            o,
+            format,
+        } => cli::figures::figures_cmd(scenario.as_deref(), &o, format.get()),
         #[cfg(not(feature = "gui"))]
         Cmd::Screenshot { .. } | Cmd::Figures { .. } => {
             anyhow::bail!("this command needs the `gui` feature: rebuild with `--features gui`")

@@ -7,7 +7,6 @@ pub mod experiment;
 pub mod figures;
 pub mod fis;
 #[cfg(feature = "gui")]
-#[allow(dead_code)] // used by figures and animate (issue 13, being wired)
 pub mod font;
 #[allow(dead_code)] // used by animate, figures, sweep (issues 13, 15, being wired)
 pub mod progress;

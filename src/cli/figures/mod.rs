@@ -1,27 +1,32 @@
-//! `screenshot` and `figures`: offscreen pictures of a run and the paper's figures (Figs. 5–11)
-//! as PNG files, plus `metrics.md`. Needs the `gui` feature (the renderer).
+//! `screenshot` and `figures`: offscreen pictures of a run, and the paper's figures (Figs. 5–11)
+//! with the time series and the boundary as PNG and SVG, plus `metrics.md` and `figures.md`.
+//! Needs the `gui` feature (the renderer). `caption` annotates renders (captions, legends,
+//! scale bars), `plots` and `series` are the plotters figures, `renders` the wgpu ones.
 
+pub mod caption;
+mod markdown;
+pub mod output;
 mod plots;
-mod raster;
+mod renders;
+mod series;
+
+pub use output::Format;
 
 use super::CliResult;
-use super::experiment::{controller_or_scenario, load_scenario, metric_rows, run_all, run_one};
+use super::experiment::{controller_or_scenario, load_scenario, run_one};
 use anyhow::{Context, bail};
 use halfstep::dynamics::Data;
 use halfstep::fuzzy::Variable;
 use halfstep::gait;
-use halfstep::metrics::{self, Metrics};
+use halfstep::metrics::Metrics;
 use halfstep::model::Model;
 use halfstep::pose::scene_input_into;
-use halfstep::render::offscreen::{Offscreen, write_png};
-use halfstep::scenario::{LocalKind, Scenario};
+use halfstep::render::offscreen::Offscreen;
+use halfstep::scenario::Scenario;
 use halfstep::scene::{BodyStyle, Bounds, Camera, SceneInput, View, build_scene, parse_size};
 use halfstep::sim::{Controller, Recording};
-use image::{Rgba, RgbaImage};
-use plots::{plot_boundary, plot_mfs, plot_surface};
-use raster::*;
-use std::fmt::Write as _;
-use std::path::Path;
+use output::{write_file, write_plot};
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -215,14 +220,9 @@ fn local_name(l: impl Into<halfstep::sim::Controller>) -> &'static str {
     l.into().name()
 }
 
-/// Size of one stick-diagram panel and of the ZMP picture.
-const PANEL: (u32, u32) = (640, 800);
-const ZMP_SIZE: (u32, u32) = (1280, 800);
-const PLOT_SIZE: (u32, u32) = (800, 500);
-const SURFACE_SIZE: (u32, u32) = (800, 640);
-
-/// `halfstep figures [SCENARIO] -o DIR`.
-pub fn figures_cmd(path: Option<&Path>, dir: &Path) -> CliResult {
+/// `halfstep figures [SCENARIO] -o DIR [--format png|svg|both]`: Figs. 5–11, the time series,
+/// the boundary, `metrics.md` and `figures.md`.
+pub fn figures_cmd(path: Option<&Path>, dir: &Path, format: Format) -> CliResult {
     let t0 = Instant::now();
     let sc = load_scenario(path)?;
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
@@ -231,59 +231,85 @@ pub fn figures_cmd(path: Option<&Path>, dir: &Path) -> CliResult {
     }
     let mut off = open_offscreen()?;
     let model = sc.build_model()?;
+    let bar = super::progress::bar(FIGURE_STEPS, "figures");
     let reference = Arc::new(gait::reference(&sc, &model).context("reference motion")?);
-    let mut written = Vec::new();
+    let runs = run_four(&sc, &model, &reference)?;
+    bar.inc(1);
+    let mut written: Vec<PathBuf> = Vec::new();
+    let rec_of = |c: Controller| &runs[Controller::ALL.iter().position(|&k| k == c).unwrap_or(0)].0;
     for (local, fig_sticks, fig_zmp) in [
-        (LocalKind::Pid, "fig8", "fig10"),
-        (LocalKind::Fuzzy, "fig9", "fig11"),
+        (Controller::Pid, "fig8", "fig10"),
+        (Controller::Fuzzy, "fig9", "fig11"),
     ] {
-        let names = (fig_sticks, fig_zmp);
-        let f = controller_figures(&mut off, &sc, &model, &reference, local, names, dir)?;
-        written.extend(f);
+        let job = renders::Job {
+            sc: &sc,
+            model: &model,
+            rec: rec_of(local),
+            controller: local,
+            names: (fig_sticks, fig_zmp),
+            dir,
+            format,
+        };
+        written.extend(renders::controller_figures(&mut off, &job, &bar)?);
     }
-    // metrics.md: the four controllers of the ablation on the same reference.
-    let all = run_all(&sc, &model, &reference)?;
-    let runs: Vec<(&str, Metrics)> = Controller::ALL.iter().map(|c| c.name()).zip(all).collect();
+
+    // The time series: the ZMP of each regulator, the perturbed joints and the effort of all four.
+    let palette = halfstep::scene::Palette::default();
+    for (local, fig) in [(Controller::Pid, "fig10"), (Controller::Fuzzy, "fig11")] {
+        let p = series::ZmpTimePlot {
+            rec: rec_of(local),
+            title: format!(
+                "ZMP against time, {} regulator (the {} top view as time series)",
+                display_name(local),
+                if fig == "fig10" { "Fig. 10" } else { "Fig. 11" }
+            ),
+            zone_mm: sc.control.zone_mm,
+            palette: &palette,
+        };
+        let stem = format!("{fig}t_{}_zmp_time", local.name());
+        written.extend(write_plot(&p, dir, &stem, format)?);
+        bar.inc(1);
+    }
+    let named: Vec<(&str, &Recording)> = Controller::ALL
+        .iter()
+        .zip(&runs)
+        .map(|(c, r)| (display_name(*c), &r.0))
+        .collect();
+    let joints = sc.perturbation.joint_indices();
+    let p = series::PerturbedPlot {
+        runs: &named,
+        joints: &joints,
+    };
+    written.extend(write_plot(&p, dir, "perturbed_errors_time", format)?);
+    bar.inc(1);
+    let p = series::EffortPlot { runs: &named };
+    written.extend(write_plot(&p, dir, "effort_time", format)?);
+    bar.inc(1);
 
     // The small-disturbance boundary: amplitude vs final perturbed error, per sign pattern.
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
     let b = halfstep::boundary::boundary(&sc, &halfstep::boundary::default_amplitudes(), threads)
         .context("boundary sweep")?;
-    let file = dir.join("boundary.png");
-    save(&plot_boundary(&b), &file)?;
-    written.push(file);
+    written.extend(write_plot(&plots::BoundaryPlot(&b), dir, "boundary", format)?);
+    bar.inc(1);
 
     // Figs. 5–7: the fuzzy regulator's membership functions and transfer surface.
     let fis = halfstep::sim::load_fis(&sc)?;
-    let vars: Vec<(&str, &Variable)> = [
-        ("fig5a_mf_input1", fis.inputs.first()),
-        ("fig5b_mf_input2", fis.inputs.get(1)),
-        ("fig6_mf_output", fis.outputs.first()),
-    ]
-    .into_iter()
-    .filter_map(|(n, v)| v.map(|v| (n, v)))
-    .collect();
-    for (n, v) in vars {
-        let file = dir.join(format!("{n}.png"));
-        save(&plot_mfs(v), &file)?;
-        written.push(file);
-    }
-    if fis.inputs.len() >= 2 && !fis.outputs.is_empty() {
-        let base: Vec<f64> = fis
-            .inputs
-            .iter()
-            .map(|v| 0.5 * (v.range[0] + v.range[1]))
-            .collect();
-        let s = fis.compile()?.surface(0, 1, 0, 101, &base)?;
-        let file = dir.join("fig7_surface.png");
-        save(&plot_surface(&s.xs, &s.ys, &s.z), &file)?;
-        written.push(file);
-    }
+    written.extend(fuzzy_figures(&sc, &fis, dir, format, &bar)?);
 
-    let md = metrics_md(&sc, &runs, &fis, &written);
+    let metrics: Vec<(&str, Metrics)> = Controller::ALL
+        .iter()
+        .map(|c| c.name())
+        .zip(runs.iter().map(|r| r.1.clone()))
+        .collect();
     let file = dir.join("metrics.md");
-    std::fs::write(&file, md).with_context(|| format!("{}: cannot write", file.display()))?;
+    write_file(&file, markdown::metrics_md(&sc, &metrics, &fis).as_bytes())?;
     written.push(file);
+    let file = dir.join("figures.md");
+    write_file(&file, markdown::figures_md(&sc, &written).as_bytes())?;
+    written.push(file);
+    bar.inc(1);
+    bar.finish_and_clear();
     for f in &written {
         println!("{}", f.display());
     }
@@ -295,270 +321,113 @@ pub fn figures_cmd(path: Option<&Path>, dir: &Path) -> CliResult {
     Ok(())
 }
 
-/// Figs. 8–9 (stick diagrams, start | end, perspective and sagittal) and 10–11 (the ZMP and the
-/// capture point under the feet, top view) of one regulator; returns the files written.
-fn controller_figures(
-    off: &mut Offscreen,
+/// Steps of the progress bar: the runs, 2 × (two stick figures, one top view, one ZMP time
+/// series), the perturbed errors, the effort, the boundary, three MF plots, the surface, the
+/// Markdown.
+const FIGURE_STEPS: u64 = 1 + 2 * 4 + 2 + 1 + 3 + 1 + 1;
+
+/// The paper's way of writing a controller: PID, fuzzy (and the ablation's baseline, zmp_only).
+pub(super) fn display_name(c: Controller) -> &'static str {
+    match c {
+        Controller::Pid => "PID",
+        other => other.name(),
+    }
+}
+
+/// The four runs of the ablation (`Controller::ALL`'s order) with their metrics, on two threads.
+fn run_four(
     sc: &Scenario,
     model: &Model,
     reference: &Arc<gait::Reference>,
-    local: LocalKind,
-    (fig_sticks, fig_zmp): (&str, &str),
-    dir: &Path,
-) -> CliResult<Vec<std::path::PathBuf>> {
-    let mut written = Vec::new();
-    let name = local_name(local);
-    let (sim, _) = run_one(sc, model, Arc::clone(reference), local)?;
-    let rec = &sim.recording;
-    if rec.is_empty() {
-        bail!("the {name} run recorded no samples");
-    }
-    let last = rec.len() - 1;
-    let mut d = Drawer::new(model, rec, sc.control.zone_mm);
-
-    // Figs. 8–9: stick diagrams, reference (blue) vs actual (dark), start | end.
-    let (st_a, st_r) = (BodyStyle::Stick, BodyStyle::Stick);
-    let bounds = d.bounds(st_a, st_r);
-    for (sub, view) in [("a", View::Perspective), ("b", View::Sagittal)] {
-        let (pw, ph) = PANEL;
-        let cam = Camera::framed(view, &bounds, f64::from(pw) / f64::from(ph));
-        let mut halves = Vec::new();
-        for i in [0, last] {
-            let mut input = d.input(i, st_a, st_r);
-            // The traces are drawn in Figs. 10–11; here only the current points.
-            input
-                .zmp_ref_trace
-                .drain(..input.zmp_ref_trace.len().saturating_sub(1));
-            input
-                .zmp_actual_trace
-                .drain(..input.zmp_actual_trace.len().saturating_sub(1));
-            input
-                .capture_point_trace
-                .drain(..input.capture_point_trace.len().saturating_sub(1));
-            input
-                .capture_point_ref_trace
-                .drain(..input.capture_point_ref_trace.len().saturating_sub(1));
-            halves.push(off.render_rgba(&build_scene(&input), &cam, pw, ph)?);
-        }
-        let end = halves.pop().unwrap_or_default();
-        let start = halves.pop().unwrap_or_default();
-        let img = side_by_side(start, end, pw, ph)?;
-        let file = dir.join(format!("{fig_sticks}{sub}_{name}_{}.png", view.name()));
-        save(&img, &file)?;
-        written.push(file);
-    }
-
-    // Figs. 10–11: ZMP reference vs actual over the half-step under the feet, top view.
-    let mut input = d.input(last, BodyStyle::Hidden, BodyStyle::Hidden);
-    input.com_ref_m = None;
-    // Frame on the feet, the reachable region and the traces, the capture point's included
-    // (the CoM's ground point may lie outside them).
-    let com = input.com_m.take();
-    let mut b = Bounds::of_input(&input);
-    for q in &input.capture_point_trace {
-        b.extend([q[0], q[1], 0.0]);
-    }
-    input.com_m = com;
-    input.palette.trace_width_px = 2.0;
-    // Left: both feet; right: zoomed on the traces (±15 mm around them), CoM omitted.
-    let (zw, zh) = ZMP_SIZE;
-    let pw = zw / 2;
-    let aspect = f64::from(pw) / f64::from(zh);
-    let full = off.render_rgba(
-        &build_scene(&input),
-        &Camera::framed(View::Top, &b, aspect),
-        pw,
-        zh,
-    )?;
-    let mut zb = Bounds::empty();
-    for q in input.zmp_ref_trace.iter().chain(&input.zmp_actual_trace) {
-        zb.extend_sphere([q[0], q[1], 0.0], 0.015);
-    }
-    let mut zoomed = input.clone();
-    zoomed.com_m = None;
-    zoomed.grid_spacing_m = 0.01;
-    let zoom = off.render_rgba(
-        &build_scene(&zoomed),
-        &Camera::framed(View::Top, &zb, aspect),
-        pw,
-        zh,
-    )?;
-    let file = dir.join(format!("{fig_zmp}_{name}_zmp_top.png"));
-    let img = side_by_side(full, zoom, pw, zh)?;
-    save(&with_top_view_legend(&img, &input.palette, pw), &file)?;
-    written.push(file);
-    Ok(written)
-}
-
-/// Two `w × h` RGBA8 renders next to each other, with a thin separator.
-fn side_by_side(left: Vec<u8>, right: Vec<u8>, w: u32, h: u32) -> CliResult<RgbaImage> {
-    let mut img = RgbaImage::new(2 * w, h);
-    for (k, rgba) in [left, right].into_iter().enumerate() {
-        let panel = RgbaImage::from_raw(w, h, rgba).context("readback size")?;
-        image::imageops::replace(&mut img, &panel, i64::from(k as u32 * w), 0);
-    }
-    for y in 0..h {
-        for x in w - 1..=w {
-            img.put_pixel(x, y, Rgba([90, 90, 90, 255]));
-        }
-    }
-    Ok(img)
-}
-
-/// sRGB float colour → 8-bit.
-fn rgb8(c: halfstep::scene::Rgba) -> Rgb {
-    [0, 1, 2].map(|k| (c[k].clamp(0.0, 1.0) * 255.0).round() as u8)
-}
-
-/// Figs. 10–11 with a legend strip below the two panels: what each colour is, and each
-/// panel's grid spacing (the scale, in metres).
-fn with_top_view_legend(top: &RgbaImage, p: &halfstep::scene::Palette, panel_w: u32) -> RgbaImage {
-    const STRIP: u32 = 150;
-    let mut img = RgbaImage::from_pixel(top.width(), top.height() + STRIP, Rgba([255; 4]));
-    image::imageops::replace(&mut img, top, 0, 0);
-    let entries: [(&str, Rgb, bool); 8] = [
-        ("ZMP REFERENCE", rgb8(p.zmp_ref), false),
-        ("ZMP ACTUAL", rgb8(p.zmp_actual), false),
-        ("SUPPORT POLYGON", rgb8(p.support_outline), true),
-        ("COM (GROUND POINT)", rgb8(p.com), false),
-        ("CAPTURE POINT XI ACTUAL", rgb8(p.capture_point), false),
+) -> CliResult<Vec<(Recording, Metrics)>> {
+    let run = |c: Controller| {
+        run_one(sc, model, Arc::clone(reference), c).map(|(sim, m)| (sim.recording, m))
+    };
+    let (a, b) = std::thread::scope(|s| {
+        let h = s.spawn(|| -> CliResult<_> { Ok((run(Controller::Pid)?, run(Controller::Baseline)?)) });
+        let b = (|| -> CliResult<_> { Ok((run(Controller::Fuzzy)?, run(Controller::ZmpOnly)?)) })();
         (
-            "CAPTURE POINT XI REFERENCE",
-            rgb8(p.capture_point_ref),
-            false,
-        ),
-        ("REACHABLE REGION", rgb8(p.reach_region), true),
-        ("GRID: LEFT 0.1 M, RIGHT 0.01 M", GRID, true),
-    ];
-    let y = i64::from(top.height()) + 12;
-    for (k, col) in entries.chunks(4).enumerate() {
-        legend(&mut img, 12 + k as i64 * i64::from(panel_w), y, col);
+            h.join()
+                .map_err(|_| anyhow::anyhow!("a simulation thread panicked")),
+            b,
+        )
+    });
+    let ((pid, baseline), (fuzzy, zmp_only)) = (a??, b?);
+    for (c, r) in Controller::ALL.iter().zip([&baseline, &zmp_only, &pid, &fuzzy]) {
+        if r.0.is_empty() {
+            bail!("the {} run recorded no samples", c.name());
+        }
     }
-    img
+    Ok(vec![baseline, zmp_only, pid, fuzzy])
 }
 
-/// A boxed legend at `(x, y)`: one row per entry, a line swatch (thin when `thin`) and its label.
-fn legend(img: &mut RgbaImage, x: i64, y: i64, entries: &[(&str, Rgb, bool)]) {
-    const ROW: i64 = 26;
-    let wmax = entries.iter().map(|e| text_width(e.0)).max().unwrap_or(0);
-    let (x1, y1) = (x + 60 + wmax + 12, y + ROW * entries.len() as i64 + 8);
-    fill_rect(img, x, y, x1, y1, WHITE);
-    let (xf, yf, xr, yb) = (x as f64, y as f64, x1 as f64, y1 as f64);
-    for (a, b) in [
-        ([xf, yf], [xr, yf]),
-        ([xr, yf], [xr, yb]),
-        ([xr, yb], [xf, yb]),
-        ([xf, yb], [xf, yf]),
-    ] {
-        line(img, a, b, 1.0, BLACK);
-    }
-    for (k, (label, c, thin)) in entries.iter().enumerate() {
-        let yc = (y + 8 + k as i64 * ROW + 7) as f64;
-        let w = if *thin { 2.0 } else { 5.0 };
-        line(img, [xf + 10.0, yc], [xf + 48.0, yc], w, *c);
-        text(img, x + 60, yc as i64 - 5 * FONT_SCALE / 2, label, BLACK);
-    }
-}
-
-fn save(img: &RgbaImage, path: &Path) -> CliResult {
-    Ok(write_png(path, img.width(), img.height(), img.as_raw())?)
-}
-
-fn metrics_md(
+/// Figs. 5–7: the membership functions of the fuzzy system's first two inputs and first output,
+/// and its transfer surface over the two inputs.
+fn fuzzy_figures(
     sc: &Scenario,
-    runs: &[(&str, Metrics)],
     fis: &halfstep::fuzzy::Fis,
-    files: &[std::path::PathBuf],
-) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# halfstep figures: baseline, ZMP only, PID and fuzzy local regulator\n"
-    );
-    let _ = writeln!(
-        s,
-        "halfstep {}, scenario `{}` hash `{}`, fuzzy system `{}`.\n",
-        env!("CARGO_PKG_VERSION"),
-        sc.name,
-        sc.hash(),
-        fis.name
-    );
-    let _ = write!(s, "| metric |");
-    for (n, _) in runs {
-        let _ = write!(s, " {n} |");
-    }
-    let _ = write!(s, "\n|---|");
-    for _ in runs {
-        let _ = write!(s, "---:|");
-    }
-    s.push('\n');
-    for (label, f) in metric_rows() {
-        let _ = write!(s, "| {} |", label.trim());
-        for (_, m) in runs {
-            let _ = write!(s, " {} |", f(m));
+    dir: &Path,
+    format: Format,
+    bar: &indicatif::ProgressBar,
+) -> CliResult<Vec<PathBuf>> {
+    let f = &sc.control.fuzzy;
+    // What each variable is in joint units (the scenario's scales).
+    let desc_in = |k: usize, v: &Variable| match k {
+        0 => format!("{} = {} × joint error (rad)", v.name, f.error_scale),
+        _ => format!(
+            "{} = {} × error change per sample (rad)",
+            v.name, f.error_change_scale
+        ),
+    };
+    let desc_out = |v: &Variable| {
+        format!(
+            "{} (1 = {} V before k_fuzzy)",
+            v.name, f.output_scale
+        )
+    };
+    let mut out = Vec::new();
+    let figs = [
+        ("fig5a_mf_input1", "Fig. 5a", fis.inputs.first().map(|v| (v, desc_in(0, v)))),
+        ("fig5b_mf_input2", "Fig. 5b", fis.inputs.get(1).map(|v| (v, desc_in(1, v)))),
+        ("fig6_mf_output", "Fig. 6", fis.outputs.first().map(|v| (v, desc_out(v)))),
+    ];
+    for (stem, fig, var) in figs {
+        if let Some((v, x_desc)) = var {
+            let p = plots::MfPlot {
+                var: v,
+                title: format!("{fig}: membership functions of '{}' ({})", v.name, fis.name),
+                x_desc,
+            };
+            out.extend(write_plot(&p, dir, stem, format)?);
         }
-        s.push('\n');
+        bar.inc(1);
     }
-    let by_name = |n: &str| runs.iter().find(|r| r.0 == n).map(|r| &r.1);
-    if let (Some(pid), Some(fuzzy)) = (by_name("pid"), by_name("fuzzy")) {
-        let c = metrics::claims(pid, fuzzy);
-        let _ = writeln!(s, "\n## The paper's claims\n");
-        for (ok, label) in [
-            (
-                c.both_balanced,
-                "both regulators keep the ZMP inside the support polygon",
-            ),
-            (
-                c.fuzzy_closer_final_posture,
-                "at the end the fuzzy run's posture is closer to the reference",
-            ),
-            (
-                c.fuzzy_calmer_zmp,
-                "the fuzzy run's ZMP is calmer (smaller RMS ZMP velocity and total variation)",
-            ),
-            (
-                c.fuzzy_smaller_effort,
-                "the fuzzy run's corrective effort (sum of squared corrections over time) is smaller",
-            ),
-        ] {
-            let _ = writeln!(
-                s,
-                "- {label}: **{}**",
-                if ok { "holds" } else { "does not hold" }
-            );
-        }
+    if fis.inputs.len() >= 2 && !fis.outputs.is_empty() {
+        let base: Vec<f64> = fis
+            .inputs
+            .iter()
+            .map(|v| 0.5 * (v.range[0] + v.range[1]))
+            .collect();
+        let s = fis.compile()?.surface(0, 1, 0, 81, &base)?;
+        let p = plots::SurfacePlot {
+            xs: &s.xs,
+            ys: &s.ys,
+            z: &s.z,
+            title: format!("Fig. 7: transfer surface of the fuzzy regulator ({})", fis.name),
+            desc: [
+                desc_in(0, &fis.inputs[0]),
+                desc_in(1, &fis.inputs[1]),
+                desc_out(&fis.outputs[0]),
+            ],
+        };
+        out.extend(write_plot(&p, dir, "fig7_surface", format)?);
     }
-    let _ = writeln!(s, "\n## Figures\n");
-    for f in files {
-        let n = f.file_name().map(|n| n.to_string_lossy().into_owned());
-        if let Some(n) = n {
-            let _ = writeln!(s, "- `{n}`: {}", describe(&n));
-        }
-    }
-    s
+    bar.inc(1);
+    Ok(out)
 }
-
-fn describe(file: &str) -> &'static str {
-    if file.starts_with("fig8") || file.starts_with("fig9") {
-        "stick diagram, reference (blue) vs actual (dark grey); left: start, right: end of the half-step"
-    } else if file.starts_with("fig10") || file.starts_with("fig11") {
-        "top view at the end: left both feet (support polygon green, CoM magenta, 10 cm grid), right zoomed on the ZMP traces (1 cm grid); reference ZMP blue, actual ZMP orange, actual capture point ξ purple, reference ξ light purple over the half-step (current points: discs / rings), reachable region (support sole and the swing sole at its planned landing) thin dark purple outline; legend below the panels"
-    } else if file.starts_with("boundary") {
-        "small-disturbance boundary: final perturbed-joint error norm (deg, y) over the perturbation amplitude (deg, x), one panel per sign pattern of joints 9, 15, 16, 22, one line per controller (baseline, zmp_only, pid, fuzzy); discs: small (balance kept, error diminishing), rings: kept but not diminishing, crosses: balance lost; solid / dashed vertical lines: the largest balance-kept / small amplitude"
-    } else if file.starts_with("fig7") {
-        "transfer surface output(input 1 → right, input 2 → up) as a heat map; colour bar on the right, black line: output 0"
-    } else if file.starts_with("fig5") || file.starts_with("fig6") {
-        "membership functions over the variable's range (x), degree 0..1 (y); dashed lines at 0, 0.5, 1"
-    } else {
-        ""
-    }
-}
-
-// ---- A small rasteriser for the 2D plots ----
 
 #[cfg(test)]
 mod tests {
-    use super::plots::*;
     use super::*;
 
     #[test]
@@ -569,43 +438,5 @@ mod tests {
         assert_eq!(parse_time("0.25s").unwrap(), When::At(0.25));
         assert!(parse_time("soon").is_err());
         assert!(parse_time("nan").is_err());
-    }
-
-    #[test]
-    fn tick_labels_are_short() {
-        assert_eq!(tick_label(0.0), "0");
-        assert_eq!(tick_label(-0.5), "-0.5");
-        assert_eq!(tick_label(2.0), "2");
-        assert_eq!(tick_label(0.126), "0.13");
-        assert_eq!(tick_label(0.0025), "0.0025");
-        assert_eq!(tick_label(-1e-13), "0");
-    }
-
-    #[test]
-    fn lines_and_text_touch_pixels() {
-        let mut img = RgbaImage::from_pixel(40, 20, Rgba([255, 255, 255, 255]));
-        line(&mut img, [2.0, 10.0], [38.0, 10.0], 3.0, BLACK);
-        assert_eq!(img.get_pixel(20, 9).0[0], BLACK[0]);
-        assert_eq!(img.get_pixel(20, 2).0[0], 255);
-        text(&mut img, 0, 0, "-1.5", BLACK);
-        assert_eq!(img.get_pixel(1, 1).0[0], 255);
-        assert_eq!(text_width("-1.5"), 4 * 12 - 3);
-    }
-
-    #[test]
-    fn nice_ranges_have_short_quarters() {
-        assert_eq!(nice_ceil(7.3), 8.0);
-        assert_eq!(nice_ceil(27.0), 40.0);
-        assert_eq!(nice_ceil(0.15), 0.2);
-        assert_eq!(nice_ceil(1.0), 1.0);
-        assert_eq!(nice_ceil(f64::NAN), 1.0);
-        assert_eq!(nice_ceil(-3.0), 1.0);
-    }
-
-    #[test]
-    fn colormap_ends() {
-        assert_eq!(colormap(0.0), [68, 1, 84]);
-        assert_eq!(colormap(1.0), [253, 231, 37]);
-        assert_eq!(colormap(f64::NAN), [68, 1, 84]);
     }
 }
