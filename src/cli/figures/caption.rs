@@ -85,8 +85,8 @@ const TITLE_PX: u32 = 22;
 const TEXT_PX: u32 = 16;
 const ROW_PX: u32 = 24;
 const SCALE_ROW_PX: u32 = 40;
-/// Width of one legend column, px.
-pub const LEGEND_COLUMN_PX: u32 = 310;
+/// Legend rows, px.
+pub const LEGEND_ROW_PX: u32 = ROW_PX;
 
 impl Annotation {
     /// Heights of the strips above and below an image `width` px wide.
@@ -102,7 +102,7 @@ impl Annotation {
         if self.panels.iter().any(|p| p.px_per_m.is_some()) {
             bottom += SCALE_ROW_PX;
         }
-        let rows = legend_rows(self.legend.len(), width);
+        let rows = legend_layout(&self.legend, width).0;
         if rows > 0 {
             bottom += rows * ROW_PX + 12;
         }
@@ -110,10 +110,20 @@ impl Annotation {
     }
 }
 
-/// Rows of a legend of `n` entries laid out in columns over `width` px.
-fn legend_rows(n: usize, width: u32) -> u32 {
-    let cols = (width / LEGEND_COLUMN_PX).max(1) as usize;
-    n.div_ceil(cols) as u32
+/// A legend's layout over `width` px: (rows, columns, column width px). Columns are as wide as
+/// the longest label needs (estimated at 8 px a character of the 16 px font).
+pub fn legend_layout(items: &[LegendItem], width: u32) -> (u32, u32, u32) {
+    if items.is_empty() {
+        return (0, 0, 0);
+    }
+    let longest = items
+        .iter()
+        .map(|i| i.label.chars().count())
+        .max()
+        .unwrap_or(0) as u32;
+    let col_w = 48 + 8 * longest + 28;
+    let cols = ((width.saturating_sub(14)) / col_w).clamp(1, items.len() as u32);
+    (items.len().div_ceil(cols as usize) as u32, cols, col_w)
 }
 
 /// `image` with the annotation's strips above and below it (the same width; the height grows by
@@ -165,7 +175,13 @@ impl Plot for Annotated<'_> {
         text(&self.a.title, 12, y, TITLE_PX, HPos::Left)?;
         y += TITLE_PX as i32 / 2 + 8;
         if !self.a.caption.is_empty() {
-            text(&self.a.caption, 12, y + ROW_PX as i32 / 2, TEXT_PX, HPos::Left)?;
+            text(
+                &self.a.caption,
+                12,
+                y + ROW_PX as i32 / 2,
+                TEXT_PX,
+                HPos::Left,
+            )?;
             y += ROW_PX as i32;
         }
         if self.a.panels.iter().any(|p| !p.label.is_empty()) {
@@ -178,14 +194,22 @@ impl Plot for Annotated<'_> {
         if self.a.panels.iter().any(|p| p.px_per_m.is_some()) {
             for p in &self.a.panels {
                 if let Some(ppm) = p.px_per_m {
-                    scale_bar(root, p.x_px as i32 + 14, y + SCALE_ROW_PX as i32 / 2, ppm, p.width_px)?;
+                    scale_bar(
+                        root,
+                        p.x_px as i32 + 14,
+                        y + SCALE_ROW_PX as i32 / 2,
+                        ppm,
+                        p.width_px,
+                    )?;
                 }
             }
             y += SCALE_ROW_PX as i32;
         }
         if !self.a.legend.is_empty() {
-            let rows = legend_rows(self.a.legend.len(), w as u32);
-            let area = root.clone().shrink((0, y + 6), (w as u32, rows * ROW_PX + 6));
+            let rows = legend_layout(&self.a.legend, w as u32).0;
+            let area = root
+                .clone()
+                .shrink((0, y + 6), (w as u32, rows * ROW_PX + 6));
             draw_legend(&area, &self.a.legend, w as u32)?;
         }
         Ok(())
@@ -241,8 +265,8 @@ fn trim_number(v: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// A legend on `area` (from its top left): entries in columns of [`LEGEND_COLUMN_PX`] over
-/// `width` px, one row each.
+/// A legend on `area` (from its top left): entries row by row in the columns of
+/// [`legend_layout`] over `width` px.
 pub fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     items: &[LegendItem],
@@ -251,9 +275,10 @@ pub fn draw_legend<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let cols = (width / LEGEND_COLUMN_PX).max(1) as usize;
+    let (_, cols, col_w) = legend_layout(items, width);
+    let cols = cols.max(1) as usize;
     for (k, it) in items.iter().enumerate() {
-        let x = 14 + (k % cols) as i32 * LEGEND_COLUMN_PX as i32;
+        let x = 14 + (k % cols) as i32 * col_w as i32;
         let y = (k / cols) as i32 * ROW_PX as i32 + ROW_PX as i32 / 2;
         swatch(area, x, y, it.rgb, it.mark)?;
         area.draw(&Text::new(
@@ -288,11 +313,17 @@ where
         Mark::Dashed => {
             for k in 0..3 {
                 let x0 = x + k * 14;
-                area.draw(&PathElement::new(vec![(x0, y), (x0 + 8, y)], c.stroke_width(2)))?;
+                area.draw(&PathElement::new(
+                    vec![(x0, y), (x0 + 8, y)],
+                    c.stroke_width(2),
+                ))?;
             }
         }
         Mark::Outline => {
-            area.draw(&Rectangle::new([(x + 2, y - 7), (xe - 2, y + 7)], c.stroke_width(2)))?;
+            area.draw(&Rectangle::new(
+                [(x + 2, y - 7), (xe - 2, y + 7)],
+                c.stroke_width(2),
+            ))?;
         }
         Mark::Dot => {
             area.draw(&Circle::new((xm, y), 6, c.filled()))?;
@@ -304,7 +335,10 @@ where
             area.draw(&Cross::new((xm, y), 6, c.stroke_width(2)))?;
         }
         Mark::Area => {
-            area.draw(&Rectangle::new([(x + 2, y - 7), (xe - 2, y + 7)], c.mix(0.35).filled()))?;
+            area.draw(&Rectangle::new(
+                [(x + 2, y - 7), (xe - 2, y + 7)],
+                c.mix(0.35).filled(),
+            ))?;
         }
     }
     Ok(())
@@ -382,6 +416,11 @@ mod tests {
             assert!(texts.iter().any(|t| t == want), "{want} in {texts:?}");
         }
         let image = doc.descendants().find(|n| n.has_tag_name("image")).unwrap();
-        assert!(image.attribute("href").unwrap().starts_with("data:image/png;base64,"));
+        assert!(
+            image
+                .attribute("href")
+                .unwrap()
+                .starts_with("data:image/png;base64,")
+        );
     }
 }

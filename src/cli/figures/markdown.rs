@@ -149,10 +149,15 @@ mod tests {
     #[test]
     fn figures_md_embeds_the_png_and_links_the_svg() {
         let sc = Scenario::paper();
-        let files: Vec<PathBuf> = ["a/boundary.png", "a/boundary.svg", "a/fig7_surface.svg", "a/metrics.md"]
-            .iter()
-            .map(PathBuf::from)
-            .collect();
+        let files: Vec<PathBuf> = [
+            "a/boundary.png",
+            "a/boundary.svg",
+            "a/fig7_surface.svg",
+            "a/metrics.md",
+        ]
+        .iter()
+        .map(PathBuf::from)
+        .collect();
         let md = figures_md(&sc, &files);
         assert!(md.contains("](boundary.png) ([SVG](boundary.svg))"), "{md}");
         assert!(md.contains("](fig7_surface.svg)\n"), "{md}");

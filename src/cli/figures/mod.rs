@@ -275,7 +275,8 @@ pub fn figures_cmd(path: Option<&Path>, dir: &Path, format: Format) -> CliResult
         .zip(&runs)
         .map(|(c, r)| (display_name(*c), &r.0))
         .collect();
-    let joints = sc.perturbation.joint_indices();
+    let mut joints = sc.perturbation.joint_indices();
+    joints.sort_unstable();
     let p = series::PerturbedPlot {
         runs: &named,
         joints: &joints,
@@ -290,7 +291,12 @@ pub fn figures_cmd(path: Option<&Path>, dir: &Path, format: Format) -> CliResult
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
     let b = halfstep::boundary::boundary(&sc, &halfstep::boundary::default_amplitudes(), threads)
         .context("boundary sweep")?;
-    written.extend(write_plot(&plots::BoundaryPlot(&b), dir, "boundary", format)?);
+    written.extend(write_plot(
+        &plots::BoundaryPlot(&b),
+        dir,
+        "boundary",
+        format,
+    )?);
     bar.inc(1);
 
     // Figs. 5–7: the fuzzy regulator's membership functions and transfer surface.
@@ -344,7 +350,8 @@ fn run_four(
         run_one(sc, model, Arc::clone(reference), c).map(|(sim, m)| (sim.recording, m))
     };
     let (a, b) = std::thread::scope(|s| {
-        let h = s.spawn(|| -> CliResult<_> { Ok((run(Controller::Pid)?, run(Controller::Baseline)?)) });
+        let h =
+            s.spawn(|| -> CliResult<_> { Ok((run(Controller::Pid)?, run(Controller::Baseline)?)) });
         let b = (|| -> CliResult<_> { Ok((run(Controller::Fuzzy)?, run(Controller::ZmpOnly)?)) })();
         (
             h.join()
@@ -353,7 +360,10 @@ fn run_four(
         )
     });
     let ((pid, baseline), (fuzzy, zmp_only)) = (a??, b?);
-    for (c, r) in Controller::ALL.iter().zip([&baseline, &zmp_only, &pid, &fuzzy]) {
+    for (c, r) in Controller::ALL
+        .iter()
+        .zip([&baseline, &zmp_only, &pid, &fuzzy])
+    {
         if r.0.is_empty() {
             bail!("the {} run recorded no samples", c.name());
         }
@@ -379,17 +389,24 @@ fn fuzzy_figures(
             v.name, f.error_change_scale
         ),
     };
-    let desc_out = |v: &Variable| {
-        format!(
-            "{} (1 = {} V before k_fuzzy)",
-            v.name, f.output_scale
-        )
-    };
+    let desc_out = |v: &Variable| format!("{} (1 = {} V before k_fuzzy)", v.name, f.output_scale);
     let mut out = Vec::new();
     let figs = [
-        ("fig5a_mf_input1", "Fig. 5a", fis.inputs.first().map(|v| (v, desc_in(0, v)))),
-        ("fig5b_mf_input2", "Fig. 5b", fis.inputs.get(1).map(|v| (v, desc_in(1, v)))),
-        ("fig6_mf_output", "Fig. 6", fis.outputs.first().map(|v| (v, desc_out(v)))),
+        (
+            "fig5a_mf_input1",
+            "Fig. 5a",
+            fis.inputs.first().map(|v| (v, desc_in(0, v))),
+        ),
+        (
+            "fig5b_mf_input2",
+            "Fig. 5b",
+            fis.inputs.get(1).map(|v| (v, desc_in(1, v))),
+        ),
+        (
+            "fig6_mf_output",
+            "Fig. 6",
+            fis.outputs.first().map(|v| (v, desc_out(v))),
+        ),
     ];
     for (stem, fig, var) in figs {
         if let Some((v, x_desc)) = var {
@@ -413,7 +430,10 @@ fn fuzzy_figures(
             xs: &s.xs,
             ys: &s.ys,
             z: &s.z,
-            title: format!("Fig. 7: transfer surface of the fuzzy regulator ({})", fis.name),
+            title: format!(
+                "Fig. 7: transfer surface of the fuzzy regulator ({})",
+                fis.name
+            ),
             desc: [
                 desc_in(0, &fis.inputs[0]),
                 desc_in(1, &fis.inputs[1]),

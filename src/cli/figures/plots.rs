@@ -53,11 +53,10 @@ where
     ))?;
     let mut top = 10 + TITLE_PX as i32 + 10;
     if !legend.is_empty() {
-        let cols = (w / super::caption::LEGEND_COLUMN_PX).max(1) as usize;
-        let rows = legend.len().div_ceil(cols) as i32;
+        let rows = super::caption::legend_layout(legend, w).0 as i32;
         let (_, rest) = root.split_vertically(top);
         draw_legend(&rest, legend, w)?;
-        top += rows * 24 + 8;
+        top += rows * super::caption::LEGEND_ROW_PX as i32 + 8;
     }
     Ok(root.split_vertically(top).1)
 }
@@ -139,7 +138,11 @@ pub(super) fn colormap(t: f64) -> [u8; 3] {
         [170, 220, 50],
         [253, 231, 37],
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let f = t * (STOPS.len() - 1) as f64;
     let i = (f.floor() as usize).min(STOPS.len() - 2);
     let u = f - i as f64;
@@ -202,7 +205,10 @@ impl Plot for SurfacePlot<'_> {
         DB::ErrorType: 'static,
     {
         let legend = [LegendItem::new(
-            format!("{} = 0 (zero contour)", self.desc[2].split(' ').next().unwrap_or("output")),
+            format!(
+                "{} = 0 (zero contour)",
+                self.desc[2].split(' ').next().unwrap_or("output")
+            ),
             [0, 0, 0],
             Mark::Line,
         )];
@@ -215,7 +221,7 @@ impl Plot for SurfacePlot<'_> {
         let zmax = self.z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let zr = padded(zmin, zmax, 0.0);
         let (w, _) = area.dim_in_pixel();
-        let (main, bar) = area.split_horizontally(w as i32 - 170);
+        let (main, bar) = area.split_horizontally(w as i32 - 150);
         let (xs, ys) = (self.xs, self.ys);
         let mut chart = ChartBuilder::on(&main)
             .margin(16)
@@ -224,8 +230,16 @@ impl Plot for SurfacePlot<'_> {
             .build_cartesian_2d(xs[0]..xs[nx - 1], ys[0]..ys[ny - 1])?;
         // Cells centred on the samples, clipped to the range.
         let edge = |v: &[f64], k: usize| -> (f64, f64) {
-            let lo = if k == 0 { v[0] } else { 0.5 * (v[k - 1] + v[k]) };
-            let hi = if k + 1 == v.len() { v[k] } else { 0.5 * (v[k] + v[k + 1]) };
+            let lo = if k == 0 {
+                v[0]
+            } else {
+                0.5 * (v[k - 1] + v[k])
+            };
+            let hi = if k + 1 == v.len() {
+                v[k]
+            } else {
+                0.5 * (v[k] + v[k + 1])
+            };
             (lo, hi)
         };
         let t = |z: f64| (z - zr.start) / (zr.end - zr.start);
@@ -256,16 +270,22 @@ impl Plot for SurfacePlot<'_> {
             .margin_bottom(16 + 56)
             .margin_right(8)
             .y_label_area_size(0)
-            .right_y_label_area_size(110)
+            .right_y_label_area_size(95)
             .build_cartesian_2d(0.0..1.0, zr.clone())?;
         let steps = 200;
         cb.draw_series((0..steps).map(|k| {
-            let (a, b) = (f64::from(k) / f64::from(steps), f64::from(k + 1) / f64::from(steps));
+            let (a, b) = (
+                f64::from(k) / f64::from(steps),
+                f64::from(k + 1) / f64::from(steps),
+            );
             let (za, zb) = (
                 zr.start + a * (zr.end - zr.start),
                 zr.start + b * (zr.end - zr.start),
             );
-            Rectangle::new([(0.0, za), (1.0, zb)], rgb(colormap(0.5 * (a + b))).filled())
+            Rectangle::new(
+                [(0.0, za), (1.0, zb)],
+                rgb(colormap(0.5 * (a + b))).filled(),
+            )
         }))?;
         cb.configure_mesh()
             .disable_mesh()
@@ -308,7 +328,10 @@ impl Plot for BoundaryPlot<'_> {
         let mut legend: Vec<LegendItem> = names
             .iter()
             .enumerate()
-            .map(|(k, n)| LegendItem::new(*n, SERIES[k % SERIES.len()], Mark::Line))
+            .map(|(k, n)| {
+                let shown = if *n == "pid" { "PID" } else { n };
+                LegendItem::new(shown, SERIES[k % SERIES.len()], Mark::Line)
+            })
             .collect();
         let grey = [40, 40, 40];
         legend.extend([
@@ -397,7 +420,11 @@ impl Plot for BoundaryPlot<'_> {
                 for p in &c.points {
                     let q = (p.amplitude_deg, clamp_y(p.final_error_deg));
                     if !p.balance_kept {
-                        chart.draw_series(std::iter::once(Cross::new(q, 5, col.stroke_width(2))))?;
+                        chart.draw_series(std::iter::once(Cross::new(
+                            q,
+                            5,
+                            col.stroke_width(2),
+                        )))?;
                     } else if p.small {
                         chart.draw_series(std::iter::once(Circle::new(q, 5, col.filled())))?;
                     } else {
@@ -429,9 +456,7 @@ mod tests {
     fn zero_contour_of_a_plane_is_its_zero_line() {
         // z = x − 0.5 on [0, 1]²: the contour is the line x = 0.5.
         let xs: Vec<f64> = (0..11).map(|i| f64::from(i) / 10.0).collect();
-        let z: Vec<f64> = (0..11)
-            .flat_map(|_| xs.iter().map(|x| x - 0.55))
-            .collect();
+        let z: Vec<f64> = (0..11).flat_map(|_| xs.iter().map(|x| x - 0.55)).collect();
         let segs = zero_contour(&xs, &xs, &z);
         assert_eq!(segs.len(), 10);
         for s in segs {

@@ -67,10 +67,15 @@ fn grid_text(spacing_m: f64, major_every: u32) -> String {
     )
 }
 
-/// Image pixels per metre on the ground of an orthographic (top) view.
+/// Image pixels per metre of an orthographic view (`None` for a perspective one, whose scale
+/// changes with depth): measured along the screen's right at the target.
 fn px_per_m(cam: &Camera, w: u32, h: u32) -> Option<f64> {
-    let a = cam.project([0.0, 0.0, 0.0], w, h)?;
-    let b = cam.project([0.1, 0.0, 0.0], w, h)?;
+    if !cam.orthographic {
+        return None;
+    }
+    let (t, r) = (cam.target_m, cam.right());
+    let a = cam.project(t, w, h)?;
+    let b = cam.project([0, 1, 2].map(|k| t[k] + 0.1 * r[k]), w, h)?;
     let d = (b[0] - a[0]).hypot(b[1] - a[1]) / 0.1;
     (d.is_finite() && d > 0.0).then_some(d)
 }
@@ -124,15 +129,19 @@ pub(super) fn controller_figures(
                 view.name()
             ),
             caption: format!(
-                "scenario {} · controller {shown} · left t = {t0_ms:.0} ms, right t = {t1_ms:.0} ms (end of the half-step) · {grid}",
+                "scenario {}, run with controller {shown} · left t = {t0_ms:.0} ms, right t = {t1_ms:.0} ms (end of the half-step) · {grid}",
                 sc.name
             ),
             panels: vec![
-                panel(0, pw, format!("start, t = {t0_ms:.0} ms"), None),
-                panel(pw, pw, format!("end, t = {t1_ms:.0} ms"), None),
+                panel(0, pw, format!("start, t = {t0_ms:.0} ms"), px_per_m(&cam, pw, ph)),
+                panel(pw, pw, format!("end, t = {t1_ms:.0} ms"), px_per_m(&cam, pw, ph)),
             ],
             legend: vec![
-                LegendItem::new("reference body (sticks)", rgb8(p.reference_stick), Mark::Line),
+                LegendItem::new(
+                    "reference body (sticks)",
+                    rgb8(p.reference_stick),
+                    Mark::Line,
+                ),
                 LegendItem::new("actual body (sticks)", rgb8(p.actual_stick), Mark::Line),
                 LegendItem::new("reference ZMP", rgb8(p.zmp_ref), Mark::Dot),
                 LegendItem::new("actual ZMP", rgb8(p.zmp_actual), Mark::Dot),
@@ -175,11 +184,11 @@ pub(super) fn controller_figures(
     let img = side_by_side(full, zoom, pw, zh)?;
     let a = Annotation {
         title: format!(
-            "Fig. {}: {shown} regulator, ZMP and capture point under the feet over the half-step (top view, x forward = up)",
+            "Fig. {}: {shown} regulator, ZMP and capture point under the feet over the half-step (top view: x forward → right, y left → up)",
             fig_no(fig_zmp)
         ),
         caption: format!(
-            "scenario {} · controller {shown} · traces t = {t0_ms:.0} … {t1_ms:.0} ms, points at the end · grid: left {:.0} mm, right {:.0} mm",
+            "scenario {}, run with controller {shown} · traces t = {t0_ms:.0} … {t1_ms:.0} ms, points at the end · grid: left {:.0} mm, right {:.0} mm",
             sc.name,
             input.grid_spacing_m * 1e3,
             zoomed.grid_spacing_m * 1e3
@@ -198,9 +207,17 @@ pub(super) fn controller_figures(
             LegendItem::new("actual ZMP", rgb8(p.zmp_actual), Mark::Line),
             LegendItem::new("CoM (ground point, at the end)", rgb8(p.com), Mark::Dot),
             LegendItem::new("capture point ξ", rgb8(p.capture_point), Mark::Line),
-            LegendItem::new("reference capture point ξ_ref", rgb8(p.capture_point_ref), Mark::Line),
+            LegendItem::new(
+                "reference capture point ξ_ref",
+                rgb8(p.capture_point_ref),
+                Mark::Line,
+            ),
             LegendItem::new("support polygon", rgb8(p.support_outline), Mark::Outline),
-            LegendItem::new("reachable region (step)", rgb8(p.reach_region), Mark::Outline),
+            LegendItem::new(
+                "reachable region (step)",
+                rgb8(p.reach_region),
+                Mark::Outline,
+            ),
             LegendItem::new("soles", rgb8(p.sole_outline), Mark::Outline),
         ],
     };

@@ -86,7 +86,11 @@ impl Plot for ZmpTimePlot<'_> {
         let legend = [
             LegendItem::new("reference ZMP", c_ref, Mark::Line),
             LegendItem::new("actual ZMP (ground reaction)", c_act, Mark::Line),
-            LegendItem::new("sensed ZMP (what the regulators read)", c_sensed, Mark::Dashed),
+            LegendItem::new(
+                "sensed ZMP (what the regulators read)",
+                c_sensed,
+                Mark::Dashed,
+            ),
             LegendItem::new(
                 format!("zone: reference ± {} mm", self.zone_mm),
                 c_ref,
@@ -117,6 +121,7 @@ impl Plot for ZmpTimePlot<'_> {
             chart
                 .configure_mesh()
                 .x_desc("time (ms)")
+                .x_label_formatter(&|v| format!("{v:.0}"))
                 .y_desc(format!("ZMP {axis} (mm)"))
                 .label_style((FAMILY, TICK_PX))
                 .axis_desc_style((FAMILY, DESC_PX))
@@ -124,7 +129,11 @@ impl Plot for ZmpTimePlot<'_> {
                 .draw()?;
             let band: Vec<(f64, f64)> = (0..n)
                 .map(|i| (ms(i), mm(&rec.zmp_ref[i]) + self.zone_mm))
-                .chain((0..n).rev().map(|i| (ms(i), mm(&rec.zmp_ref[i]) - self.zone_mm)))
+                .chain(
+                    (0..n)
+                        .rev()
+                        .map(|i| (ms(i), mm(&rec.zmp_ref[i]) - self.zone_mm)),
+                )
                 .collect();
             chart.draw_series(std::iter::once(Polygon::new(band, rgb(c_ref).mix(0.18))))?;
             chart.draw_series(LineSeries::new(
@@ -167,6 +176,7 @@ where
     chart
         .configure_mesh()
         .x_desc("time (ms)")
+        .x_label_formatter(&|v| format!("{v:.0}"))
         .y_desc(y_desc)
         .label_style((FAMILY, TICK_PX))
         .axis_desc_style((FAMILY, DESC_PX))
@@ -225,7 +235,11 @@ impl Plot for PerturbedPlot<'_> {
         for (k, &j) in self.joints.iter().enumerate() {
             let s: Vec<Vec<(f64, f64)>> = recs
                 .iter()
-                .map(|r| (0..r.len()).map(|i| (ms(r, i), joint_error_deg(r, i, j))).collect())
+                .map(|r| {
+                    (0..r.len())
+                        .map(|i| (ms(r, i), joint_error_deg(r, i, j)))
+                        .collect()
+                })
                 .collect();
             let cap = format!("joint {}", j + 1);
             let desc = format!("joint {} error q − q_ref (deg)", j + 1);
@@ -240,7 +254,13 @@ impl Plot for PerturbedPlot<'_> {
             })
             .collect();
         let cap = "norm over the perturbed joints (the metrics' perturbed error)";
-        runs_chart(&cells[self.joints.len()], cap, "error norm (deg)", t_end, &s)?;
+        runs_chart(
+            &cells[self.joints.len()],
+            cap,
+            "error norm (deg)",
+            t_end,
+            &s,
+        )?;
         Ok(())
     }
 }
@@ -273,5 +293,39 @@ impl Plot for EffortPlot<'_> {
             })
             .collect();
         runs_chart(&area, "", "cumulative effort (V²·s)", end_ms(&recs), &s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::experiment::run_one;
+    use halfstep::scenario::Scenario;
+    use halfstep::sim::Controller;
+    use std::sync::Arc;
+
+    /// The effort curve ends at the metrics' effort, never decreases, and the perturbed norm at
+    /// the start and the end is the metrics' perturbed error.
+    #[test]
+    fn series_agree_with_the_metrics() {
+        let sc = Scenario::paper();
+        let model = sc.build_model().unwrap();
+        let reference = Arc::new(halfstep::gait::reference(&sc, &model).unwrap());
+        let (sim, m) = run_one(&sc, &model, reference, Controller::Fuzzy).unwrap();
+        let rec = &sim.recording;
+        let e = cumulative_effort(rec);
+        assert_eq!(e.len(), rec.len());
+        assert!(e.windows(2).all(|w| w[1] >= w[0]));
+        let last = *e.last().unwrap();
+        assert!(
+            (last - m.effort).abs() <= 1e-9 * m.effort.max(1.0),
+            "{last} vs {}",
+            m.effort
+        );
+        assert!(last > 0.0);
+        let joints = sc.perturbation.joint_indices();
+        let n = rec.len() - 1;
+        assert!((perturbed_norm_deg(rec, 0, &joints) - m.perturbed_error_initial_deg).abs() < 1e-9);
+        assert!((perturbed_norm_deg(rec, n, &joints) - m.perturbed_error_final_deg).abs() < 1e-9);
     }
 }
