@@ -122,6 +122,9 @@ enum Cmd {
         /// Which files each figure is written as: png, svg or both.
         #[arg(long, value_enum, ignore_case = true, default_value = "both")]
         format: FormatArg,
+        /// Amplitudes of the boundary figure, degrees, comma-separated (default: 0.25 to 8 in 0.25 steps, as `boundary`).
+        #[arg(long)]
+        amplitudes: Option<String>,
     },
     /// Time the core algorithms (median ns per call).
     Bench {
@@ -298,7 +301,10 @@ fn run(cmd: Cmd) -> cli::CliResult {
             scenario,
             o,
             format,
-        } => cli::figures::figures_cmd(scenario.as_deref(), &o, format.get()),
+            amplitudes,
+        } => {
+            cli::figures::figures_cmd(scenario.as_deref(), &o, format.get(), amplitudes.as_deref())
+        }
         #[cfg(not(feature = "gui"))]
         Cmd::Screenshot { .. } | Cmd::Figures { .. } => {
             anyhow::bail!("this command needs the `gui` feature: rebuild with `--features gui`")

@@ -503,7 +503,16 @@ fn figures_writes_only_the_asked_format() {
     }
     for format in ["png", "svg"] {
         let dir = tmp(&format!("figs-{format}"));
-        let o = halfstep(&["figures", "--format", format, "-o", dir.to_str().unwrap()]);
+        // A short boundary sweep: this test is about the files, the full one runs above.
+        let o = halfstep(&[
+            "figures",
+            "--format",
+            format,
+            "--amplitudes",
+            "2,5",
+            "-o",
+            dir.to_str().unwrap(),
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
         let names = check_figures(&dir, format);
         assert_eq!(names.len(), 15);
@@ -529,6 +538,18 @@ fn figures_bad_format_exits_2_with_one_line() {
     );
     assert!(l.contains("png, svg, both"), "{l}");
     assert!(!dir.exists(), "nothing written for a bad format");
+    assert_bad(
+        &halfstep(&[
+            "figures",
+            "--amplitudes",
+            "2,x",
+            "-o",
+            dir.to_str().unwrap(),
+        ]),
+        "amplitudes",
+        "--amplitudes",
+    );
+    assert!(!dir.exists(), "nothing written for bad amplitudes");
 }
 
 #[test]

@@ -108,11 +108,11 @@ pub(super) fn figures_md(sc: &Scenario, files: &[PathBuf]) -> String {
             .iter()
             .find(|n| n.ends_with(".png"))
             .unwrap_or(&names[0]);
-        let _ = writeln!(s, "## `{stem}`\n\n{}\n", describe(&stem));
-        let _ = write!(s, "![{}]({shown})", describe(&stem));
+        let _ = writeln!(s, "## `{stem}`\n\n![{stem}]({shown})\n");
+        let _ = write!(s, "{}.", describe(&stem));
         for other in names.iter().filter(|n| *n != shown) {
             let ext = other.rsplit('.').next().unwrap_or("").to_uppercase();
-            let _ = write!(s, " ([{ext}]({other}))");
+            let _ = write!(s, " Also as [{ext}]({other}).");
         }
         s.push_str("\n\n");
     }
@@ -159,8 +159,9 @@ mod tests {
         .map(PathBuf::from)
         .collect();
         let md = figures_md(&sc, &files);
-        assert!(md.contains("](boundary.png) ([SVG](boundary.svg))"), "{md}");
-        assert!(md.contains("](fig7_surface.svg)\n"), "{md}");
+        assert!(md.contains("![boundary](boundary.png)\n"), "{md}");
+        assert!(md.contains("Also as [SVG](boundary.svg)."), "{md}");
+        assert!(md.contains("![fig7_surface](fig7_surface.svg)\n"), "{md}");
         assert!(!md.contains("metrics.md)\n\n## "), "{md}");
         assert_eq!(md.matches("## `").count(), 2, "{md}");
     }

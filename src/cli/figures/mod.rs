@@ -220,10 +220,17 @@ fn local_name(l: impl Into<halfstep::sim::Controller>) -> &'static str {
     l.into().name()
 }
 
-/// `halfstep figures [SCENARIO] -o DIR [--format png|svg|both]`: Figs. 5–11, the time series,
-/// the boundary, `metrics.md` and `figures.md`.
-pub fn figures_cmd(path: Option<&Path>, dir: &Path, format: Format) -> CliResult {
+/// `halfstep figures [SCENARIO] -o DIR [--format png|svg|both] [--amplitudes A,B,…]`: Figs.
+/// 5–11, the time series, the boundary (over `amplitudes`, deg; `boundary`'s default when
+/// absent), `metrics.md` and `figures.md`.
+pub fn figures_cmd(
+    path: Option<&Path>,
+    dir: &Path,
+    format: Format,
+    amplitudes: Option<&str>,
+) -> CliResult {
     let t0 = Instant::now();
+    let amps = super::experiment::parse_amplitudes(amplitudes)?;
     let sc = load_scenario(path)?;
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     if !dir.is_dir() {
@@ -289,8 +296,7 @@ pub fn figures_cmd(path: Option<&Path>, dir: &Path, format: Format) -> CliResult
 
     // The small-disturbance boundary: amplitude vs final perturbed error, per sign pattern.
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-    let b = halfstep::boundary::boundary(&sc, &halfstep::boundary::default_amplitudes(), threads)
-        .context("boundary sweep")?;
+    let b = halfstep::boundary::boundary(&sc, &amps, threads).context("boundary sweep")?;
     written.extend(write_plot(
         &plots::BoundaryPlot(&b),
         dir,

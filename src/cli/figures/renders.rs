@@ -133,8 +133,18 @@ pub(super) fn controller_figures(
                 sc.name
             ),
             panels: vec![
-                panel(0, pw, format!("start, t = {t0_ms:.0} ms"), px_per_m(&cam, pw, ph)),
-                panel(pw, pw, format!("end, t = {t1_ms:.0} ms"), px_per_m(&cam, pw, ph)),
+                panel(
+                    0,
+                    pw,
+                    format!("start, t = {t0_ms:.0} ms"),
+                    px_per_m(&cam, pw, ph),
+                ),
+                panel(
+                    pw,
+                    pw,
+                    format!("end, t = {t1_ms:.0} ms"),
+                    px_per_m(&cam, pw, ph),
+                ),
             ],
             legend: vec![
                 LegendItem::new(
