@@ -440,7 +440,14 @@ fn figures_writes_every_figure_in_both_formats() {
         return;
     }
     let dir = tmp("figs");
-    let o = halfstep(&["figures", "-o", dir.to_str().unwrap()]);
+    // Four amplitudes of the boundary: the figure is the point here, not the sweep.
+    let o = halfstep(&[
+        "figures",
+        "--amplitudes",
+        "1,3,5,7",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
         o.stderr.iter().all(|&b| b != b'\r'),
@@ -503,7 +510,7 @@ fn figures_writes_only_the_asked_format() {
     }
     for format in ["png", "svg"] {
         let dir = tmp(&format!("figs-{format}"));
-        // A short boundary sweep: this test is about the files, the full one runs above.
+        // A short boundary sweep: this test is about the files.
         let o = halfstep(&[
             "figures",
             "--format",

@@ -410,7 +410,7 @@ mod tests {
         let texts: Vec<String> = doc
             .descendants()
             .filter(|n| n.has_tag_name("text"))
-            .map(|n| n.text().unwrap_or("").to_string())
+            .map(|n| n.text().unwrap_or("").trim().to_string())
             .collect();
         for want in ["Fig. X", "start", "actual ZMP", "CoM", "20 mm"] {
             assert!(texts.iter().any(|t| t == want), "{want} in {texts:?}");
