@@ -205,7 +205,9 @@ pub fn screenshot_cmd(a: &ScreenshotArgs) -> CliResult {
     let bounds = d.bounds(actual, reference);
     let input = d.input(i, actual, reference);
     let cam = Camera::framed(view, &bounds, f64::from(w) / f64::from(h));
-    off.render_png(&build_scene(&input), &cam, w, h, a.out)?;
+    let rgba = off.render_rgba(&build_scene(&input), &cam, w, h)?;
+    let img = image::RgbaImage::from_raw(w, h, rgba).context("readback size")?;
+    output::write_png(a.out, &img)?;
     eprintln!(
         "wrote {} ({w}x{h}, {} view, t = {:.3} s, {})",
         a.out.display(),
