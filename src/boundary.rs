@@ -174,6 +174,23 @@ fn last_before_failure(points: &[Point], ok: impl Fn(&Point) -> bool) -> Option<
 /// least one). The model and the reference are built once (the perturbation does not change
 /// them).
 pub fn boundary(sc: &Scenario, amplitudes_deg: &[f64], threads: usize) -> Result<Boundary> {
+    boundary_with_progress(sc, amplitudes_deg, threads, &|_, _| {})
+}
+
+/// The number of runs of a sweep over `amplitudes` amplitudes (patterns × controllers ×
+/// amplitudes).
+pub fn runs(amplitudes: usize) -> usize {
+    PATTERNS.len() * Controller::ALL.len() * amplitudes
+}
+
+/// [`boundary`], calling `progress(done, total)` after each run (from the worker threads, in
+/// completion order; `total` = [`runs`]). The results are the same.
+pub fn boundary_with_progress(
+    sc: &Scenario,
+    amplitudes_deg: &[f64],
+    threads: usize,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Boundary> {
     check_amplitudes(amplitudes_deg, "amplitudes")?;
     let model = sc.build_model()?;
     let reference = Arc::new(gait::reference(sc, &model)?);
@@ -199,6 +216,8 @@ pub fn boundary(sc: &Scenario, amplitudes_deg: &[f64], threads: usize) -> Result
         })
         .collect();
     let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    use std::sync::atomic::Ordering::Relaxed;
     let threads = threads.max(1);
     let results: Vec<Vec<(usize, Point)>> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..threads)
@@ -216,6 +235,7 @@ pub fn boundary(sc: &Scenario, amplitudes_deg: &[f64], threads: usize) -> Result
                             amplitudes_deg[a],
                         );
                         out.push((k, pt));
+                        progress(done.fetch_add(1, Relaxed) + 1, jobs.len());
                     }
                     out
                 })
@@ -264,6 +284,24 @@ pub fn boundary(sc: &Scenario, amplitudes_deg: &[f64], threads: usize) -> Result
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The progress callback sees every run once, ending at the total, and does not change
+    /// the results.
+    #[test]
+    fn progress_counts_every_run_without_changing_results() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let sc = Scenario::paper();
+        let (calls, last) = (AtomicUsize::new(0), AtomicUsize::new(0));
+        let b = boundary_with_progress(&sc, &[1.0], 2, &|done, total| {
+            assert_eq!(total, runs(1));
+            calls.fetch_add(1, Ordering::Relaxed);
+            last.fetch_max(done, Ordering::Relaxed);
+        })
+        .unwrap();
+        assert_eq!(calls.into_inner(), 16);
+        assert_eq!(last.into_inner(), 16);
+        assert_eq!(b, boundary(&sc, &[1.0], 1).unwrap());
+    }
 
     #[test]
     fn amplitude_lists_are_checked() {

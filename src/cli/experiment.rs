@@ -281,7 +281,12 @@ pub fn boundary_cmd(path: Option<&Path>, amplitudes: Option<&str>, json_out: boo
     let sc = load_scenario(path)?;
     let t0 = Instant::now();
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-    let b = halfstep::boundary::boundary(&sc, &amps, threads)?;
+    let bar = super::progress::bar(halfstep::boundary::runs(amps.len()) as u64, "boundary");
+    let b = halfstep::boundary::boundary_with_progress(&sc, &amps, threads, &|done, _| {
+        bar.set_position(done as u64)
+    });
+    bar.finish_and_clear();
+    let b = b?;
     let elapsed = t0.elapsed().as_secs_f64();
     if json_out {
         println!("{}", boundary_json(&sc, &b));

@@ -1,5 +1,6 @@
 //! Subcommand implementations of the `halfstep` binary (the library never prints).
 
+pub mod animate;
 pub mod bench;
 pub mod core;
 pub mod experiment;

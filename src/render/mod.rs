@@ -10,6 +10,7 @@
 //! only the nearest ghost surface), on-top overlays, pixel-space 2D lines. MSAA is resolved
 //! into the caller's single-sampled target.
 
+pub mod animation;
 pub mod offscreen;
 
 use crate::scene::{
