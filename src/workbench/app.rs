@@ -77,6 +77,8 @@ pub struct App {
     pub recovery_found: Option<PathBuf>,
     /// Screenshot request for the window layer: (width, height, path).
     pub screenshot_request: Option<(u32, u32, PathBuf)>,
+    /// The animation export's settings and running job.
+    pub animation: super::animate::AnimationExport,
     /// Which fuzzy variable the editor shows (0,1 inputs, 2 output).
     pub fuzzy_var: usize,
     /// Which regulated joint's firing the rule grid shows (index into the local joints).
@@ -132,6 +134,7 @@ impl App {
             quit: false,
             recovery_found: None,
             screenshot_request: None,
+            animation: Default::default(),
             fuzzy_var: 0,
             fuzzy_joint: 0,
             tab: Tab::View3d,

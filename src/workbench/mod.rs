@@ -2,6 +2,7 @@
 //! egui type, in [`app`]) kept apart from its egui drawing ([`ui`] and one file per panel in
 //! [`panels`]) and from the window ([`window`]), so tests can drive the same panels headless.
 
+pub mod animate;
 pub mod app;
 pub mod error;
 pub mod files;

@@ -27,6 +27,11 @@ fn pick(app: &mut App, save: bool, what: &str, exts: &[&str]) -> Option<std::pat
 
 /// The top bar (menus, path field, title, recovery prompt, status line).
 pub fn ui(ui: &mut Ui, app: &mut App) {
+    // A running animation export: keep the status line's frame count moving.
+    if app.poll_animation_export().is_some() {
+        ui.ctx()
+            .request_repaint_after(std::time::Duration::from_millis(100));
+    }
     egui::MenuBar::new().ui(ui, |ui| {
         ui.menu_button("File", |ui| {
             if ui.button("Open scenario...").clicked()
@@ -79,6 +84,20 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
                 && let Some(p) = pick(app, true, "PNG", &["png"])
             {
                 app.screenshot_request = Some((app.shot_size.0, app.shot_size.1, p));
+            }
+            if ui
+                .add_enabled(
+                    !app.animation.running(),
+                    egui::Button::new("Export animation of the selected range..."),
+                )
+                .on_hover_text(
+                    "the 3D view over the range set in the time panel, at the playback speed: \
+                     .gif, or .png for a numbered PNG sequence",
+                )
+                .clicked()
+                && let Some(p) = pick(app, true, "GIF or PNG sequence", &["gif", "png"])
+            {
+                app.start_animation_export(&p);
             }
             ui.separator();
             if ui.button("Quit").clicked() {
