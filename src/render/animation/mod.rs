@@ -186,7 +186,7 @@ pub fn caption_strip_px(height: u32) -> u32 {
 }
 
 fn caption_font_px(height: u32) -> f64 {
-    (f64::from(height) / 24.0).clamp(11.0, 40.0)
+    (f64::from(height) / 24.0).clamp(12.0, 40.0)
 }
 
 /// The caption text of a frame at `t_s`: `t = 0.120 s   LABEL`.
@@ -428,8 +428,8 @@ mod tests {
     /// The caption draws dark text on white; a tiny frame has no strip.
     #[test]
     fn caption_draws_text() {
-        let (w, strip) = (320, caption_strip_px(240));
-        assert!(strip >= 15, "{strip}");
+        let (w, strip) = (640, caption_strip_px(480));
+        assert_eq!(strip, 30);
         assert_eq!(caption_strip_px(40), 0);
         let rgba = draw_caption(w, strip, &caption_text(0.12, "paper-pid · PID")).unwrap();
         assert_eq!(rgba.len(), (w * strip * 4) as usize);
