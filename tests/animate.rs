@@ -299,3 +299,53 @@ fn workbench_exports_the_selected_range() {
     assert_eq!(names(&d), vec!["range.gif"]);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The File menu's item drives the same export, with the typed path, and the status line counts
+/// the frames while it runs.
+#[test]
+fn file_menu_exports_an_animation() {
+    use egui_kittest::kittest::Queryable;
+    if !adapter() {
+        return;
+    }
+    let d = scratch("menu");
+    let out = d.join("menu.gif");
+    let mut app = halfstep::workbench::App::paper();
+    app.typed_path = out.to_str().unwrap().to_string();
+    app.animation.size = (64, 48);
+    app.play.speed = 4.0; // a few frames only
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(egui::vec2(1600.0, 1000.0))
+        .build_ui_state(
+            |ui, app: &mut halfstep::workbench::App| halfstep::workbench::ui::run_frame(ui, app),
+            app,
+        );
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Export animation of the selected range...")
+        .click();
+    h.run();
+    assert!(
+        h.state().animation.running() || h.state().status.to_string().contains("wrote"),
+        "{}",
+        h.state().status
+    );
+    for _ in 0..500 {
+        if !h.state().animation.running() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.run();
+    }
+    h.run();
+    let status = h.state().status.to_string();
+    assert!(
+        status.contains("wrote") && status.contains("menu.gif"),
+        "{status}"
+    );
+    let (w, hh, delays) = decode_gif(&out);
+    assert_eq!((w, hh), (64, 48));
+    assert!(!delays.is_empty());
+    assert_eq!(names(&d), vec!["menu.gif"]);
+    let _ = std::fs::remove_dir_all(&d);
+}
