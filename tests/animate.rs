@@ -71,10 +71,39 @@ fn decode_gif(path: &Path) -> (u16, u16, Vec<u16>) {
     let (w, h) = (d.width(), d.height());
     let mut delays = Vec::new();
     while let Some(f) = d.read_next_frame().unwrap() {
-        assert_eq!((f.width, f.height), (w, h), "every frame covers the canvas");
+        assert!(
+            f.left + f.width <= w && f.top + f.height <= h,
+            "every frame inside the canvas"
+        );
         delays.push(f.delay);
     }
     (w, h, delays)
+}
+
+/// The GIF's frames as a viewer shows them: each frame's opaque pixels drawn at its offset
+/// over the previous picture (disposal "keep"), RGBA8.
+fn composite_gif(path: &Path) -> Vec<Vec<u8>> {
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut d = opts.read_info(std::fs::File::open(path).unwrap()).unwrap();
+    let w = usize::from(d.width());
+    let mut canvas = vec![0u8; w * usize::from(d.height()) * 4];
+    let mut out = Vec::new();
+    while let Some(f) = d.read_next_frame().unwrap() {
+        let (l, t, fw) = (
+            usize::from(f.left),
+            usize::from(f.top),
+            usize::from(f.width),
+        );
+        for (i, px) in f.buffer.chunks_exact(4).enumerate() {
+            if px[3] > 0 {
+                let at = ((t + i / fw) * w + l + i % fw) * 4;
+                canvas[at..at + 4].copy_from_slice(px);
+            }
+        }
+        out.push(canvas.clone());
+    }
+    out
 }
 
 #[test]
@@ -100,6 +129,44 @@ fn gif_has_the_expected_frames_size_and_delays() {
     assert_eq!((w, h), (96, 72));
     assert_eq!(delays, vec![5; 4]);
     assert_eq!(names(&d), vec!["walk.gif"], "no temporary file left");
+    // The same frames as a PNG sequence: the GIF's frames, composited as a viewer shows them
+    // (each one's opaque pixels over the previous), match them up to the palette's error.
+    let seq = d.join("walk.png");
+    let o = animate(&[
+        "--size",
+        "96x72",
+        "--fps",
+        "20",
+        "--from",
+        "0.1",
+        "--to",
+        "0.2",
+        "--speed",
+        "0.5",
+        "--view",
+        "sagittal",
+        "-o",
+        seq.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let shown = composite_gif(&out);
+    assert_eq!(shown.len(), 4);
+    for (k, frame) in shown.iter().enumerate() {
+        let png = image::open(d.join(format!("walk_{:04}.png", k + 1)))
+            .unwrap()
+            .to_rgba8()
+            .into_raw();
+        let err: u64 = frame
+            .iter()
+            .zip(&png)
+            .map(|(a, b)| u64::from(a.abs_diff(*b)))
+            .sum();
+        let mean = err as f64 / png.len() as f64;
+        assert!(mean < 4.0, "frame {k}: mean error {mean} per channel");
+    }
+    for f in names(&d).iter().filter(|n| n.ends_with(".png")) {
+        std::fs::remove_file(d.join(f)).unwrap();
+    }
     // The whole run (to the end the run reports) at the default 1× speed, 10 fps.
     let run = Command::new(env!("CARGO_BIN_EXE_halfstep"))
         .args(["run", "--json"])

@@ -2,7 +2,7 @@
 //! or a numbered PNG sequence written into a temporary folder and moved next to the named file at
 //! the end. On any failure nothing is left behind (what was written or moved is removed).
 
-use super::palette::GifPalette;
+use super::palette::{GifPalette, TRANSPARENT, delta};
 use crate::{Error, Result};
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -122,6 +122,10 @@ pub enum Sink {
         written: usize,
         /// Index buffer, reused.
         idx: Vec<u8>,
+        /// The previous frame's indices (what the GIF shows before this frame).
+        prev: Vec<u8>,
+        /// The changed part of the frame, reused.
+        part: Vec<u8>,
     },
     /// A PNG sequence being written into a temporary folder.
     Png {
@@ -150,6 +154,8 @@ impl Sink {
                     fps,
                     written: 0,
                     idx: Vec::new(),
+                    prev: Vec::new(),
+                    part: Vec::new(),
                 })
             }
             OutputKind::PngSequence => {
@@ -174,6 +180,8 @@ impl Sink {
                 fps,
                 written,
                 idx,
+                prev,
+                part,
                 ..
             } => {
                 let gif_err =
@@ -198,14 +206,27 @@ impl Sink {
                 // Delays in 1/100 s, rounded so that their sum follows the frame clock.
                 let k = *written as f64;
                 let delay = (100.0 * (k + 1.0) / *fps).round() - (100.0 * k / *fps).round();
+                // After the first frame only the changed rectangle is stored, its unchanged
+                // pixels transparent (kept from the previous frame): smaller, faster to encode.
+                let (left, top, fw, fh, buffer, transparent) = if *written == 0 {
+                    (0, 0, w as usize, h as usize, idx.as_slice(), None)
+                } else {
+                    let (x, y, rw, rh) = delta(prev, idx, w as usize, part);
+                    (x, y, rw, rh, part.as_slice(), Some(TRANSPARENT))
+                };
                 let frame = gif::Frame {
-                    width: dim(w)?,
-                    height: dim(h)?,
+                    left: dim(left as u32)?,
+                    top: dim(top as u32)?,
+                    width: dim(fw as u32)?,
+                    height: dim(fh as u32)?,
                     delay: delay.clamp(1.0, 65535.0) as u16,
-                    buffer: std::borrow::Cow::Borrowed(idx.as_slice()),
+                    transparent,
+                    dispose: gif::DisposalMethod::Keep,
+                    buffer: std::borrow::Cow::Borrowed(buffer),
                     ..Default::default()
                 };
                 e.write_frame(&frame).map_err(gif_err)?;
+                std::mem::swap(prev, idx);
                 times.encode_s += t1.elapsed().as_secs_f64();
                 *written += 1;
                 Ok(())

@@ -1,7 +1,8 @@
 //! GIF colour quantization: one global 256-colour palette per animation, learnt once (NeuQuant on
 //! the first frame, plus the scene palette's exact line and marker colours), and every frame
 //! mapped through a lazily filled 18-bit lookup table (6 bits per channel), so a frame costs one
-//! table lookup per pixel instead of a NeuQuant search.
+//! table lookup per pixel instead of a NeuQuant search. Index [`TRANSPARENT`] is kept for the
+//! pixels a frame leaves as the previous one drew them ([`delta`]).
 
 use crate::scene::{Palette, Rgba};
 
@@ -11,6 +12,9 @@ pub const COLORS: usize = 256;
 /// NeuQuant's sampling factor: 1 learns from every pixel, 30 from every 30th (the fastest).
 /// 10 learns a 640×480 frame in a few ms and keeps the body's shading smooth.
 const SAMPLE_FACTOR: i32 = 10;
+
+/// The palette index no colour maps to: "unchanged since the previous frame".
+pub const TRANSPARENT: u8 = (COLORS - 1) as u8;
 
 /// Unfilled lookup-table entry.
 const EMPTY: u16 = u16::MAX;
@@ -57,7 +61,7 @@ impl GifPalette {
     /// palette's key colours.
     pub fn learn(rgba: &[u8]) -> GifPalette {
         let keys = key_colours(&Palette::default());
-        let learnt = COLORS - keys.len();
+        let learnt = COLORS - 1 - keys.len();
         // NeuQuant needs a few hundred pixels; a tiny frame is repeated.
         let mut pixels = rgba.to_vec();
         while !pixels.is_empty() && pixels.len() < 4 * 512 {
@@ -74,6 +78,7 @@ impl GifPalette {
         for k in keys {
             rgb.extend_from_slice(&k);
         }
+        rgb.extend_from_slice(&[0, 0, 0]); // TRANSPARENT, never chosen
         GifPalette {
             rgb,
             lut: vec![EMPTY; 1 << 18],
@@ -87,7 +92,7 @@ impl GifPalette {
 
     fn nearest(&self, c: [u8; 3]) -> u16 {
         let mut best = (u32::MAX, 0u16);
-        for (i, p) in self.rgb.chunks_exact(3).enumerate() {
+        for (i, p) in self.rgb.chunks_exact(3).take(COLORS - 1).enumerate() {
             let d: u32 = (0..3)
                 .map(|k| {
                     let e = i32::from(p[k]) - i32::from(c[k]);
@@ -121,9 +126,88 @@ impl GifPalette {
     }
 }
 
+/// A rectangle of a frame, px: left, top, width, height.
+pub type Rect = (usize, usize, usize, usize);
+
+/// The part of index frame `cur` that differs from `prev` (both `w` px wide, same length): the
+/// bounding rectangle of the changed pixels, and into `out` its indices with the unchanged ones
+/// set to [`TRANSPARENT`] (drawn over the previous frame, the GIF shows `cur`). Nothing changed:
+/// a 1×1 transparent rectangle.
+pub fn delta(prev: &[u8], cur: &[u8], w: usize, out: &mut Vec<u8>) -> Rect {
+    out.clear();
+    let h = cur.len() / w.max(1);
+    let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
+    for y in 0..h {
+        let (a, b) = (&prev[y * w..(y + 1) * w], &cur[y * w..(y + 1) * w]);
+        if a == b {
+            continue;
+        }
+        let first = a.iter().zip(b).position(|(p, c)| p != c).unwrap_or(0);
+        let last = w
+            - 1
+            - a.iter()
+                .rev()
+                .zip(b.iter().rev())
+                .position(|(p, c)| p != c)
+                .unwrap_or(0);
+        (x0, x1) = (x0.min(first), x1.max(last));
+        (y0, y1) = (y0.min(y), y1.max(y));
+    }
+    if x0 == usize::MAX {
+        out.push(TRANSPARENT);
+        return (0, 0, 1, 1);
+    }
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            let (p, c) = (prev[y * w + x], cur[y * w + x]);
+            out.push(if p == c { TRANSPARENT } else { c });
+        }
+    }
+    (x0, y0, x1 - x0 + 1, y1 - y0 + 1)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Drawing the delta's opaque pixels over the previous frame gives the current one.
+    #[test]
+    fn delta_over_the_previous_frame_is_the_current_frame() {
+        let w = 7;
+        let prev: Vec<u8> = (0..w * 5).map(|i| (i % 11) as u8).collect();
+        let mut cur = prev.clone();
+        cur[w + 2] = 200;
+        cur[3 * w + 5] = 201;
+        let mut out = Vec::new();
+        let (x, y, rw, rh) = delta(&prev, &cur, w, &mut out);
+        assert_eq!((x, y, rw, rh), (2, 1, 4, 3));
+        assert_eq!(out.len(), rw * rh);
+        let mut shown = prev.clone();
+        for r in 0..rh {
+            for c in 0..rw {
+                let v = out[r * rw + c];
+                if v != TRANSPARENT {
+                    shown[(y + r) * w + x + c] = v;
+                }
+            }
+        }
+        assert_eq!(shown, cur);
+        assert_eq!(delta(&prev, &prev, w, &mut out), (0, 0, 1, 1));
+        assert_eq!(out, vec![TRANSPARENT]);
+    }
+
+    /// No colour maps to the transparent index.
+    #[test]
+    fn nothing_maps_to_the_transparent_index() {
+        let rgba: Vec<u8> = (0..4096u32)
+            .flat_map(|i| [(i * 7) as u8, (i * 13) as u8, (i * 29) as u8, 255])
+            .collect();
+        let mut p = GifPalette::learn(&rgba);
+        let mut idx = Vec::new();
+        p.index_frame(&rgba, &mut idx);
+        p.index_frame(&[0, 0, 0, 255], &mut idx);
+        assert!(idx.iter().all(|&i| i != TRANSPARENT));
+    }
 
     /// The key colours are in the palette exactly, and a frame of them maps back to them.
     #[test]
