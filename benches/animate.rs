@@ -113,6 +113,12 @@ fn bench(c: &mut Criterion) {
     g.bench_function("render_rgba_empty_scene_readback", |b| {
         b.iter(|| black_box(off.render_rgba(&empty, &cam, W, H - strip).unwrap()))
     });
+    // The same frame without multisampling (for comparison; the export uses 4×).
+    if let Ok(mut off1) = Offscreen::with_samples(1) {
+        g.bench_function("render_rgba_full_scene_1x_msaa", |b| {
+            b.iter(|| black_box(off1.render_rgba(&scene, &cam, W, H - strip).unwrap()))
+        });
+    }
     let text = anim::caption_text(0.12, "paper-pid · PID");
     g.bench_function("caption", |b| {
         b.iter(|| black_box(anim::draw_caption(W, strip, &text).unwrap()))
@@ -131,6 +137,7 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.bench_function("lzw_encode_frame", |b| {
+        // The first frame's whole picture (later frames store only their changed rectangle).
         b.iter(|| {
             let mut buf = Vec::new();
             let mut e = gif::Encoder::new(&mut buf, W as u16, H as u16, palette.rgb()).unwrap();

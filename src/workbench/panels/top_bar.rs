@@ -99,6 +99,26 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
             {
                 app.start_animation_export(&p);
             }
+            ui.horizontal(|ui| {
+                let a = &mut app.animation;
+                ui.label("animation");
+                ui.add(
+                    egui::DragValue::new(&mut a.size.0)
+                        .range(16..=8192)
+                        .suffix(" px"),
+                );
+                ui.label("x");
+                ui.add(
+                    egui::DragValue::new(&mut a.size.1)
+                        .range(16..=8192)
+                        .suffix(" px"),
+                );
+                ui.add(
+                    egui::DragValue::new(&mut a.fps)
+                        .range(1.0..=120.0)
+                        .suffix(" fps"),
+                );
+            });
             ui.separator();
             if ui.button("Quit").clicked() {
                 app.request_quit();
