@@ -115,7 +115,7 @@ pub enum Sink {
         /// The file, until the encoder takes it on the first frame.
         file: Option<BufWriter<std::fs::File>>,
         /// The encoder and the palette (made on the first frame).
-        enc: Option<(gif::Encoder<BufWriter<std::fs::File>>, GifPalette)>,
+        enc: Option<Box<(gif::Encoder<BufWriter<std::fs::File>>, GifPalette)>>,
         /// Frames per second (for the delays).
         fps: f64,
         /// Frames written.
@@ -195,9 +195,9 @@ impl Sink {
                     let (gw, gh) = (dim(w)?, dim(h)?);
                     let mut e = gif::Encoder::new(f, gw, gh, palette.rgb()).map_err(gif_err)?;
                     e.set_repeat(gif::Repeat::Infinite).map_err(gif_err)?;
-                    *enc = Some((e, palette));
+                    *enc = Some(Box::new((e, palette)));
                 }
-                let (e, palette) = enc
+                let (e, palette) = &mut **enc
                     .as_mut()
                     .ok_or_else(|| Error::input("gif", "no encoder"))?;
                 palette.index_frame(rgba, idx);
@@ -261,7 +261,7 @@ impl Sink {
     fn try_finish(&mut self) -> Result<Vec<PathBuf>> {
         match self {
             Sink::Gif { path, tmp, enc, .. } => {
-                let (e, _) = enc
+                let (e, _) = *enc
                     .take()
                     .ok_or_else(|| Error::input("animation", "no frame was rendered"))?;
                 let mut w = e
