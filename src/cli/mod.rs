@@ -1,5 +1,6 @@
 //! Subcommand implementations of the `halfstep` binary (the library never prints).
 
+pub mod animate;
 pub mod bench;
 pub mod core;
 pub mod experiment;
@@ -8,7 +9,6 @@ pub mod figures;
 pub mod fis;
 #[cfg(feature = "gui")]
 pub mod font;
-#[allow(dead_code)] // used by animate, figures, sweep (issues 13, 15, being wired)
 pub mod progress;
 
 /// A CLI failure: printed as one line `halfstep: …`, exit code 2.
