@@ -166,6 +166,47 @@ pub fn series(rec: &Recording, w: Win, f: impl Fn(usize) -> f64) -> Vec<[f64; 2]
     pts
 }
 
+/// The three grid step sizes of a time axis (fine, labelled, coarse), each 1, 2 or 5 × 10ⁿ ms,
+/// the finest at least `base_ms` (egui_plot's smallest useful step): so the labels fall on
+/// round milliseconds (every 50 ms over a half-step at ~470 px). Nonsense input gives
+/// [1, 5, 10].
+pub fn time_steps_ms(base_ms: f64) -> [f64; 3] {
+    if !(base_ms.is_finite() && base_ms > 0.0) {
+        return [1.0, 5.0, 10.0];
+    }
+    // The ladder 1, 2, 5, 10, 20, … as (mantissa index, exponent).
+    const M: [f64; 3] = [1.0, 2.0, 5.0];
+    let e = base_ms.log10().floor() as i32;
+    let mut k = 3 * e; // ladder position: value M[k mod 3] · 10^(k div 3)
+    let at = |k: i32| M[k.rem_euclid(3) as usize] * 10f64.powi(k.div_euclid(3));
+    while at(k) < base_ms {
+        k += 1;
+    }
+    [at(k), at(k + 2), at(k + 3)]
+}
+
+/// A time tick's label: the value in ms with as many decimals as the step needs ("150",
+/// "12.5"); never "-0".
+pub fn ms_label(value_ms: f64, step_ms: f64) -> String {
+    if !value_ms.is_finite() {
+        return String::new();
+    }
+    let decimals = if step_ms.is_finite() && step_ms > 0.0 {
+        (-step_ms.log10().floor()).clamp(0.0, 6.0) as usize
+    } else {
+        0
+    };
+    let s = format!("{value_ms:.decimals$}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -283,5 +324,30 @@ mod tests {
                 (y - p[1]) * sy
             );
         }
+    }
+
+    #[test]
+    fn time_steps_are_round_milliseconds_above_the_base_step() {
+        assert_eq!(time_steps_ms(7.2), [10.0, 50.0, 100.0]);
+        assert_eq!(time_steps_ms(10.0), [10.0, 50.0, 100.0]);
+        assert_eq!(time_steps_ms(11.0), [20.0, 100.0, 200.0]);
+        assert_eq!(time_steps_ms(0.3), [0.5, 2.0, 5.0]);
+        for base in [1e-3, 0.07, 1.0, 3.3, 42.0, 999.0] {
+            let s = time_steps_ms(base);
+            assert!(s[0] >= base && s[0] < 2.5 * base, "{base}: {s:?}");
+            assert!(s[0] < s[1] && s[1] < s[2], "{base}: {s:?}");
+        }
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(time_steps_ms(bad), [1.0, 5.0, 10.0]);
+        }
+    }
+
+    #[test]
+    fn ms_labels_have_the_step_s_decimals_and_no_minus_zero() {
+        assert_eq!(ms_label(150.0, 50.0), "150");
+        assert_eq!(ms_label(12.5, 0.5), "12.5");
+        assert_eq!(ms_label(-0.0001, 10.0), "0");
+        assert_eq!(ms_label(-20.0, 10.0), "-20");
+        assert_eq!(ms_label(f64::NAN, 10.0), "");
     }
 }

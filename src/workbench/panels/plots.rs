@@ -1,13 +1,102 @@
-//! The plots tab: ZMP, capture point, joint errors, corrections, gains, the ZMP path and the
-//! margin to the sole edge, over time (decimated by [`crate::workbench::plot_data`]).
+//! The plots tab: ZMP, capture point, joint errors, corrections, gains and the margin to the
+//! sole edge over time (decimated by [`crate::workbench::plot_data`]), and the ZMP path under
+//! the feet. Every plot has a title, axis labels with units and one unit; the time plots share
+//! one time axis in ms (linked zoom and pan; double-click resets); each plot's legend is a row
+//! of checkboxes above it (outside the data) that shows or hides a series; the plots reflow
+//! into one or two columns in a vertical scroll area, so none is cut off.
 
-use super::{RED, legend};
+use super::RED;
 use crate::model::NJ;
 use crate::sim::Recording;
-use crate::workbench::App;
 use crate::workbench::plot_data::{self, Win, finite};
-use egui::{Color32, Ui};
-use egui_plot::{Line, LineStyle, Plot, PlotPoints, Points, Polygon, VLine};
+use crate::workbench::{App, RunResult};
+use egui::{Color32, RichText, Ui};
+use egui_plot::{
+    AxisHints, GridMark, HLine, Line, LineStyle, Plot, PlotPoints, Points, Polygon, VLine,
+};
+use std::collections::HashSet;
+
+/// The accessible label of a plot's area: its title and this suffix (the tests find the plots
+/// by it).
+pub const PLOT_LABEL_SUFFIX: &str = " (plot)";
+
+/// Height of one plot's data area, px.
+const PLOT_H: f32 = 190.0;
+
+/// Width from which the plots reflow into two columns, px.
+const TWO_COLUMNS_PX: f32 = 900.0;
+
+/// Distinct colours for series on the dark theme (Okabe–Ito, brightened, then a few more): a
+/// plot with more series than this repeats them, and its checkboxes pick what is shown.
+const PALETTE: [Color32; 10] = [
+    Color32::from_rgb(86, 180, 233),
+    Color32::from_rgb(230, 159, 0),
+    Color32::from_rgb(0, 190, 140),
+    Color32::from_rgb(240, 228, 66),
+    Color32::from_rgb(204, 121, 167),
+    Color32::from_rgb(235, 100, 40),
+    Color32::from_rgb(140, 150, 255),
+    Color32::from_rgb(170, 170, 170),
+    Color32::from_rgb(160, 230, 160),
+    Color32::from_rgb(255, 255, 255),
+];
+
+/// Plot colours matching the 3D view's palette: ZMP reference blue, ZMP orange, capture point
+/// purple, its reference light purple.
+const ZMP_REF: Color32 = Color32::from_rgb(60, 130, 240);
+const ZMP_TRUE: Color32 = Color32::from_rgb(242, 115, 0);
+const XI: Color32 = Color32::from_rgb(190, 80, 230);
+const XI_REF: Color32 = Color32::from_rgb(189, 153, 235);
+const ZONE: Color32 = Color32::from_rgb(130, 130, 130);
+
+/// One curve of a time plot: its legend name, look, recording and value at sample `i`.
+struct Curve<'a> {
+    name: String,
+    color: Color32,
+    style: LineStyle,
+    rec: &'a Recording,
+    f: Box<dyn Fn(usize) -> f64 + 'a>,
+}
+
+impl<'a> Curve<'a> {
+    /// A solid curve.
+    fn new(
+        name: impl Into<String>,
+        color: Color32,
+        rec: &'a Recording,
+        f: impl Fn(usize) -> f64 + 'a,
+    ) -> Self {
+        Curve {
+            name: name.into(),
+            color,
+            style: LineStyle::Solid,
+            rec,
+            f: Box::new(f),
+        }
+    }
+
+    /// The same curve drawn with `style`.
+    fn styled(mut self, style: LineStyle) -> Self {
+        self.style = style;
+        self
+    }
+}
+
+/// A plot over time: a title, the y axis' label with its unit, the curves, and an optional
+/// horizontal line (name, value).
+struct TimePlot<'a> {
+    title: String,
+    y_label: &'static str,
+    curves: Vec<Curve<'a>>,
+    hline: Option<(&'static str, f64)>,
+}
+
+/// What every time plot shares: the link group, the cursor and the column width.
+struct Shared {
+    link: egui::Id,
+    cursor_ms: f64,
+    width: f32,
+}
 
 /// The visible range and size of plot `p`.
 fn win_of(p: &egui_plot::PlotUi) -> Win {
@@ -22,118 +111,276 @@ fn win_of(p: &egui_plot::PlotUi) -> Win {
     )
 }
 
-/// [`plot_data::series`] as plot points.
-fn series(rec: &Recording, w: Win, f: impl Fn(usize) -> f64) -> PlotPoints<'static> {
-    plot_data::series(rec, w, f).into()
-}
-
 /// The plots tab.
 pub fn ui(ui: &mut Ui, app: &mut App) {
-    let Some(run) = &app.run else {
+    if app.run.is_none() {
         ui.label("no recording");
         return;
-    };
-    let rec = &run.rec;
-    let ghost = app.show_ghost.then_some(app.ghost.as_ref()).flatten();
-    let cursor_ms = app.cursor_ms();
-    let zone = app.scenario.control.zone_mm;
-    let link = ui.make_persistent_id("plotlink");
-    let h = ((ui.available_height() - 40.0) / 3.0).max(110.0);
-    let mut clicked: Option<f64> = None;
-    let half = (ui.available_width() / 2.0 - 12.0).max(120.0);
-    let mut plot = |ui: &mut Ui, id: &str, build: &dyn Fn(&mut egui_plot::PlotUi, Win)| {
-        let r = Plot::new(id)
-            .height(h)
-            .width(half)
-            .x_axis_label("t [ms]")
-            .y_axis_label(id)
-            .legend(legend())
-            .link_axis(link, [true, false])
-            .link_cursor(link, [true, false])
-            .allow_scroll(false)
-            .show(ui, |p| {
-                let w = win_of(p);
-                build(p, w);
-                p.vline(VLine::new("cursor", cursor_ms).color(Color32::GRAY));
-                p.pointer_coordinate()
-            });
-        if r.response.clicked()
-            && let Some(c) = r.inner
-        {
-            clicked = Some(c.x);
-        }
-    };
-    egui::ScrollArea::vertical().show(ui, |ui| {
-        ui.horizontal(|ui| {
-            for (axis, name) in [(0usize, "ZMP x [mm]"), (1, "ZMP y [mm]")] {
-                plot(ui, name, &|p, w| {
-                    zmp_axis(p, w, rec, ghost, axis, name, zone);
-                });
-            }
-        });
-        ui.horizontal(|ui| {
-            for (axis, name) in [
-                (0usize, "ZMP and capture point x [mm]"),
-                (1, "ZMP and capture point y [mm]"),
-            ] {
-                plot(ui, name, &|p, w| zmp_and_capture_point(p, w, rec, axis));
-            }
-        });
-        ui.horizontal(|ui| {
-            plot(ui, "joint errors [deg]", &|p, w| {
-                for &j in &app.scenario.control.local_joints {
-                    if j == 0 || j > NJ {
-                        continue;
-                    }
-                    p.line(Line::new(
-                        format!("joint {j}"),
-                        series(rec, w, |i| {
-                            (Recording::row(&rec.q_ref, i)[j - 1]
-                                - Recording::row(&rec.q, i)[j - 1])
-                                .to_degrees()
-                        }),
-                    ));
-                }
-            });
-            plot(ui, "Δu_ZMP and Δu_local (sum over joints)", &|p, w| {
-                p.line(Line::new(
-                    "Δu_ZMP",
-                    series(rec, w, |i| Recording::row(&rec.du_zmp, i).iter().sum()),
-                ));
-                p.line(Line::new(
-                    "Δu_local",
-                    series(rec, w, |i| Recording::row(&rec.du_local, i).iter().sum()),
-                ));
-            });
-        });
-        ui.horizontal(|ui| {
-            plot(ui, "gains and k_fuzzy", &|p, w| {
-                let g = rec.gain_names.len();
-                for (k, name) in rec.gain_names.iter().enumerate() {
-                    if name.starts_with("kd") || name.starts_with("ki") {
-                        continue;
-                    }
-                    p.line(Line::new(
-                        name.clone(),
-                        series(rec, w, |i| {
-                            rec.gains.get(i * g + k).copied().unwrap_or(f64::NAN)
-                        }),
-                    ));
-                }
-            });
-            zmp_path(ui, rec, app.cursor, h);
-        });
-        ui.horizontal(|ui| {
-            plot(ui, "ZMP margin to the sole edge [mm]", &|p, w| {
-                p.line(Line::new("margin", series(rec, w, |i| margin_mm(rec, i))));
-                p.hline(egui_plot::HLine::new("edge", 0.0).color(RED));
-            });
-        });
-    });
+    }
+    let clicked = plots_ui(ui, app);
     if let Some(x) = clicked {
         let i = (x / (app.dt() * 1e3)).round().max(0.0) as usize;
         app.set_cursor(i);
     }
+}
+
+/// The plots in their scroll area; returns the time clicked in one, ms.
+fn plots_ui(ui: &mut Ui, app: &App) -> Option<f64> {
+    let run = app.run.as_ref()?;
+    let ghost = app.show_ghost.then_some(app.ghost.as_ref()).flatten();
+    let plots = time_plots(app, run, ghost);
+    let avail = ui.available_width();
+    let columns = if avail >= TWO_COLUMNS_PX { 2 } else { 1 };
+    let shared = Shared {
+        link: ui.make_persistent_id("plotlink"),
+        cursor_ms: app.cursor_ms(),
+        width: (avail / columns as f32 - 16.0).max(160.0),
+    };
+    let mut clicked: Option<f64> = None;
+    egui::ScrollArea::vertical()
+        .id_salt("plots scroll")
+        .auto_shrink([false, false])
+        .show(ui, |ui| {
+            let mut it = plots.iter();
+            loop {
+                let row: Vec<&TimePlot> = it.by_ref().take(columns).collect();
+                if row.is_empty() {
+                    break;
+                }
+                ui.horizontal_top(|ui| {
+                    for p in row {
+                        ui.vertical(|ui| {
+                            ui.set_width(shared.width);
+                            if let Some(t) = time_plot(ui, p, &shared) {
+                                clicked = Some(t);
+                            }
+                        });
+                    }
+                });
+                ui.add_space(6.0);
+            }
+            ui.vertical(|ui| {
+                ui.set_width(shared.width);
+                zmp_path(ui, &run.rec, app.cursor, shared.width);
+            });
+        });
+    clicked
+}
+
+/// The time plots of a run (and the previous run's ZMP), in the order shown.
+fn time_plots<'a>(
+    app: &App,
+    run: &'a RunResult,
+    ghost: Option<&'a RunResult>,
+) -> Vec<TimePlot<'a>> {
+    let rec = &run.rec;
+    let zone = app.scenario.control.zone_mm;
+    let mut v = Vec::new();
+    for (axis, xy) in [(0usize, "x"), (1, "y")] {
+        let mut curves = vec![
+            Curve::new("reference", ZMP_REF, rec, move |i| {
+                rec.zmp_ref[i][axis] * 1e3
+            }),
+            Curve::new("zone +", ZONE, rec, move |i| {
+                rec.zmp_ref[i][axis] * 1e3 + zone
+            })
+            .styled(LineStyle::dashed_loose()),
+            Curve::new("zone −", ZONE, rec, move |i| {
+                rec.zmp_ref[i][axis] * 1e3 - zone
+            })
+            .styled(LineStyle::dashed_loose()),
+            Curve::new("ZMP (true)", ZMP_TRUE, rec, move |i| {
+                finite(rec.zmp[i][axis] * 1e3)
+            }),
+            Curve::new("ZMP sensed", PALETTE[3], rec, move |i| {
+                sensed_mm(rec, i, axis)
+            })
+            .styled(LineStyle::dashed_dense()),
+        ];
+        if let Some(g) = ghost {
+            let gr = &g.rec;
+            curves.push(
+                Curve::new("previous run", PALETTE[7], gr, move |i| {
+                    gr.zmp[i][axis] * 1e3
+                })
+                .styled(LineStyle::dotted_loose()),
+            );
+        }
+        v.push(TimePlot {
+            title: format!("ZMP {xy}: reference, zone and actual"),
+            y_label: if axis == 0 {
+                "ZMP x [mm]"
+            } else {
+                "ZMP y [mm]"
+            },
+            curves,
+            hline: None,
+        });
+    }
+    for (axis, xy) in [(0usize, "x"), (1, "y")] {
+        let at =
+            move |v: &'a [[f64; 2]], i: usize| v.get(i).map_or(f64::NAN, |z| finite(z[axis] * 1e3));
+        v.push(TimePlot {
+            title: format!("ZMP and capture point ξ, {xy}"),
+            y_label: if axis == 0 { "x [mm]" } else { "y [mm]" },
+            curves: vec![
+                Curve::new("ZMP ref", ZMP_REF, rec, move |i| at(&rec.zmp_ref, i)),
+                Curve::new("ZMP true", ZMP_TRUE, rec, move |i| at(&rec.zmp, i)),
+                Curve::new("ZMP sensed", PALETTE[3], rec, move |i| {
+                    sensed_mm(rec, i, axis)
+                })
+                .styled(LineStyle::dashed_dense()),
+                Curve::new("ξ ref", XI_REF, rec, move |i| {
+                    at(&rec.capture_point_ref, i)
+                }),
+                Curve::new("ξ capture point", XI, rec, move |i| {
+                    at(&rec.capture_point, i)
+                }),
+            ],
+            hline: None,
+        });
+    }
+    let joints = app.scenario.control.local_joints.iter().copied();
+    let joints: Vec<usize> = joints.filter(|&j| (1..=NJ).contains(&j)).collect();
+    v.push(TimePlot {
+        title: "Joint errors of the local joints (reference − actual)".into(),
+        y_label: "error [deg]",
+        curves: joints
+            .iter()
+            .enumerate()
+            .map(|(k, &j)| {
+                Curve::new(
+                    format!("joint {j}"),
+                    PALETTE[k % PALETTE.len()],
+                    rec,
+                    move |i| {
+                        (Recording::row(&rec.q_ref, i)[j - 1] - Recording::row(&rec.q, i)[j - 1])
+                            .to_degrees()
+                    },
+                )
+            })
+            .collect(),
+        hline: None,
+    });
+    v.push(TimePlot {
+        title: "Corrections Δu_ZMP and Δu_local (sum over joints)".into(),
+        y_label: "Δu [V]",
+        curves: vec![
+            Curve::new("Δu_ZMP", PALETTE[0], rec, |i| {
+                Recording::row(&rec.du_zmp, i).iter().sum()
+            }),
+            Curve::new("Δu_local", PALETTE[1], rec, |i| {
+                Recording::row(&rec.du_local, i).iter().sum()
+            }),
+        ],
+        hline: None,
+    });
+    for (prefix, title, unit) in [
+        ("kp_zmp_", "ZMP regulator gains k_p (Table 1)", "k_p [V/mm]"),
+        ("kp_local_", "Local PID gains k_p (Table 2)", "k_p [V/rad]"),
+        ("k_fuzzy", "Fuzzy output scale k_fuzzy", "k_fuzzy [1]"),
+    ] {
+        v.push(TimePlot {
+            title: title.into(),
+            y_label: unit,
+            curves: gain_curves(rec, prefix),
+            hline: None,
+        });
+    }
+    v.push(TimePlot {
+        title: "ZMP margin to the sole edge".into(),
+        y_label: "margin [mm]",
+        curves: vec![Curve::new("margin", PALETTE[2], rec, |i| margin_mm(rec, i))],
+        hline: Some(("edge", 0.0)),
+    });
+    v
+}
+
+/// The recorded gains whose names start with `prefix`, one curve each ("joint 7" for
+/// "kp_zmp_7"), in distinct colours.
+fn gain_curves<'a>(rec: &'a Recording, prefix: &str) -> Vec<Curve<'a>> {
+    let g = rec.gain_names.len();
+    rec.gain_names
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.starts_with(prefix))
+        .enumerate()
+        .map(|(c, (k, name))| {
+            let short = name.strip_prefix(prefix).filter(|s| !s.is_empty());
+            let label = short.map_or(name.clone(), |j| format!("joint {j}"));
+            Curve::new(label, PALETTE[c % PALETTE.len()], rec, move |i| {
+                rec.gains.get(i * g + k).copied().unwrap_or(f64::NAN)
+            })
+        })
+        .collect()
+}
+
+/// A plot's title, strong, above it.
+fn title(ui: &mut Ui, text: &str) {
+    ui.label(RichText::new(text).strong());
+}
+
+/// One time plot: title, legend (checkboxes that show or hide a series), the plot with the
+/// cursor line. Returns the time clicked, ms.
+fn time_plot(ui: &mut Ui, tp: &TimePlot, sh: &Shared) -> Option<f64> {
+    title(ui, &tp.title);
+    let hidden_id = ui.make_persistent_id(("hidden series", &tp.title));
+    let mut hidden: HashSet<String> = ui.data(|d| d.get_temp(hidden_id)).unwrap_or_default();
+    let before = hidden.len();
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 10.0;
+        for c in &tp.curves {
+            let mut on = !hidden.contains(&c.name);
+            let text = RichText::new(&c.name).color(c.color).small();
+            if ui.checkbox(&mut on, text).changed() {
+                if on {
+                    hidden.remove(&c.name);
+                } else {
+                    hidden.insert(c.name.clone());
+                }
+            }
+        }
+    });
+    if hidden.len() != before {
+        ui.data_mut(|d| d.insert_temp(hidden_id, hidden.clone()));
+    }
+    let x_axis = AxisHints::new_x()
+        .label("t [ms]")
+        .formatter(|m: GridMark, _r: &std::ops::RangeInclusive<f64>| {
+            plot_data::ms_label(m.value, m.step_size)
+        })
+        .label_spacing(40.0..=55.0);
+    let r = Plot::new(&tp.title)
+        .height(PLOT_H)
+        .width(sh.width)
+        .custom_x_axes(vec![x_axis])
+        .x_grid_spacer(egui_plot::uniform_grid_spacer(|g| {
+            plot_data::time_steps_ms(g.base_step_size)
+        }))
+        .y_axis_label(tp.y_label)
+        .y_axis_min_width(44.0)
+        .link_axis(sh.link, [true, false])
+        .link_cursor(sh.link, [true, false])
+        .allow_scroll(false)
+        .show(ui, |p| {
+            let w = win_of(p);
+            for c in tp.curves.iter().filter(|c| !hidden.contains(&c.name)) {
+                let pts: PlotPoints = plot_data::series(c.rec, w, &c.f).into();
+                p.line(Line::new(c.name.clone(), pts).color(c.color).style(c.style));
+            }
+            if let Some((name, y)) = tp.hline {
+                p.hline(HLine::new(name, y).color(RED));
+            }
+            p.vline(VLine::new("cursor", sh.cursor_ms).color(Color32::GRAY));
+            p.pointer_coordinate()
+        });
+    let label = format!("{}{PLOT_LABEL_SUFFIX}", tp.title);
+    r.response
+        .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, &label));
+    (r.response.clicked())
+        .then_some(r.inner)
+        .flatten()
+        .map(|c| c.x)
 }
 
 /// The sensed ZMP (what the regulators read) at sample `i` along `axis` (0 x, 1 y), mm; NaN
@@ -143,34 +390,6 @@ fn sensed_mm(rec: &Recording, i: usize, axis: usize) -> f64 {
         .get(i)
         .map_or(f64::NAN, |z| finite(z[axis] * 1e3))
 }
-
-/// One axis (0 x, 1 y) of the capture point ξ (actual and reference) with the ZMP (true,
-/// sensed, reference), mm over ms: ξ should lead the ZMP and stay in the reachable region.
-fn zmp_and_capture_point(p: &mut egui_plot::PlotUi, w: Win, rec: &Recording, axis: usize) {
-    let at = |v: &Vec<[f64; 2]>, i: usize| v.get(i).map_or(f64::NAN, |z| finite(z[axis] * 1e3));
-    p.line(Line::new("ZMP ref", series(rec, w, |i| at(&rec.zmp_ref, i))).color(ZMP_REF));
-    p.line(Line::new("ZMP true", series(rec, w, |i| at(&rec.zmp, i))).color(ZMP_TRUE));
-    p.line(
-        Line::new("ZMP sensed", series(rec, w, |i| sensed_mm(rec, i, axis)))
-            .color(ZMP_TRUE.gamma_multiply(0.6))
-            .style(LineStyle::dashed_dense()),
-    );
-    p.line(Line::new("ξ ref", series(rec, w, |i| at(&rec.capture_point_ref, i))).color(XI_REF));
-    p.line(
-        Line::new(
-            "ξ capture point",
-            series(rec, w, |i| at(&rec.capture_point, i)),
-        )
-        .color(XI),
-    );
-}
-
-/// Plot colours matching the 3D view's palette: ZMP reference blue, ZMP orange, capture point
-/// purple, its reference light purple.
-const ZMP_REF: Color32 = Color32::from_rgb(13, 89, 217);
-const ZMP_TRUE: Color32 = Color32::from_rgb(242, 115, 0);
-const XI: Color32 = Color32::from_rgb(128, 0, 158);
-const XI_REF: Color32 = Color32::from_rgb(189, 153, 235);
 
 /// Signed distance of the ZMP to the support polygon's edge, mm (negative outside; NaN when
 /// there is no polygon or no finite ZMP): [`crate::dynamics::Polygon::signed_distance`].
@@ -184,61 +403,33 @@ fn margin_mm(rec: &Recording, i: usize) -> f64 {
     poly.signed_distance(*p) * 1e3
 }
 
-/// One axis (0 x, 1 y) of the ZMP: reference, zone, true, sensed and the previous run's, mm.
-fn zmp_axis(
-    p: &mut egui_plot::PlotUi,
-    w: Win,
-    rec: &Recording,
-    ghost: Option<&crate::workbench::RunResult>,
-    axis: usize,
-    name: &str,
-    zone: f64,
-) {
-    p.line(Line::new(
-        "reference",
-        series(rec, w, |i| rec.zmp_ref[i][axis] * 1e3),
-    ));
-    p.line(
-        Line::new(
-            "zone +",
-            series(rec, w, |i| rec.zmp_ref[i][axis] * 1e3 + zone),
-        )
-        .color(Color32::DARK_GRAY),
-    );
-    p.line(
-        Line::new(
-            "zone -",
-            series(rec, w, |i| rec.zmp_ref[i][axis] * 1e3 - zone),
-        )
-        .color(Color32::DARK_GRAY),
-    );
-    p.line(Line::new(
-        name.to_string(),
-        series(rec, w, |i| finite(rec.zmp[i][axis] * 1e3)),
-    ));
-    p.line(
-        Line::new("sensed", series(rec, w, |i| sensed_mm(rec, i, axis)))
-            .style(LineStyle::dashed_dense()),
-    );
-    if let Some(g) = ghost {
-        p.line(
-            Line::new(
-                "previous run",
-                series(&g.rec, w, |i| g.rec.zmp[i][axis] * 1e3),
-            )
-            .style(LineStyle::dotted_loose()),
-        );
-    }
-}
+/// The title of the ZMP path plot (not a time plot).
+pub const ZMP_PATH_TITLE: &str = "ZMP path under the feet (top view)";
 
-/// The ZMP path under the feet (x/y, mm), with the support polygon at the cursor.
-fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, h: f32) {
-    // ZMP path under the feet (x/y), with the sole outline at the cursor.
-    Plot::new("zmp path")
-        .height(h)
-        .width(ui.available_width() - 8.0)
+/// The ZMP path under the feet (x/y, mm), with the support polygon at the cursor; its legend
+/// is a row of coloured names above it.
+fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, width: f32) {
+    title(ui, ZMP_PATH_TITLE);
+    let support = Color32::from_rgb(120, 120, 120);
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 10.0;
+        for (name, c) in [
+            ("support polygon at the cursor", support),
+            ("ZMP reference", ZMP_REF),
+            ("ZMP", ZMP_TRUE),
+            ("ZMP at the cursor", PALETTE[3]),
+        ] {
+            ui.label(RichText::new(name).color(c).small());
+        }
+    });
+    let r = Plot::new("zmp path")
+        .height(PLOT_H * 1.4)
+        .width(width)
         .data_aspect(1.0)
-        .legend(legend())
+        .x_axis_label("x [mm]")
+        .y_axis_label("y [mm]")
+        .y_axis_min_width(44.0)
+        .allow_scroll(false)
         .show(ui, |p| {
             if let Some(poly) = rec.support.get(cursor) {
                 let pts: Vec<[f64; 2]> = poly
@@ -246,7 +437,7 @@ fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, h: f32) {
                     .iter()
                     .map(|q| [q[0] * 1e3, q[1] * 1e3])
                     .collect();
-                p.polygon(Polygon::new("support", pts));
+                p.polygon(Polygon::new("support polygon", pts).stroke((1.5, support)));
             }
             let path = |f: &dyn Fn(usize) -> [f64; 2]| -> PlotPoints<'static> {
                 (0..rec.len())
@@ -256,10 +447,21 @@ fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, h: f32) {
                     .collect::<Vec<_>>()
                     .into()
             };
-            p.line(Line::new("ZMP ref path [mm]", path(&|i| rec.zmp_ref[i])));
-            p.line(Line::new("ZMP path [mm]", path(&|i| rec.zmp[i])));
-            if let Some(z) = rec.zmp.get(cursor) {
-                p.points(Points::new("now", vec![[z[0] * 1e3, z[1] * 1e3]]).radius(4.0));
+            p.line(Line::new("ZMP reference", path(&|i| rec.zmp_ref[i])).color(ZMP_REF));
+            p.line(Line::new("ZMP", path(&|i| rec.zmp[i])).color(ZMP_TRUE));
+            if let Some(z) = rec
+                .zmp
+                .get(cursor)
+                .filter(|z| z[0].is_finite() && z[1].is_finite())
+            {
+                p.points(
+                    Points::new("ZMP at the cursor", vec![[z[0] * 1e3, z[1] * 1e3]])
+                        .radius(4.0)
+                        .color(PALETTE[3]),
+                );
             }
         });
+    let label = format!("{ZMP_PATH_TITLE}{PLOT_LABEL_SUFFIX}");
+    r.response
+        .widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, &label));
 }
