@@ -396,8 +396,8 @@ pub fn rows() -> &'static [Row] {
             },
         },
         Row {
-            label: "corrective effort",
-            unit: "sum du^2 dt",
+            label: "corrective effort Σ Δu² dt",
+            unit: "V²·s",
             value: |m| num(m.effort, 4),
         },
         Row {

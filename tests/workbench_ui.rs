@@ -541,7 +541,7 @@ fn an_unstable_gain_shows_a_lost_run_on_the_timeline() {
     );
     assert!(app.status.text().contains(&out), "status: {:?}", app.status);
     // The outcome is a visible label of the metrics panel, and nothing on screen is NaN.
-    h.get_by_label(&format!("Pid: {out}"));
+    h.get_by_label(&format!("PID: {out}"));
     assert!(h.query_by_label_contains("NaN").is_none());
 }
 
@@ -554,9 +554,17 @@ fn the_metrics_panel_compares_four_controllers_and_simulates_the_extra_two_lazil
     );
     let mut h = harness(app);
     h.run();
-    for col in ["baseline", "zmp_only", "pid", "fuzzy"] {
-        h.get_by_label(col);
+    // The columns carry the paper's names (the scenario panel's radio button is "PID" too).
+    for col in ["baseline", "ZMP only", "PID", "fuzzy"] {
+        assert!(h.query_all_by_label(col).count() >= 1, "column {col}");
     }
+    for raw in ["zmp_only", "pid", "Pid", "Fuzzy: balance kept"] {
+        assert!(h.query_by_label(raw).is_none(), "{raw} on screen");
+    }
+    h.get_by_label("PID: balance kept");
+    // Every row has a unit where it has one, the effort in V²·s; none is empty.
+    h.get_by_label("corrective effort Σ Δu² dt (V²·s)");
+    assert!(h.query_by_label_contains("[]").is_none() && h.query_by_label_contains("()").is_none());
     // The rows are the library's table, the one the CLI prints too.
     for row in halfstep::metrics::rows() {
         h.get_by_label(&row.heading());

@@ -63,6 +63,9 @@ pub struct App {
     pub last_sim_ms: f64,
     /// 3D camera.
     pub camera: Camera,
+    /// How the camera is chosen: the default framing on the whole run, or the user's
+    /// ([`super::framing`]).
+    pub framing: super::framing::Framing,
     /// Something changed that the 3D view must redraw.
     pub scene_dirty: bool,
     /// The typed-path field of the file panel.
@@ -125,6 +128,7 @@ impl App {
             status: Status::default(),
             last_sim_ms: 0.0,
             camera: Camera::preset(View::Perspective),
+            framing: Default::default(),
             scene_dirty: true,
             typed_path: String::new(),
             shot_size: (1920, 1080),
@@ -263,8 +267,8 @@ impl App {
         true
     }
 
-    /// Renders the 3D view at the cursor offscreen at `w × h` px with the current camera and
-    /// saves it as a PNG (atomically), on `off`'s device.
+    /// Renders the 3D view at the cursor offscreen at `w × h` px with the current camera (the
+    /// default framing for that size while the view follows it) and saves it as a PNG (atomically), on `off`'s device.
     pub fn screenshot_with(
         &self,
         off: &mut crate::render::offscreen::Offscreen,
@@ -280,7 +284,7 @@ impl App {
             return Err(crate::Error::input("screenshot", "no recording to show"));
         }
         let scene = crate::scene::build_scene(&input);
-        let rgba = off.render_rgba(&scene, &self.camera, w, h)?;
+        let rgba = off.render_rgba(&scene, &self.shot_camera(w, h), w, h)?;
         let png = crate::render::offscreen::encode_png(w, h, &rgba)?;
         files::write_atomic(path, &png).map_err(|source| crate::Error::Io {
             path: path.display().to_string(),
@@ -505,6 +509,7 @@ impl App {
         self.run = Some(main);
         self.other = other;
         self.ablation = None;
+        self.framing.invalidate();
         self.last_sim_ms = t0.elapsed().as_secs_f64() * 1e3;
         let n = self.len();
         if self.cursor >= n {

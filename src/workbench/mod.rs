@@ -5,6 +5,7 @@
 pub mod app;
 pub mod error;
 pub mod files;
+pub mod framing;
 pub mod options;
 pub mod panels;
 pub mod plot_data;

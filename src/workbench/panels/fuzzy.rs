@@ -92,18 +92,24 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
                 firing_table(ui, &fis, &firing, &mut app.fuzzy_joint);
             });
     } else {
-        ui.columns(2, |cols| {
-            mf_column(
-                &mut cols[0],
-                app,
-                &fis,
-                &mut edited,
-                &mut drag,
-                &mut note,
-                inputs,
-            );
-            rules_column(&mut cols[1], &fis, &mut edited, &strengths, inputs);
-        });
+        // Side by side, scrolled too: the transfer surface under the rule grid is never cut
+        // off, whatever the window's height.
+        egui::ScrollArea::vertical()
+            .id_salt("fuzzy editor wide")
+            .show(ui, |ui| {
+                ui.columns(2, |cols| {
+                    mf_column(
+                        &mut cols[0],
+                        app,
+                        &fis,
+                        &mut edited,
+                        &mut drag,
+                        &mut note,
+                        inputs,
+                    );
+                    rules_column(&mut cols[1], &fis, &mut edited, &strengths, inputs);
+                });
+            });
     }
     if edited != fis
         && app.set_fis(&edited, drag)

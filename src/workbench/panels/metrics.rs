@@ -1,6 +1,6 @@
 //! The metrics panel: the outcome, the four controllers' metrics, fork and A/B, screenshot size.
 
-use super::RED;
+use super::{RED, controller_name, regulator_name};
 use crate::scenario::LocalKind;
 use crate::sim::Controller;
 use crate::workbench::App;
@@ -28,7 +28,7 @@ pub fn ui(ui: &mut Ui, app: &mut App, view: &View3d) {
         } else {
             Color32::from_rgb(90, 190, 90)
         };
-        ui.colored_label(c, format!("{:?}: {}", r.kind, r.outcome()));
+        ui.colored_label(c, format!("{}: {}", regulator_name(r.kind), r.outcome()));
     }
     ui.label(format!(
         "re-simulation: {:.0} ms (both regulators)",
@@ -80,10 +80,10 @@ fn four_controllers(ui: &mut Ui, app: &mut App) {
         fz.map_or("-".into(), |r| r.outcome()),
     ];
     let cols: [(&str, Option<Column>); 4] = [
-        (Controller::Baseline.name(), rows_extra[0].clone()),
-        (Controller::ZmpOnly.name(), rows_extra[1].clone()),
-        (Controller::Pid.name(), rows_p.map(Ok)),
-        (Controller::Fuzzy.name(), rows_f.map(Ok)),
+        (controller_name(Controller::Baseline), rows_extra[0].clone()),
+        (controller_name(Controller::ZmpOnly), rows_extra[1].clone()),
+        (controller_name(Controller::Pid), rows_p.map(Ok)),
+        (controller_name(Controller::Fuzzy), rows_f.map(Ok)),
     ];
     let labels: Vec<String> = crate::metrics::rows().iter().map(|r| r.heading()).collect();
     egui::ScrollArea::horizontal()
@@ -115,7 +115,7 @@ fn four_controllers(ui: &mut Ui, app: &mut App) {
                 ui.end_row();
             });
         });
-    ui.small("baseline: u_ref only; zmp_only: u_ref + Δu_ZMP; pid, fuzzy: + the local regulator");
+    ui.small("baseline: u_ref only; ZMP only: u_ref + Δu_ZMP; PID, fuzzy: + the local regulator");
 }
 
 /// The fork point and the A/B choices (show, pin, style of the previous run).
@@ -163,7 +163,11 @@ fn fork_and_ab(ui: &mut Ui, app: &mut App) {
         }
     });
     if let Some(g) = &app.ghost {
-        ui.small(format!("ghost: {:?}, {}", g.kind, g.outcome()));
+        ui.small(format!(
+            "ghost: {}, {}",
+            regulator_name(g.kind),
+            g.outcome()
+        ));
     }
 }
 

@@ -9,6 +9,8 @@ pub mod time;
 pub mod top_bar;
 pub mod view3d;
 
+use crate::scenario::LocalKind;
+use crate::sim::Controller;
 use crate::workbench::App;
 use egui::{Color32, Ui};
 use egui_plot::Legend;
@@ -19,6 +21,25 @@ pub(crate) fn legend() -> Legend {
         .text_style(egui::TextStyle::Small)
         .background_alpha(0.5)
         .follow_insertion_order(true)
+}
+
+/// A local regulator's name as the paper writes it: "PID", "fuzzy".
+pub(crate) fn regulator_name(kind: LocalKind) -> &'static str {
+    match kind {
+        LocalKind::Pid => "PID",
+        LocalKind::Fuzzy => "fuzzy",
+    }
+}
+
+/// A controller's name on screen: the paper's for the two regulators ("PID", "fuzzy"), words
+/// for the ablation's two ("baseline", "ZMP only"); the CLI and JSON keep
+/// [`Controller::name`].
+pub(crate) fn controller_name(c: Controller) -> &'static str {
+    match c.local() {
+        Some(k) => regulator_name(k),
+        None if c == Controller::ZmpOnly => "ZMP only",
+        None => "baseline",
+    }
 }
 
 pub(crate) const RED: Color32 = Color32::from_rgb(230, 80, 70);

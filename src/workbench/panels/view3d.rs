@@ -1,4 +1,5 @@
-//! The 3D view: camera presets, the rendered picture (a texture from the window layer), orbit,
+//! The 3D view: camera presets framed on the whole run ([`crate::workbench::framing`]), the
+//! rendered picture (a texture from the window layer), orbit,
 //! pan and zoom.
 
 use super::RED;
@@ -16,7 +17,7 @@ pub fn ui(ui: &mut Ui, app: &mut App, view: &mut View3d) {
             crate::scene::View::Top,
         ] {
             if ui.button(v.name()).clicked() {
-                app.camera = crate::scene::Camera::preset(v);
+                app.framing.choose(v);
                 app.scene_dirty = true;
             }
         }
@@ -30,6 +31,10 @@ pub fn ui(ui: &mut Ui, app: &mut App, view: &mut View3d) {
     ];
     if want != view.want_px {
         view.want_px = want;
+        app.scene_dirty = true;
+    }
+    // The default framing keeps the whole run in view at this aspect (until the user moves).
+    if app.apply_framing(f64::from(want[0]) / f64::from(want[1])) {
         app.scene_dirty = true;
     }
     let (rect, resp) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
@@ -56,6 +61,7 @@ pub fn ui(ui: &mut Ui, app: &mut App, view: &mut View3d) {
     }
     let d = resp.drag_delta();
     if d != egui::Vec2::ZERO {
+        app.framing.auto = false;
         if resp.dragged_by(egui::PointerButton::Primary) {
             app.camera
                 .orbit(-f64::from(d.x) * 0.01, f64::from(d.y) * 0.01);
@@ -68,6 +74,7 @@ pub fn ui(ui: &mut Ui, app: &mut App, view: &mut View3d) {
     if resp.hovered() {
         let s = ui.ctx().input(|i| i.smooth_scroll_delta.y);
         if s != 0.0 {
+            app.framing.auto = false;
             app.camera.zoom((-f64::from(s) * 0.002).exp());
             app.scene_dirty = true;
         }
