@@ -520,3 +520,78 @@ fn workbench_screenshot_shows_the_previous_run_and_saves_atomically() {
         }
     });
 }
+
+/// The head of the body at configuration `q`: its centre and its highest point, world metres.
+fn head_of(model: &halfstep::model::Model, q: &[f64]) -> ([f64; 3], [f64; 3]) {
+    use halfstep::model::Shape;
+    let mut data = halfstep::dynamics::Data::new(model);
+    halfstep::dynamics::forward_kinematics(model, &mut data, q);
+    let o = &data.o_m_i[model.head];
+    let (c, top) = match model.links[model.head].shape {
+        Some(Shape::Capsule { a_m, b_m, radius_m }) => {
+            let (a, b) = (o.point(a_m).to_array(), o.point(b_m).to_array());
+            let hi = if a[2] > b[2] { a } else { b };
+            (
+                [0, 1, 2].map(|k| 0.5 * (a[k] + b[k])),
+                [hi[0], hi[1], hi[2] + radius_m],
+            )
+        }
+        Some(Shape::Box {
+            center_m, half_m, ..
+        }) => {
+            let c = o.point(center_m).to_array();
+            (c, [c[0], c[1], c[2] + half_m.to_array().iter().fold(0.0, |a, &b| a + b * b).sqrt()])
+        }
+        None => panic!("the head has a shape"),
+    };
+    (c, top)
+}
+
+/// The workbench's default 3D framing (the paper scenario, the 3D view's shape at 1280×800 and
+/// a wide screenshot's) shows the whole head of the actual and the reference body at t = 0 and
+/// at the end of the half-step: its top projects inside the picture with a margin, and the
+/// pixel at its centre is the body, not the background.
+#[test]
+fn the_head_is_inside_the_default_3d_frame_at_the_start_and_the_end() {
+    use halfstep::workbench::App;
+    with_offscreen(|o| {
+        let mut app = App::paper();
+        let n = app.len();
+        let run = app.run.clone().expect("a run");
+        for (w, h) in [(475u32, 598u32), (640, 360)] {
+            let cam = app.shot_camera(w, h);
+            for i in [0, n - 1] {
+                app.set_cursor(i);
+                let mut input = SceneInput::default();
+                let mut data = halfstep::dynamics::Data::new(&run.model);
+                assert!(app.scene_input_into(&mut data, &mut input));
+                let scene = build_scene(&input);
+                let img = o.render_rgba(&scene, &cam, w, h).unwrap();
+                let bg = srgb8(scene.background);
+                for (body, q) in [
+                    ("actual", halfstep::sim::Recording::row(&run.rec.q, i)),
+                    ("reference", halfstep::sim::Recording::row(&run.rec.q_ref, i)),
+                ] {
+                    let (c, top) = head_of(&run.model, q);
+                    let margin = 0.02 * f64::from(h);
+                    for (what, p) in [("centre", c), ("top", top)] {
+                        let s = cam.project(p, w, h).expect("in front of the eye");
+                        assert!(
+                            s[0] > margin
+                                && s[1] > margin
+                                && s[0] < f64::from(w) - margin
+                                && s[1] < f64::from(h) - margin,
+                            "{w}x{h}, sample {i}: the {body} head's {what} at {s:?}"
+                        );
+                    }
+                    let s = cam.project(c, w, h).unwrap();
+                    let at = px(&img, w, s[0] as i64, s[1] as i64);
+                    assert!(
+                        !close(at, bg, 6),
+                        "{w}x{h}, sample {i}: the {body} head's centre is background {at:?}"
+                    );
+                }
+            }
+        }
+    });
+}

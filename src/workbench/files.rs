@@ -23,7 +23,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 pub struct Settings {
     /// Last scenario file.
     pub last_scenario: Option<PathBuf>,
-    /// Camera: target, distance, yaw, pitch, fov, orthographic.
+    /// Camera: target, distance, yaw, pitch, fov, orthographic; only a camera the user moved
+    /// (the default framing is computed again at start).
     pub camera: Option<([f64; 3], f64, f64, f64, f64, bool)>,
     /// Window size, logical px.
     pub window: Option<(f64, f64)>,
@@ -123,7 +124,7 @@ impl App {
         let c = &self.camera;
         Settings {
             last_scenario: self.path.clone(),
-            camera: Some((
+            camera: (!self.framing.auto).then_some((
                 c.target_m,
                 c.distance_m,
                 c.yaw_rad,
@@ -154,6 +155,7 @@ impl App {
                     fov_y_rad: f.clamp(0.1, 2.5),
                     orthographic: o,
                 };
+                self.framing.auto = false;
             }
         }
         if let Some(t) = s.tab {

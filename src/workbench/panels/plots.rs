@@ -20,6 +20,11 @@ use std::collections::HashSet;
 /// by it).
 pub const PLOT_LABEL_SUFFIX: &str = " (plot)";
 
+/// The egui id of the plot titled `title` (its zoom and pan live in egui's memory under it).
+pub fn plot_id(title: &str) -> egui::Id {
+    egui::Id::unique(("halfstep plot", title))
+}
+
 /// Height of one plot's data area, px.
 const PLOT_H: f32 = 190.0;
 
@@ -351,6 +356,7 @@ fn time_plot(ui: &mut Ui, tp: &TimePlot, sh: &Shared) -> Option<f64> {
         })
         .label_spacing(40.0..=55.0);
     let r = Plot::new(&tp.title)
+        .id(plot_id(&tp.title))
         .height(PLOT_H)
         .width(sh.width)
         .custom_x_axes(vec![x_axis])
@@ -423,6 +429,7 @@ fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, width: f32) {
         }
     });
     let r = Plot::new("zmp path")
+        .id(plot_id(ZMP_PATH_TITLE))
         .height(PLOT_H * 1.4)
         .width(width)
         .data_aspect(1.0)
