@@ -540,7 +540,14 @@ fn head_of(model: &halfstep::model::Model, q: &[f64]) -> ([f64; 3], [f64; 3]) {
             center_m, half_m, ..
         }) => {
             let c = o.point(center_m).to_array();
-            (c, [c[0], c[1], c[2] + half_m.to_array().iter().fold(0.0, |a, &b| a + b * b).sqrt()])
+            (
+                c,
+                [
+                    c[0],
+                    c[1],
+                    c[2] + half_m.to_array().iter().fold(0.0, |a, &b| a + b * b).sqrt(),
+                ],
+            )
         }
         None => panic!("the head has a shape"),
     };
@@ -570,7 +577,10 @@ fn the_head_is_inside_the_default_3d_frame_at_the_start_and_the_end() {
                 let bg = srgb8(scene.background);
                 for (body, q) in [
                     ("actual", halfstep::sim::Recording::row(&run.rec.q, i)),
-                    ("reference", halfstep::sim::Recording::row(&run.rec.q_ref, i)),
+                    (
+                        "reference",
+                        halfstep::sim::Recording::row(&run.rec.q_ref, i),
+                    ),
                 ] {
                     let (c, top) = head_of(&run.model, q);
                     let margin = 0.02 * f64::from(h);

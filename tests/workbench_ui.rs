@@ -605,10 +605,10 @@ fn harness_sized(app: App, tab: halfstep::workbench::Tab, w: f32, h: f32) -> Har
     h
 }
 
-/// The part of the window the central tab may use: right of the scenario panel, left of the
-/// metrics panel, above the time panel.
+/// The part of the window the central tab may use: right of the scenario panel (from the first
+/// tab button), left of the metrics panel, above the time panel.
 fn central_area(h: &Harness<'static, App>) -> egui::Rect {
-    let left = h.get_by_label("Scenario").rect().max.x;
+    let left = h.get_by_label("3D view").rect().min.x;
     let right = h.get_by_label("Outcome").rect().min.x;
     let bottom = h.get_by_label("Run from start").rect().min.y;
     let top = h.get_by_label("Plots").rect().max.y;
@@ -633,7 +633,11 @@ fn every_plot_has_a_title_and_is_shown_whole_at_1280x800_and_wider() {
             .map(|l| h.get_by_label(l).rect().min.y)
             .collect();
         let wide = area.width() > 1000.0;
-        assert_eq!(tops[0] == tops[1], wide, "{w}x{hh}: tops {tops:?}, area {area:?}");
+        assert_eq!(
+            tops[0] == tops[1],
+            wide,
+            "{w}x{hh}: tops {tops:?}, area {area:?}"
+        );
         for label in &plots {
             let title = label.strip_suffix(PLOT_LABEL_SUFFIX).unwrap();
             h.get_by_label(label).scroll_to_me();
@@ -643,7 +647,10 @@ fn every_plot_has_a_title_and_is_shown_whole_at_1280x800_and_wider() {
             let inside = |r: egui::Rect| area.expand(1.0).contains_rect(r);
             assert!(inside(p), "{w}x{hh}: {label} at {p:?}, area {area:?}");
             assert!(inside(t), "{w}x{hh}: title {title} at {t:?}");
-            assert!(t.max.y <= p.min.y && p.min.y - t.max.y < 60.0, "{title}: {t:?} {p:?}");
+            assert!(
+                t.max.y <= p.min.y && p.min.y - t.max.y < 60.0,
+                "{title}: {t:?} {p:?}"
+            );
             assert!(p.height() > 150.0 && p.width() > 300.0, "{label}: {p:?}");
         }
     }
@@ -665,7 +672,10 @@ fn time_plots_pan_together_and_a_double_click_resets_them() {
         (b.min()[0], b.max()[0])
     };
     let start = x_range(&h, &first);
-    assert!(start.0 <= 0.0 && start.1 >= 390.0, "the whole half-step, ms: {start:?}");
+    assert!(
+        start.0 <= 0.0 && start.1 >= 390.0,
+        "the whole half-step, ms: {start:?}"
+    );
     assert_eq!(x_range(&h, &second), start, "one time axis");
     // Drag the first plot left by 150 px: both plots show later times.
     let r = h.get_by_label(&labels[0]).rect();
@@ -696,10 +706,10 @@ fn time_plots_pan_together_and_a_double_click_resets_them() {
 }
 
 #[test]
-fn the_fuzzy_transfer_surface_is_shown_whole_at_1280x800() {
+fn the_fuzzy_transfer_surface_is_shown_whole_at_1280x800_and_side_by_side() {
     let mut sc = halfstep::scenario::Scenario::paper();
     sc.control.local = halfstep::scenario::LocalKind::Fuzzy;
-    for (w, hh) in [(1280.0, 800.0), (1920.0, 900.0)] {
+    for (w, hh) in [(1280.0, 800.0), (1700.0, 600.0)] {
         let mut h = harness_sized(App::new(sc.clone()), halfstep::workbench::Tab::Fuzzy, w, hh);
         let area = central_area(&h);
         // The surface lies between its title and its caption (the colour scale's range).
@@ -712,7 +722,10 @@ fn the_fuzzy_transfer_surface_is_shown_whole_at_1280x800() {
             "the surface is between them"
         );
         for r in [title, caption] {
-            assert!(area.expand(1.0).contains_rect(r), "{w}x{hh}: {r:?} in {area:?}");
+            assert!(
+                area.expand(1.0).contains_rect(r),
+                "{w}x{hh}: {r:?} in {area:?}"
+            );
         }
     }
 }
