@@ -96,10 +96,12 @@ struct TimePlot<'a> {
     hline: Option<(&'static str, f64)>,
 }
 
-/// What every time plot shares: the link group, the cursor and the column width.
+/// What every time plot shares: the link group, the cursor, the run's time span (every plot's
+/// automatic x range, so all show the same times, with or without data) and the column width.
 struct Shared {
     link: egui::Id,
     cursor_ms: f64,
+    span_ms: (f64, f64),
     width: f32,
 }
 
@@ -139,6 +141,10 @@ fn plots_ui(ui: &mut Ui, app: &App) -> Option<f64> {
     let shared = Shared {
         link: ui.make_persistent_id("plotlink"),
         cursor_ms: app.cursor_ms(),
+        span_ms: (
+            run.rec.t.first().map_or(0.0, |t| finite(t * 1e3)),
+            run.rec.t.last().map_or(0.0, |t| finite(t * 1e3)),
+        ),
         width: (avail / columns as f32 - 16.0).max(160.0),
     };
     let mut clicked: Option<f64> = None;
@@ -349,6 +355,10 @@ fn time_plot(ui: &mut Ui, tp: &TimePlot, sh: &Shared) -> Option<f64> {
     if hidden.len() != before {
         ui.data_mut(|d| d.insert_temp(hidden_id, hidden.clone()));
     }
+    let has_data = |c: &Curve| (0..c.rec.len()).any(|i| (c.f)(i).is_finite());
+    if !tp.curves.iter().any(has_data) {
+        ui.small("no data in this run");
+    }
     let x_axis = AxisHints::new_x()
         .label("t [ms]")
         .formatter(|m: GridMark, _r: &std::ops::RangeInclusive<f64>| {
@@ -365,6 +375,16 @@ fn time_plot(ui: &mut Ui, tp: &TimePlot, sh: &Shared) -> Option<f64> {
         }))
         .y_axis_label(tp.y_label)
         .y_axis_min_width(44.0)
+        .include_x(if sh.span_ms.0.is_finite() {
+            sh.span_ms.0
+        } else {
+            0.0
+        })
+        .include_x(if sh.span_ms.1.is_finite() {
+            sh.span_ms.1
+        } else {
+            0.0
+        })
         .link_axis(sh.link, [true, false])
         .link_cursor(sh.link, [true, false])
         .allow_scroll(false)
