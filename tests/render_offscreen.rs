@@ -575,6 +575,12 @@ fn the_head_is_inside_the_default_3d_frame_at_the_start_and_the_end() {
                 let scene = build_scene(&input);
                 let img = o.render_rgba(&scene, &cam, w, h).unwrap();
                 let bg = srgb8(scene.background);
+                if let Some(dir) = std::env::var_os("HALFSTEP_SAMPLES_DIR") {
+                    // For eyeballing: the default frame at this size and sample.
+                    let png = halfstep::render::offscreen::encode_png(w, h, &img).unwrap();
+                    let name = format!("default-frame-{w}x{h}-sample{i}.png");
+                    std::fs::write(std::path::Path::new(&dir).join(name), png).unwrap();
+                }
                 for (body, q) in [
                     ("actual", halfstep::sim::Recording::row(&run.rec.q, i)),
                     (
