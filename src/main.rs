@@ -336,7 +336,7 @@ fn main() -> ExitCode {
     }
 }
 
-const HEADLESS: &str = "headless commands still work: run, compare, boundary, reference, screenshot, figures, fis, dynamics, model, export-urdf, bench";
+const HEADLESS: &str = "headless commands still work: run, compare, boundary, reference, screenshot, figures, animate, sweep, fis, dynamics, model, export-urdf, bench";
 
 #[cfg(feature = "gui")]
 fn workbench() -> ExitCode {

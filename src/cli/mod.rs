@@ -7,8 +7,6 @@ pub mod experiment;
 #[cfg(feature = "gui")]
 pub mod figures;
 pub mod fis;
-#[cfg(feature = "gui")]
-pub mod font;
 pub mod progress;
 
 /// A CLI failure: printed as one line `halfstep: …`, exit code 2.

@@ -11,6 +11,7 @@
 //! into the caller's single-sampled target.
 
 pub mod animation;
+pub mod font;
 pub mod offscreen;
 
 use crate::scene::{

@@ -6,7 +6,7 @@
 //! SVG (the render embedded as a PNG, every word a real `<text>` element).
 
 use super::super::CliResult;
-use super::super::font::FAMILY;
+use halfstep::render::font::FAMILY;
 use super::output::{Plot, plot_rgba, plot_svg};
 use image::RgbaImage;
 use plotters::coord::Shift;

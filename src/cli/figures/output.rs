@@ -1,7 +1,8 @@
 //! Writing a figure as PNG and/or SVG: the formats, the one drawing entry point that both
 //! plotters backends go through, and the atomic writes.
 
-use super::super::{CliResult, font};
+use super::super::CliResult;
+use halfstep::render::font;
 use anyhow::Context;
 use image::RgbaImage;
 use plotters::coord::Shift;

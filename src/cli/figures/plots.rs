@@ -3,7 +3,7 @@
 //! strip above the plot area, so a legend never covers data).
 
 use super::super::CliResult;
-use super::super::font::FAMILY;
+use halfstep::render::font::FAMILY;
 use super::caption::{LegendItem, Mark, draw_legend};
 use super::output::Plot;
 use halfstep::boundary::Boundary;

@@ -3,7 +3,7 @@
 //! corrective effort over time.
 
 use super::super::CliResult;
-use super::super::font::FAMILY;
+use halfstep::render::font::FAMILY;
 use super::caption::{LegendItem, Mark, rgb8};
 use super::output::Plot;
 use super::plots::{DESC_PX, SERIES, TICK_PX, frame, padded, rgb};

@@ -13,8 +13,7 @@ pub mod palette;
 
 // The figures' font (egui's bundled font registered with plotters), compiled into the library
 // too so that the workbench's export draws the same caption as `halfstep animate`.
-#[path = "../../cli/font.rs"]
-mod font;
+use crate::render::font;
 
 pub use output::{OutputKind, Sink, StageTimes, check_output, sequence_names};
 

@@ -1,5 +1,6 @@
-//! The one font of the figures and animation captions: egui's bundled Ubuntu Light, registered
-//! with plotters' ab_glyph backend (no system fonts are needed or read).
+//! The one font of the figures and the animation captions: egui's bundled Ubuntu Light,
+//! registered with plotters' ab_glyph backend (no system fonts are needed or read). In the
+//! library so that the workbench's animation export reaches it as well as the binary.
 
 use std::sync::Once;
 
