@@ -31,6 +31,7 @@ pub mod scene;
 pub mod sensing;
 pub mod sim;
 pub mod spatial;
+pub mod sweep;
 pub mod urdf;
 #[cfg(feature = "gui")]
 pub mod workbench;

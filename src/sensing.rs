@@ -18,8 +18,8 @@ pub struct ZmpSensor {
     delay: usize,
     /// Noise σ, m.
     noise_m: f64,
-    /// splitmix64 state of the noise generator.
-    rng: u64,
+    /// The noise generator.
+    rng: SplitMix64,
     /// The last sensed value, m.
     sensed: [f64; 2],
 }
@@ -38,7 +38,7 @@ impl ZmpSensor {
             head: 0,
             delay: s.zmp_delay_samples.min(MAX_SENSOR_DELAY),
             noise_m: s.zmp_noise_mm * 1e-3,
-            rng: s.noise_seed ^ 0x9e37_79b9_7f4a_7c15,
+            rng: SplitMix64::new(s.noise_seed),
             sensed: z0,
         }
     }
@@ -69,19 +69,41 @@ impl ZmpSensor {
         self.sensed
     }
 
-    fn next_u64(&mut self) -> u64 {
-        self.rng = self.rng.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.rng;
+    /// A standard normal draw (Box–Muller, one of the pair).
+    fn gaussian(&mut self) -> f64 {
+        let u1 = ((self.rng.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
+        let u2 = self.rng.next_f64();
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    }
+}
+
+/// A small seeded generator (splitmix64): the sensor's noise and the sweep's Latin hypercube.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    /// A generator seeded with `seed` (the same seed gives the same sequence).
+    pub fn new(seed: u64) -> SplitMix64 {
+        SplitMix64(seed ^ 0x9e37_79b9_7f4a_7c15)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
         z ^ (z >> 31)
     }
 
-    /// A standard normal draw (Box–Muller, one of the pair).
-    fn gaussian(&mut self) -> f64 {
-        let u1 = ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
-        let u2 = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    /// A uniform draw in [0, 1) (53 bits).
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// A uniform integer in 0..n (n ≥ 1; Lemire's multiply-shift, negligible bias for small n).
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.next_u64() as u128 * n as u128) >> 64) as usize
     }
 }
 

@@ -303,22 +303,7 @@ impl App {
     /// duration, sample time and substeps, and the base directory (paths in the scenario are
     /// relative to it); None when these cannot be serialised (then nothing is reused).
     fn reference_key(sc: &Scenario) -> Option<u64> {
-        use std::hash::{Hash, Hasher};
-        let t = &sc.timing;
-        let bytes = serde_json::to_vec(&(
-            &sc.body,
-            &sc.actuator,
-            &sc.gait,
-            &sc.zmp_reference,
-            t.duration_s,
-            t.sample_s,
-            t.substeps,
-            &sc.base_dir,
-        ))
-        .ok()?;
-        let mut h = std::collections::hash_map::DefaultHasher::new();
-        bytes.hash(&mut h);
-        Some(h.finish())
+        crate::sweep::reference_key(sc)
     }
 
     /// Runs the half-step of `sc` with `controller` (from the fork point on, when forked) on the
