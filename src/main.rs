@@ -120,6 +120,8 @@ enum Cmd {
         #[arg(short = 'o', long = "output")]
         o: PathBuf,
     },
+    /// Many runs: a grid or Latin hypercube of parameter values, one JSON line per run.
+    Sweep(cli::sweep::SweepArgs),
     /// Time the core algorithms (median ns per call).
     Bench {
         /// One JSON line.
@@ -247,6 +249,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
         } => cli::experiment::boundary_cmd(scenario.as_deref(), amplitudes.as_deref(), json),
         Cmd::Fis { cmd } => Ok(cli::fis::run(&cmd, &mut std::io::stdout())?),
         Cmd::Bench { json, quick } => cli::bench::bench_cmd(json, quick),
+        Cmd::Sweep(a) => cli::sweep::sweep_cmd(&a),
         #[cfg(feature = "gui")]
         Cmd::Screenshot {
             scenario,

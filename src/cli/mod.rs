@@ -9,8 +9,8 @@ pub mod fis;
 #[cfg(feature = "gui")]
 #[allow(dead_code)] // used by figures and animate (issue 13, being wired)
 pub mod font;
-#[allow(dead_code)] // used by animate, figures, sweep (issues 13, 15, being wired)
 pub mod progress;
+pub mod sweep;
 
 /// A CLI failure: printed as one line `halfstep: …`, exit code 2.
 pub type CliResult<T = ()> = anyhow::Result<T>;
