@@ -111,7 +111,7 @@ fn shards_together_are_the_whole_sweep_and_resume_completes_a_cut_file() {
     assert_eq!(a.len() + b.len(), 12);
     assert!(
         a.iter()
-            .all(|l| parse(l)["index"].as_u64().unwrap() % 2 == 0)
+            .all(|l| parse(l)["index"].as_u64().unwrap().is_multiple_of(2))
     );
     let parts: BTreeSet<String> = a.into_iter().chain(b).collect();
     assert_eq!(parts, whole, "the shards' lines are the unsharded run's");

@@ -27,9 +27,14 @@
 //!
 //! Paths are dotted, as the TOML file spells them, array elements by index
 //! (`control.zmp_pid.kp.2.max`, `perturbation.offsets_deg.9`); every value set goes through the
-//! scenario file's serde and [`Scenario::validate`]. Errors name the CLI flag they come from
-//! (`--param`, `--shard`, `--random`, `--resume`, `--controllers`), so that the binary and the
-//! Python package say the same thing.
+//! scenario file's serde and [`validate`](crate::scenario::Scenario::validate). Errors name
+//! the CLI flag they come from (`--param`, `--shard`, `--random`, `--resume`,
+//! `--controllers`), so that the binary and the Python package say the same thing.
+//!
+//! A line (an object, keys sorted): `index`, `params` (path → value), `controller`, `status`
+//! (`ok`, `invalid`: the point's scenario fails validation, `failed`: the model, the reference
+//! or the run refused it), `outcome`, `balance_kept`, every other `run --json` metric key (on
+//! `ok` only), `scenario`, `scenario_hash` (of the point's scenario), `halfstep_version`.
 
 mod cache;
 mod path;

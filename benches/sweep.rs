@@ -1,0 +1,66 @@
+//! `halfstep sweep`'s speed (issue 15: "two threads give ≥ 1.7× one thread on this 2-core
+//! machine, and a 1,000-run gain sweep finishes in under 15 s"): a 25 × 40 grid over Table 2's
+//! k_p Max and Table 1's trunk k_p Max with the PID, on the paper scenario, run on one thread
+//! and then on two, back to back (a fresh reference cache each time: the one reference solve is
+//! inside the timing). Plain timing, not criterion: one 1,000-run sweep takes seconds.
+//!
+//! `cargo bench --bench sweep`; `HALFSTEP_SWEEP_REPS` (default 1) repeats the pair,
+//! `HALFSTEP_SWEEP_RUNS_PER_GAIN` (default 40: 25 × 40 = 1,000 runs) shrinks it.
+
+use halfstep::scenario::Scenario;
+use halfstep::sim::Controller;
+use halfstep::sweep::{Param, Plan, ReferenceCache, Sampling, run_parallel};
+use std::time::Instant;
+
+fn env(name: &str, default: usize) -> usize {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; `cargo test --benches` passes nothing: run a tiny sweep.
+    let quick = !std::env::args().any(|a| a == "--bench");
+    let n = if quick {
+        2
+    } else {
+        env("HALFSTEP_SWEEP_RUNS_PER_GAIN", 40)
+    };
+    let reps = if quick {
+        1
+    } else {
+        env("HALFSTEP_SWEEP_REPS", 1)
+    };
+    let sc = Scenario::paper();
+    let params = vec![
+        Param::parse("control.local_pid.kp.0.max=50:250:25").unwrap(),
+        Param::parse(&format!("control.zmp_pid.kp.2.max=0.5:2:{n}")).unwrap(),
+    ];
+    let plan = Plan::new(&sc, params, Sampling::Grid, vec![Controller::Pid]).unwrap();
+    let points: Vec<_> = plan.points.iter().collect();
+    let time = |threads: usize| {
+        let cache = ReferenceCache::new();
+        let t0 = Instant::now();
+        let mut lines = 0usize;
+        run_parallel(&sc, &plan, &points, threads, &cache, |_, l| {
+            assert_eq!(l["status"], "ok", "{l}");
+            lines += 1;
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(lines, points.len());
+        t0.elapsed().as_secs_f64()
+    };
+    for rep in 0..reps {
+        let one = time(1);
+        let two = time(2);
+        println!(
+            "sweep/{} runs (rep {rep}): 1 thread {one:.2} s ({:.1} runs/s), 2 threads {two:.2} s ({:.1} runs/s), speed-up {:.2}x",
+            points.len(),
+            points.len() as f64 / one,
+            points.len() as f64 / two,
+            one / two
+        );
+    }
+}
