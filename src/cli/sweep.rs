@@ -36,7 +36,7 @@ pub struct SweepArgs {
     /// I/N: run every N-th point starting at I (0-based).
     #[arg(long, value_name = "I/N")]
     shard: Option<String>,
-    /// Output file, JSON lines (appended to).
+    /// Output file, JSON lines; it must not exist unless --resume (then it is appended to).
     #[arg(short = 'o', long = "output", value_name = "FILE.jsonl")]
     o: PathBuf,
     /// Skip the points whose lines are already in the output file.
