@@ -203,8 +203,12 @@ pub fn resume(text: &str, name: &str, plan: &Plan) -> Result<Resume> {
                 ),
             ));
         }
-        done.insert(p.index);
-        keep_bytes = offset;
+        if whole {
+            done.insert(p.index);
+            keep_bytes = offset;
+        }
+        // A last line without its `\n` (cut just before it) is dropped too and run again:
+        // appending after it would join two lines.
     }
     Ok(Resume { done, keep_bytes })
 }
@@ -266,6 +270,9 @@ mod tests {
         assert_eq!(r.keep_bytes, text.len());
         let torn = format!("{l3}{}", &l1[..l1.len() / 2]);
         let r = resume(&torn, "f", &p).unwrap();
+        assert_eq!((r.done.len(), r.keep_bytes), (1, l3.len()));
+        let no_newline = format!("{l3}{}", l1.trim_end());
+        let r = resume(&no_newline, "f", &p).unwrap();
         assert_eq!((r.done.len(), r.keep_bytes), (1, l3.len()));
         assert!(resume("", "f", &p).unwrap().done.is_empty());
         for bad in [
