@@ -5,7 +5,6 @@ use super::CliResult;
 use super::experiment::load_scenario;
 use super::progress;
 use anyhow::{Context, bail};
-use halfstep::sim::Controller;
 use halfstep::sweep::{self, Param, Plan, ReferenceCache, Sampling, Shard};
 use std::io::Write;
 use std::path::PathBuf;
@@ -28,8 +27,8 @@ pub struct SweepArgs {
     seed: Option<u64>,
     /// Controllers, comma-separated: baseline, zmp_only, pid, fuzzy (default: the scenario's
     /// local regulator).
-    #[arg(long, value_delimiter = ',')]
-    controllers: Vec<String>,
+    #[arg(long)]
+    controllers: Option<String>,
     /// Threads (default: all cores).
     #[arg(short = 'j', long = "threads", default_value_t = 0)]
     threads: usize,
@@ -42,20 +41,6 @@ pub struct SweepArgs {
     /// Skip the points whose lines are already in the output file.
     #[arg(long)]
     resume: bool,
-}
-
-fn controllers(names: &[String]) -> CliResult<Vec<Controller>> {
-    names
-        .iter()
-        .map(|n| {
-            Controller::ALL
-                .into_iter()
-                .find(|c| c.name() == n.trim().to_ascii_lowercase())
-                .with_context(|| {
-                    format!("--controllers: unknown controller `{n}` (expected baseline, zmp_only, pid, fuzzy)")
-                })
-        })
-        .collect()
 }
 
 /// `halfstep sweep [SCENARIO] --param … [--random N --seed S] [--controllers …] [-j T]
@@ -81,10 +66,9 @@ pub fn sweep_cmd(a: &SweepArgs) -> CliResult {
         (None, None) => Sampling::Grid,
     };
     let sc = load_scenario(a.scenario.as_deref())?;
-    let ctl = if a.controllers.is_empty() {
-        vec![sc.control.local.into()]
-    } else {
-        controllers(&a.controllers)?
+    let ctl = match &a.controllers {
+        None => vec![sc.control.local.into()],
+        Some(list) => sweep::parse_controllers(list)?,
     };
     let plan = Plan::new(&sc, params, sampling, ctl)?;
     let name = a.o.display().to_string();

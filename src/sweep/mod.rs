@@ -15,6 +15,7 @@
 //! Sampling::{Grid, Random { n: usize, seed: u64 }}
 //! Plan::shard(&self, shard: Shard) -> impl Iterator<Item = &Point>
 //! Shard::parse(s: &str) -> Result<Shard>             I/N
+//! parse_controllers(list: &str) -> Result<Vec<Controller>>   baseline,zmp_only,pid,fuzzy
 //! ReferenceCache::new() -> ReferenceCache             (Sync: share it across threads)
 //! run_point(base: &Scenario, plan: &Plan, point: &Point, cache: &ReferenceCache)
 //!           -> serde_json::Value                      one line, never an error
@@ -43,5 +44,7 @@ mod run;
 
 pub use cache::{ReferenceCache, Solved, reference_bytes, reference_key};
 pub use path::{ParamValue, canonical, convert, edit_distance, nearest, segments};
-pub use plan::{MAX_POINTS, Param, Plan, Point, Sampling, Shard, Values, latin_hypercube};
+pub use plan::{
+    MAX_POINTS, Param, Plan, Point, Sampling, Shard, Values, latin_hypercube, parse_controllers,
+};
 pub use run::{Resume, VERSION, line_text, resume, run_parallel, run_point};

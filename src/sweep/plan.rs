@@ -133,6 +133,26 @@ impl Param {
     }
 }
 
+/// Parses `--controllers baseline,zmp_only,pid,fuzzy` (any subset, in the order given).
+pub fn parse_controllers(list: &str) -> Result<Vec<Controller>> {
+    list.split(',')
+        .map(|n| {
+            let n = n.trim().to_ascii_lowercase();
+            Controller::ALL
+                .into_iter()
+                .find(|c| c.name() == n)
+                .ok_or_else(|| {
+                    Error::input(
+                        "--controllers",
+                        format!(
+                            "unknown controller `{n}` (expected baseline, zmp_only, pid, fuzzy)"
+                        ),
+                    )
+                })
+        })
+        .collect()
+}
+
 /// How the points are drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Sampling {
@@ -432,6 +452,16 @@ mod tests {
         let e = plan(&["body.mass_kg=1,2", "body.mass_kg=3"], Sampling::Grid, &c).unwrap_err();
         assert!(e.to_string().contains("twice"));
         assert!(plan(&[], Sampling::Grid, &[]).is_err());
+        let c = parse_controllers("pid, Fuzzy,baseline").unwrap();
+        assert_eq!(
+            c,
+            [Controller::Pid, Controller::Fuzzy, Controller::Baseline]
+        );
+        let e = parse_controllers("pid,pd").unwrap_err().to_string();
+        assert!(
+            e.starts_with("--controllers: unknown controller `pd`"),
+            "{e}"
+        );
         let e = plan(
             &["body.mass_kg=1:2:100000", "control.zone_mm=3:5:1000"],
             Sampling::Grid,
