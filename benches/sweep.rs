@@ -19,6 +19,17 @@ fn env(name: &str, default: usize) -> usize {
         .unwrap_or(default)
 }
 
+/// CPU time of this process so far (user + system), s, from /proc (None elsewhere): on a
+/// machine shared with other work it shows whether two threads do more work than one, which
+/// the wall time alone cannot tell.
+fn cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
 fn main() {
     // `cargo bench` passes `--bench`; `cargo test --benches` passes nothing: run a tiny sweep.
     let quick = !std::env::args().any(|a| a == "--bench");
@@ -41,6 +52,7 @@ fn main() {
     let points: Vec<_> = plan.points.iter().collect();
     let time = |threads: usize| {
         let cache = ReferenceCache::new();
+        let c0 = cpu_s();
         let t0 = Instant::now();
         let mut lines = 0usize;
         run_parallel(&sc, &plan, &points, threads, &cache, |_, l| {
@@ -50,13 +62,14 @@ fn main() {
         })
         .unwrap();
         assert_eq!(lines, points.len());
-        t0.elapsed().as_secs_f64()
+        let cpu = c0.zip(cpu_s()).map_or(f64::NAN, |(a, b)| b - a);
+        (t0.elapsed().as_secs_f64(), cpu)
     };
     for rep in 0..reps {
-        let one = time(1);
-        let two = time(2);
+        let (one, cpu1) = time(1);
+        let (two, cpu2) = time(2);
         println!(
-            "sweep/{} runs (rep {rep}): 1 thread {one:.2} s ({:.1} runs/s), 2 threads {two:.2} s ({:.1} runs/s), speed-up {:.2}x",
+            "sweep/{} runs (rep {rep}): 1 thread {one:.2} s ({:.1} runs/s, CPU {cpu1:.2} s), 2 threads {two:.2} s ({:.1} runs/s, CPU {cpu2:.2} s), speed-up {:.2}x",
             points.len(),
             points.len() as f64 / one,
             points.len() as f64 / two,
