@@ -128,6 +128,8 @@ enum Cmd {
     },
     /// Write the run as an animated GIF, or a numbered PNG sequence for FILE.png (needs the `gui` feature).
     Animate(cli::animate::AnimateArgs),
+    /// Many runs: a grid or Latin hypercube of parameter values, one JSON line per run.
+    Sweep(cli::sweep::SweepArgs),
     /// Time the core algorithms (median ns per call).
     Bench {
         /// One JSON line.
@@ -279,6 +281,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
         Cmd::Fis { cmd } => Ok(cli::fis::run(&cmd, &mut std::io::stdout())?),
         Cmd::Bench { json, quick } => cli::bench::bench_cmd(json, quick),
         Cmd::Animate(a) => cli::animate::animate_cmd(&a),
+        Cmd::Sweep(a) => cli::sweep::sweep_cmd(&a),
         #[cfg(feature = "gui")]
         Cmd::Screenshot {
             scenario,

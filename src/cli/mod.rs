@@ -8,6 +8,7 @@ pub mod experiment;
 pub mod figures;
 pub mod fis;
 pub mod progress;
+pub mod sweep;
 
 /// A CLI failure: printed as one line `halfstep: …`, exit code 2.
 pub type CliResult<T = ()> = anyhow::Result<T>;
