@@ -18,6 +18,7 @@ pub mod capture;
 pub mod control;
 pub mod dynamics;
 pub mod error;
+pub mod experiment;
 pub mod fuzzy;
 pub mod gait;
 pub mod io;

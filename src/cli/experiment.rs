@@ -97,22 +97,20 @@ pub fn reference_cmd(path: Option<&Path>, csv: Option<&Path>, json_out: bool) ->
     Ok(())
 }
 
+use halfstep::experiment;
 use halfstep::metrics::{self, Metrics};
 use halfstep::sim::{Controller, Simulation};
 use std::sync::Arc;
 
-/// Runs one controller on a scenario; returns the simulation (with its recording) and metrics.
+/// Runs one controller on a scenario; returns the simulation (with its recording) and metrics
+/// ([`halfstep::experiment::run_one`], which the Python package calls too).
 pub fn run_one(
     sc: &Scenario,
     model: &halfstep::model::Model,
     reference: Arc<gait::Reference>,
     controller: impl Into<Controller>,
 ) -> CliResult<(Simulation, Metrics)> {
-    let mut sim = Simulation::with_reference(sc, model.clone(), reference, controller)?;
-    sim.run()?;
-    let perturbed = sc.perturbation.joint_indices();
-    let m = metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed);
-    Ok((sim, m))
+    Ok(experiment::run_one(sc, model, reference, controller)?)
 }
 
 /// `--controller`, or the scenario's local regulator when absent.
@@ -121,32 +119,13 @@ pub fn controller_or_scenario(c: Option<Controller>, sc: &Scenario) -> Controlle
 }
 
 /// Runs the four controllers of the ablation (baseline, zmp_only, pid, fuzzy) on one scenario,
-/// two threads; metrics in `Controller::ALL`'s order.
+/// two threads; metrics in `Controller::ALL`'s order ([`halfstep::experiment::run_all`]).
 pub fn run_all(
     sc: &Scenario,
     model: &halfstep::model::Model,
     reference: &Arc<gait::Reference>,
 ) -> CliResult<[Metrics; 4]> {
-    let run = |c: Controller| run_one(sc, model, Arc::clone(reference), c).map(|x| x.1);
-    let (a, b) = std::thread::scope(|s| {
-        let h = s.spawn(|| -> CliResult<(Metrics, Metrics)> {
-            Ok((run(Controller::Pid)?, run(Controller::Baseline)?))
-        });
-        let b = (|| -> CliResult<(Metrics, Metrics)> {
-            Ok((run(Controller::Fuzzy)?, run(Controller::ZmpOnly)?))
-        })();
-        (
-            h.join()
-                .map_err(|_| anyhow::anyhow!("a simulation thread panicked")),
-            b,
-        )
-    });
-    let ((pid, baseline), (fuzzy, zmp_only)) = (a??, b?);
-    Ok([baseline, zmp_only, pid, fuzzy])
-}
-
-fn metrics_json(m: &Metrics) -> serde_json::Value {
-    serde_json::to_value(m).unwrap_or_default()
+    Ok(experiment::run_all(sc, model, reference)?)
 }
 
 /// `halfstep run [SCENARIO] [--controller pid|fuzzy] [--csv FILE] [--json]`.
@@ -159,7 +138,7 @@ pub fn run_cmd(
     let sc = load_scenario(path)?;
     let local = controller_or_scenario(controller, &sc);
     let model = sc.build_model()?;
-    let reference = Arc::new(gait::reference(&sc, &model).context("reference motion")?);
+    let reference = experiment::reference(&sc, &model)?;
     let (sim, m) = run_one(&sc, &model, reference, local)?;
     if let Some(p) = csv {
         write_atomic(
@@ -169,12 +148,7 @@ pub fn run_cmd(
     }
     let name = local.name();
     if json_out {
-        let mut v = metrics_json(&m);
-        v["controller"] = json!(name);
-        v["halfstep_version"] = json!(env!("CARGO_PKG_VERSION"));
-        v["scenario"] = json!(sc.name);
-        v["scenario_hash"] = json!(sc.hash());
-        println!("{v}");
+        println!("{}", experiment::run_json(&sc, local, &m));
     } else {
         println!("{} with the {name} controller: {}", sc.name, m.outcome);
         print_metrics(&[(name, &m)]);
@@ -217,26 +191,22 @@ fn print_metrics(cols: &[(&str, &Metrics)]) {
 pub fn compare_cmd(path: Option<&Path>, json_out: bool) -> CliResult {
     let sc = load_scenario(path)?;
     let model = sc.build_model()?;
-    let reference = Arc::new(gait::reference(&sc, &model).context("reference motion")?);
-    let [baseline, zmp_only, pid, fuzzy] = run_all(&sc, &model, &reference)?;
-    let c = metrics::claims(&pid, &fuzzy);
+    let reference = experiment::reference(&sc, &model)?;
+    let all = run_all(&sc, &model, &reference)?;
+    let [baseline, zmp_only, pid, fuzzy] = &all;
+    let c = metrics::claims(pid, fuzzy);
     if json_out {
-        println!(
-            "{}",
-            json!({"halfstep_version": env!("CARGO_PKG_VERSION"), "scenario": sc.name, "scenario_hash": sc.hash(),
-                   "baseline": metrics_json(&baseline), "zmp_only": metrics_json(&zmp_only),
-                   "pid": metrics_json(&pid), "fuzzy": metrics_json(&fuzzy), "claims": serde_json::to_value(c)?})
-        );
+        println!("{}", experiment::compare_json(&sc, &all));
     } else {
         println!(
             "{}: the ablation of Eq. 1 (baseline = u_ref only, zmp_only = + du_ZMP) and PID vs fuzzy local regulator",
             sc.name
         );
         print_metrics(&[
-            ("baseline", &baseline),
-            ("zmp_only", &zmp_only),
-            ("pid", &pid),
-            ("fuzzy", &fuzzy),
+            ("baseline", baseline),
+            ("zmp_only", zmp_only),
+            ("pid", pid),
+            ("fuzzy", fuzzy),
         ]);
         println!();
         for (ok, label) in [
