@@ -7,8 +7,8 @@ bad input raises ``ValueError`` with the CLI's message. The GIL is released whil
 runs, so Python threads run in parallel.
 """
 
-from ._halfstep import Fis, Recording, Scenario, compare, run, version
+from ._halfstep import Fis, Recording, ReferenceCache, Scenario, Sweep, compare, run, version
 from . import dynamics
 
-__all__ = ["Fis", "Recording", "Scenario", "compare", "run", "version", "dynamics"]
+__all__ = ["Fis", "Recording", "ReferenceCache", "Scenario", "Sweep", "compare", "run", "version", "dynamics"]
 __version__ = version()

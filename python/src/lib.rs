@@ -15,6 +15,8 @@ use pyo3::prelude::*;
 use std::sync::OnceLock;
 use std::time::Instant;
 
+mod sweep;
+
 /// The core's error (or any displayable failure) as a `ValueError` with the CLI's message.
 pub(crate) fn verr(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -93,6 +95,85 @@ impl PyScenario {
     fn save(&self, path: std::path::PathBuf) -> PyResult<()> {
         halfstep::io::write_atomic(&path, self.inner.to_toml().as_bytes())
             .map_err(|e| verr(format!("cannot write {}: {e}", path.display())))
+    }
+
+    /// Sets one value by its dotted TOML path (`control.zmp_pid.kp.2.max`, `body.mass_kg`,
+    /// `perturbation.offsets_deg.9`, …; value: float, int, bool or str) with the same
+    /// validation as a scenario file and as `halfstep sweep --param` (the core's
+    /// `Scenario::set_path`). An unknown path raises ValueError naming the nearest valid ones;
+    /// on any error the scenario is unchanged.
+    fn set(&mut self, path: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let v = sweep::param_value(value)?;
+        self.inner.set_path(path, &v).map_err(verr)
+    }
+
+    /// The value at a dotted TOML path (float, int, bool or str).
+    fn get(&self, py: Python<'_>, path: &str) -> PyResult<Py<PyAny>> {
+        let v = self.inner.get_path(path).map_err(verr)?;
+        sweep::toml_to_py(py, &v)
+    }
+
+    /// Every path `set` accepts, in the file's order.
+    fn paths(&self) -> Vec<String> {
+        self.inner.leaf_paths()
+    }
+
+    /// A copy with every `{path: value}` set at once (validated together).
+    fn with_values(&self, values: &Bound<'_, pyo3::types::PyDict>) -> PyResult<Self> {
+        let mut kv = Vec::new();
+        for (k, v) in values.iter() {
+            kv.push((k.extract::<String>()?, sweep::param_value(&v)?));
+        }
+        let refs: Vec<(&str, &halfstep::sweep::ParamValue)> =
+            kv.iter().map(|(k, v)| (k.as_str(), v)).collect();
+        self.inner
+            .with_values(&refs)
+            .map(|inner| PyScenario { inner })
+            .map_err(verr)
+    }
+
+    /// Copies the fuzzy system the scenario uses (its file, or the built-in paper regulator)
+    /// into `control.fuzzy.inline`, so that its membership functions become paths that `set`
+    /// reaches (`control.fuzzy.inline.inputs.0.mfs.2.params.0`: the width σ of input 1's third
+    /// set, a `gaussmf` [σ, c]). Nothing changes in the runs.
+    fn inline_fuzzy(&mut self) -> PyResult<()> {
+        let fis = halfstep::sim::load_fis(&self.inner).map_err(verr)?;
+        let v = toml::Value::try_from(&fis).map_err(verr)?;
+        let mut sc = self.inner.clone();
+        sc.control.fuzzy.inline = Some(v);
+        sc.validate().map_err(verr)?;
+        self.inner = sc;
+        Ok(())
+    }
+
+    /// The fuzzy system the scenario's fuzzy regulator uses.
+    fn fuzzy_system(&self) -> PyResult<PyFis> {
+        let fis = halfstep::sim::load_fis(&self.inner).map_err(verr)?;
+        fis.compile().map_err(verr)?;
+        Ok(PyFis {
+            fis,
+            path: "control.fuzzy".into(),
+        })
+    }
+
+    /// Pickling (Ray, multiprocessing): the TOML text and the directory relative paths resolve
+    /// against.
+    fn __reduce__(slf: &Bound<'_, Self>) -> PyResult<(Py<PyAny>, Py<PyAny>)> {
+        let py = slf.py();
+        let me = slf.borrow();
+        let f = py.get_type::<PyScenario>().getattr("_restore")?.unbind();
+        let dir = me.inner.base_dir.as_ref().map(|d| d.display().to_string());
+        let args = (me.inner.to_toml(), dir).into_pyobject(py)?.into_any().unbind();
+        Ok((f, args))
+    }
+
+    /// The inverse of `__reduce__`.
+    #[staticmethod]
+    #[pyo3(signature = (text, base_dir = None))]
+    fn _restore(text: &str, base_dir: Option<std::path::PathBuf>) -> PyResult<Self> {
+        let mut inner = halfstep::scenario::Scenario::from_toml(text, "<pickle>").map_err(verr)?;
+        inner.base_dir = base_dir;
+        Ok(PyScenario { inner })
     }
 
     /// A copy (scenarios are values: `set` on the copy leaves this one alone).
@@ -324,10 +405,17 @@ impl PyRecording {
 ///
 /// Simulates the perturbed half-step with one controller ("baseline", "zmp_only", "pid",
 /// "fuzzy"; None: the scenario's local regulator), as `halfstep run --json` does: model,
-/// reference, simulation, metrics. The GIL is released while the core runs.
+/// reference, simulation, metrics. With `cache` (a ReferenceCache) the model and reference are
+/// solved once per distinct body and gait and reused (the sweep's cache). The GIL is released
+/// while the core runs.
 #[pyfunction]
-#[pyo3(signature = (scenario, controller = None))]
-fn run(py: Python<'_>, scenario: &PyScenario, controller: Option<&str>) -> PyResult<PyRecording> {
+#[pyo3(signature = (scenario, controller = None, cache = None))]
+fn run(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    controller: Option<&str>,
+    cache: Option<sweep::PyReferenceCache>,
+) -> PyResult<PyRecording> {
     let sc = scenario.inner.clone();
     let c = match controller {
         Some(name) => parse_controller(name)?,
@@ -335,9 +423,17 @@ fn run(py: Python<'_>, scenario: &PyScenario, controller: Option<&str>) -> PyRes
     };
     let out = py.detach(move || -> halfstep::Result<_> {
         let t0 = Instant::now();
-        let model = sc.build_model()?;
-        let reference = experiment::reference(&sc, &model)?;
-        let (sim, m) = experiment::run_one(&sc, &model, reference, c)?;
+        let (sim, m) = match &cache {
+            None => {
+                let model = sc.build_model()?;
+                let reference = experiment::reference(&sc, &model)?;
+                experiment::run_one(&sc, &model, reference, c)?
+            }
+            Some(cache) => {
+                let (model, reference) = cache.inner.get(&sc)?;
+                experiment::run_one(&sc, &model, reference, c)?
+            }
+        };
         let json = experiment::run_json(&sc, c, &m);
         let outcome = sim.outcome();
         let rec = sim.recording;
@@ -682,6 +778,8 @@ fn _halfstep(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyScenario>()?;
     m.add_class::<PyRecording>()?;
     m.add_class::<PyFis>()?;
+    m.add_class::<sweep::PyReferenceCache>()?;
+    m.add_class::<sweep::PySweep>()?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
