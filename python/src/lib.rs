@@ -302,7 +302,8 @@ impl PyRecording {
     fn du_local<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         arr2(py, &self.rec.du_local, NJ)
     }
-    /// The scheduled gains and k_fuzzy: (samples, len(gain_names)).
+    /// The scheduled gains and k_fuzzy: (samples, len(gain_names)); NaN where a gain is not
+    /// defined (k_fuzzy in a PID run).
     #[getter]
     fn gains<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         arr2(py, &self.rec.gains, self.rec.gain_names.len())

@@ -213,6 +213,19 @@ impl PySweep {
         lines.map_err(verr)
     }
 
+    /// resume(text, name) -> (done, keep_bytes)
+    ///
+    /// What an existing output file's `text` holds for this sweep (as `--resume` reads it,
+    /// `name` for messages): the sorted indices already done, and how many bytes are whole
+    /// lines (truncate the file there before appending). Raises ValueError naming `--resume`
+    /// when the text is not this sweep's output.
+    fn resume(&self, text: &str, name: &str) -> PyResult<(Vec<usize>, usize)> {
+        let r = sweep::resume(text, name, &self.plan).map_err(verr)?;
+        let mut done: Vec<usize> = r.done.into_iter().collect();
+        done.sort_unstable();
+        Ok((done, r.keep_bytes))
+    }
+
     /// The reference cache the runs share.
     #[getter]
     fn cache(&self) -> PyReferenceCache {
