@@ -17,9 +17,22 @@ use std::time::Instant;
 
 mod sweep;
 
-/// The core's error (or any displayable failure) as a `ValueError` with the CLI's message.
-pub(crate) fn verr(e: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(e.to_string())
+/// The core's error as a `ValueError` with the CLI's message: the error and its sources joined
+/// by ": ", as the binary prints it (anyhow's `{:#}`).
+pub(crate) fn verr(e: impl std::error::Error) -> PyErr {
+    let mut s = e.to_string();
+    let mut src = e.source();
+    while let Some(x) = src {
+        s.push_str(": ");
+        s.push_str(&x.to_string());
+        src = x.source();
+    }
+    PyValueError::new_err(s)
+}
+
+/// A message of these bindings' own as a `ValueError`.
+pub(crate) fn vmsg(m: impl Into<String>) -> PyErr {
+    PyValueError::new_err(m.into())
 }
 
 /// A JSON value (as the CLI prints it) as Python objects, through the standard `json` module,
@@ -38,7 +51,7 @@ pub(crate) fn parse_controller(name: &str) -> PyResult<Controller> {
         .into_iter()
         .find(|c| c.name().eq_ignore_ascii_case(name))
         .ok_or_else(|| {
-            verr(format!(
+            vmsg(format!(
                 "invalid value '{name}' for '--controller <CONTROLLER>' [possible values: baseline, zmp_only, pid, fuzzy]"
             ))
         })
@@ -69,7 +82,7 @@ impl PyScenario {
             "paper-pid" | "paper" => halfstep::scenario::Scenario::paper(),
             "paper-fuzzy" => halfstep::scenario::Scenario::paper_fuzzy(),
             _ => {
-                return Err(verr(format!(
+                return Err(vmsg(format!(
                     "unknown built-in scenario `{name}` (expected paper-pid or paper-fuzzy)"
                 )));
             }
@@ -94,7 +107,7 @@ impl PyScenario {
     /// Writes `to_toml()` to `path` atomically (temporary file + rename).
     fn save(&self, path: std::path::PathBuf) -> PyResult<()> {
         halfstep::io::write_atomic(&path, self.inner.to_toml().as_bytes())
-            .map_err(|e| verr(format!("cannot write {}: {e}", path.display())))
+            .map_err(|e| vmsg(format!("cannot write {}: {e}", path.display())))
     }
 
     /// Sets one value by its dotted TOML path (`control.zmp_pid.kp.2.max`, `body.mass_kg`,
@@ -527,7 +540,7 @@ impl PyFis {
             [kk] if *kk == k => (1, vec![m]),
             [n, kk] if *kk == k => (*n, vec![*n, m]),
             _ => {
-                return Err(verr(format!(
+                return Err(vmsg(format!(
                     "{}: the system takes {k} inputs ({}), got an array of shape {shape:?} (expected ({k},) or (n, {k}))",
                     self.path,
                     names()
@@ -606,12 +619,12 @@ fn joint_arrays(
         let (shape, x) = float_array(a)?;
         let ok = matches!(shape.as_slice(), [k] if *k == NJ) || matches!(shape.as_slice(), [_, k] if *k == NJ);
         if !ok {
-            return Err(verr(format!(
+            return Err(vmsg(format!(
                 "field `{name}`: expected {NJ} numbers (paper joint order 1..{NJ}) or an (n, {NJ}) array, got shape {shape:?}"
             )));
         }
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            return Err(verr(format!(
+            return Err(vmsg(format!(
                 "field `{name}`[{}] (joint {}): expected a finite number, got {}",
                 i,
                 i % NJ + 1,
@@ -620,7 +633,7 @@ fn joint_arrays(
         }
         match &shape0 {
             Some(s) if *s != shape => {
-                return Err(verr(format!(
+                return Err(vmsg(format!(
                     "field `{name}`: shape {shape:?} differs from the first argument's {s:?}"
                 )));
             }

@@ -2,7 +2,7 @@
 //! and `Sweep`, a plan of points run through `halfstep::sweep::run_point`: the very lines of
 //! `halfstep sweep`.
 
-use crate::{PyScenario, verr};
+use crate::{PyScenario, verr, vmsg};
 use halfstep::sim::Controller;
 use halfstep::sweep::{self, Param, ParamValue, Plan, ReferenceCache, Sampling, Shard};
 use pyo3::exceptions::PyTypeError;
@@ -55,7 +55,7 @@ pub(crate) fn controllers(names: &[String], sc: &halfstep::scenario::Scenario) -
                 .into_iter()
                 .find(|c| c.name() == n.trim().to_ascii_lowercase())
                 .ok_or_else(|| {
-                    verr(format!(
+                    vmsg(format!(
                         "--controllers: unknown controller `{n}` (expected baseline, zmp_only, pid, fuzzy)"
                     ))
                 })
@@ -125,7 +125,7 @@ impl PySweep {
                 n,
                 seed: seed.unwrap_or(0),
             },
-            (None, Some(_)) => return Err(verr("--seed: only with --random N")),
+            (None, Some(_)) => return Err(vmsg("--seed: only with --random N")),
             (None, None) => Sampling::Grid,
         };
         let names = controllers.unwrap_or_default();
@@ -260,7 +260,7 @@ impl PySweep {
 impl PySweep {
     fn get(&self, index: usize) -> PyResult<&sweep::Point> {
         self.plan.points.get(index).ok_or_else(|| {
-            verr(format!(
+            vmsg(format!(
                 "point {index}: the sweep has {} points (0..{})",
                 self.plan.points.len(),
                 self.plan.points.len().saturating_sub(1)
