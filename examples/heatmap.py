@@ -8,7 +8,9 @@
 The axes are the sweep's two parameters (or --x/--y when it has more: the other parameters'
 lines are averaged per cell), the colour is --metric (default `perturbed_error_final_deg`, the
 final perturbed-joint error in degrees) of --controller's lines (default: the only one there).
-Cells whose runs lost balance are crossed out; cells with no `ok` run are left blank (grey).
+Cells whose runs lost balance are crossed out, those whose ZMP rings above --ringing-mm
+(`zmp_ringing_mm`, default 0.1 mm: issue 11's target) circled; cells with no `ok` run are left
+blank (grey).
 Works on the output of `halfstep sweep`, `examples/ray_sweep.py` and merged Slurm shards alike.
 """
 
@@ -26,10 +28,11 @@ def read_lines(path):
         return [json.loads(l) for l in f if l.strip()]
 
 
-def grid(lines, x, y, metric, controller=None):
-    """(xs, ys, values, lost): the sorted distinct values of parameters x and y, the mean of
-    `metric` per cell over the `ok` lines of `controller` (NaN where none), shape (len(ys),
-    len(xs)), and per cell whether any of its runs lost balance."""
+def grid(lines, x, y, metric, controller=None, ringing_mm=None):
+    """(xs, ys, values, lost, rings): the sorted distinct values of parameters x and y, the mean
+    of `metric` per cell over the `ok` lines of `controller` (NaN where none), shape (len(ys),
+    len(xs)), and per cell whether any of its runs lost balance / had `zmp_ringing_mm` above
+    `ringing_mm` (None: no cell rings)."""
     if controller is None:
         names = sorted({l["controller"] for l in lines})
         if len(names) != 1:
@@ -44,19 +47,23 @@ def grid(lines, x, y, metric, controller=None):
     ys = sorted({l["params"][y] for l in lines})
     acc = defaultdict(list)
     lost = np.zeros((len(ys), len(xs)), dtype=bool)
+    rings = np.zeros((len(ys), len(xs)), dtype=bool)
     for l in lines:
         i, j = ys.index(l["params"][y]), xs.index(l["params"][x])
         if l.get("status") == "ok" and l.get(metric) is not None:
             acc[i, j].append(float(l[metric]))
         if not l.get("balance_kept", False):
             lost[i, j] = True
+        r = l.get("zmp_ringing_mm")
+        if ringing_mm is not None and r is not None and r > ringing_mm:
+            rings[i, j] = True
     values = np.full((len(ys), len(xs)), np.nan)
     for (i, j), v in acc.items():
         values[i, j] = float(np.mean(v))
-    return xs, ys, values, lost
+    return xs, ys, values, lost, rings
 
 
-def plot(xs, ys, values, lost, x, y, metric, title, out):
+def plot(xs, ys, values, lost, rings, x, y, metric, title, out):
     """Draws the heat map into `out` (PNG or SVG by extension)."""
     import matplotlib
 
@@ -66,12 +73,14 @@ def plot(xs, ys, values, lost, x, y, metric, title, out):
     fig, ax = plt.subplots(figsize=(6.4, 4.8), dpi=120)
     cmap = matplotlib.colormaps["viridis"].with_extremes(bad="#bbbbbb")
     im = ax.imshow(np.ma.masked_invalid(values), origin="lower", cmap=cmap, aspect="auto")
-    ax.set_xticks(range(len(xs)), [f"{v:g}" for v in xs], rotation=45)
-    ax.set_yticks(range(len(ys)), [f"{v:g}" for v in ys])
+    ax.set_xticks(range(len(xs)), [f"{v:.3g}" for v in xs])
+    ax.set_yticks(range(len(ys)), [f"{v:.3g}" for v in ys])
     ax.set_xlabel(x)
     ax.set_ylabel(y)
     for i, j in zip(*np.nonzero(lost)):
         ax.text(j, i, "×", ha="center", va="center", color="white", fontsize=12)
+    for i, j in zip(*np.nonzero(rings)):
+        ax.plot(j, i + 0.18, "o", mfc="none", mec="white", ms=6)
     for i in range(len(ys)):
         for j in range(len(xs)):
             if np.isfinite(values[i, j]) and len(xs) * len(ys) <= 100:
@@ -91,6 +100,8 @@ def main(argv=None):
     p.add_argument("--y", help="parameter on the vertical axis (default: the sweep's first)")
     p.add_argument("--metric", default="perturbed_error_final_deg")
     p.add_argument("--controller")
+    p.add_argument("--ringing-mm", type=float, default=0.1,
+                   help="circle the cells whose zmp_ringing_mm exceeds this (issue 11's target: 0.1)")
     p.add_argument("-o", "--output", required=True, help="PNG or SVG file")
     a = p.parse_args(argv)
     lines = read_lines(a.sweep)
@@ -102,12 +113,13 @@ def main(argv=None):
     x = a.x or params[1]
     y = a.y or params[0]
     try:
-        xs, ys, values, lost = grid(lines, x, y, a.metric, a.controller)
+        xs, ys, values, lost, rings = grid(lines, x, y, a.metric, a.controller, a.ringing_mm)
     except ValueError as e:
         sys.exit(f"heatmap: {e}")
     ctl = a.controller or lines[0]["controller"]
-    title = f"{a.metric} of {lines[0]['scenario']} ({ctl}); × lost balance"
-    plot(xs, ys, values, lost, x, y, a.metric, title, a.output)
+    title = (f"{a.metric} of {lines[0]['scenario']} ({ctl})\n"
+             f"× lost balance, ○ ZMP ringing > {a.ringing_mm:g} mm")
+    plot(xs, ys, values, lost, rings, x, y, a.metric, title, a.output)
     print(f"heatmap: {len(ys)}×{len(xs)} cells from {len(lines)} lines -> {a.output}")
 
 

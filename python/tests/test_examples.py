@@ -81,10 +81,11 @@ def test_the_heat_map_draws_the_sweep_grid(tmp_path):
     path.write_text("".join(lines))
     hm = example("heatmap")
     rows = hm.read_lines(path)
-    xs, ys, values, lost = hm.grid(rows, "control.fuzzy.output_scale", "control.fuzzy.error_scale",
-                                   "perturbed_error_final_deg")
+    xs, ys, values, lost, rings = hm.grid(rows, "control.fuzzy.output_scale", "control.fuzzy.error_scale",
+                                          "perturbed_error_final_deg", ringing_mm=0.1)
     assert xs == [0.25, 1] and ys == [0.5, 1.25, 2.0]
     assert values.shape == (3, 2) and not lost.any()
+    assert rings.tolist() == [[r["zmp_ringing_mm"] > 0.1 for r in rows[k * 2:k * 2 + 2]] for k in range(3)]
     for r in rows:
         i, j = ys.index(r["params"]["control.fuzzy.error_scale"]), xs.index(r["params"]["control.fuzzy.output_scale"])
         assert values[i, j] == r["perturbed_error_final_deg"]
