@@ -426,11 +426,12 @@ impl PyRecording {
 #[pyo3(signature = (scenario, controller = None, cache = None))]
 fn run(
     py: Python<'_>,
-    scenario: &PyScenario,
+    scenario: &Bound<'_, PyScenario>,
     controller: Option<&str>,
     cache: Option<sweep::PyReferenceCache>,
 ) -> PyResult<PyRecording> {
-    let sc = scenario.inner.clone();
+    // A copy, and the borrow released before the GIL: other threads may edit `scenario`.
+    let sc = scenario.borrow().inner.clone();
     let c = match controller {
         Some(name) => parse_controller(name)?,
         None => Controller::from(sc.control.local),
@@ -468,8 +469,8 @@ fn run(
 /// The ablation (baseline, zmp_only, pid, fuzzy) and the paper's claims: the dict that
 /// `halfstep compare --json` prints (the same core function). The GIL is released meanwhile.
 #[pyfunction]
-fn compare(py: Python<'_>, scenario: &PyScenario) -> PyResult<Py<PyAny>> {
-    let sc = scenario.inner.clone();
+fn compare(py: Python<'_>, scenario: &Bound<'_, PyScenario>) -> PyResult<Py<PyAny>> {
+    let sc = scenario.borrow().inner.clone();
     let v = py
         .detach(move || experiment::compare(&sc))
         .map_err(verr)?;
@@ -602,9 +603,9 @@ fn plain_model() -> &'static Model {
 }
 
 /// The model a dynamics call runs on: the scenario's (actuators included) or the plain tree.
-fn dyn_model(scenario: Option<&PyScenario>) -> PyResult<std::borrow::Cow<'static, Model>> {
+fn dyn_model(scenario: Option<&Bound<'_, PyScenario>>) -> PyResult<std::borrow::Cow<'static, Model>> {
     match scenario {
-        Some(s) => Ok(std::borrow::Cow::Owned(s.inner.build_model().map_err(verr)?)),
+        Some(s) => Ok(std::borrow::Cow::Owned(s.borrow().inner.build_model().map_err(verr)?)),
         None => Ok(std::borrow::Cow::Borrowed(plain_model())),
     }
 }
@@ -665,7 +666,7 @@ fn rnea<'py>(
     q: &Bound<'py, PyAny>,
     v: &Bound<'py, PyAny>,
     a: &Bound<'py, PyAny>,
-    scenario: Option<&PyScenario>,
+    scenario: Option<&Bound<'py, PyScenario>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (n, shape, x) = joint_arrays(&[("q", q), ("v", v), ("a", a)])?;
     let m = dyn_model(scenario)?;
@@ -692,7 +693,7 @@ fn aba<'py>(
     q: &Bound<'py, PyAny>,
     v: &Bound<'py, PyAny>,
     tau: &Bound<'py, PyAny>,
-    scenario: Option<&PyScenario>,
+    scenario: Option<&Bound<'py, PyScenario>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (n, shape, x) = joint_arrays(&[("q", q), ("v", v), ("tau", tau)])?;
     let m = dyn_model(scenario)?;
@@ -721,7 +722,7 @@ fn aba<'py>(
 /// (n, 54, 54) for (n, 54); q in rad.
 #[pyfunction]
 #[pyo3(signature = (q, scenario = None))]
-fn crba<'py>(py: Python<'py>, q: &Bound<'py, PyAny>, scenario: Option<&PyScenario>) -> PyResult<Bound<'py, PyAny>> {
+fn crba<'py>(py: Python<'py>, q: &Bound<'py, PyAny>, scenario: Option<&Bound<'py, PyScenario>>) -> PyResult<Bound<'py, PyAny>> {
     let (n, shape, x) = joint_arrays(&[("q", q)])?;
     let m = dyn_model(scenario)?;
     let y = py.detach(|| {
@@ -740,7 +741,7 @@ fn crba<'py>(py: Python<'py>, q: &Bound<'py, PyAny>, scenario: Option<&PyScenari
 /// The centre of mass in the world frame, m: (3,) for q of shape (54,), (n, 3) for (n, 54).
 #[pyfunction]
 #[pyo3(signature = (q, scenario = None))]
-fn com<'py>(py: Python<'py>, q: &Bound<'py, PyAny>, scenario: Option<&PyScenario>) -> PyResult<Bound<'py, PyAny>> {
+fn com<'py>(py: Python<'py>, q: &Bound<'py, PyAny>, scenario: Option<&Bound<'py, PyScenario>>) -> PyResult<Bound<'py, PyAny>> {
     let (n, shape, x) = joint_arrays(&[("q", q)])?;
     let m = dyn_model(scenario)?;
     let y = py.detach(|| {
@@ -763,7 +764,7 @@ fn zmp<'py>(
     q: &Bound<'py, PyAny>,
     v: &Bound<'py, PyAny>,
     a: &Bound<'py, PyAny>,
-    scenario: Option<&PyScenario>,
+    scenario: Option<&Bound<'py, PyScenario>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (n, shape, x) = joint_arrays(&[("q", q), ("v", v), ("a", a)])?;
     let m = dyn_model(scenario)?;

@@ -55,3 +55,20 @@ def test_a_python_thread_keeps_running_during_a_run():
     # The run takes ~50+ ms; a held GIL would allow no tick at all inside it.
     assert rec.core_s > 0.02
     assert len(during) >= 5, len(during)
+
+
+def test_a_scenario_can_be_edited_while_a_thread_runs_it():
+    sc = hs.Scenario.builtin("paper-pid")
+    want = hs.run(sc).metrics
+    out = []
+    t = threading.Thread(target=lambda: out.append(hs.run(sc)))
+    t.start()
+    edits = 0
+    kp = sc.get("control.zmp_pid.kp.2.max")
+    while t.is_alive():
+        # Writes (of the same value, so the run's result does not depend on the race): a borrow
+        # held across the GIL release would make these raise "Already borrowed".
+        sc.set("control.zmp_pid.kp.2.max", kp)
+        edits += 1
+    t.join()
+    assert edits > 0 and out[0].metrics == want
