@@ -39,10 +39,7 @@ pub(crate) fn vmsg(m: impl Into<String>) -> PyErr {
 /// so that numbers and nulls read exactly as `json.loads` of the CLI's output.
 pub(crate) fn json_to_py(py: Python<'_>, v: &serde_json::Value) -> PyResult<Py<PyAny>> {
     let text = v.to_string();
-    Ok(py
-        .import("json")?
-        .call_method1("loads", (text,))?
-        .unbind())
+    Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
 }
 
 /// Parses a controller name as the CLI's `--controller` does (case-insensitive).
@@ -176,7 +173,10 @@ impl PyScenario {
         let me = slf.borrow();
         let f = py.get_type::<PyScenario>().getattr("_restore")?.unbind();
         let dir = me.inner.base_dir.as_ref().map(|d| d.display().to_string());
-        let args = (me.inner.to_toml(), dir).into_pyobject(py)?.into_any().unbind();
+        let args = (me.inner.to_toml(), dir)
+            .into_pyobject(py)?
+            .into_any()
+            .unbind();
         Ok((f, args))
     }
 
@@ -237,7 +237,11 @@ impl PyScenario {
     }
 
     fn __repr__(&self) -> String {
-        format!("Scenario(name={:?}, hash={})", self.inner.name, self.inner.hash())
+        format!(
+            "Scenario(name={:?}, hash={})",
+            self.inner.name,
+            self.inner.hash()
+        )
     }
 }
 
@@ -258,7 +262,7 @@ fn arr1<'py>(py: Python<'py>, x: &[f64]) -> Bound<'py, PyArray1<f64>> {
 }
 
 fn arr2<'py>(py: Python<'py>, x: &[f64], cols: usize) -> PyResult<Bound<'py, PyAny>> {
-    let rows = if cols == 0 { 0 } else { x.len() / cols };
+    let rows = x.len().checked_div(cols).unwrap_or(0);
     Ok(PyArray1::from_slice(py, x)
         .reshape([rows, cols])?
         .into_any())
@@ -471,9 +475,7 @@ fn run(
 #[pyfunction]
 fn compare(py: Python<'_>, scenario: &Bound<'_, PyScenario>) -> PyResult<Py<PyAny>> {
     let sc = scenario.borrow().inner.clone();
-    let v = py
-        .detach(move || experiment::compare(&sc))
-        .map_err(verr)?;
+    let v = py.detach(move || experiment::compare(&sc)).map_err(verr)?;
     json_to_py(py, &v)
 }
 
@@ -497,7 +499,9 @@ fn float_array(x: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<f64>)> {
 
 /// A flat row-major buffer back as an array of `shape`.
 fn shaped<'py>(py: Python<'py>, x: Vec<f64>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
-    Ok(PyArray1::from_vec(py, x).reshape(shape.to_vec())?.into_any())
+    Ok(PyArray1::from_vec(py, x)
+        .reshape(shape.to_vec())?
+        .into_any())
 }
 
 #[pymethods]
@@ -525,7 +529,11 @@ impl PyFis {
     /// Crisp outputs for `inputs`: shape (k,) → (m,), or (n, k) → (n, m), with k inputs and m
     /// outputs in the file's order (each input clamped to its range), as `halfstep fis eval`
     /// computes them. The GIL is released over the batch.
-    fn eval<'py>(&self, py: Python<'py>, inputs: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn eval<'py>(
+        &self,
+        py: Python<'py>,
+        inputs: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (shape, x) = float_array(inputs)?;
         let k = self.fis.inputs.len();
         let m = self.fis.outputs.len();
@@ -603,9 +611,13 @@ fn plain_model() -> &'static Model {
 }
 
 /// The model a dynamics call runs on: the scenario's (actuators included) or the plain tree.
-fn dyn_model(scenario: Option<&Bound<'_, PyScenario>>) -> PyResult<std::borrow::Cow<'static, Model>> {
+fn dyn_model(
+    scenario: Option<&Bound<'_, PyScenario>>,
+) -> PyResult<std::borrow::Cow<'static, Model>> {
     match scenario {
-        Some(s) => Ok(std::borrow::Cow::Owned(s.borrow().inner.build_model().map_err(verr)?)),
+        Some(s) => Ok(std::borrow::Cow::Owned(
+            s.borrow().inner.build_model().map_err(verr)?,
+        )),
         None => Ok(std::borrow::Cow::Borrowed(plain_model())),
     }
 }
@@ -618,7 +630,8 @@ fn joint_arrays(
     let mut out = Vec::new();
     for (name, a) in args {
         let (shape, x) = float_array(a)?;
-        let ok = matches!(shape.as_slice(), [k] if *k == NJ) || matches!(shape.as_slice(), [_, k] if *k == NJ);
+        let ok = matches!(shape.as_slice(), [k] if *k == NJ)
+            || matches!(shape.as_slice(), [_, k] if *k == NJ);
         if !ok {
             return Err(vmsg(format!(
                 "field `{name}`: expected {NJ} numbers (paper joint order 1..{NJ}) or an (n, {NJ}) array, got shape {shape:?}"
@@ -648,8 +661,17 @@ fn joint_arrays(
 }
 
 /// An output of `cols` per row, shaped like the input's rows: (cols,) or (n, cols).
-fn rows_out<'py>(py: Python<'py>, y: Vec<f64>, in_shape: &[usize], cols: &[usize]) -> PyResult<Bound<'py, PyAny>> {
-    let mut shape = if in_shape.len() == 2 { vec![in_shape[0]] } else { vec![] };
+fn rows_out<'py>(
+    py: Python<'py>,
+    y: Vec<f64>,
+    in_shape: &[usize],
+    cols: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut shape = if in_shape.len() == 2 {
+        vec![in_shape[0]]
+    } else {
+        vec![]
+    };
     shape.extend_from_slice(cols);
     shaped(py, y, &shape)
 }
@@ -675,7 +697,13 @@ fn rnea<'py>(
         let mut y = Vec::with_capacity(n * NJ);
         for i in 0..n {
             let r = i * NJ..(i + 1) * NJ;
-            y.extend_from_slice(dynamics::rnea(&m, &mut d, &x[0][r.clone()], &x[1][r.clone()], &x[2][r]));
+            y.extend_from_slice(dynamics::rnea(
+                &m,
+                &mut d,
+                &x[0][r.clone()],
+                &x[1][r.clone()],
+                &x[2][r],
+            ));
         }
         y
     });
@@ -722,7 +750,11 @@ fn aba<'py>(
 /// (n, 54, 54) for (n, 54); q in rad.
 #[pyfunction]
 #[pyo3(signature = (q, scenario = None))]
-fn crba<'py>(py: Python<'py>, q: &Bound<'py, PyAny>, scenario: Option<&Bound<'py, PyScenario>>) -> PyResult<Bound<'py, PyAny>> {
+fn crba<'py>(
+    py: Python<'py>,
+    q: &Bound<'py, PyAny>,
+    scenario: Option<&Bound<'py, PyScenario>>,
+) -> PyResult<Bound<'py, PyAny>> {
     let (n, shape, x) = joint_arrays(&[("q", q)])?;
     let m = dyn_model(scenario)?;
     let y = py.detach(|| {
@@ -741,13 +773,19 @@ fn crba<'py>(py: Python<'py>, q: &Bound<'py, PyAny>, scenario: Option<&Bound<'py
 /// The centre of mass in the world frame, m: (3,) for q of shape (54,), (n, 3) for (n, 54).
 #[pyfunction]
 #[pyo3(signature = (q, scenario = None))]
-fn com<'py>(py: Python<'py>, q: &Bound<'py, PyAny>, scenario: Option<&Bound<'py, PyScenario>>) -> PyResult<Bound<'py, PyAny>> {
+fn com<'py>(
+    py: Python<'py>,
+    q: &Bound<'py, PyAny>,
+    scenario: Option<&Bound<'py, PyScenario>>,
+) -> PyResult<Bound<'py, PyAny>> {
     let (n, shape, x) = joint_arrays(&[("q", q)])?;
     let m = dyn_model(scenario)?;
     let y = py.detach(|| {
         let mut d = Data::new(&m);
         (0..n)
-            .flat_map(|i| dynamics::center_of_mass(&m, &mut d, &x[0][i * NJ..(i + 1) * NJ]).to_array())
+            .flat_map(|i| {
+                dynamics::center_of_mass(&m, &mut d, &x[0][i * NJ..(i + 1) * NJ]).to_array()
+            })
             .collect::<Vec<f64>>()
     });
     rows_out(py, y, &shape, &[3])

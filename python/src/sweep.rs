@@ -42,25 +42,17 @@ pub(crate) fn toml_to_py(py: Python<'_>, v: &toml::Value) -> PyResult<Py<PyAny>>
     })
 }
 
-/// Parses controller names as `halfstep sweep --controllers` does; empty: the scenario's
-/// local regulator. (The message is the CLI's; `tests/test_errors.py` checks they agree.)
-pub(crate) fn controllers(names: &[String], sc: &halfstep::scenario::Scenario) -> PyResult<Vec<Controller>> {
+/// Controller names as `halfstep sweep --controllers` takes them (the core's
+/// `sweep::parse_controllers` of the names joined by commas); none: the scenario's local
+/// regulator, as the CLI's default.
+pub(crate) fn controllers(
+    names: &[String],
+    sc: &halfstep::scenario::Scenario,
+) -> PyResult<Vec<Controller>> {
     if names.is_empty() {
         return Ok(vec![sc.control.local.into()]);
     }
-    names
-        .iter()
-        .map(|n| {
-            Controller::ALL
-                .into_iter()
-                .find(|c| c.name() == n.trim().to_ascii_lowercase())
-                .ok_or_else(|| {
-                    vmsg(format!(
-                        "--controllers: unknown controller `{n}` (expected baseline, zmp_only, pid, fuzzy)"
-                    ))
-                })
-        })
-        .collect()
+    sweep::parse_controllers(&names.join(",")).map_err(verr)
 }
 
 /// The model and reference solved once per distinct body and gait, shared by every thread
@@ -179,7 +171,12 @@ impl PySweep {
     /// threads for this call (0: all cores; 1: on the calling thread). The GIL is released.
     /// A point that cannot run is a line with its status, never an exception.
     #[pyo3(signature = (indices = None, threads = 1))]
-    fn run(&self, py: Python<'_>, indices: Option<Vec<usize>>, threads: usize) -> PyResult<Vec<String>> {
+    fn run(
+        &self,
+        py: Python<'_>,
+        indices: Option<Vec<usize>>,
+        threads: usize,
+    ) -> PyResult<Vec<String>> {
         let idx = indices.unwrap_or_else(|| (0..self.plan.points.len()).collect());
         let points = idx
             .iter()
@@ -196,10 +193,13 @@ impl PySweep {
             let mut out = vec![String::new(); points.len()];
             // run_parallel hands lines back as they finish; each goes to its point's place.
             let pos: std::collections::HashMap<usize, Vec<usize>> =
-                points.iter().enumerate().fold(Default::default(), |mut m, (k, p)| {
-                    m.entry(p.index).or_insert_with(Vec::new).push(k);
-                    m
-                });
+                points
+                    .iter()
+                    .enumerate()
+                    .fold(Default::default(), |mut m, (k, p)| {
+                        m.entry(p.index).or_insert_with(Vec::new).push(k);
+                        m
+                    });
             let mut used: std::collections::HashMap<usize, usize> = Default::default();
             sweep::run_parallel(base, plan, &points, threads, cache, |p, line| {
                 let u = used.entry(p.index).or_insert(0);
@@ -243,7 +243,12 @@ impl PySweep {
         let py = slf.py();
         let me = slf.get();
         let cls = py.get_type::<PySweep>().into_any().unbind();
-        let sc = Py::new(py, PyScenario { inner: me.base.clone() })?;
+        let sc = Py::new(
+            py,
+            PyScenario {
+                inner: me.base.clone(),
+            },
+        )?;
         let ctl = if me.controller_names.is_empty() {
             None
         } else {
