@@ -419,7 +419,7 @@ impl PyRecording {
     }
 }
 
-/// run(scenario, controller=None) -> Recording
+/// run(scenario, controller=None, cache=None) -> Recording
 ///
 /// Simulates the perturbed half-step with one controller ("baseline", "zmp_only", "pid",
 /// "fuzzy"; None: the scenario's local regulator), as `halfstep run --json` does: model,

@@ -76,8 +76,13 @@ impl PyReferenceCache {
     }
 }
 
+/// Sweep(scenario, params, controllers=None, random=None, seed=None, cache=None)
+///
 /// The points of a sweep, as `halfstep sweep` lays them out: a grid (cartesian product, first
 /// parameter slowest, controllers fastest) or a Latin hypercube (`random=N`, `seed=S`).
+/// `params`: specs as `--param` takes them, `PATH=START:STOP:N` or `PATH=a,b,c`; `controllers`:
+/// names as `--controllers` takes them (None: the scenario's regulator); `cache`: a
+/// ReferenceCache to share (None: a new one). Raises ValueError with the CLI's message.
 /// `run(indices)` gives each point's JSON line, the same text `halfstep sweep` writes.
 #[pyclass(name = "Sweep", module = "halfstep", frozen)]
 pub struct PySweep {
