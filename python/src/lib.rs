@@ -5,17 +5,19 @@
 //! algorithms), releases the GIL while the core computes, and turns every `halfstep::Error`
 //! into a `ValueError` carrying the message the CLI prints after `halfstep: `.
 
-use halfstep::dynamics::{self, Data, JointSet};
 use halfstep::experiment;
-use halfstep::model::{self, Actuator, Model, NJ};
+use halfstep::model::NJ;
 use halfstep::sim::{Controller, Recording as CoreRecording};
-use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use std::sync::OnceLock;
 use std::time::Instant;
 
+mod dynamics;
+mod fis;
 mod sweep;
+
+use fis::PyFis;
 
 /// The core's error as a `ValueError` with the CLI's message: the error and its sources joined
 /// by ": ", as the binary prints it (anyhow's `{:#}`).
@@ -261,7 +263,7 @@ fn arr1<'py>(py: Python<'py>, x: &[f64]) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, x)
 }
 
-fn arr2<'py>(py: Python<'py>, x: &[f64], cols: usize) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn arr2<'py>(py: Python<'py>, x: &[f64], cols: usize) -> PyResult<Bound<'py, PyAny>> {
     let rows = x.len().checked_div(cols).unwrap_or(0);
     Ok(PyArray1::from_slice(py, x)
         .reshape([rows, cols])?
@@ -479,346 +481,6 @@ fn compare(py: Python<'_>, scenario: &Bound<'_, PyScenario>) -> PyResult<Py<PyAn
     json_to_py(py, &v)
 }
 
-/// A fuzzy inference system (Mamdani or Sugeno), compiled for evaluation.
-#[pyclass(name = "Fis", module = "halfstep", frozen)]
-pub struct PyFis {
-    fis: halfstep::fuzzy::Fis,
-    path: String,
-}
-
-/// An array-like as a C-contiguous float64 array: (shape, values).
-fn float_array(x: &Bound<'_, PyAny>) -> PyResult<(Vec<usize>, Vec<f64>)> {
-    let np = x.py().import("numpy")?;
-    let a = np.call_method1("ascontiguousarray", (x, "float64"))?;
-    let a = a.cast_into::<PyArrayDyn<f64>>()?;
-    let ro = a.readonly();
-    let shape = ro.shape().to_vec();
-    let values = ro.as_slice()?.to_vec();
-    Ok((shape, values))
-}
-
-/// A flat row-major buffer back as an array of `shape`.
-fn shaped<'py>(py: Python<'py>, x: Vec<f64>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
-    Ok(PyArray1::from_vec(py, x)
-        .reshape(shape.to_vec())?
-        .into_any())
-}
-
-#[pymethods]
-impl PyFis {
-    /// Reads a system by extension: .fis (MATLAB), .fll (fuzzylite), .toml, .json.
-    #[staticmethod]
-    fn load(path: std::path::PathBuf) -> PyResult<Self> {
-        let fis = halfstep::fuzzy::Fis::load(&path).map_err(verr)?;
-        fis.compile().map_err(verr)?;
-        Ok(PyFis {
-            fis,
-            path: path.display().to_string(),
-        })
-    }
-
-    /// The paper's fuzzy regulator (Figs. 5–7), as built in.
-    #[staticmethod]
-    fn paper() -> PyResult<Self> {
-        Ok(PyFis {
-            fis: halfstep::fuzzy::Fis::paper_default(),
-            path: "<paper>".into(),
-        })
-    }
-
-    /// Crisp outputs for `inputs`: shape (k,) → (m,), or (n, k) → (n, m), with k inputs and m
-    /// outputs in the file's order (each input clamped to its range), as `halfstep fis eval`
-    /// computes them. The GIL is released over the batch.
-    fn eval<'py>(
-        &self,
-        py: Python<'py>,
-        inputs: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let (shape, x) = float_array(inputs)?;
-        let k = self.fis.inputs.len();
-        let m = self.fis.outputs.len();
-        let names = || {
-            self.fis
-                .inputs
-                .iter()
-                .map(|v| v.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        let (n, out_shape) = match shape.as_slice() {
-            [kk] if *kk == k => (1, vec![m]),
-            [n, kk] if *kk == k => (*n, vec![*n, m]),
-            _ => {
-                return Err(vmsg(format!(
-                    "{}: the system takes {k} inputs ({}), got an array of shape {shape:?} (expected ({k},) or (n, {k}))",
-                    self.path,
-                    names()
-                )));
-            }
-        };
-        let fis = &self.fis;
-        let y = py.detach(|| -> halfstep::Result<Vec<f64>> {
-            let mut ev = fis.compile()?;
-            let mut y = vec![0.0; n * m];
-            for i in 0..n {
-                ev.eval(&x[i * k..(i + 1) * k], &mut y[i * m..(i + 1) * m])?;
-            }
-            Ok(y)
-        });
-        shaped(py, y.map_err(verr)?, &out_shape)
-    }
-
-    /// Input variable names, in `eval`'s column order.
-    #[getter]
-    fn inputs(&self) -> Vec<String> {
-        self.fis.inputs.iter().map(|v| v.name.clone()).collect()
-    }
-    /// Output variable names, in `eval`'s column order.
-    #[getter]
-    fn outputs(&self) -> Vec<String> {
-        self.fis.outputs.iter().map(|v| v.name.clone()).collect()
-    }
-    /// Input ranges: (k, 2), [min, max] per input.
-    #[getter]
-    fn input_ranges<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let r: Vec<f64> = self.fis.inputs.iter().flat_map(|v| v.range).collect();
-        arr2(py, &r, 2)
-    }
-    /// The system's name.
-    #[getter]
-    fn name(&self) -> String {
-        self.fis.name.clone()
-    }
-    fn __repr__(&self) -> String {
-        format!(
-            "Fis(name={:?}, inputs={:?}, outputs={:?})",
-            self.fis.name,
-            self.inputs(),
-            self.outputs()
-        )
-    }
-}
-
-/// The plain rigid-body tree (no actuators, armature or damping): the model of `halfstep
-/// dynamics` and of the URDF export.
-fn plain_model() -> &'static Model {
-    static M: OnceLock<Model> = OnceLock::new();
-    M.get_or_init(|| {
-        model::paper_humanoid()
-            .with_actuators(|_| Actuator::None)
-            .expect("plain model")
-    })
-}
-
-/// The model a dynamics call runs on: the scenario's (actuators included) or the plain tree.
-fn dyn_model(
-    scenario: Option<&Bound<'_, PyScenario>>,
-) -> PyResult<std::borrow::Cow<'static, Model>> {
-    match scenario {
-        Some(s) => Ok(std::borrow::Cow::Owned(
-            s.borrow().inner.build_model().map_err(verr)?,
-        )),
-        None => Ok(std::borrow::Cow::Borrowed(plain_model())),
-    }
-}
-
-/// Per-joint arrays: each (54,) or (n, 54) of the same shape; returns (rows, shape, values).
-fn joint_arrays(
-    args: &[(&str, &Bound<'_, PyAny>)],
-) -> PyResult<(usize, Vec<usize>, Vec<Vec<f64>>)> {
-    let mut shape0: Option<Vec<usize>> = None;
-    let mut out = Vec::new();
-    for (name, a) in args {
-        let (shape, x) = float_array(a)?;
-        let ok = matches!(shape.as_slice(), [k] if *k == NJ)
-            || matches!(shape.as_slice(), [_, k] if *k == NJ);
-        if !ok {
-            return Err(vmsg(format!(
-                "field `{name}`: expected {NJ} numbers (paper joint order 1..{NJ}) or an (n, {NJ}) array, got shape {shape:?}"
-            )));
-        }
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            return Err(vmsg(format!(
-                "field `{name}`[{}] (joint {}): expected a finite number, got {}",
-                i,
-                i % NJ + 1,
-                x[i]
-            )));
-        }
-        match &shape0 {
-            Some(s) if *s != shape => {
-                return Err(vmsg(format!(
-                    "field `{name}`: shape {shape:?} differs from the first argument's {s:?}"
-                )));
-            }
-            _ => shape0 = Some(shape),
-        }
-        out.push(x);
-    }
-    let shape = shape0.unwrap_or_default();
-    let rows = if shape.len() == 2 { shape[0] } else { 1 };
-    Ok((rows, shape, out))
-}
-
-/// An output of `cols` per row, shaped like the input's rows: (cols,) or (n, cols).
-fn rows_out<'py>(
-    py: Python<'py>,
-    y: Vec<f64>,
-    in_shape: &[usize],
-    cols: &[usize],
-) -> PyResult<Bound<'py, PyAny>> {
-    let mut shape = if in_shape.len() == 2 {
-        vec![in_shape[0]]
-    } else {
-        vec![]
-    };
-    shape.extend_from_slice(cols);
-    shaped(py, y, &shape)
-}
-
-/// rnea(q, v, a, scenario=None) -> tau
-///
-/// Inverse dynamics (recursive Newton–Euler): joint torques τ = M(q)a + h(q, v), N·m, for joint
-/// angles q (rad), velocities v (rad/s), accelerations a (rad/s²); each (54,) or (n, 54). The
-/// model is the plain tree (`halfstep dynamics`'s), or the scenario's (armature included).
-#[pyfunction]
-#[pyo3(signature = (q, v, a, scenario = None))]
-fn rnea<'py>(
-    py: Python<'py>,
-    q: &Bound<'py, PyAny>,
-    v: &Bound<'py, PyAny>,
-    a: &Bound<'py, PyAny>,
-    scenario: Option<&Bound<'py, PyScenario>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let (n, shape, x) = joint_arrays(&[("q", q), ("v", v), ("a", a)])?;
-    let m = dyn_model(scenario)?;
-    let y = py.detach(|| {
-        let mut d = Data::new(&m);
-        let mut y = Vec::with_capacity(n * NJ);
-        for i in 0..n {
-            let r = i * NJ..(i + 1) * NJ;
-            y.extend_from_slice(dynamics::rnea(
-                &m,
-                &mut d,
-                &x[0][r.clone()],
-                &x[1][r.clone()],
-                &x[2][r],
-            ));
-        }
-        y
-    });
-    rows_out(py, y, &shape, &[NJ])
-}
-
-/// aba(q, v, tau, scenario=None) -> a
-///
-/// Forward dynamics (articulated-body algorithm, no joint held): accelerations a, rad/s², for
-/// q (rad), v (rad/s), torques τ (N·m); each (54,) or (n, 54).
-#[pyfunction]
-#[pyo3(signature = (q, v, tau, scenario = None))]
-fn aba<'py>(
-    py: Python<'py>,
-    q: &Bound<'py, PyAny>,
-    v: &Bound<'py, PyAny>,
-    tau: &Bound<'py, PyAny>,
-    scenario: Option<&Bound<'py, PyScenario>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let (n, shape, x) = joint_arrays(&[("q", q), ("v", v), ("tau", tau)])?;
-    let m = dyn_model(scenario)?;
-    let y = py.detach(|| {
-        let mut d = Data::new(&m);
-        let mut y = Vec::with_capacity(n * NJ);
-        for i in 0..n {
-            let r = i * NJ..(i + 1) * NJ;
-            y.extend_from_slice(dynamics::aba(
-                &m,
-                &mut d,
-                &x[0][r.clone()],
-                &x[1][r.clone()],
-                &x[2][r],
-                JointSet::EMPTY,
-            ));
-        }
-        y
-    });
-    rows_out(py, y, &shape, &[NJ])
-}
-
-/// crba(q, scenario=None) -> M
-///
-/// The joint-space inertia matrix M(q) (+ armature), kg·m²: (54, 54) for q of shape (54,),
-/// (n, 54, 54) for (n, 54); q in rad.
-#[pyfunction]
-#[pyo3(signature = (q, scenario = None))]
-fn crba<'py>(
-    py: Python<'py>,
-    q: &Bound<'py, PyAny>,
-    scenario: Option<&Bound<'py, PyScenario>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let (n, shape, x) = joint_arrays(&[("q", q)])?;
-    let m = dyn_model(scenario)?;
-    let y = py.detach(|| {
-        let mut d = Data::new(&m);
-        let mut y = Vec::with_capacity(n * NJ * NJ);
-        for i in 0..n {
-            y.extend_from_slice(dynamics::crba(&m, &mut d, &x[0][i * NJ..(i + 1) * NJ]));
-        }
-        y
-    });
-    rows_out(py, y, &shape, &[NJ, NJ])
-}
-
-/// com(q, scenario=None) -> c
-///
-/// The centre of mass in the world frame, m: (3,) for q of shape (54,), (n, 3) for (n, 54).
-#[pyfunction]
-#[pyo3(signature = (q, scenario = None))]
-fn com<'py>(
-    py: Python<'py>,
-    q: &Bound<'py, PyAny>,
-    scenario: Option<&Bound<'py, PyScenario>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let (n, shape, x) = joint_arrays(&[("q", q)])?;
-    let m = dyn_model(scenario)?;
-    let y = py.detach(|| {
-        let mut d = Data::new(&m);
-        (0..n)
-            .flat_map(|i| {
-                dynamics::center_of_mass(&m, &mut d, &x[0][i * NJ..(i + 1) * NJ]).to_array()
-            })
-            .collect::<Vec<f64>>()
-    });
-    rows_out(py, y, &shape, &[3])
-}
-
-/// zmp(q, v, a, scenario=None) -> p
-///
-/// The zero-moment point of the ground reaction (all inertial terms), m: (2,) or (n, 2) as
-/// (x, y) on the ground; NaN where the vertical reaction f_z ≤ 0.
-#[pyfunction]
-#[pyo3(signature = (q, v, a, scenario = None))]
-fn zmp<'py>(
-    py: Python<'py>,
-    q: &Bound<'py, PyAny>,
-    v: &Bound<'py, PyAny>,
-    a: &Bound<'py, PyAny>,
-    scenario: Option<&Bound<'py, PyScenario>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let (n, shape, x) = joint_arrays(&[("q", q), ("v", v), ("a", a)])?;
-    let m = dyn_model(scenario)?;
-    let y = py.detach(|| {
-        let mut d = Data::new(&m);
-        (0..n)
-            .flat_map(|i| {
-                let r = i * NJ..(i + 1) * NJ;
-                dynamics::zmp(&m, &mut d, &x[0][r.clone()], &x[1][r.clone()], &x[2][r])
-                    .unwrap_or([f64::NAN; 2])
-            })
-            .collect::<Vec<f64>>()
-    });
-    rows_out(py, y, &shape, &[2])
-}
-
 /// The halfstep version of the core these bindings were built with.
 #[pyfunction]
 fn version() -> &'static str {
@@ -837,11 +499,11 @@ fn _halfstep(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     for f in [
-        wrap_pyfunction!(rnea, m)?,
-        wrap_pyfunction!(aba, m)?,
-        wrap_pyfunction!(crba, m)?,
-        wrap_pyfunction!(com, m)?,
-        wrap_pyfunction!(zmp, m)?,
+        wrap_pyfunction!(dynamics::rnea, m)?,
+        wrap_pyfunction!(dynamics::aba, m)?,
+        wrap_pyfunction!(dynamics::crba, m)?,
+        wrap_pyfunction!(dynamics::com, m)?,
+        wrap_pyfunction!(dynamics::zmp, m)?,
     ] {
         m.add_function(f)?;
     }
