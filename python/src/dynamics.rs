@@ -84,6 +84,30 @@ fn rows_out<'py>(
     shaped(py, y, &shape)
 }
 
+/// Runs `f` on every row of the joint arrays `args` (each (54,) or (n, 54), checked) with the
+/// model of `scenario` (or the plain tree) and one `Data`, the GIL released; `f` appends the
+/// row's result (`cols` numbers per row) to the output, shaped (cols…) or (n, cols…).
+fn per_row<'py>(
+    py: Python<'py>,
+    args: &[(&str, &Bound<'py, PyAny>)],
+    scenario: Option<&Bound<'py, PyScenario>>,
+    cols: &[usize],
+    f: impl Fn(&Model, &mut Data, &[&[f64]], &mut Vec<f64>) + Send + Sync,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (n, shape, x) = joint_arrays(args)?;
+    let m = dyn_model(scenario)?;
+    let y = py.detach(|| {
+        let mut d = Data::new(&m);
+        let mut y = Vec::with_capacity(n * cols.iter().product::<usize>());
+        for i in 0..n {
+            let rows: Vec<&[f64]> = x.iter().map(|a| &a[i * NJ..(i + 1) * NJ]).collect();
+            f(&m, &mut d, &rows, &mut y);
+        }
+        y
+    });
+    rows_out(py, y, &shape, cols)
+}
+
 /// rnea(q, v, a, scenario=None) -> tau
 ///
 /// Inverse dynamics (recursive Newton–Euler): joint torques τ = M(q)a + h(q, v), N·m, for joint
@@ -98,24 +122,13 @@ pub(crate) fn rnea<'py>(
     a: &Bound<'py, PyAny>,
     scenario: Option<&Bound<'py, PyScenario>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (n, shape, x) = joint_arrays(&[("q", q), ("v", v), ("a", a)])?;
-    let m = dyn_model(scenario)?;
-    let y = py.detach(|| {
-        let mut d = Data::new(&m);
-        let mut y = Vec::with_capacity(n * NJ);
-        for i in 0..n {
-            let r = i * NJ..(i + 1) * NJ;
-            y.extend_from_slice(dynamics::rnea(
-                &m,
-                &mut d,
-                &x[0][r.clone()],
-                &x[1][r.clone()],
-                &x[2][r],
-            ));
-        }
-        y
-    });
-    rows_out(py, y, &shape, &[NJ])
+    per_row(
+        py,
+        &[("q", q), ("v", v), ("a", a)],
+        scenario,
+        &[NJ],
+        |m, d, x, y| y.extend_from_slice(dynamics::rnea(m, d, x[0], x[1], x[2])),
+    )
 }
 
 /// aba(q, v, tau, scenario=None) -> a
@@ -131,25 +144,13 @@ pub(crate) fn aba<'py>(
     tau: &Bound<'py, PyAny>,
     scenario: Option<&Bound<'py, PyScenario>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (n, shape, x) = joint_arrays(&[("q", q), ("v", v), ("tau", tau)])?;
-    let m = dyn_model(scenario)?;
-    let y = py.detach(|| {
-        let mut d = Data::new(&m);
-        let mut y = Vec::with_capacity(n * NJ);
-        for i in 0..n {
-            let r = i * NJ..(i + 1) * NJ;
-            y.extend_from_slice(dynamics::aba(
-                &m,
-                &mut d,
-                &x[0][r.clone()],
-                &x[1][r.clone()],
-                &x[2][r],
-                JointSet::EMPTY,
-            ));
-        }
-        y
-    });
-    rows_out(py, y, &shape, &[NJ])
+    per_row(
+        py,
+        &[("q", q), ("v", v), ("tau", tau)],
+        scenario,
+        &[NJ],
+        |m, d, x, y| y.extend_from_slice(dynamics::aba(m, d, x[0], x[1], x[2], JointSet::EMPTY)),
+    )
 }
 
 /// crba(q, scenario=None) -> M
@@ -163,17 +164,9 @@ pub(crate) fn crba<'py>(
     q: &Bound<'py, PyAny>,
     scenario: Option<&Bound<'py, PyScenario>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (n, shape, x) = joint_arrays(&[("q", q)])?;
-    let m = dyn_model(scenario)?;
-    let y = py.detach(|| {
-        let mut d = Data::new(&m);
-        let mut y = Vec::with_capacity(n * NJ * NJ);
-        for i in 0..n {
-            y.extend_from_slice(dynamics::crba(&m, &mut d, &x[0][i * NJ..(i + 1) * NJ]));
-        }
-        y
-    });
-    rows_out(py, y, &shape, &[NJ, NJ])
+    per_row(py, &[("q", q)], scenario, &[NJ, NJ], |m, d, x, y| {
+        y.extend_from_slice(dynamics::crba(m, d, x[0]))
+    })
 }
 
 /// com(q, scenario=None) -> c
@@ -186,17 +179,9 @@ pub(crate) fn com<'py>(
     q: &Bound<'py, PyAny>,
     scenario: Option<&Bound<'py, PyScenario>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (n, shape, x) = joint_arrays(&[("q", q)])?;
-    let m = dyn_model(scenario)?;
-    let y = py.detach(|| {
-        let mut d = Data::new(&m);
-        (0..n)
-            .flat_map(|i| {
-                dynamics::center_of_mass(&m, &mut d, &x[0][i * NJ..(i + 1) * NJ]).to_array()
-            })
-            .collect::<Vec<f64>>()
-    });
-    rows_out(py, y, &shape, &[3])
+    per_row(py, &[("q", q)], scenario, &[3], |m, d, x, y| {
+        y.extend(dynamics::center_of_mass(m, d, x[0]).to_array())
+    })
 }
 
 /// zmp(q, v, a, scenario=None) -> p
@@ -212,17 +197,11 @@ pub(crate) fn zmp<'py>(
     a: &Bound<'py, PyAny>,
     scenario: Option<&Bound<'py, PyScenario>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (n, shape, x) = joint_arrays(&[("q", q), ("v", v), ("a", a)])?;
-    let m = dyn_model(scenario)?;
-    let y = py.detach(|| {
-        let mut d = Data::new(&m);
-        (0..n)
-            .flat_map(|i| {
-                let r = i * NJ..(i + 1) * NJ;
-                dynamics::zmp(&m, &mut d, &x[0][r.clone()], &x[1][r.clone()], &x[2][r])
-                    .unwrap_or([f64::NAN; 2])
-            })
-            .collect::<Vec<f64>>()
-    });
-    rows_out(py, y, &shape, &[2])
+    per_row(
+        py,
+        &[("q", q), ("v", v), ("a", a)],
+        scenario,
+        &[2],
+        |m, d, x, y| y.extend(dynamics::zmp(m, d, x[0], x[1], x[2]).unwrap_or([f64::NAN; 2])),
+    )
 }
