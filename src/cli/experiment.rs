@@ -45,7 +45,7 @@ pub fn reference_cmd(path: Option<&Path>, csv: Option<&Path>, json_out: bool) ->
         let _ = writeln!(
             s,
             "# halfstep {} reference, scenario {} hash {}",
-            env!("CARGO_PKG_VERSION"),
+            halfstep::experiment::VERSION,
             sc.name,
             sc.hash()
         );
@@ -74,7 +74,7 @@ pub fn reference_cmd(path: Option<&Path>, csv: Option<&Path>, json_out: bool) ->
         println!(
             "{}",
             json!({
-                "halfstep_version": env!("CARGO_PKG_VERSION"), "scenario": sc.name, "scenario_hash": sc.hash(),
+                "halfstep_version": halfstep::experiment::VERSION, "scenario": sc.name, "scenario_hash": sc.hash(),
                 "duration_s": duration, "samples": r.len, "max_zmp_mismatch_mm": mismatch_mm,
                 "trunk_range_deg": trunk_range, "shooting_iterations": r.shooting_iterations, "solve_ms": elapsed * 1e3,
                 "compensating": trunk.iter().map(|x| json!({"joint": x.0, "min_deg": x.1, "max_deg": x.2})).collect::<Vec<_>>(),
@@ -329,6 +329,6 @@ pub fn boundary_json(sc: &Scenario, b: &halfstep::boundary::Boundary) -> serde_j
             serde_json::Value::Object(o)
         })
         .collect();
-    json!({"halfstep_version": env!("CARGO_PKG_VERSION"), "scenario": sc.name, "scenario_hash": sc.hash(),
+    json!({"halfstep_version": halfstep::experiment::VERSION, "scenario": sc.name, "scenario_hash": sc.hash(),
            "amplitudes_deg": b.amplitudes_deg, "patterns": patterns})
 }

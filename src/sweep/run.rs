@@ -5,14 +5,12 @@ use super::cache::ReferenceCache;
 use super::path::ParamValue;
 use super::plan::{Plan, Point};
 use crate::error::{Error, Result};
-use crate::metrics;
 use crate::scenario::Scenario;
-use crate::sim::Simulation;
 use serde_json::{Map, Value, json};
 use std::collections::{BTreeMap, HashSet};
 
-/// The version written into every line (`halfstep_version`).
-pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+/// The version written into every line (`halfstep_version`): the one of `run --json`.
+pub use crate::experiment::VERSION;
 
 /// What became of a point (the line's `status`).
 fn status_line(status: &str, outcome: String) -> BTreeMap<String, Value> {
@@ -73,10 +71,7 @@ fn simulate(
     cache: &ReferenceCache,
 ) -> Result<BTreeMap<String, Value>> {
     let (model, reference) = cache.get(sc)?;
-    let mut sim = Simulation::with_reference(sc, (*model).clone(), reference, point.controller)?;
-    sim.run()?;
-    let perturbed = sc.perturbation.joint_indices();
-    let met = metrics::metrics(&model, &sim.recording, sc.control.zone_mm, &perturbed);
+    let (_, met) = crate::experiment::run_one(sc, &model, reference, point.controller)?;
     let Value::Object(obj) =
         serde_json::to_value(&met).map_err(|e| Error::input("metrics", e.to_string()))?
     else {

@@ -6,8 +6,8 @@
 //! SVG (the render embedded as a PNG, every word a real `<text>` element).
 
 use super::super::CliResult;
-use halfstep::render::font::FAMILY;
 use super::output::{Plot, plot_rgba, plot_svg};
+use halfstep::render::font::FAMILY;
 use image::RgbaImage;
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -2,8 +2,8 @@
 //! plotters backends go through, and the atomic writes.
 
 use super::super::CliResult;
-use halfstep::render::font;
 use anyhow::Context;
+use halfstep::render::font;
 use image::RgbaImage;
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -3,11 +3,11 @@
 //! strip above the plot area, so a legend never covers data).
 
 use super::super::CliResult;
-use halfstep::render::font::FAMILY;
 use super::caption::{LegendItem, Mark, draw_legend};
 use super::output::Plot;
 use halfstep::boundary::Boundary;
 use halfstep::fuzzy::Variable;
+use halfstep::render::font::FAMILY;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

@@ -3,11 +3,11 @@
 //! corrective effort over time.
 
 use super::super::CliResult;
-use halfstep::render::font::FAMILY;
 use super::caption::{LegendItem, Mark, rgb8};
 use super::output::Plot;
 use super::plots::{DESC_PX, SERIES, TICK_PX, frame, padded, rgb};
 use halfstep::model::NJ;
+use halfstep::render::font::FAMILY;
 use halfstep::sim::Recording;
 use plotters::coord::Shift;
 use plotters::prelude::*;
