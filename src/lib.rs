@@ -18,6 +18,7 @@ pub mod capture;
 pub mod control;
 pub mod dynamics;
 pub mod error;
+pub mod experiment;
 pub mod fuzzy;
 pub mod gait;
 pub mod io;
@@ -31,6 +32,7 @@ pub mod scene;
 pub mod sensing;
 pub mod sim;
 pub mod spatial;
+pub mod sweep;
 pub mod urdf;
 #[cfg(feature = "gui")]
 pub mod workbench;

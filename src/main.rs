@@ -112,14 +112,24 @@ enum Cmd {
         #[arg(short = 'o', long = "output")]
         o: PathBuf,
     },
-    /// Write the paper's figures (Figs. 5–11) as PNGs and metrics.md into a directory (needs the `gui` feature).
+    /// Write the paper's figures (Figs. 5–11), the time series and the boundary as PNG and/or SVG, with metrics.md and figures.md, into a directory (needs the `gui` feature).
     Figures {
         /// Scenario file (default: the built-in paper scenario).
         scenario: Option<PathBuf>,
         /// Output directory (created).
         #[arg(short = 'o', long = "output")]
         o: PathBuf,
+        /// Which files each figure is written as: png, svg or both.
+        #[arg(long, value_enum, ignore_case = true, default_value = "both")]
+        format: FormatArg,
+        /// Amplitudes of the boundary figure, degrees, comma-separated (default: 0.25 to 8 in 0.25 steps, as `boundary`).
+        #[arg(long)]
+        amplitudes: Option<String>,
     },
+    /// Write the run as an animated GIF, or a numbered PNG sequence for FILE.png (needs the `gui` feature).
+    Animate(cli::animate::AnimateArgs),
+    /// Many runs: a grid or Latin hypercube of parameter values, one JSON line per run.
+    Sweep(cli::sweep::SweepArgs),
     /// Time the core algorithms (median ns per call).
     Bench {
         /// One JSON line.
@@ -177,6 +187,29 @@ impl ViewArg {
             ViewArg::Sagittal => View::Sagittal,
             ViewArg::Frontal => View::Frontal,
             ViewArg::Top => View::Top,
+        }
+    }
+}
+
+/// `--format`: which files `figures` writes.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum FormatArg {
+    /// PNG only.
+    Png,
+    /// SVG only.
+    Svg,
+    /// PNG and SVG.
+    Both,
+}
+
+#[cfg(feature = "gui")]
+impl FormatArg {
+    fn get(self) -> cli::figures::Format {
+        use cli::figures::Format;
+        match self {
+            FormatArg::Png => Format::Png,
+            FormatArg::Svg => Format::Svg,
+            FormatArg::Both => Format::Both,
         }
     }
 }
@@ -247,6 +280,8 @@ fn run(cmd: Cmd) -> cli::CliResult {
         } => cli::experiment::boundary_cmd(scenario.as_deref(), amplitudes.as_deref(), json),
         Cmd::Fis { cmd } => Ok(cli::fis::run(&cmd, &mut std::io::stdout())?),
         Cmd::Bench { json, quick } => cli::bench::bench_cmd(json, quick),
+        Cmd::Animate(a) => cli::animate::animate_cmd(&a),
+        Cmd::Sweep(a) => cli::sweep::sweep_cmd(&a),
         #[cfg(feature = "gui")]
         Cmd::Screenshot {
             scenario,
@@ -268,7 +303,14 @@ fn run(cmd: Cmd) -> cli::CliResult {
             out: &o,
         }),
         #[cfg(feature = "gui")]
-        Cmd::Figures { scenario, o } => cli::figures::figures_cmd(scenario.as_deref(), &o),
+        Cmd::Figures {
+            scenario,
+            o,
+            format,
+            amplitudes,
+        } => {
+            cli::figures::figures_cmd(scenario.as_deref(), &o, format.get(), amplitudes.as_deref())
+        }
         #[cfg(not(feature = "gui"))]
         Cmd::Screenshot { .. } | Cmd::Figures { .. } => {
             anyhow::bail!("this command needs the `gui` feature: rebuild with `--features gui`")
@@ -297,7 +339,7 @@ fn main() -> ExitCode {
     }
 }
 
-const HEADLESS: &str = "headless commands still work: run, compare, boundary, reference, screenshot, figures, fis, dynamics, model, export-urdf, bench";
+const HEADLESS: &str = "headless commands still work: run, compare, boundary, reference, screenshot, figures, animate, sweep, fis, dynamics, model, export-urdf, bench";
 
 #[cfg(feature = "gui")]
 fn workbench() -> ExitCode {

@@ -63,6 +63,9 @@ pub struct App {
     pub last_sim_ms: f64,
     /// 3D camera.
     pub camera: Camera,
+    /// How the camera is chosen: the default framing on the whole run, or the user's
+    /// ([`super::framing`]).
+    pub framing: super::framing::Framing,
     /// Something changed that the 3D view must redraw.
     pub scene_dirty: bool,
     /// The typed-path field of the file panel.
@@ -80,6 +83,8 @@ pub struct App {
     pub recovery_found: Option<PathBuf>,
     /// Screenshot request for the window layer: (width, height, path).
     pub screenshot_request: Option<(u32, u32, PathBuf)>,
+    /// The animation export's settings and running job.
+    pub animation: super::animate::AnimationExport,
     /// Which fuzzy variable the editor shows (0,1 inputs, 2 output).
     pub fuzzy_var: usize,
     /// Which regulated joint's firing the rule grid shows (index into the local joints).
@@ -128,6 +133,7 @@ impl App {
             status: Status::default(),
             last_sim_ms: 0.0,
             camera: Camera::preset(View::Perspective),
+            framing: Default::default(),
             scene_dirty: true,
             typed_path: String::new(),
             shot_size: (1920, 1080),
@@ -136,6 +142,7 @@ impl App {
             fis_view: None,
             recovery_found: None,
             screenshot_request: None,
+            animation: Default::default(),
             fuzzy_var: 0,
             fuzzy_joint: 0,
             tab: Tab::View3d,
@@ -267,8 +274,8 @@ impl App {
         true
     }
 
-    /// Renders the 3D view at the cursor offscreen at `w × h` px with the current camera and
-    /// saves it as a PNG (atomically), on `off`'s device.
+    /// Renders the 3D view at the cursor offscreen at `w × h` px with the current camera (the
+    /// default framing for that size while the view follows it) and saves it as a PNG (atomically), on `off`'s device.
     pub fn screenshot_with(
         &self,
         off: &mut crate::render::offscreen::Offscreen,
@@ -284,7 +291,7 @@ impl App {
             return Err(crate::Error::input("screenshot", "no recording to show"));
         }
         let scene = crate::scene::build_scene(&input);
-        let rgba = off.render_rgba(&scene, &self.camera, w, h)?;
+        let rgba = off.render_rgba(&scene, &self.shot_camera(w, h), w, h)?;
         let png = crate::render::offscreen::encode_png(w, h, &rgba)?;
         files::write_atomic(path, &png).map_err(|source| crate::Error::Io {
             path: path.display().to_string(),
@@ -307,22 +314,7 @@ impl App {
     /// duration, sample time and substeps, and the base directory (paths in the scenario are
     /// relative to it); None when these cannot be serialised (then nothing is reused).
     fn reference_key(sc: &Scenario) -> Option<u64> {
-        use std::hash::{Hash, Hasher};
-        let t = &sc.timing;
-        let bytes = serde_json::to_vec(&(
-            &sc.body,
-            &sc.actuator,
-            &sc.gait,
-            &sc.zmp_reference,
-            t.duration_s,
-            t.sample_s,
-            t.substeps,
-            &sc.base_dir,
-        ))
-        .ok()?;
-        let mut h = std::collections::hash_map::DefaultHasher::new();
-        bytes.hash(&mut h);
-        Some(h.finish())
+        crate::sweep::reference_key(sc)
     }
 
     /// Runs the half-step of `sc` with `controller` (from the fork point on, when forked) on the
@@ -509,6 +501,7 @@ impl App {
         self.run = Some(main);
         self.other = other;
         self.ablation = None;
+        self.framing.invalidate();
         self.last_sim_ms = t0.elapsed().as_secs_f64() * 1e3;
         let n = self.len();
         if self.cursor >= n {
