@@ -5,6 +5,8 @@
 //! unless `HALFSTEP_REQUIRE_ADAPTER=1`, when they fail.
 #![cfg(feature = "gui")]
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
@@ -13,17 +15,7 @@ use std::sync::OnceLock;
 fn adapter() -> bool {
     static HAS: OnceLock<bool> = OnceLock::new();
     *HAS.get_or_init(|| {
-        if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-            let dir = std::env::temp_dir().join(format!("halfstep-xdg-{}", std::process::id()));
-            let _ = std::fs::create_dir_all(&dir);
-            #[cfg(unix)]
-            {
-                use std::os::unix::fs::PermissionsExt;
-                let _ = std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700));
-            }
-            // SAFETY: runs once inside OnceLock initialisation; other test threads wait on it.
-            unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
-        }
+        common::private_xdg_runtime_dir();
         match halfstep::render::offscreen::probe_adapter() {
             Ok(_) => true,
             Err(e) => {

@@ -3,6 +3,8 @@
 //! pass, unless `HALFSTEP_REQUIRE_ADAPTER=1`, when they fail.
 #![cfg(feature = "gui")]
 
+mod common;
+
 use halfstep::Error;
 use halfstep::render::offscreen::Offscreen;
 use halfstep::scene::{
@@ -14,18 +16,7 @@ use std::sync::{Mutex, OnceLock};
 fn with_offscreen(f: impl FnOnce(&mut Offscreen)) {
     static CELL: OnceLock<Option<Mutex<Offscreen>>> = OnceLock::new();
     let cell = CELL.get_or_init(|| {
-        if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-            let dir = std::env::temp_dir().join(format!("halfstep-xdg-{}", std::process::id()));
-            let _ = std::fs::create_dir_all(&dir);
-            #[cfg(unix)]
-            {
-                use std::os::unix::fs::PermissionsExt;
-                let _ = std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700));
-            }
-            // SAFETY: runs once, inside OnceLock initialisation, before any adapter exists;
-            // other test threads are blocked on this cell and read no environment meanwhile.
-            unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
-        }
+        common::private_xdg_runtime_dir();
         match Offscreen::new() {
             Ok(o) => {
                 eprintln!("adapter: {:?}", o.adapter());
