@@ -263,3 +263,30 @@ fn the_half_step_ends_when_the_swing_foot_reaches_the_ground() {
     assert_eq!(sim.recording.len(), sc.samples() + 1);
     assert!(m.swing_sole_min_mm < -10.0, "{}", m.swing_sole_min_mm);
 }
+
+/// A fuzzylite system whose rules cannot fire near zero error answers its `default: nan`; the
+/// simulation stops with an error naming the fuzzy regulator (no NaN reaches the actuators).
+#[test]
+fn a_fuzzy_regulator_answering_nan_is_an_error_not_a_nan_run() {
+    let dir = std::env::temp_dir().join(format!("halfstep-nan-fll-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fll = "Engine: never\n\
+InputVariable: e\n  enabled: true\n  range: -1.000 1.000\n  lock-range: false\n  term: FAR Triangle 0.900 0.950 1.000\n\
+InputVariable: de\n  enabled: true\n  range: -1.000 1.000\n  lock-range: false\n  term: FAR Triangle 0.900 0.950 1.000\n\
+OutputVariable: du\n  enabled: true\n  range: -1.000 1.000\n  lock-range: false\n  aggregation: Maximum\n  defuzzifier: Centroid 100\n  default: nan\n  lock-previous: false\n  term: UP Triangle 0.000 0.500 1.000\n\
+RuleBlock: rules\n  enabled: true\n  conjunction: Minimum\n  disjunction: Maximum\n  implication: Minimum\n  activation: General\n  rule: if e is FAR and de is FAR then du is UP\n";
+    std::fs::write(dir.join("never.fll"), fll).unwrap();
+    let mut sc = scenario("paper-fuzzy.toml");
+    sc.control.fuzzy.file = Some(dir.join("never.fll").to_string_lossy().into_owned());
+    let model = sc.build_model().unwrap();
+    let reference = Arc::new(gait::reference(&sc, &model).unwrap());
+    let err = halfstep::experiment::run_one(&sc, &model, reference, LocalKind::Fuzzy)
+        .err()
+        .expect("a NaN output must stop the run");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("fuzzy regulator") && msg.contains("NaN"),
+        "{msg}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

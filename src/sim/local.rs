@@ -68,8 +68,8 @@ impl FuzzyLocal {
                 return Err(crate::Error::input(
                     "fuzzy regulator",
                     format!(
-                        "output is {out} at inputs ({}, {}): no rule fired and the system's \
-                         default is NaN (set `default:` in the .fll)",
+                        "output is {out} at inputs ({}, {}) (a fuzzylite system answers its \
+                         `default:`, NaN unless set, when no rule fires)",
                         x[0], x[1]
                     ),
                 ));
