@@ -117,14 +117,7 @@ impl PySweep {
             .map(|s| Param::parse(s))
             .collect::<halfstep::Result<Vec<_>>>()
             .map_err(verr)?;
-        let sampling = match (random, seed) {
-            (Some(n), seed) => Sampling::Random {
-                n,
-                seed: seed.unwrap_or(0),
-            },
-            (None, Some(_)) => return Err(vmsg("--seed: only with --random N")),
-            (None, None) => Sampling::Grid,
-        };
+        let sampling = Sampling::from_flags(random, seed).map_err(verr)?;
         let names = controllers.unwrap_or_default();
         let base = scenario.inner.clone();
         let ctl = self::controllers(&names, &base)?;

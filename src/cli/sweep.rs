@@ -57,14 +57,7 @@ pub fn sweep_cmd(a: &SweepArgs) -> CliResult {
         .map(Shard::parse)
         .transpose()?
         .unwrap_or(Shard::ALL);
-    let sampling = match (a.random, a.seed) {
-        (Some(n), seed) => Sampling::Random {
-            n,
-            seed: seed.unwrap_or(0),
-        },
-        (None, Some(_)) => bail!("--seed: only with --random N"),
-        (None, None) => Sampling::Grid,
-    };
+    let sampling = Sampling::from_flags(a.random, a.seed)?;
     let sc = load_scenario(a.scenario.as_deref())?;
     let ctl = match &a.controllers {
         None => vec![sc.control.local.into()],

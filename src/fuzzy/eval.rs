@@ -63,7 +63,7 @@ enum Weighted {
 }
 
 /// An output's compiled options.
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug)]
 struct COut {
     /// Sample points (0 for weighted outputs) and their offset in `grids` / `agg`.
     n: usize,

@@ -13,6 +13,7 @@
 //! Plan::new(base: &Scenario, params: Vec<Param>, sampling: Sampling,
 //!           controllers: Vec<Controller>) -> Result<Plan>
 //! Sampling::{Grid, Random { n: usize, seed: u64 }}
+//! Sampling::from_flags(random: Option<usize>, seed: Option<u64>) -> Result<Sampling>
 //! Plan::shard(&self, shard: Shard) -> impl Iterator<Item = &Point>
 //! Shard::parse(s: &str) -> Result<Shard>             I/N
 //! parse_controllers(list: &str) -> Result<Vec<Controller>>   baseline,zmp_only,pid,fuzzy

@@ -167,6 +167,21 @@ pub enum Sampling {
     },
 }
 
+impl Sampling {
+    /// The sampling that the flags `--random N` and `--seed S` ask for (a seed alone is an
+    /// error; no seed means 0). The CLI and the Python package both call it.
+    pub fn from_flags(random: Option<usize>, seed: Option<u64>) -> Result<Sampling> {
+        match (random, seed) {
+            (Some(n), seed) => Ok(Sampling::Random {
+                n,
+                seed: seed.unwrap_or(0),
+            }),
+            (None, Some(_)) => Err(Error::input("--seed", "only with --random N")),
+            (None, None) => Ok(Sampling::Grid),
+        }
+    }
+}
+
 /// One run of the sweep: its index in the point list, one value per parameter, the controller.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Point {

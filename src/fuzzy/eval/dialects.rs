@@ -114,7 +114,7 @@ impl Evaluator {
     /// aggregated), then `sum(w z) / sum(w)` (times `sum(w)` for WeightedSum); NaN when no
     /// rule fed the output.
     pub(super) fn weighted_fl(&mut self, oi: usize) -> f64 {
-        let c = self.outs[oi].clone();
+        let c = self.outs[oi];
         let nt = self.fis.outputs[oi].mfs.len();
         let deg = c.term_off..c.term_off + nt;
         self.term_deg[deg.clone()].fill(f64::NAN);
