@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Cross-check halfstep's rigid-body dynamics against Pinocchio on halfstep's own URDF export.
 
-Usage: check_pinocchio.py [BINARY] [--n 200] [--seed 0] [--rtol 1e-8] [--urdf PATH] [--json OUT]
+Usage: check_pinocchio.py [BINARY] [--n 200] [--seed 0] [--rtol 1e-8] [--rtol-impact 1e-8] [--no-impact]
+                          [--urdf PATH] [--json OUT]
   BINARY  path to the halfstep binary (default target/release/halfstep)
 
 Needs Python with `pin` (Pinocchio >= 3) and numpy, e.g. /work/pinvenv/bin/python.
@@ -11,6 +12,13 @@ Compared per random state (q uniform in +-0.6 rad clipped to the URDF limits, v 
   tau from halfstep's RNEA); CoM; root wrench (ground reaction, world frame, about the world origin);
   ZMP (p_x = -n_y/f_z, p_y = n_x/f_z). Also |aba(rnea(a)) - a| inside Pinocchio and inside halfstep,
   and cond(M) for a few states.
+Impact (unless --no-impact): the rigid plastic impact map (`impact` input of `halfstep dynamics`) against
+  pin.impulseDynamics (r = 0, no damping) on the same URDF with a JointModelTranslation root (the
+  free-floating tree of halfstep's impact: 3 world translations before joint 1, nu = (v_base, qdot)).
+  Contact on the swing foot (halfstep's link foot_l) at a random point on it, 6 rows (kind link:
+  the point's linear velocity, then the angular velocity, world axes) and 3 rows (kind point), for
+  pre-impact base velocities zero and random. Compared: (v_base, qdot) after, the impulses, and
+  delta KE (from Pinocchio's floating M); also J nu+ = 0 in Pinocchio for halfstep's nu+.
 Each difference is judged relative to the magnitude of the reference (max(1, |ref|_inf)); the script
 exits 1 when any relative difference exceeds --rtol (ABA accelerations use --rtol-aba, since they carry
 cond(M) ~ 1e6-1e7 of round-off).
@@ -27,8 +35,10 @@ import numpy as np
 import pinocchio as pin
 
 
-def run_dyn(binary, q, v, a=None, tau=None):
+def run_dyn(binary, q, v, a=None, tau=None, impact=None):
     state = {"q": list(map(float, q)), "v": list(map(float, v))}
+    if impact is not None:
+        state["impact"] = impact
     if a is not None:
         state["a"] = list(map(float, a))
     else:
@@ -56,6 +66,85 @@ def zmp_of(force, torque):
     return np.array([-torque[1] / force[2], torque[0] / force[2]])
 
 
+def skew(r):
+    return np.array([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+def contact_jacobian(model, data, jid, point, kind):
+    """Rows of the world velocity of `point` (world) on joint `jid`'s body: linear (3), then, for kind
+    "link", angular (3), world axes (LOCAL_WORLD_ALIGNED, shifted from the joint origin to the point).
+    Needs computeJointJacobians (and so the placements) at the current q."""
+    J6 = pin.getJointJacobian(model, data, jid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+    r = point - data.oMi[jid].translation
+    lin = J6[:3] - skew(r) @ J6[3:]  # v_p = v_o + w x r
+    return np.vstack([lin, J6[3:]]) if kind == "link" else lin
+
+
+def check_impact(args, binary, urdf, qs, rng, upd, failures):
+    """The impact section: returns the number of impacts compared."""
+    fmodel = pin.buildModelFromUrdf(urdf, pin.JointModelTranslation())
+    fdata = fmodel.createData()
+    nq = 54
+    print(f"impact model: nq={fmodel.nq} nv={fmodel.nv} root {fmodel.joints[1].shortname()}, "
+          f"max armature {float(np.max(np.abs(fmodel.armature))):.1e}")
+    if fmodel.nv != nq + 3 or fmodel.nq != nq + 3:
+        failures.append(f"impact model: nq={fmodel.nq}, nv={fmodel.nv}, expected {nq + 3}")
+        return 0
+    # Joints 2..55 must be halfstep's joints 1..54 in order, velocity index 3 + (joint number - 1).
+    if fmodel.joints[1].shortname() != "JointModelTranslation" or any(
+            not fmodel.names[i + 2].startswith(f"j{i + 1:02d}_") or fmodel.idx_vs[i + 2] != 3 + i
+            for i in range(nq)):
+        failures.append("impact model: joint order (translation root, then j01..j54) differs")
+        return 0
+    # halfstep's plain model has no armature (its CRBA check above agrees with Pinocchio's default 0).
+    if np.any(fmodel.armature != 0.0):
+        failures.append("impact model: nonzero armature in Pinocchio, none in halfstep's plain model")
+    # The swing foot: halfstep link k is moved by joint k (0-based), i.e. the URDF child link of joint k.
+    hs_model = json.loads(subprocess.run([binary, "model", "--json"], check=True, capture_output=True,
+                                         text=True).stdout)
+    links = [j["link"] for j in hs_model["joints"]]
+    foot = links.index("foot_l")
+    child = {j.find("child").get("link"): j.get("name") for j in ET.parse(urdf).getroot().iter("joint")}
+    urdf_link = f"l{foot + 1:02d}_{links[foot]}"  # halfstep's urdf::link_name
+    if urdf_link not in child:
+        failures.append(f"impact: no URDF joint has child link {urdf_link}")
+        return 0
+    jname = child[urdf_link]
+    jid = fmodel.getJointId(jname)
+    if jid != foot + 2:
+        failures.append(f"impact: foot_l (halfstep link {foot}) is Pinocchio joint {jid} ({jname}), "
+                        f"expected {foot + 2}")
+        return 0
+    print(f"impact contact: halfstep link {foot} ({urdf_link}) = Pinocchio joint {jid} ({jname})")
+
+    count = 0
+    for s, q in enumerate(qs):
+        v = rng.uniform(-1, 1, nq)
+        local = rng.uniform(-0.1, 0.1, 3)  # a point on the foot, in its joint frame
+        base = rng.uniform(-1, 1, 3) if s % 2 else np.zeros(3)
+        qf = np.concatenate([np.zeros(3), q])  # the base translation's position is 0 (halfstep's world)
+        pin.computeJointJacobians(fmodel, fdata, qf)
+        point = np.array(fdata.oMi[jid].act(local))
+        for kind in ("link", "point"):
+            J = contact_jacobian(fmodel, fdata, jid, point, kind)
+            nu0 = np.concatenate([base, v])
+            hs = run_dyn(binary, q, v, a=np.zeros(nq), impact={
+                "link": foot, "point": list(map(float, point)), "kind": kind,
+                "base_vel": list(map(float, base))})["impact"]
+            dq = pin.impulseDynamics(fmodel, fdata, qf, nu0, J, 0.0, 0.0).copy()
+            lam = np.array(fdata.impulse_c).copy()
+            M = np.triu(fdata.M) + np.triu(fdata.M, 1).T  # impulseDynamics ran crba at qf
+            nu1 = np.concatenate([hs["base_vel"], hs["v"]])
+            upd(f"impact_nu_{kind}", nu1, dq)
+            upd(f"impact_impulse_{kind}", hs["impulse"], lam)
+            ke = lambda x: 0.5 * x @ M @ x
+            upd(f"impact_dke_{kind}", hs["delta_ke"], ke(dq) - ke(nu0))
+            # halfstep's nu+ stops the contact in Pinocchio's kinematics (relative to |J nu-|).
+            upd(f"impact_J_nu_{kind}", (J @ nu1) / max(1.0, float(np.max(np.abs(J @ nu0)))), np.zeros(J.shape[0]))
+            count += 1
+    return count
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("binary", nargs="?", default="target/release/halfstep")
@@ -64,6 +153,9 @@ def main():
     ap.add_argument("--rtol", type=float, default=1e-8, help="relative threshold (default 1e-8)")
     ap.add_argument("--rtol-aba", type=float, default=1e-6,
                     help="relative threshold for ABA accelerations (ill-conditioned M; default 1e-6)")
+    ap.add_argument("--rtol-impact", type=float, default=1e-8,
+                    help="relative threshold for the impact map (default 1e-8)")
+    ap.add_argument("--no-impact", action="store_true", help="skip the impact check")
     ap.add_argument("--urdf", default=None, help="where to write the exported URDF (default: temp file)")
     ap.add_argument("--json", default=None, help="write the summary as JSON here")
     args = ap.parse_args()
@@ -123,6 +215,7 @@ def main():
         worst[k][0] = max(worst[k][0], d)
         worst[k][1] = max(worst[k][1], r)
 
+    qs = []
     for s in range(args.n):
         q = rng.uniform(lo, hi)
         v = rng.uniform(-1, 1, nq)
@@ -130,6 +223,7 @@ def main():
         tau_r = rng.uniform(-1, 1, nq) * 10.0
         if s == 0:
             q, v, a = np.zeros(nq), np.zeros(nq), np.zeros(nq)  # standing, static: f_z = m g
+        qs.append(q)
 
         # Inverse dynamics and everything that goes with it (halfstep: tau, com, wrench, zmp at a).
         hs = run_dyn(binary, q, v, a=a)
@@ -165,9 +259,22 @@ def main():
         upd("a_aba", hs2["a"], a_p)
         upd("aba_rnea_pin", pin.aba(model, data, q, v, pin.rnea(model, data, q, v, a)), a)
 
+    # The impact map, on the same configurations (its own random v, base velocity and contact point).
+    n_impacts = 0
+    impact_keys = []
+    if not args.no_impact:
+        impact_keys = [f"impact_{x}_{k}" for k in ("link", "point") for x in ("nu", "impulse", "dke", "J_nu")]
+        worst.update({k: [0.0, 0.0] for k in impact_keys})
+        n_impacts = check_impact(args, binary, urdf, qs, np.random.default_rng([args.seed, 19]), upd, failures)
+        keys = keys + impact_keys
+
     # Summary.
     thr = {k: args.rtol for k in keys}
     thr["a_aba"] = thr["aba_rnea_pin"] = thr["aba_rnea_halfstep"] = args.rtol_aba
+    for k in impact_keys:
+        thr[k] = args.rtol_impact
+    if impact_keys:
+        print(f"impact: {n_impacts} impacts (kind link and point on {len(qs)} states; base_vel 0 on even states)")
     print(f"\nmass: Pinocchio {mass_pin:.12f} kg, URDF sum {mass_urdf:.12f} kg, "
           f"halfstep static f_z/g {mass_hs:.12f} kg")
     upd_mass = abs(mass_pin - mass_hs) / mass_pin
@@ -188,6 +295,7 @@ def main():
     if args.json:
         with open(args.json, "w") as fh:
             json.dump({"n": args.n, "seed": args.seed, "mass_pin": mass_pin, "mass_halfstep": mass_hs, "zmp_null_states": n_liftoff,
+                       "impacts": n_impacts,
                        "cond_M": conds, "max_abs": {k: worst[k][0] for k in keys},
                        "max_rel": {k: worst[k][1] for k in keys}, "failures": failures}, fh, indent=1)
     if failures:

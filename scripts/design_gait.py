@@ -9,12 +9,24 @@ strike ahead, ground clearance). The semi-inverse solver in halfstep then correc
 ZMP error with the trunk, which therefore stays small. The output is the `[gait]` TOML block with
 joint keyframes in degrees; halfstep splines them (C2) at run time.
 
-Usage: scripts/design_gait.py [path/to/halfstep]   (needs numpy; uses `halfstep dynamics` for CoM)
+Usage: scripts/design_gait.py [path/to/halfstep] [--walk]   (needs numpy; uses `halfstep dynamics` for CoM)
+
+--walk (issue 19, scenarios/walk-*.toml): a half-step that repeats itself across an instantaneous
+support exchange, mirrored. The paper's half-step runs from toe-off to heel strike and leaves the
+double support out, so at its heel strike the CoM is 0.13 m lateral of the landing sole and the
+next half-step cannot start from there. Here the swing foot goes flat from one step length behind
+to one step length ahead (+-STEP_L), and the CoM's boundary values make the gait periodic under
+the mirror: x from c0 - STEP_L/2 to c0 + STEP_L/2 (c0 the ZMP path's midpoint; the LIP solution
+is then antisymmetric, so its end velocity equals its start velocity), y from the midline back to
+the midline (hip_w/2; its end velocity is minus its start velocity, which the mirror undoes).
 """
 import json, subprocess, sys
 import numpy as np
 
-EXE = sys.argv[1] if len(sys.argv) > 1 else "target/release/halfstep"
+ARGS = [a for a in sys.argv[1:] if not a.startswith("--")]
+WALK = "--walk" in sys.argv
+EXE = ARGS[0] if ARGS else "target/release/halfstep"
+STEP_L = 0.30       # --walk: ankle-to-ankle step length, m
 H = 1.75
 T = 0.50            # single-support duration, s (normal gait: 0.4-0.5 s)
 NK = 11             # keyframes
@@ -81,7 +93,16 @@ def ik_swing(hip_r, Rp, ank_target, pitch, guess):
         return np.concatenate([ank - ank_target, [R[1, 2] - Rt[1, 2], R[0, 2] - Rt[0, 2]]])
     return newton(f, guess)
 
+def swing_foot_walk(t):
+    """Flat from -STEP_L to +STEP_L (sole 1 mm above the ground at both ends), lifted between."""
+    s = t / T
+    x = -STEP_L + 2 * STEP_L * smooth(s)
+    lift = 0.055 * np.sin(np.pi * s) ** 2
+    return np.array([x, hip_w, h_a + 0.001 + lift]), 0.0
+
 def swing_foot(t):
+    if WALK:
+        return swing_foot_walk(t)
     s = t / T
     x = -0.26 + (0.30 + 0.26) * smooth(s)
     pitch = np.radians(15) * (1 - smooth(s)) + np.radians(-10) * smooth(s)   # toes down -> toes up
@@ -114,8 +135,13 @@ def lipm_path(p, t, z, b0, b1):
 tf = np.linspace(0, T, 201)
 px = np.array([zmp_ref(t)[0] for t in tf])
 z_com = 0.99
-cx = lipm_path(px, tf, z_com, ZMP_X0 - 0.075, ZMP_X1 + 0.075)
-cy = lipm_path(np.full_like(tf, ZMP_Y), tf, z_com, 0.045, 0.045)
+if WALK:
+    c0 = (ZMP_X0 + ZMP_X1) / 2
+    cx = lipm_path(px, tf, z_com, c0 - STEP_L / 2, c0 + STEP_L / 2)
+    cy = lipm_path(np.full_like(tf, ZMP_Y), tf, z_com, hip_w / 2, hip_w / 2)
+else:
+    cx = lipm_path(px, tf, z_com, ZMP_X0 - 0.075, ZMP_X1 + 0.075)
+    cy = lipm_path(np.full_like(tf, ZMP_Y), tf, z_com, 0.045, 0.045)
 tk = np.linspace(0, T, NK)
 ck = np.array([[np.interp(t, tf, cx), np.interp(t, tf, cy)] for t in tk])
 

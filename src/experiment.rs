@@ -32,7 +32,12 @@ pub fn run_one(
     let mut sim = Simulation::with_reference(sc, model.clone(), reference, controller)?;
     sim.run()?;
     let perturbed = sc.perturbation.joint_indices();
-    let m = metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed);
+    let mut m = metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed);
+    m.walk = metrics::walk_metrics(&sim.recording, sc.walk.recovered_mm);
+    if let Some(w) = &m.walk {
+        m.balance_kept = m.balance_kept && !w.fell;
+        m.swing_touchdown_s = w.touchdown_s.first().copied();
+    }
     Ok((sim, m))
 }
 
@@ -75,20 +80,29 @@ pub fn run_json(sc: &Scenario, controller: Controller, m: &Metrics) -> Value {
 }
 
 /// The object `halfstep compare --json` prints, from the ablation's metrics in
-/// `Controller::ALL`'s order: the scenario's identity, one object per controller, the claims.
-pub fn compare_json(sc: &Scenario, all: &[Metrics; 4]) -> Value {
+/// `Controller::ALL`'s order and the fifth controller's (`capture_step`, issue 19): the
+/// scenario's identity, one object per controller, the claims (PID vs fuzzy, as the paper's).
+pub fn compare_json(sc: &Scenario, all: &[Metrics; 4], capture_step: &Metrics) -> Value {
     let [baseline, zmp_only, pid, fuzzy] = all;
     let c = metrics::claims(pid, fuzzy);
     json!({"halfstep_version": VERSION, "scenario": sc.name, "scenario_hash": sc.hash(),
            "baseline": metrics_json(baseline), "zmp_only": metrics_json(zmp_only),
            "pid": metrics_json(pid), "fuzzy": metrics_json(fuzzy),
+           "capture_step": metrics_json(capture_step),
            "claims": serde_json::to_value(c).unwrap_or_default()})
 }
 
-/// `compare --json` of a scenario from start to finish: model, reference, the four runs.
+/// The five controllers: [`run_all`]'s four and `capture_step`.
+pub fn run_five(sc: &Scenario, model: &Model, reference: &Arc<Reference>) -> Result<([Metrics; 4], Metrics)> {
+    let all = run_all(sc, model, reference)?;
+    let cs = run_one(sc, model, Arc::clone(reference), Controller::CaptureStep)?.1;
+    Ok((all, cs))
+}
+
+/// `compare --json` of a scenario from start to finish: model, reference, the five runs.
 pub fn compare(sc: &Scenario) -> Result<Value> {
     let model = sc.build_model()?;
     let reference = reference(sc, &model)?;
-    let all = run_all(sc, &model, &reference)?;
-    Ok(compare_json(sc, &all))
+    let (all, cs) = run_five(sc, &model, &reference)?;
+    Ok(compare_json(sc, &all, &cs))
 }

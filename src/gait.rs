@@ -92,6 +92,42 @@ pub struct Prescription {
     subtree: [Vec<usize>; 2],
     /// True when both subtrees hold the same bodies (the usual case: 28 and 30 on one point).
     same_subtree: bool,
+    /// A start blend (steps after the first): from the actual state into the nominal motion.
+    blend: Option<Blend>,
+}
+
+/// The start of a later step's reference (issue 19): every joint but the held and the
+/// compensating ones starts at the actual post-impact (q, v) and blends into the nominal
+/// half-step over `duration_s` with quintic Hermite terms (no jump in q, v or a):
+/// q = q_nom + Δq h₀(t) + Δv h₁(t), h₀ = 1 − 10s³ + 15s⁴ − 6s⁵, h₁ = T(s − 6s³ + 8s⁴ − 3s⁵),
+/// s = t / T.
+#[derive(Clone, Debug)]
+pub struct Blend {
+    /// T, s.
+    pub duration_s: f64,
+    /// Δq per joint, rad.
+    pub dq: Vec<f64>,
+    /// Δv per joint, rad/s.
+    pub dv: Vec<f64>,
+}
+
+impl Blend {
+    /// (h₀, h₀', h₀'', h₁, h₁', h₁'') at t.
+    fn basis(&self, t: f64) -> [f64; 6] {
+        let tb = self.duration_s;
+        if t >= tb {
+            return [0.0; 6];
+        }
+        let s = (t / tb).max(0.0);
+        let (s2, s3) = (s * s, s * s * s);
+        let h0 = 1.0 - 10.0 * s3 + 15.0 * s3 * s - 6.0 * s3 * s2;
+        let h0d = (-30.0 * s2 + 60.0 * s3 - 30.0 * s2 * s2) / tb;
+        let h0dd = (-60.0 * s + 180.0 * s2 - 120.0 * s3) / (tb * tb);
+        let h1 = tb * (s - 6.0 * s3 + 8.0 * s3 * s - 3.0 * s3 * s2);
+        let h1d = 1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s2 * s2;
+        let h1dd = (-36.0 * s + 96.0 * s2 - 60.0 * s3) / tb;
+        [h0, h0d, h0dd, h1, h1d, h1dd]
+    }
 }
 
 impl Prescription {
@@ -135,6 +171,7 @@ impl Prescription {
             comp,
             subtree,
             same_subtree,
+            blend: None,
         };
         p.check(sc, model)?;
         Ok(p)
@@ -192,12 +229,56 @@ impl Prescription {
             v[*j] = dy;
             a[*j] = ddy;
         }
+        if let Some(b) = &self.blend {
+            let h = b.basis(t);
+            for j in 6..q.len() {
+                if j == self.comp[0] || j == self.comp[1] {
+                    continue;
+                }
+                if !self.joints.iter().any(|(k, _)| *k == j) {
+                    q[j] = 0.0;
+                    v[j] = 0.0;
+                    a[j] = 0.0;
+                }
+                q[j] += b.dq[j] * h[0] + b.dv[j] * h[3];
+                v[j] += b.dq[j] * h[1] + b.dv[j] * h[4];
+                a[j] += b.dq[j] * h[2] + b.dv[j] * h[5];
+            }
+        }
+    }
+
+    /// Adds a start blend from the actual state `(q0, v0)` over `duration_s` (see [`Blend`]).
+    pub fn with_start(mut self, q0: &[f64], v0: &[f64], duration_s: f64) -> Prescription {
+        let n = q0.len();
+        let (mut qn, mut vn, mut an) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        self.blend = None;
+        self.fill(0.0, &mut qn, &mut vn, &mut an);
+        self.blend = Some(Blend {
+            duration_s,
+            dq: (0..n).map(|j| q0[j] - qn[j]).collect(),
+            dv: (0..n).map(|j| v0[j] - vn[j]).collect(),
+        });
+        self
     }
 
     /// The ZMP reference at `t`, m.
     pub fn zmp_ref(&self, t: f64) -> [f64; 2] {
         [self.zmp[0].eval(t).0, self.zmp[1].eval(t).0]
     }
+}
+
+/// The centre of the swing foot's sole points (foot body and toes) at `q`, on the ground (x, y), m.
+pub fn swing_sole_center(model: &Model, d: &mut Data, q: &[f64]) -> [f64; 2] {
+    dynamics::forward_kinematics(model, d, q);
+    let (mut c, mut k) = (V3::ZERO, 0.0);
+    for &l in &model.swing_foot {
+        for p in &model.links[l].sole_m {
+            c += d.o_m_i[l].point(*p);
+            k += 1.0;
+        }
+    }
+    let c = c * (1.0 / f64::max(k, 1.0));
+    [c.x, c.y]
 }
 
 /// The support sole (convex hull of the support foot body and toes) at q = 0.
@@ -242,6 +323,8 @@ pub struct Reference {
     pub reach_region: Polygon,
     /// Newton iterations the shooting took.
     pub shooting_iterations: usize,
+    /// The swing sole's centre at the last sample (the planned landing, x y on the ground), m.
+    pub landing_center_m: [f64; 2],
 }
 
 impl Reference {
@@ -461,6 +544,29 @@ impl Solver<'_> {
 /// Solves the reference half-step of a scenario.
 pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
     let p = Prescription::new(sc, model)?;
+    reference_of(sc, model, p, [0.0; 4])
+}
+
+/// A later step's reference (issue 19): the scenario's half-step in the new step frame, its
+/// legs, arms and upper trunk starting at the actual post-impact state `(q0, v0)` and blending
+/// into the nominal motion over `blend_s` (see [`Blend`]); the compensating joints by the same
+/// shooting as the first step. The limits are not checked again: the blend starts where the
+/// body actually is.
+pub fn reference_from_state(
+    sc: &Scenario,
+    model: &Model,
+    q0: &[f64],
+    v0: &[f64],
+    blend_s: f64,
+) -> Result<Reference> {
+    let p = Prescription::new(sc, model)?.with_start(q0, v0, blend_s);
+    let c = p.comp;
+    // The shooting starts from the actual trunk state (the first step's starts from rest).
+    let guess = [q0[c[0]], q0[c[1]], v0[c[0]], v0[c[1]]];
+    reference_of(sc, model, p, guess)
+}
+
+fn reference_of(sc: &Scenario, model: &Model, p: Prescription, guess: [f64; 4]) -> Result<Reference> {
     let n = sc.samples();
     let dt = sc.timing.sample_s;
     let (upper, pelvis) = upper_body(model, p.comp)?;
@@ -477,13 +583,13 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
         pelvis,
     };
     s.tabulate(n, dt);
-    let (x, iterations) = shoot(&mut s, n, dt)?;
+    let (x, iterations) = shoot(&mut s, n, dt, guess)?;
     record(&mut s, n, dt, x, iterations)
 }
 
 /// The shooting on the compensating joints' initial state (pitch, roll, their rates) for a
 /// periodic half-step; returns it and the Newton iterations taken.
-fn shoot(s: &mut Solver, n: usize, dt: f64) -> Result<([f64; 4], usize)> {
+fn shoot(s: &mut Solver, n: usize, dt: f64, guess: [f64; 4]) -> Result<([f64; 4], usize)> {
     // Periodicity residual of the mirrored gait: pitch (k = 0) periodic, roll (k = 1) antiperiodic.
     let residual =
         |x0: [f64; 4], xt: [f64; 4]| [xt[0] - x0[0], xt[1] + x0[1], xt[2] - x0[2], xt[3] + x0[3]];
@@ -494,7 +600,7 @@ fn shoot(s: &mut Solver, n: usize, dt: f64) -> Result<([f64; 4], usize)> {
     } else {
         (n, dt)
     };
-    let mut x = [0.0; 4];
+    let mut x = guess;
     let mut r = residual(x, s.run(n, dt, x, |_, _, _| {})?);
     let mut jac = [[0.0; 4]; 4];
     let mut iterations = 0;
@@ -564,6 +670,7 @@ fn record(s: &mut Solver, n: usize, dt: f64, x: [f64; 4], iterations: usize) -> 
         capture_point: Vec::with_capacity(len),
         reach_region: Polygon::default(),
         shooting_iterations: iterations,
+        landing_center_m: [0.0; 2],
     };
     let mut d = Data::new(model);
     let held = JointSet::first(6);
@@ -612,6 +719,7 @@ fn record(s: &mut Solver, n: usize, dt: f64, x: [f64; 4], iterations: usize) -> 
     }
     out.reach_region =
         crate::capture::reach_region(model, &[0.0; NJ], Reference::row(&out.q, len - 1));
+    out.landing_center_m = swing_sole_center(model, &mut d, Reference::row(&out.q, len - 1));
     Ok(out)
 }
 

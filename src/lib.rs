@@ -34,6 +34,7 @@ pub mod sim;
 pub mod spatial;
 pub mod sweep;
 pub mod urdf;
+pub mod walk;
 #[cfg(feature = "gui")]
 pub mod workbench;
 

@@ -56,14 +56,20 @@ enum Cmd {
         /// Write every sample as CSV.
         #[arg(long)]
         csv: Option<PathBuf>,
+        /// Half-steps to walk (sets `timing.steps`; default: the scenario's).
+        #[arg(long)]
+        steps: Option<usize>,
         /// JSON output.
         #[arg(long)]
         json: bool,
     },
-    /// Run the ablation (baseline, zmp_only, pid, fuzzy) on the same scenario and check the paper's claims.
+    /// Run the ablation (baseline, zmp_only, pid, fuzzy) and capture_step on the same scenario and check the paper's claims.
     Compare {
         /// Scenario file (default: the built-in paper scenario).
         scenario: Option<PathBuf>,
+        /// Half-steps to walk (sets `timing.steps`; default: the scenario's).
+        #[arg(long)]
+        steps: Option<usize>,
         /// JSON output.
         #[arg(long)]
         json: bool,
@@ -156,6 +162,9 @@ enum ControllerArg {
     /// + the fuzzy local regulator.
     #[value(name = "fuzzy")]
     Fuzzy,
+    /// pid + capture-point feedback, step adjustment, swing tracking (issue 19).
+    #[value(name = "capture_step")]
+    CaptureStep,
 }
 
 impl ControllerArg {
@@ -165,6 +174,7 @@ impl ControllerArg {
             ControllerArg::ZmpOnly => Controller::ZmpOnly,
             ControllerArg::Pid => Controller::Pid,
             ControllerArg::Fuzzy => Controller::Fuzzy,
+            ControllerArg::CaptureStep => Controller::CaptureStep,
         }
     }
 }
@@ -265,14 +275,20 @@ fn run(cmd: Cmd) -> cli::CliResult {
             scenario,
             controller,
             csv,
+            steps,
             json,
         } => cli::experiment::run_cmd(
             scenario.as_deref(),
             controller.map(ControllerArg::get),
             csv.as_deref(),
+            steps,
             json,
         ),
-        Cmd::Compare { scenario, json } => cli::experiment::compare_cmd(scenario.as_deref(), json),
+        Cmd::Compare {
+            scenario,
+            steps,
+            json,
+        } => cli::experiment::compare_cmd(scenario.as_deref(), steps, json),
         Cmd::Boundary {
             scenario,
             amplitudes,

@@ -76,6 +76,86 @@ pub struct Metrics {
     /// the ground (negative: through it; there is no swing-foot contact, so only a run that
     /// goes on past the touch-down pushes it through).
     pub swing_sole_min_mm: f64,
+    /// The metrics of a walk (`timing.steps` > 1; absent for the paper's single half-step).
+    #[serde(flatten)]
+    pub walk: Option<WalkMetrics>,
+}
+
+/// The metrics of a walk (issue 19), per step in step order. Positions are world x, y.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct WalkMetrics {
+    /// Steps that ended by a heel strike.
+    pub steps_completed: usize,
+    /// The walk fell (trunk tilt, CoM height, a slipping landing, the support foot tilted 20°).
+    pub fell: bool,
+    /// When, s; null if it did not.
+    pub fall_s: Option<f64>,
+    /// On which step (1-based); null if it did not.
+    pub fall_step: Option<usize>,
+    /// Heel strike of each completed step, s.
+    pub touchdown_s: Vec<f64>,
+    /// The landing sole's centre at each heel strike, m.
+    pub foothold_m: Vec<[f64; 2]>,
+    /// Distance of each landing from the nominal plan's, mm.
+    pub foothold_shift_mm: Vec<f64>,
+    /// |ξ − ξ_ref| at each heel strike, mm.
+    pub capture_point_error_at_touchdown_mm: Vec<f64>,
+    /// The first step from which |ξ − ξ_ref| at heel strike stays under `walk.recovered_mm`
+    /// for the rest of a walk that does not fall; null if never.
+    pub recovered_at_step: Option<usize>,
+    /// Steps (1-based) that ran on the nominal half-step because the re-solve from the actual
+    /// state failed.
+    pub nominal_reference_steps: Vec<usize>,
+}
+
+/// The walk metrics of a recording (None for a single half-step).
+pub fn walk_metrics(rec: &Recording, recovered_mm: f64) -> Option<WalkMetrics> {
+    if rec.steps_planned <= 1 {
+        return None;
+    }
+    let done: Vec<&crate::sim::StepInfo> = rec.steps.iter().filter(|s| s.touchdown_s.is_some()).collect();
+    let (fall_s, fall_step) = match (&rec.fall, rec.end) {
+        (Some(f), _) => (Some(f.at_s), Some(f.step)),
+        (None, Balance::Fallen { at_s, .. }) => (Some(at_s), Some(rec.steps.len())),
+        _ => (None, None),
+    };
+    let errs: Vec<f64> = done
+        .iter()
+        .map(|s| s.capture_point_error_at_touchdown_mm.unwrap_or(f64::NAN))
+        .collect();
+    let recovered_at_step = if fall_s.is_some() || errs.is_empty() {
+        None
+    } else {
+        let mut k = errs.len();
+        while k > 0 && errs[k - 1] < recovered_mm {
+            k -= 1;
+        }
+        (k < errs.len()).then_some(k + 1)
+    };
+    Some(WalkMetrics {
+        steps_completed: done.len(),
+        fell: fall_s.is_some(),
+        fall_s,
+        fall_step,
+        touchdown_s: done.iter().filter_map(|s| s.touchdown_s).collect(),
+        foothold_m: done.iter().map(|s| s.foothold_m.unwrap_or([f64::NAN; 2])).collect(),
+        foothold_shift_mm: done
+            .iter()
+            .map(|s| {
+                let f = s.foothold_m.unwrap_or([f64::NAN; 2]);
+                1e3 * (f[0] - s.nominal_foothold_m[0]).hypot(f[1] - s.nominal_foothold_m[1])
+            })
+            .collect(),
+        capture_point_error_at_touchdown_mm: errs,
+        recovered_at_step,
+        nominal_reference_steps: rec
+            .steps
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.reference_note.is_some())
+            .map(|(k, _)| k + 1)
+            .collect(),
+    })
 }
 
 /// Computes the metrics of `rec` on `model`; `zone_mm` the zone half-width, `perturbed` the
@@ -151,7 +231,11 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
     let (ringing, lag1) = ringing(&rec.zmp);
     let (e0, e1, late_max) = perturbed_errors(rec, perturbed);
     let (cp_dev, cp_margin, cp_left) = capture_point_metrics(rec);
-    let mut outcome = outcome_text(balance);
+    let mut outcome = if rec.steps_planned > 1 {
+        rec.walk_outcome()
+    } else {
+        outcome_text(balance)
+    };
     if let Some(t) = cp_left {
         outcome.push_str(&format!(
             "; capture point left the reachable region at t = {t:.3} s"
@@ -188,6 +272,7 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         perturbed_error_initial_deg: e0,
         perturbed_error_final_deg: e1,
         perturbed_error_diminishing: n > 1 && e1 < e0 && late_max < e0,
+        walk: None,
     }
 }
 

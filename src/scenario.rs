@@ -43,6 +43,10 @@ pub struct Scenario {
     pub sensing: Sensing,
     /// The regulators (Eqs. 1–6, Tables 1–2).
     pub control: Control,
+    /// Walking on (issue 19): the support exchange, falls and the capture-point stepping
+    /// controller. Absent: the defaults (and nothing written).
+    #[serde(default, skip_serializing_if = "Walk::is_default")]
+    pub walk: Walk,
     /// Directory that relative paths in the scenario are resolved against (not serialised).
     #[serde(skip)]
     pub base_dir: Option<PathBuf>,
@@ -76,6 +80,18 @@ pub struct Timing {
     /// to `duration_s`. Default true.
     #[serde(default = "yes")]
     pub end_at_touchdown: bool,
+    /// Half-steps to walk (issue 19): 1 is the paper's single half-step; at each heel strike
+    /// the support changes (see [`Walk`]). 1..=1000; needs `end_at_touchdown` beyond 1.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub steps: usize,
+}
+
+fn one() -> usize {
+    1
+}
+
+fn is_one(n: &usize) -> bool {
+    *n == 1
 }
 
 fn yes() -> bool {
@@ -180,6 +196,169 @@ impl Default for Sensing {
             zmp_delay_samples: 0,
             zmp_noise_mm: 0.0,
             noise_seed: 0,
+        }
+    }
+}
+
+/// Walking on (issue 19). Reconstructions beyond the paper, each with its reason.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Walk {
+    /// Blend of a later step's reference from the actual post-impact state into the nominal
+    /// half-step, s (see `gait::Blend`). 0.2 s: half the single support.
+    pub blend_s: f64,
+    /// Friction coefficient of the ground for the landing impulse check (|Λ_t| ≤ μ Λ_n).
+    pub friction: f64,
+    /// Fallen when the trunk (pelvis to head) tilts beyond this from the vertical, deg.
+    pub fall_trunk_tilt_deg: f64,
+    /// Fallen when the CoM drops below this fraction of the reference's initial CoM height.
+    pub fall_com_height_fraction: f64,
+    /// Recovered (metric `recovered_at_step`) once |ξ − ξ_ref| at touch-down stays under this, mm.
+    pub recovered_mm: f64,
+    /// The `capture_step` controller.
+    pub capture_step: CaptureStep,
+}
+
+impl Default for Walk {
+    fn default() -> Self {
+        Walk {
+            blend_s: 0.2,
+            friction: 0.8,
+            fall_trunk_tilt_deg: 45.0,
+            fall_com_height_fraction: 0.7,
+            recovered_mm: 20.0,
+            capture_step: CaptureStep::default(),
+        }
+    }
+}
+
+impl Walk {
+    fn is_default(&self) -> bool {
+        *self == Walk::default()
+    }
+
+    fn validate(&self) -> Result<()> {
+        let nonneg = |v: f64, what: &str| -> Result<()> {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(Error::input(
+                    format!("walk.{what}"),
+                    format!("expected a number >= 0, got {v}"),
+                ))
+            }
+        };
+        nonneg(self.blend_s, "blend_s")?;
+        nonneg(self.friction, "friction")?;
+        nonneg(self.recovered_mm, "recovered_mm")?;
+        if !(self.fall_trunk_tilt_deg > 0.0 && self.fall_trunk_tilt_deg <= 90.0) {
+            return Err(Error::input("walk.fall_trunk_tilt_deg", "expected 0 < tilt <= 90 deg"));
+        }
+        if !(self.fall_com_height_fraction > 0.0 && self.fall_com_height_fraction < 1.0) {
+            return Err(Error::input("walk.fall_com_height_fraction", "expected 0 < fraction < 1"));
+        }
+        let c = &self.capture_step;
+        let cs = |f: &str| format!("walk.capture_step.{f}");
+        if !c.k_xi.is_finite() || (c.k_xi != 0.0 && c.k_xi <= 1.0) {
+            return Err(Error::input(
+                cs("k_xi"),
+                format!(
+                    "k_xi = {} makes the capture-point loop unstable: in the form p_ref' = p_ref + k_xi (ξ − ξ_ref) the error obeys ė = −ω (k_xi − 1) e, so k_xi must be > 1 (or 0: off)",
+                    c.k_xi
+                ),
+            ));
+        }
+        for (v, f) in [
+            (c.zmp_margin_m, "zmp_margin_m"),
+            (c.max_adjust_x_m, "max_adjust_x_m"),
+            (c.max_width_m, "max_width_m"),
+            (c.min_width_m, "min_width_m"),
+            (c.replan_from_s, "replan_from_s"),
+            (c.replan_until_s, "replan_until_s"),
+            (c.swing_kp, "swing_kp"),
+            (c.swing_kd, "swing_kd"),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::input(cs(f), format!("expected a number >= 0, got {v}")));
+            }
+        }
+        if !(c.replan_every_s.is_finite() && c.replan_every_s > 0.0) {
+            return Err(Error::input(cs("replan_every_s"), "expected a positive period"));
+        }
+        if c.min_width_m > c.max_width_m {
+            return Err(Error::input(cs("min_width_m"), "larger than max_width_m"));
+        }
+        // The sole of the built-in body is about 0.26 x 0.10 m: b must lie inside it.
+        if c.offset_b_m[0].abs() > 0.13 || c.offset_b_m[1].abs() > 0.05 || !c.offset_b_m.iter().all(|x| x.is_finite()) {
+            return Err(Error::input(
+                cs("offset_b_m"),
+                format!(
+                    "({}, {}) m lies outside the sole (half size 0.13 x 0.05 m)",
+                    c.offset_b_m[0], c.offset_b_m[1]
+                ),
+            ));
+        }
+        if c.zmp_margin_m >= 0.05 {
+            return Err(Error::input(cs("zmp_margin_m"), "must be less than the sole's half width (0.05 m)"));
+        }
+        Ok(())
+    }
+}
+
+/// The fifth controller, `capture_step` (issue 19): Eq. 1 with the PID local regulator, plus
+/// (a) capture-point feedback on the ZMP reference in the IHMC form
+/// p_ref' = p_ref + k_xi (ξ − ξ_ref), clamped into the sole less `zmp_margin_m` (error dynamics
+/// ė = −ω (k_xi − 1) e: stable only for k_xi > 1), (b) step adjustment: during the swing the
+/// landing sole's centre moves by the predicted ξ error at touch-down,
+/// Δu = (ξ − p) e^{ω (T − t)} + p − ξ_ref(T) (Khadiv et al.'s u_T with the reference's own
+/// offset b), within the reach limits, the swing leg re-planned by smooth ramps and tracked by
+/// a joint PD.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CaptureStep {
+    /// k_xi of the ξ feedback (> 1); Atlas 1.5–2.5. 0 turns (a) off.
+    pub k_xi: f64,
+    /// The feedback's ZMP target stays this far inside the sole, m.
+    pub zmp_margin_m: f64,
+    /// Step adjustment on (b).
+    pub step_adjust: bool,
+    /// Extra offset of ξ at touch-down inside the new sole beyond the reference's (x, y), m
+    /// (y toward the new sole's medial side); within the sole's half size.
+    pub offset_b_m: [f64; 2],
+    /// Largest change of the landing point along x, m.
+    pub max_adjust_x_m: f64,
+    /// The landing sole's centre stays within this lateral distance of the support sole's, m.
+    pub max_width_m: f64,
+    /// ... and no closer than this (the cross-over limit: the feet must not collide), m.
+    pub min_width_m: f64,
+    /// Re-plan from this time into the swing, s, every `replan_every_s`, until `replan_until_s`
+    /// before the planned touch-down.
+    pub replan_from_s: f64,
+    /// Re-planning period, s.
+    pub replan_every_s: f64,
+    /// No re-planning in the last part of the swing, s.
+    pub replan_until_s: f64,
+    /// Swing-leg joint PD (hip, knee, ankle): V/rad.
+    pub swing_kp: f64,
+    /// Swing-leg joint PD: V·s/rad.
+    pub swing_kd: f64,
+}
+
+impl Default for CaptureStep {
+    fn default() -> Self {
+        CaptureStep {
+            k_xi: 2.0,
+            zmp_margin_m: 0.02,
+            step_adjust: true,
+            offset_b_m: [0.0, 0.0],
+            max_adjust_x_m: 0.2,
+            max_width_m: 0.45,
+            min_width_m: 0.12,
+            replan_from_s: 0.02,
+            replan_every_s: 0.02,
+            replan_until_s: 0.08,
+            swing_kp: 100.0,
+            swing_kd: 4.0,
         }
     }
 }
@@ -399,6 +578,19 @@ impl Scenario {
         if self.timing.substeps == 0 || self.timing.substeps > 100 {
             return Err(Error::input("timing.substeps", "expected 1..=100"));
         }
+        if !(1..=1000).contains(&self.timing.steps) {
+            return Err(Error::input(
+                "timing.steps",
+                format!("expected 1..=1000 half-steps, got {}", self.timing.steps),
+            ));
+        }
+        if self.timing.steps > 1 && !self.timing.end_at_touchdown {
+            return Err(Error::input(
+                "timing.steps",
+                "walking on needs timing.end_at_touchdown = true (the support changes at heel strike)",
+            ));
+        }
+        self.walk.validate()?;
         self.actuator.validate("actuator")?;
         let joint = |j: usize, what: &str| -> Result<()> {
             if (1..=NJ).contains(&j) {

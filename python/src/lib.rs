@@ -46,12 +46,12 @@ pub(crate) fn json_to_py(py: Python<'_>, v: &serde_json::Value) -> PyResult<Py<P
 
 /// Parses a controller name as the CLI's `--controller` does (case-insensitive).
 pub(crate) fn parse_controller(name: &str) -> PyResult<Controller> {
-    Controller::ALL
+    Controller::ALL5
         .into_iter()
         .find(|c| c.name().eq_ignore_ascii_case(name))
         .ok_or_else(|| {
             vmsg(format!(
-                "invalid value '{name}' for '--controller <CONTROLLER>' [possible values: baseline, zmp_only, pid, fuzzy]"
+                "invalid value '{name}' for '--controller <CONTROLLER>' [possible values: baseline, zmp_only, pid, fuzzy, capture_step]"
             ))
         })
 }

@@ -76,8 +76,8 @@ pub fn dynamics_cmd() -> CliResult {
     }
     if let Some(obj) = v.as_object() {
         for k in obj.keys() {
-            if !["q", "v", "a", "tau"].contains(&k.as_str()) {
-                bail!("field `{k}`: unknown (expected q, v, and a or tau)");
+            if !["q", "v", "a", "tau", "impact"].contains(&k.as_str()) {
+                bail!("field `{k}`: unknown (expected q, v, a or tau, and optionally impact)");
             }
         }
     }
@@ -102,15 +102,84 @@ pub fn dynamics_cmd() -> CliResult {
     let w = d.root_wrench;
     let zmp = dynamics::zmp_from_wrench(&w);
     let com = dynamics::center_of_mass(&m, &mut d, &q);
-    let out = json!({
+    let mut out = json!({
         "tau": tau,
         "a": a_fd,
         "com": com.to_array(),
         "root_wrench": {"force": w.f.to_array(), "torque": w.n.to_array()},
         "zmp": zmp,
     });
+    if let Some(spec) = v.get("impact") {
+        let (c, base) = read_impact(&m, spec)?;
+        let r = dynamics::impact_from(&m, &mut d, &q, base, &qd, &[c]).context("field `impact`")?;
+        out["impact"] = json!({
+            "base_vel": r.base_vel_m_s.to_array(),
+            "v": r.v,
+            "impulse": r.impulse,
+            "delta_ke": r.delta_ke_j,
+        });
+    }
     println!("{out}");
     Ok(())
+}
+
+/// A fixed-length array of finite numbers at `spec[key]` (None when absent).
+fn read_fixed<const N: usize>(spec: &Value, key: &str) -> CliResult<Option<[f64; N]>> {
+    let Some(x) = spec.get(key) else {
+        return Ok(None);
+    };
+    let arr = x
+        .as_array()
+        .filter(|a| a.len() == N)
+        .with_context(|| format!("field `impact.{key}`: expected an array of {N} numbers"))?;
+    let mut out = [0.0; N];
+    for (o, e) in out.iter_mut().zip(arr) {
+        *o = e
+            .as_f64()
+            .filter(|f| f.is_finite())
+            .with_context(|| format!("field `impact.{key}`: expected finite numbers, got {e}"))?;
+    }
+    Ok(Some(out))
+}
+
+/// `impact: {link, point (world, m), kind: "link" | "point", base_vel (world, m/s, default 0)}`:
+/// the one constraint of the impact and the pre-impact base velocity.
+fn read_impact(
+    m: &Model,
+    spec: &Value,
+) -> CliResult<(dynamics::Constraint, halfstep::spatial::V3)> {
+    use halfstep::spatial::V3;
+    let Some(obj) = spec.as_object() else {
+        bail!("field `impact`: expected an object {{link, point, kind, base_vel}}")
+    };
+    for k in obj.keys() {
+        if !["link", "point", "kind", "base_vel"].contains(&k.as_str()) {
+            bail!("field `impact.{k}`: unknown (expected link, point, kind, base_vel)");
+        }
+    }
+    let link = spec
+        .get("link")
+        .and_then(Value::as_u64)
+        .context("field `impact.link`: missing or not a link index")? as usize;
+    if link >= m.links.len() {
+        bail!(
+            "field `impact.link`: {link} is not a link index (0..{})",
+            m.links.len()
+        );
+    }
+    let p = read_fixed::<3>(spec, "point")?
+        .context("field `impact.point`: missing (3 numbers, world, m)")?;
+    let base = read_fixed::<3>(spec, "base_vel")?.unwrap_or([0.0; 3]);
+    let point_m = V3::new(p[0], p[1], p[2]);
+    let c = match spec.get("kind") {
+        None => dynamics::Constraint::Link { link, point_m },
+        Some(k) => match k.as_str() {
+            Some("link") => dynamics::Constraint::Link { link, point_m },
+            Some("point") => dynamics::Constraint::Point { link, point_m },
+            _ => bail!("field `impact.kind`: expected \"link\" or \"point\", got {k}"),
+        },
+    };
+    Ok((c, V3::new(base[0], base[1], base[2])))
 }
 
 /// `halfstep model [--json]`.

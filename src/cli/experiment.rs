@@ -19,6 +19,18 @@ pub fn load_scenario(path: Option<&Path>) -> CliResult<Scenario> {
     }
 }
 
+/// [`load_scenario`] with `--steps N` applied (through the sweep path `timing.steps`, so the
+/// value is checked as a file's would be).
+pub fn load_with_steps(path: Option<&Path>, steps: Option<usize>) -> CliResult<Scenario> {
+    let sc = load_scenario(path)?;
+    match steps {
+        None => Ok(sc),
+        Some(n) => Ok(sc
+            .with_values(&[("timing.steps", &halfstep::sweep::ParamValue::Int(n as i64))])
+            .context("--steps")?),
+    }
+}
+
 /// `halfstep reference [SCENARIO] [--csv FILE] [--json]`.
 pub fn reference_cmd(path: Option<&Path>, csv: Option<&Path>, json_out: bool) -> CliResult {
     let sc = load_scenario(path)?;
@@ -118,24 +130,15 @@ pub fn controller_or_scenario(c: Option<Controller>, sc: &Scenario) -> Controlle
     c.unwrap_or_else(|| sc.control.local.into())
 }
 
-/// Runs the four controllers of the ablation (baseline, zmp_only, pid, fuzzy) on one scenario,
-/// two threads; metrics in `Controller::ALL`'s order ([`halfstep::experiment::run_all`]).
-pub fn run_all(
-    sc: &Scenario,
-    model: &halfstep::model::Model,
-    reference: &Arc<gait::Reference>,
-) -> CliResult<[Metrics; 4]> {
-    Ok(experiment::run_all(sc, model, reference)?)
-}
-
 /// `halfstep run [SCENARIO] [--controller pid|fuzzy] [--csv FILE] [--json]`.
 pub fn run_cmd(
     path: Option<&Path>,
     controller: Option<Controller>,
     csv: Option<&Path>,
+    steps: Option<usize>,
     json_out: bool,
 ) -> CliResult {
-    let sc = load_scenario(path)?;
+    let sc = load_with_steps(path, steps)?;
     let local = controller_or_scenario(controller, &sc);
     let model = sc.build_model()?;
     let reference = experiment::reference(&sc, &model)?;
@@ -188,18 +191,18 @@ fn print_metrics(cols: &[(&str, &Metrics)]) {
 }
 
 /// `halfstep compare [SCENARIO] [--json]`.
-pub fn compare_cmd(path: Option<&Path>, json_out: bool) -> CliResult {
-    let sc = load_scenario(path)?;
+pub fn compare_cmd(path: Option<&Path>, steps: Option<usize>, json_out: bool) -> CliResult {
+    let sc = load_with_steps(path, steps)?;
     let model = sc.build_model()?;
     let reference = experiment::reference(&sc, &model)?;
-    let all = run_all(&sc, &model, &reference)?;
+    let (all, cs) = experiment::run_five(&sc, &model, &reference)?;
     let [baseline, zmp_only, pid, fuzzy] = &all;
     let c = metrics::claims(pid, fuzzy);
     if json_out {
-        println!("{}", experiment::compare_json(&sc, &all));
+        println!("{}", experiment::compare_json(&sc, &all, &cs));
     } else {
         println!(
-            "{}: the ablation of Eq. 1 (baseline = u_ref only, zmp_only = + du_ZMP) and PID vs fuzzy local regulator",
+            "{}: the ablation of Eq. 1 (baseline = u_ref only, zmp_only = + du_ZMP), PID vs fuzzy local regulator, and capture_step",
             sc.name
         );
         print_metrics(&[
@@ -207,6 +210,7 @@ pub fn compare_cmd(path: Option<&Path>, json_out: bool) -> CliResult {
             ("zmp_only", zmp_only),
             ("pid", pid),
             ("fuzzy", fuzzy),
+            ("capture_step", &cs),
         ]);
         println!();
         for (ok, label) in [

@@ -5,7 +5,7 @@
 //! The base is the ground (fixed, world frame). Gravity enters as a base acceleration `−g`, so the
 //! wrench that RNEA finds at the root is the ground reaction. Motions and forces of link `i` are
 //! in link `i`'s frame; the root wrench is in the world frame about the world origin (on the
-//! ground). No function here allocates.
+//! ground). No function here allocates, but [`impact`] (once per step).
 
 use crate::model::Model;
 use crate::spatial::{Abi, Force, M3, Motion, Se3, V3};
@@ -14,6 +14,7 @@ mod aba;
 mod com;
 mod crba;
 mod fk;
+mod impact;
 mod kernels;
 mod polygon;
 mod rnea;
@@ -23,6 +24,10 @@ pub use aba::aba;
 pub use com::{center_of_mass, center_of_mass_velocity, com_velocity_from_data, energy};
 pub use crba::{crba, forward_dynamics_crba};
 pub use fk::{forward_kinematics, forward_kinematics_va, standing_height_m};
+pub use impact::{
+    Constraint, ImpactResult, constraint_jacobian, floating_mass_matrix, impact, impact_from, momentum,
+    point_velocity,
+};
 pub use polygon::{MAX_POLY, Polygon, lowest_sole_z_m, support_polygon};
 pub use rnea::rnea;
 pub use zmp::{root_wrench_range, zmp, zmp_after_aba, zmp_from_wrench};

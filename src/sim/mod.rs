@@ -14,9 +14,11 @@
 mod local;
 mod recording;
 mod step;
+mod walking;
 
 pub use local::{FuzzyLocal, LocalRegulator, fuzzy_inputs, gain_names, load_fis};
-pub use recording::Recording;
+pub use recording::{Fall, Recording, StepInfo};
+pub use walking::CaptureStepState;
 
 use crate::control::{LocalPid, ScheduledGain, ZmpRegulator, ZoneTest, apply_twins};
 use crate::dynamics::{self, Data, JointSet, Polygon};
@@ -68,6 +70,9 @@ pub enum Controller {
     Pid,
     /// u_ref + Δu_ZMP + the fuzzy local regulator (Eqs. 5–6).
     Fuzzy,
+    /// Beyond the paper (issue 19): `Pid` plus capture-point feedback on the ZMP reference,
+    /// step adjustment and swing-leg tracking (scenario `[walk.capture_step]`).
+    CaptureStep,
 }
 
 impl Controller {
@@ -78,19 +83,28 @@ impl Controller {
         Controller::Pid,
         Controller::Fuzzy,
     ];
-    /// The stable name (JSON keys, CLI): `baseline`, `zmp_only`, `pid`, `fuzzy`.
+    /// The four of the paper's ablation and the fifth, `capture_step`.
+    pub const ALL5: [Controller; 5] = [
+        Controller::Baseline,
+        Controller::ZmpOnly,
+        Controller::Pid,
+        Controller::Fuzzy,
+        Controller::CaptureStep,
+    ];
+    /// The stable name (JSON keys, CLI): `baseline`, `zmp_only`, `pid`, `fuzzy`, `capture_step`.
     pub fn name(self) -> &'static str {
         match self {
             Controller::Baseline => "baseline",
             Controller::ZmpOnly => "zmp_only",
             Controller::Pid => "pid",
             Controller::Fuzzy => "fuzzy",
+            Controller::CaptureStep => "capture_step",
         }
     }
     /// The local regulator it runs, if any.
     pub fn local(self) -> Option<LocalKind> {
         match self {
-            Controller::Pid => Some(LocalKind::Pid),
+            Controller::Pid | Controller::CaptureStep => Some(LocalKind::Pid),
             Controller::Fuzzy => Some(LocalKind::Fuzzy),
             _ => None,
         }
@@ -130,6 +144,17 @@ struct State {
     stopped: bool,
     /// The sample at which the swing foot reached the ground (the run ends after recording it).
     touchdown: Option<usize>,
+    /// The current step (0-based) and its first sample.
+    step: usize,
+    step_start: usize,
+    /// The current step's reference (the first: [`Simulation::reference`]).
+    step_ref: Arc<Reference>,
+    /// The current step's frame in the world.
+    frame: crate::walk::Frame,
+    /// The walk-level fall (trunk tilt, CoM height, landing slip), once found.
+    fell: Option<Fall>,
+    /// The capture_step controller's re-planning state.
+    capture: Option<CaptureStepState>,
 }
 
 /// A cheap copy of a simulation at a sample, to fork from.
@@ -173,6 +198,10 @@ pub struct Simulation {
     u_slope: [f64; NJ],
     /// Time into the sample at which the ZMP is measured (the sample's end).
     s_meas: f64,
+    /// The re-rooting map for the support exchange (built at the first heel strike).
+    reroot: Option<crate::walk::Reroot>,
+    /// Scratch workspace of the capture_step controller (re-planning, feed-forward).
+    data_ff: Data,
 }
 
 const FALL_TILT_RAD: f64 = 20.0 * std::f64::consts::PI / 180.0;
@@ -232,7 +261,7 @@ impl Simulation {
             Some(LocalKind::Fuzzy) => LocalRegulator::Fuzzy(Box::new(FuzzyLocal::new(sc, None)?)),
         };
         let gain_names = gain_names(sc);
-        let cap = n + 1;
+        let cap = (n + 1) * sc.timing.steps.min(8);
         let recording = Recording {
             dt: sc.timing.sample_s,
             samples: n,
@@ -258,9 +287,15 @@ impl Simulation {
             balance: Vec::with_capacity(cap),
             end: Balance::Kept,
             pivot_m: Vec::with_capacity(cap),
+            step_of: Vec::with_capacity(cap),
+            steps: vec![StepInfo::first(&reference)],
+            fall: None,
+            steps_planned: sc.timing.steps,
         };
         let sole = gait::standing_sole(&model);
         let data = Data::new(&model);
+        let model_ff = model.clone();
+        let step_ref = Arc::clone(&reference);
         let mut sim = Simulation {
             scenario: sc.clone(),
             base_model: model.clone(),
@@ -282,6 +317,12 @@ impl Simulation {
                 pivot: None,
                 stopped: false,
                 touchdown: None,
+                step: 0,
+                step_start: 0,
+                step_ref,
+                frame: crate::walk::Frame::IDENTITY,
+                fell: None,
+                capture: (controller == Controller::CaptureStep).then(CaptureStepState::default),
             },
             recording,
             n,
@@ -296,9 +337,12 @@ impl Simulation {
             controller,
             u_slope: [0.0; NJ],
             s_meas: 0.0,
+            reroot: None,
+            data_ff: Data::new(&model_ff),
         };
         // The ZMP at t = 0 under the reference control.
         sim.u.copy_from_slice(Reference::row(&sim.reference.u, 0));
+        sim.recording.steps[0].frame = sim.st.frame;
         sim.st.zmp_meas = sim.measure_zmp()?;
         // The sensor has been reading the standing robot: in steady state at the first ZMP.
         sim.st.sensor = ZmpSensor::new(&sc.sensing, sc.timing.sample_s, sim.st.zmp_meas);
@@ -314,9 +358,13 @@ impl Simulation {
     pub fn sample(&self) -> usize {
         self.st.i
     }
-    /// True when the half-step is over or the run stopped.
+    /// True when the half-step (the walk) is over or the run stopped.
     pub fn done(&self) -> bool {
-        self.st.stopped || self.st.i > self.n
+        self.st.stopped || self.st.i > self.st.step_start + self.n
+    }
+    /// The current step, 1-based.
+    pub fn step_number(&self) -> usize {
+        self.st.step + 1
     }
     /// The current balance state.
     pub fn balance(&self) -> Balance {
@@ -330,7 +378,7 @@ impl Simulation {
     /// Steps until time `t` (s) is reached or the run stops.
     pub fn run_to(&mut self, t: f64) -> Result<()> {
         let target = (t / self.scenario.timing.sample_s).round() as usize;
-        while !self.done() && self.st.i <= target.min(self.n) {
+        while !self.done() && self.st.i <= target {
             self.step()?;
         }
         Ok(())
@@ -354,7 +402,14 @@ impl Simulation {
 
     /// Returns to a snapshot: the state is restored and the recording cut back to it.
     pub fn restore(&mut self, s: &Snapshot) -> Result<()> {
-        if s.state.pivot != self.st.pivot {
+        self.recording.steps.truncate(s.state.step + 1);
+        if let Some(last) = self.recording.steps.last_mut() {
+            if s.state.touchdown.is_none() {
+                last.touchdown_s = None;
+            }
+        }
+        self.recording.fall = s.state.fell.clone();
+        if s.state.pivot != self.st.pivot || s.state.step != self.st.step {
             self.model = match s.state.pivot {
                 Some(p) => self.base_model.with_ground_pivot(p)?,
                 None => self.base_model.clone(),
@@ -407,9 +462,10 @@ impl Simulation {
         Ok(())
     }
 
-    /// The outcome in words: "balance kept", "balance lost at t = 0.31 s", "diverged at t = …".
+    /// The outcome in words: "balance kept", "balance lost at t = 0.31 s", "diverged at t = …";
+    /// for a walk also the step ("fell at t = 0.93 s (step 3): …").
     pub fn outcome(&self) -> String {
-        outcome_text(self.st.balance)
+        self.recording.walk_outcome()
     }
 }
 

@@ -1,6 +1,7 @@
 //! Every sample of a run, and its CSV.
 
 use super::*;
+use crate::gait::Reference;
 
 /// Every sample of a run.
 #[derive(Clone, Debug)]
@@ -55,6 +56,72 @@ pub struct Recording {
     /// Where the ground joints were moved while the foot tipped (`None` while it is flat): the
     /// joint angles of such a sample are relative to that pivot (see [`model_for_sample`]).
     pub pivot_m: Vec<Option<[f64; 3]>>,
+    /// The step (0-based) each sample belongs to. Every position, ZMP, CoM and capture point of
+    /// a sample is in its step's frame (origin under that step's support ankle, x along the
+    /// support foot, mirrored on every other step: see [`StepInfo::frame`]).
+    pub step_of: Vec<u16>,
+    /// Every step begun, in order.
+    pub steps: Vec<StepInfo>,
+    /// The walk-level fall, if one was found (trunk tilt, CoM height, a slipping landing).
+    pub fall: Option<Fall>,
+    /// Half-steps the scenario asked for (`timing.steps`).
+    pub steps_planned: usize,
+}
+
+/// One step of a walk.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepInfo {
+    /// Its first sample in the recording.
+    pub start_sample: usize,
+    /// World coordinates of its step frame: x_world = frame.point(x_step) (a reflection on
+    /// every other step).
+    pub frame: crate::walk::Frame,
+    /// Heel strike that ended it, s (None: it did not end by a touch-down).
+    pub touchdown_s: Option<f64>,
+    /// The landing sole's centre at the touch-down (world x, y), m.
+    pub foothold_m: Option<[f64; 2]>,
+    /// The nominal plan's landing sole centre (world x, y), m.
+    pub nominal_foothold_m: [f64; 2],
+    /// |ξ − ξ_ref| at the touch-down, mm.
+    pub capture_point_error_at_touchdown_mm: Option<f64>,
+    /// The landing impact's checks.
+    pub impact: Option<crate::walk::ImpactChecks>,
+    /// None: the reference was re-solved from the actual state (or is the first step's); else
+    /// why the nominal half-step was used instead.
+    pub reference_note: Option<String>,
+}
+
+impl StepInfo {
+    /// Step 1, starting at sample 0 in the world frame.
+    pub fn first(r: &Reference) -> StepInfo {
+        StepInfo::starting(r, 0, crate::walk::Frame::IDENTITY)
+    }
+    /// A step starting at `start_sample` in `frame` on reference `r`.
+    pub fn starting(r: &Reference, start_sample: usize, frame: crate::walk::Frame) -> StepInfo {
+        let c = r.landing_center_m;
+        let w = frame.point(V3::new(c[0], c[1], 0.0));
+        StepInfo {
+            start_sample,
+            frame,
+            touchdown_s: None,
+            foothold_m: None,
+            nominal_foothold_m: [w.x, w.y],
+            capture_point_error_at_touchdown_mm: None,
+            impact: None,
+            reference_note: None,
+        }
+    }
+}
+
+/// A fall seen in a walk.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fall {
+    /// When, s.
+    pub at_s: f64,
+    /// The step (1-based).
+    pub step: usize,
+    /// What: "trunk tilted 45 deg", "CoM below 0.70 m", "the landing foot slips", ….
+    pub why: String,
 }
 
 impl Default for Recording {
@@ -84,6 +151,10 @@ impl Default for Recording {
             balance: Vec::new(),
             end: Balance::Kept,
             pivot_m: Vec::new(),
+            step_of: Vec::new(),
+            steps: Vec::new(),
+            fall: None,
+            steps_planned: 1,
         }
     }
 }
@@ -216,5 +287,57 @@ impl Recording {
         self.support.truncate(n);
         self.balance.truncate(n);
         self.pivot_m.truncate(n);
+        self.step_of.truncate(n);
+    }
+
+    /// The outcome of the whole run in words. One half-step: [`outcome_text`] of the end state
+    /// (as before walking on). A walk: the first loss of balance and the fall or divergence with
+    /// their steps, or how many steps were completed.
+    pub fn walk_outcome(&self) -> String {
+        if self.steps_planned <= 1 && self.fall.is_none() {
+            return outcome_text(self.end);
+        }
+        let step_at = |t: f64| -> usize {
+            let i = self.t.iter().position(|&x| x >= t - 1e-12).unwrap_or(self.t.len().saturating_sub(1));
+            self.step_of.get(i).map_or(1, |&s| s as usize + 1)
+        };
+        let mut parts = Vec::new();
+        let lost = self.balance.iter().zip(&self.step_of).find_map(|(b, &k)| match b {
+            Balance::Tipping { since_s, .. } | Balance::Fallen { lost_s: since_s, .. } => {
+                Some((*since_s, k as usize + 1))
+            }
+            _ => None,
+        });
+        let lost = lost.or(match self.end {
+            Balance::Tipping { since_s, .. } | Balance::Fallen { lost_s: since_s, .. } => {
+                Some((since_s, step_at(since_s)))
+            }
+            _ => None,
+        });
+        if let Some((t, k)) = lost {
+            parts.push(format!("balance lost at t = {t:.3} s (step {k})"));
+        }
+        match (&self.fall, self.end) {
+            (Some(f), _) => parts.push(format!("fell at t = {:.3} s (step {}): {}", f.at_s, f.step, f.why)),
+            (None, Balance::Fallen { at_s, .. }) => parts.push(format!(
+                "fell at t = {at_s:.3} s (step {}): the support foot tilted 20 deg",
+                step_at(at_s)
+            )),
+            (None, Balance::Diverged { at_s }) => {
+                parts.push(format!("diverged at t = {at_s:.3} s (step {})", step_at(at_s)))
+            }
+            _ => {}
+        }
+        let done = self.steps_completed();
+        if parts.is_empty() {
+            parts.push("balance kept".into());
+        }
+        parts.push(format!("{done} of {} steps completed", self.steps_planned));
+        parts.join("; ")
+    }
+
+    /// Steps that ended by a heel strike (and, for the last, the run reached it).
+    pub fn steps_completed(&self) -> usize {
+        self.steps.iter().filter(|s| s.touchdown_s.is_some()).count()
     }
 }

@@ -69,10 +69,19 @@ impl Simulation {
 
     fn step_inner(&mut self) -> Result<()> {
         let i = self.st.i;
+        let li = i - self.st.step_start;
         let t = self.time();
-        let r = Arc::clone(&self.reference);
-        let q_ref = Reference::row(&r.q, i);
-        let zr = r.zmp_ref[i];
+        let r = Arc::clone(&self.st.step_ref);
+        let mut q_ref_buf = [0.0; NJ];
+        q_ref_buf.copy_from_slice(Reference::row(&r.q, li));
+        let mut u_ref_buf = [0.0; NJ];
+        u_ref_buf.copy_from_slice(Reference::row(&r.u, li));
+        let mut zr = r.zmp_ref[li];
+        let mut du_swing = [0.0; NJ];
+        if self.st.capture.is_some() {
+            self.capture_step_sample(li, &r, &mut zr, &mut q_ref_buf, &mut u_ref_buf, &mut du_swing);
+        }
+        let q_ref = &q_ref_buf[..];
         // The regulators read the sensed ZMP (scenario `[sensing]`; ideal: the true one).
         let zs = self.st.zmp_sensed;
         let dev_mm = [(zr[0] - zs[0]) * 1e3, (zr[1] - zs[1]) * 1e3];
@@ -94,21 +103,26 @@ impl Simulation {
         }
         apply_twins(&self.scenario.control.twins, &mut du_zmp);
         apply_twins(&self.scenario.control.twins, &mut du_loc);
-        let u_ref = Reference::row(&r.u, i);
+        for j in 0..NJ {
+            du_loc[j] += du_swing[j];
+        }
+        let u_ref = &u_ref_buf[..];
         for j in 0..NJ {
             self.u[j] = u_ref[j] + du_zmp[j] + du_loc[j];
         }
-        self.record(t, q_ref, u_ref, &du_zmp, &du_loc);
-        if i == self.n || self.st.touchdown == Some(i) {
+        self.record(t, q_ref, u_ref, zr, &du_zmp, &du_loc);
+        if li == self.n || self.st.touchdown == Some(i) {
             self.st.i += 1;
             self.st.stopped |= self.st.touchdown.is_some();
             return Ok(());
         }
         let sub = self.scenario.timing.substeps;
         let h = self.scenario.timing.sample_s / sub as f64;
-        let u_next = Reference::row(&r.u, i + 1);
+        let u_next = Reference::row(&r.u, li + 1);
+        let u_now = Reference::row(&r.u, li);
         for j in 0..NJ {
-            self.u_slope[j] = (u_next[j] - u_ref[j]) / self.scenario.timing.sample_s;
+            // The slope of the (nominal) feed-forward over the sample.
+            self.u_slope[j] = (u_next[j] - u_now[j]) / self.scenario.timing.sample_s;
         }
         for k in 0..sub {
             self.integrate(h, k as f64 * h);
@@ -125,17 +139,36 @@ impl Simulation {
         }
         self.update_balance(t1)?;
         self.st.zmp_sensed = self.st.sensor.measure(self.st.zmp_meas);
+        if self.scenario.timing.steps > 1 && !self.st.stopped {
+            self.check_fall(t1);
+            if self.st.stopped {
+                return Ok(());
+            }
+        }
         // Heel strike: the half-step ends when the swing foot reaches the ground (after the
         // first 40 %, past the toe-off). The ABA of the ZMP measurement left the frames current.
         if self.scenario.timing.end_at_touchdown
             && !self.st.stopped
             && self.st.touchdown.is_none()
-            && self.st.i >= touchdown_search_start(self.n)
-            && self.swing_sole_lowest_m() <= 0.0
+            && self.st.i - self.st.step_start >= touchdown_search_start(self.n)
+            && (self.swing_sole_lowest_m() <= 0.0 || self.lands_at_the_planned_end())
         {
             self.st.touchdown = Some(self.st.i);
+            if self.st.step + 1 < self.scenario.timing.steps {
+                // Walking on: the support changes now; the post-impact state is the next step's
+                // first sample (the pre-impact one is kept in the step's summary).
+                self.exchange()?;
+            }
         }
         Ok(())
+    }
+
+    /// Walking on: the step reached its planned end with the swing sole within
+    /// [`LANDING_GAP_M`] of the ground (the nominal gait lands at its last sample): it lands.
+    fn lands_at_the_planned_end(&self) -> bool {
+        self.st.step + 1 < self.scenario.timing.steps
+            && self.st.i - self.st.step_start == self.n
+            && self.swing_sole_lowest_m() <= LANDING_GAP_M
     }
 
     /// Height of the swing foot's lowest sole point from the current frames, m.
@@ -205,9 +238,11 @@ impl Simulation {
         t: f64,
         q_ref: &[f64],
         u_ref: &[f64],
+        zmp_ref: [f64; 2],
         du_zmp: &[f64; NJ],
         du_loc: &[f64; NJ],
     ) {
+        let li = self.st.i - self.st.step_start;
         let rec = &mut self.recording;
         rec.t.push(t);
         rec.q.extend_from_slice(&self.st.q);
@@ -250,16 +285,16 @@ impl Simulation {
         }
         rec.zmp.push(self.st.zmp_meas);
         rec.zmp_sensed.push(self.st.zmp_sensed);
-        rec.zmp_ref.push(self.reference.zmp_ref[self.st.i]);
+        rec.zmp_ref.push(zmp_ref);
         rec.com.push(self.com);
         rec.com_vel.push(self.com_vel);
         rec.capture_point.push(crate::capture::capture_point(
             self.com,
             self.com_vel,
-            self.reference.omega,
+            self.st.step_ref.omega,
         ));
-        rec.capture_point_ref
-            .push(self.reference.capture_point[self.st.i]);
+        rec.capture_point_ref.push(self.st.step_ref.capture_point[li]);
+        rec.step_of.push(self.st.step as u16);
         let support = match self.st.balance {
             Balance::Kept => self.sole,
             _ => dynamics::support_polygon(&self.model, &self.data, &self.model.support_foot),
@@ -331,6 +366,9 @@ impl Simulation {
         }
     }
 }
+
+/// The largest gap under the swing sole at a step's planned end that still counts as a landing, m.
+pub const LANDING_GAP_M: f64 = 0.01;
 
 /// The point on the polygon's boundary nearest to `p`, and the ground joint whose axis runs along
 /// that edge (0: x-directed edge → roll joint 1, 1: y-directed edge → pitch joint 2).

@@ -198,8 +198,21 @@ pub fn convert(old: &toml::Value, value: &ParamValue) -> std::result::Result<tom
 
 impl Scenario {
     /// The scenario as a TOML tree (what [`Scenario::to_toml`] writes).
+    /// Fields that a file may leave out at their default and the writer skips (`timing.steps`,
+    /// `[walk]`) are present in the tree, so that they have paths.
     fn tree(&self) -> Result<toml::Value> {
-        toml::Value::try_from(self).map_err(|e| Error::input("scenario", e.to_string()))
+        let err = |e: toml::ser::Error| Error::input("scenario", e.to_string());
+        let mut t = toml::Value::try_from(self).map_err(err)?;
+        if let Some(tbl) = t.as_table_mut() {
+            if let Some(tm) = tbl.get_mut("timing").and_then(|v| v.as_table_mut()) {
+                tm.entry("steps")
+                    .or_insert(toml::Value::Integer(self.timing.steps as i64));
+            }
+            if !tbl.contains_key("walk") {
+                tbl.insert("walk".into(), toml::Value::try_from(&self.walk).map_err(err)?);
+            }
+        }
+        Ok(t)
     }
 
     /// Every leaf path (a number, flag or text that [`Scenario::set_path`] can set), in the

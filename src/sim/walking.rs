@@ -1,0 +1,338 @@
+//! Walking on (issue 19): the support exchange at heel strike, walk-level falls, and the
+//! `capture_step` controller's sample (ξ feedback on the ZMP reference, step adjustment with a
+//! smoothly re-planned swing leg, swing-leg tracking).
+
+use super::*;
+use crate::walk::{self, Frame, Reroot};
+
+/// The swing-leg joints the step adjustment re-plans and tracks (indices: hip roll 16, hip
+/// pitch 18, knee 19, ankle roll 22, ankle pitch 24).
+const SWING: [usize; 5] = [15, 17, 18, 21, 23];
+
+/// One smooth re-planning ramp: from `t0_s` to `t1_s` (step-local times) the swing joints move
+/// by `dq` with a quintic smoothstep (zero velocity and acceleration at both ends), so a new
+/// ramp adds no jump to the reference or its velocity.
+#[derive(Clone, Debug, PartialEq)]
+struct Ramp {
+    t0_s: f64,
+    t1_s: f64,
+    dq: [f64; 5],
+}
+
+/// The `capture_step` controller's state within a step.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CaptureStepState {
+    ramps: Vec<Ramp>,
+    /// The next re-planning time (step-local), s.
+    next_replan_s: f64,
+    /// The landing shift currently planned (step frame), m.
+    pub shift_m: [f64; 2],
+    /// The swing joints' total planned change, rad.
+    planned: [f64; 5],
+}
+
+impl CaptureStepState {
+    /// Offsets (q, v, a) of the swing joints at step-local time t.
+    fn offsets(&self, t: f64) -> [[f64; 3]; 5] {
+        let mut out = [[0.0; 3]; 5];
+        for r in &self.ramps {
+            let d = r.t1_s - r.t0_s;
+            let s = ((t - r.t0_s) / d).clamp(0.0, 1.0);
+            let (y, dy, ddy) = if t >= r.t1_s {
+                (1.0, 0.0, 0.0)
+            } else if t <= r.t0_s {
+                (0.0, 0.0, 0.0)
+            } else {
+                (
+                    s * s * s * (10.0 - 15.0 * s + 6.0 * s * s),
+                    30.0 * s * s * (1.0 - s) * (1.0 - s) / d,
+                    60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / (d * d),
+                )
+            };
+            for k in 0..5 {
+                out[k][0] += r.dq[k] * y;
+                out[k][1] += r.dq[k] * dy;
+                out[k][2] += r.dq[k] * ddy;
+            }
+        }
+        out
+    }
+}
+
+/// The swing sole's centre and its tilt (z axis's x, y) at `q`: the step adjustment's task.
+fn swing_task(model: &Model, d: &mut Data, q: &[f64]) -> [f64; 5] {
+    let c = gait::swing_sole_center(model, d, q);
+    let foot = &d.o_m_i[model.swing_foot[0]];
+    let z = foot.r.col(2);
+    let h = dynamics::lowest_sole_z_m(model, d, &model.swing_foot);
+    [c[0], c[1], h, z.x, z.y]
+}
+
+/// Swing-joint changes (at the reference's final posture `q_end`) that move the landing sole's
+/// centre by `shift` (x, y) and keep its height and tilt: Newton with a finite-difference
+/// Jacobian, 5 × 5.
+fn landing_ik(model: &Model, d: &mut Data, q_end: &[f64], shift: [f64; 2]) -> Option<[f64; 5]> {
+    let base = swing_task(model, d, q_end);
+    let goal = [base[0] + shift[0], base[1] + shift[1], base[2], base[3], base[4]];
+    let mut q = q_end.to_vec();
+    let mut dq = [0.0; 5];
+    for _ in 0..8 {
+        let f = swing_task(model, d, &q);
+        let r: Vec<f64> = (0..5).map(|k| goal[k] - f[k]).collect();
+        if r.iter().all(|x| x.abs() < 1e-7) {
+            return Some(dq);
+        }
+        let mut jac = nalgebra::SMatrix::<f64, 5, 5>::zeros();
+        for (c, &j) in SWING.iter().enumerate() {
+            let h = 1e-6;
+            q[j] += h;
+            let fp = swing_task(model, d, &q);
+            q[j] -= h;
+            for k in 0..5 {
+                jac[(k, c)] = (fp[k] - f[k]) / h;
+            }
+        }
+        let step = jac.lu().solve(&nalgebra::SVector::<f64, 5>::from_column_slice(&r))?;
+        for (c, &j) in SWING.iter().enumerate() {
+            q[j] += step[c];
+            dq[c] += step[c];
+        }
+    }
+    let f = swing_task(model, d, &q);
+    ((0..5).all(|k| (goal[k] - f[k]).abs() < 1e-4)).then_some(dq)
+}
+
+impl Simulation {
+    /// The capture_step controller's part of sample `li` (step-local): the ZMP reference with ξ
+    /// feedback (into `zr`), the re-planned swing reference (into `q_ref`), its feed-forward
+    /// (inverse dynamics of the re-planned motion, into `u_ref`), and the swing-leg PD.
+    pub(super) fn capture_step_sample(
+        &mut self,
+        li: usize,
+        r: &Reference,
+        zr: &mut [f64; 2],
+        q_ref: &mut [f64; NJ],
+        u_ref: &mut [f64; NJ],
+        du_swing: &mut [f64; NJ],
+    ) {
+        let cfg = self.scenario.walk.capture_step.clone();
+        let dt = self.scenario.timing.sample_s;
+        let t = li as f64 * dt;
+        let omega = r.omega;
+        let xi = crate::capture::capture_point(self.com, self.com_vel, omega);
+        let xi_ref = r.capture_point[li];
+        // (a) ξ feedback on the ZMP reference, clamped into the sole less the margin.
+        if cfg.k_xi > 0.0 {
+            let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+            for p in self.sole.points() {
+                for k in 0..2 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+            }
+            for k in 0..2 {
+                let z = zr[k] + cfg.k_xi * (xi[k] - xi_ref[k]);
+                zr[k] = z.clamp(lo[k] + cfg.zmp_margin_m, hi[k] - cfg.zmp_margin_m);
+            }
+        }
+        // (b) step adjustment: re-plan the landing every period.
+        let t_end = (r.len - 1) as f64 * dt;
+        let st = self.st.capture.as_mut().expect("capture_step state");
+        if cfg.step_adjust && t + 1e-12 >= st.next_replan_s.max(cfg.replan_from_s) && t < t_end - cfg.replan_until_s {
+            st.next_replan_s = t + cfg.replan_every_s;
+            let p = self.st.zmp_sensed;
+            let grow = (omega * (t_end - t)).exp();
+            let xi_end_ref = r.capture_point[r.len - 1];
+            let nominal = r.landing_center_m;
+            let mut shift = [0.0; 2];
+            for k in 0..2 {
+                let pred = p[k] + (xi[k] - p[k]) * grow;
+                shift[k] = pred - xi_end_ref[k] - cfg.offset_b_m[k];
+            }
+            shift[0] = shift[0].clamp(-cfg.max_adjust_x_m, cfg.max_adjust_x_m);
+            let y = (nominal[1] + shift[1]).clamp(cfg.min_width_m, cfg.max_width_m);
+            shift[1] = y - nominal[1];
+            let q_end = Reference::row(&r.q, r.len - 1);
+            if let Some(dq) = landing_ik(&self.base_model, &mut self.data_ff, q_end, shift) {
+                let mut add = [0.0; 5];
+                for k in 0..5 {
+                    add[k] = dq[k] - st.planned[k];
+                }
+                if add.iter().any(|x| x.abs() > 1e-6) {
+                    st.ramps.push(Ramp {
+                        t0_s: t,
+                        t1_s: t_end,
+                        dq: add,
+                    });
+                    st.planned = dq;
+                    st.shift_m = shift;
+                }
+            }
+        }
+        let off = st.offsets(t);
+        if st.ramps.is_empty() {
+            // Nothing re-planned yet: the nominal feed-forward; the PD tracks the nominal swing.
+            for (k, &j) in SWING.iter().enumerate() {
+                du_swing[j] = cfg.swing_kp * (q_ref[j] - self.st.q[j]) + cfg.swing_kd * (Reference::row(&r.v, li)[j] - self.st.v[j]);
+                let _ = k;
+            }
+            return;
+        }
+        let (mut q1, mut v1, mut a1) = ([0.0; NJ], [0.0; NJ], [0.0; NJ]);
+        q1.copy_from_slice(Reference::row(&r.q, li));
+        v1.copy_from_slice(Reference::row(&r.v, li));
+        a1.copy_from_slice(Reference::row(&r.a, li));
+        for (k, &j) in SWING.iter().enumerate() {
+            q1[j] += off[k][0];
+            v1[j] += off[k][1];
+            a1[j] += off[k][2];
+            q_ref[j] = q1[j];
+        }
+        // u_ref' = inverse dynamics of the re-planned reference (the trunk is not re-solved,
+        // so its ZMP moves off the prescribed path by the swing leg's change).
+        let tau = dynamics::rnea(&self.base_model, &mut self.data_ff, &q1, &v1, &a1);
+        let m = &self.base_model;
+        for j in 6..NJ {
+            if m.gain[j] != 0.0 {
+                u_ref[j] = (tau[j] + m.damping_nms[j] * v1[j]) / m.gain[j];
+            }
+        }
+        for &j in &SWING {
+            du_swing[j] = cfg.swing_kp * (q1[j] - self.st.q[j]) + cfg.swing_kd * (v1[j] - self.st.v[j]);
+        }
+    }
+
+    /// The walk-level fall test (trunk tilt, CoM height) on the frames of the last ZMP
+    /// measurement.
+    pub(super) fn check_fall(&mut self, t1: f64) {
+        let w = &self.scenario.walk;
+        let head = self.data.o_m_i[self.model.head].p;
+        let pelvis = self.data.o_m_i[self.model.pelvis].p;
+        let d = head - pelvis;
+        let tilt = (d.z / d.norm()).clamp(-1.0, 1.0).acos().to_degrees();
+        let z0 = self.reference.com[0].z;
+        let why = if tilt > w.fall_trunk_tilt_deg {
+            Some(format!("the trunk tilted {tilt:.0} deg (limit {:.0})", w.fall_trunk_tilt_deg))
+        } else if self.com.z < w.fall_com_height_fraction * z0 {
+            Some(format!(
+                "the CoM dropped to {:.2} m ({:.0} % of its start)",
+                self.com.z,
+                100.0 * self.com.z / z0
+            ))
+        } else {
+            None
+        };
+        if let Some(why) = why {
+            self.fall_now(t1, why);
+        }
+    }
+
+    fn fall_now(&mut self, t: f64, why: String) {
+        let f = Fall {
+            at_s: t,
+            step: self.st.step + 1,
+            why,
+        };
+        self.st.fell = Some(f.clone());
+        self.recording.fall = Some(f);
+        self.st.stopped = true;
+    }
+
+    /// The support exchange at the heel strike just found (state at sample `st.i`, pre-impact).
+    pub(super) fn exchange(&mut self) -> Result<()> {
+        let i = self.st.i;
+        let t = self.time();
+        let li = i - self.st.step_start;
+        if self.reroot.is_none() {
+            self.reroot = Some(Reroot::new(&self.base_model)?);
+        }
+        let r = Arc::clone(&self.st.step_ref);
+        let xi = crate::capture::capture_point(self.com, self.com_vel, r.omega);
+        let xe = r.capture_point[li.min(r.len - 1)];
+        {
+            let s = self.recording.steps.last_mut().expect("a step");
+            s.touchdown_s = Some(t);
+            s.capture_point_error_at_touchdown_mm =
+                Some(1e3 * ((xi[0] - xe[0]).powi(2) + (xi[1] - xe[1]).powi(2)).sqrt());
+        }
+        let reroot = self.reroot.as_ref().expect("built");
+        let ex = match walk::support_exchange(&self.model, &self.base_model, reroot, &self.st.q, &self.st.v) {
+            Ok(ex) => ex,
+            Err(e) => {
+                self.fall_now(t, format!("the support exchange failed: {e}"));
+                return Ok(());
+            }
+        };
+        let frame = self.st.frame;
+        {
+            let s = self.recording.steps.last_mut().expect("a step");
+            let c = frame.point(ex.landing_center_m);
+            s.foothold_m = Some([c.x, c.y]);
+            s.impact = Some(ex.checks.clone());
+        }
+        let mu = self.scenario.walk.friction;
+        if !(ex.checks.normal_impulse_ns > 0.0) {
+            self.fall_now(t, "the landing impulse pulls the foot down (no contact)".into());
+            return Ok(());
+        }
+        if ex.checks.friction_ratio > mu {
+            self.fall_now(
+                t,
+                format!(
+                    "the landing foot slips (tangential / normal impulse {:.2} > friction {mu:.2})",
+                    ex.checks.friction_ratio
+                ),
+            );
+            return Ok(());
+        }
+        let blend = self.scenario.walk.blend_s;
+        // The next step's reference: re-solved from the actual state; where the semi-inverse
+        // solve cannot absorb the state's error (its trunk falls over: the CoM is off and the
+        // ZMP path is fixed), the nominal half-step (the first step's reference, valid in every
+        // step frame of the mirror-symmetric body) and the regulators take the difference.
+        let (next_ref, note) = match gait::reference_from_state(&self.scenario, &self.base_model, &ex.next.q, &ex.next.v, blend) {
+            Ok(rf) => (Arc::new(rf), None),
+            Err(e) => (Arc::clone(&self.reference), Some(format!("nominal (the re-solve failed: {e})"))),
+        };
+        // The next step: the base model (not pivoted), its frame, fresh regulators.
+        let sc = &self.scenario;
+        self.model = self.base_model.clone();
+        self.data = Data::new(&self.model);
+        self.st.q = ex.next.q;
+        self.st.v = ex.next.v;
+        self.st.pivot = None;
+        self.st.balance = Balance::Kept;
+        self.st.zmp_reg = ZmpRegulator::new(&sc.control)?;
+        self.st.local = match self.controller.local() {
+            None => LocalRegulator::Off,
+            Some(LocalKind::Pid) => LocalRegulator::Pid(LocalPid::new(&sc.control)?),
+            Some(LocalKind::Fuzzy) => LocalRegulator::Fuzzy(Box::new(FuzzyLocal::new(sc, None)?)),
+        };
+        self.st.zone = ZoneTest::new(&sc.control);
+        self.st.touchdown = None;
+        self.st.step += 1;
+        self.st.step_start = i;
+        self.st.frame = frame.compose(&ex.next.to_old);
+        if self.st.capture.is_some() {
+            self.st.capture = Some(CaptureStepState::default());
+        }
+        let mut info = StepInfo::starting(&next_ref, self.recording.len(), self.st.frame);
+        info.reference_note = note;
+        self.recording.steps.push(info);
+        self.st.step_ref = next_ref;
+        let _: &Frame = &self.st.frame;
+        self.u.copy_from_slice(Reference::row(&self.st.step_ref.u, 0));
+        self.u_slope = [0.0; NJ];
+        self.s_meas = 0.0;
+        match self.measure_zmp() {
+            Ok(z) => self.st.zmp_meas = z,
+            Err(_) => {
+                self.fall_now(t, "the new support foot is pulled off the ground".into());
+                return Ok(());
+            }
+        }
+        self.st.sensor = ZmpSensor::new(&self.scenario.sensing, self.scenario.timing.sample_s, self.st.zmp_meas);
+        self.st.zmp_sensed = self.st.sensor.measure(self.st.zmp_meas);
+        Ok(())
+    }
+}
