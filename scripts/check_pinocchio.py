@@ -118,6 +118,7 @@ def check_impact(args, binary, urdf, qs, rng, upd, failures):
     print(f"impact contact: halfstep link {foot} ({urdf_link}) = Pinocchio joint {jid} ({jname})")
 
     count = 0
+    over = {"link": [], "point": []}  # states whose nu+ or impulse exceed --rtol-impact
     for s, q in enumerate(qs):
         v = rng.uniform(-1, 1, nq)
         local = rng.uniform(-0.1, 0.1, 3)  # a point on the foot, in its joint frame
@@ -137,11 +138,17 @@ def check_impact(args, binary, urdf, qs, rng, upd, failures):
             nu1 = np.concatenate([hs["base_vel"], hs["v"]])
             upd(f"impact_nu_{kind}", nu1, dq)
             upd(f"impact_impulse_{kind}", hs["impulse"], lam)
+            rel = max(float(np.max(np.abs(nu1 - dq))) / max(1.0, float(np.max(np.abs(dq)))),
+                      float(np.max(np.abs(np.array(hs["impulse"]) - lam))) / max(1.0, float(np.max(np.abs(lam)))))
+            if rel > args.rtol_impact:
+                over[kind].append(s)
             ke = lambda x: 0.5 * x @ M @ x
             upd(f"impact_dke_{kind}", hs["delta_ke"], ke(dq) - ke(nu0))
             # halfstep's nu+ stops the contact in Pinocchio's kinematics (relative to |J nu-|).
             upd(f"impact_J_nu_{kind}", (J @ nu1) / max(1.0, float(np.max(np.abs(J @ nu0)))), np.zeros(J.shape[0]))
             count += 1
+    for kind, ss in over.items():
+        print(f"impact kind {kind}: {len(ss)} of {len(qs)} states over --rtol-impact" + (f" (states {ss[:10]})" if ss else ""))
     return count
 
 

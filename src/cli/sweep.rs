@@ -25,7 +25,7 @@ pub struct SweepArgs {
     /// Seed of --random.
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
-    /// Controllers, comma-separated: baseline, zmp_only, pid, fuzzy (default: the scenario's
+    /// Controllers, comma-separated: baseline, zmp_only, pid, fuzzy, capture_step (default: the scenario's
     /// local regulator).
     #[arg(long)]
     controllers: Option<String>,

@@ -172,11 +172,17 @@ pub fn impact_from(
     let minv_jt = chol.solve(&jac.transpose());
     let a = &jac * &minv_jt;
     let rhs = -(&jac * &nu);
-    // The rows may be dependent (e.g. a joint locked twice): a pseudo-inverse keeps Λ minimal.
-    let lam = a
-        .svd(true, true)
-        .solve(&rhs, 1e-12)
-        .map_err(|_| bad("the impact's constraint system cannot be solved"))?;
+    // A = J M⁻¹ Jᵀ is symmetric positive definite for independent rows: Cholesky. Dependent
+    // rows (a joint locked twice) fall back to the pseudo-inverse. (nalgebra 0.35's SVD alone
+    // was wrong by up to 1e-2 on ~5 % of random well-conditioned 9×9 cases, found against
+    // Pinocchio's impulseDynamics: dimforge/nalgebra#1172.)
+    let lam = match a.clone().cholesky() {
+        Some(c) => c.solve(&rhs),
+        None => a
+            .svd(true, true)
+            .solve(&rhs, 1e-12)
+            .map_err(|_| bad("the impact's constraint system cannot be solved"))?,
+    };
     let nu1 = &nu + &minv_jt * &lam;
     if nu1.iter().any(|x| !x.is_finite()) {
         return Err(bad("the post-impact velocity is not finite"));
@@ -273,19 +279,24 @@ mod tests {
     fn link_impact_momentum_balance() {
         let m = paper_humanoid();
         let mut d = Data::new(&m);
-        let (q, v) = state(m.nv(), 11);
-        crate::dynamics::forward_kinematics(&m, &mut d, &q);
-        let foot = m.swing_foot[0];
-        let p = d.o_m_i[foot].point(V3::new(0.05, 0.0, 0.0));
-        let cs = [Constraint::Link { link: foot, point_m: p }];
-        let r = impact(&m, &mut d, &q, &v, &cs).unwrap();
-        let (p0, l0) = momentum(&m, &mut d, &q, V3::ZERO, &v, p);
-        let (p1, l1) = momentum(&m, &mut d, &q, r.base_vel_m_s, &r.v, p);
-        let imp = &r.impulse;
-        assert!(((p1 - p0) - V3::new(imp[0], imp[1], imp[2])).norm() < 1e-9 * p0.norm().max(1.0));
-        assert!(((l1 - l0) - V3::new(imp[3], imp[4], imp[5])).norm() < 1e-9 * l0.norm().max(1.0));
-        crate::dynamics::crba(&m, &mut d, &q);
-        let q2 = p + V3::new(0.0, 0.1, 0.0);
-        assert!(point_velocity(&m, &d, foot, q2, r.base_vel_m_s, &r.v).norm() < 1e-10);
+        // 200 random states: an SVD solve failed on ~5 % of them (see impact_from).
+        for seed in 0..200 {
+            let (q, v) = state(m.nv(), 1000 + seed);
+            crate::dynamics::forward_kinematics(&m, &mut d, &q);
+            let foot = m.swing_foot[0];
+            let p = d.o_m_i[foot].point(V3::new(0.05, 0.0, 0.0));
+            let cs = [Constraint::Link { link: foot, point_m: p }];
+            let r = impact(&m, &mut d, &q, &v, &cs).unwrap();
+            let (p0, l0) = momentum(&m, &mut d, &q, V3::ZERO, &v, p);
+            let (p1, l1) = momentum(&m, &mut d, &q, r.base_vel_m_s, &r.v, p);
+            let imp = &r.impulse;
+            let tol = 1e-9 * p0.norm().max(l0.norm()).max(1.0);
+            assert!(((p1 - p0) - V3::new(imp[0], imp[1], imp[2])).norm() < tol, "seed {seed}");
+            assert!(((l1 - l0) - V3::new(imp[3], imp[4], imp[5])).norm() < tol, "seed {seed}");
+            crate::dynamics::crba(&m, &mut d, &q);
+            let q2 = p + V3::new(0.0, 0.1, 0.0);
+            let vq = point_velocity(&m, &d, foot, q2, r.base_vel_m_s, &r.v).norm();
+            assert!(vq < 1e-10, "seed {seed}: {vq}");
+        }
     }
 }

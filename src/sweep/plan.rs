@@ -138,14 +138,14 @@ pub fn parse_controllers(list: &str) -> Result<Vec<Controller>> {
     list.split(',')
         .map(|n| {
             let n = n.trim().to_ascii_lowercase();
-            Controller::ALL
+            Controller::ALL5
                 .into_iter()
                 .find(|c| c.name() == n)
                 .ok_or_else(|| {
                     Error::input(
                         "--controllers",
                         format!(
-                            "unknown controller `{n}` (expected baseline, zmp_only, pid, fuzzy)"
+                            "unknown controller `{n}` (expected baseline, zmp_only, pid, fuzzy, capture_step)"
                         ),
                     )
                 })

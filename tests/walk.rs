@@ -1,0 +1,138 @@
+//! Walking on (issue 19): several half-steps with a support exchange at each heel strike,
+//! falls that name their step, the fifth controller, and the walk's bad inputs.
+
+mod common;
+use halfstep::scenario::Scenario;
+use halfstep::sim::{Controller, Simulation};
+use halfstep::sweep::ParamValue;
+use halfstep::{experiment, gait};
+use std::path::Path;
+use std::sync::Arc;
+
+fn walk() -> Scenario {
+    Scenario::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/walk-pid.toml"))).unwrap()
+}
+
+fn unperturbed(mut sc: Scenario) -> Scenario {
+    for v in sc.perturbation.offsets_deg.values_mut() {
+        *v = 0.0;
+    }
+    sc
+}
+
+fn run(sc: &Scenario, c: Controller) -> Simulation {
+    let model = sc.build_model().unwrap();
+    let r = Arc::new(gait::reference(sc, &model).unwrap());
+    let mut sim = Simulation::with_reference(sc, model, r, c).unwrap();
+    sim.run().unwrap();
+    sim
+}
+
+/// The unperturbed walk changes support at least once; across each exchange the body is
+/// where it was (the CoM in the world moves by less than 2 mm in the sample of the exchange)
+/// and every other step frame is a mirror image.
+#[test]
+fn the_support_changes_and_the_world_stays_continuous() {
+    let sc = unperturbed(walk());
+    let sim = run(&sc, Controller::Pid);
+    let rec = &sim.recording;
+    assert!(rec.steps.len() >= 2, "{}", sim.outcome());
+    assert!(rec.steps_completed() >= 1);
+    for (k, s) in rec.steps.iter().enumerate() {
+        assert_eq!(s.frame.mirrors(), k % 2 == 1, "step {}", k + 1);
+        if k == 0 {
+            continue;
+        }
+        let i = s.start_sample;
+        let prev = &rec.steps[k - 1].frame;
+        let a = prev.point(rec.com[i - 1]);
+        let b = s.frame.point(rec.com[i]);
+        assert!((a - b).norm() < 2e-3, "step {}: CoM jumps {:.2} mm", k + 1, (a - b).norm() * 1e3);
+        assert_eq!(rec.step_of[i] as usize, k);
+        // The re-solved reference starts where the body is (legs, arms, upper trunk).
+        if s.reference_note.is_none() {
+            let q = &rec.q[i * 54..(i + 1) * 54];
+            let qr = &rec.q_ref[i * 54..(i + 1) * 54];
+            for j in (6..54).filter(|&j| j != 27 && j != 29) {
+                assert!((q[j] - qr[j]).abs() < 1e-9, "step {} joint {}", k + 1, j + 1);
+            }
+        }
+        // The landing impact: the ground pushes up, within the friction cone.
+        let imp = rec.steps[k - 1].impact.as_ref().unwrap();
+        assert!(imp.normal_impulse_ns > 0.0 && imp.friction_ratio <= sc.walk.friction);
+        assert!(imp.energy_lost_j >= 0.0);
+    }
+}
+
+/// A walk that falls stops there, keeps its recording up to the fall, and says on which step.
+#[test]
+fn a_fall_names_its_step_and_keeps_the_recording() {
+    let sc = walk();
+    for c in Controller::ALL5 {
+        let model = sc.build_model().unwrap();
+        let r = experiment::reference(&sc, &model).unwrap();
+        let (sim, m) = experiment::run_one(&sc, &model, r, c).unwrap();
+        let w = m.walk.as_ref().expect("walk metrics");
+        assert_eq!(w.steps_completed, sim.recording.steps_completed());
+        assert_eq!(w.touchdown_s.len(), w.steps_completed);
+        assert_eq!(w.foothold_m.len(), w.steps_completed);
+        if w.fell {
+            let (t, k) = (w.fall_s.unwrap(), w.fall_step.unwrap());
+            assert!(m.outcome.contains(&format!("(step {k})")), "{}", m.outcome);
+            assert!(m.outcome.contains("fell at t = "), "{}", m.outcome);
+            let last = *sim.recording.t.last().unwrap();
+            assert!(last <= t + 1e-9 && last > t - 0.01, "recording ends at {last}, fall at {t}");
+            assert!(!m.balance_kept);
+            assert!(w.recovered_at_step.is_none());
+        } else {
+            assert_eq!(w.steps_completed, sc.timing.steps, "{}", m.outcome);
+        }
+    }
+}
+
+/// The same scenario gives the same walk, bit for bit.
+#[test]
+fn a_walk_is_reproducible() {
+    let sc = walk();
+    let a = run(&sc, Controller::CaptureStep);
+    let b = run(&sc, Controller::CaptureStep);
+    assert_eq!(a.recording.q, b.recording.q);
+    assert_eq!(a.recording.steps, b.recording.steps);
+}
+
+/// One half-step (the default) has no walk metrics: the paper's results are unchanged (the
+/// golden file pins them).
+#[test]
+fn one_half_step_has_no_walk_metrics() {
+    let sc = Scenario::paper();
+    let model = sc.build_model().unwrap();
+    let r = experiment::reference(&sc, &model).unwrap();
+    let (_, m) = experiment::run_one(&sc, &model, r, Controller::Pid).unwrap();
+    assert!(m.walk.is_none());
+    let v = experiment::metrics_json(&m);
+    assert!(v.get("steps_completed").is_none());
+}
+
+/// Bad walk input: one error naming the field.
+#[test]
+fn bad_walk_input_names_the_field() {
+    let sc = walk();
+    for (path, value, want) in [
+        ("timing.steps", ParamValue::Int(0), "timing.steps"),
+        ("timing.steps", ParamValue::Int(1001), "timing.steps"),
+        ("walk.capture_step.k_xi", ParamValue::Float(0.5), "k_xi must be > 1"),
+        ("walk.capture_step.offset_b_m.1", ParamValue::Float(0.2), "outside the sole"),
+        ("walk.capture_step.max_width_m", ParamValue::Float(-0.1), "walk.capture_step.max_width_m"),
+        ("walk.capture_step.zmp_margin_m", ParamValue::Float(-0.01), "walk.capture_step.zmp_margin_m"),
+        ("walk.friction", ParamValue::Float(-1.0), "walk.friction"),
+    ] {
+        let e = sc.with_values(&[(path, &value)]).unwrap_err().to_string();
+        assert!(e.contains(want), "{path}: {e}");
+    }
+    // And in a file: the line and the field.
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/walk-pid.toml"))
+        .unwrap()
+        .replace("steps = 4", "steps = 0");
+    let e = Scenario::from_toml(&text, "bad.toml").unwrap_err().to_string();
+    assert!(e.contains("bad.toml") && e.contains("timing.steps"), "{e}");
+}
