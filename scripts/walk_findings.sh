@@ -43,6 +43,8 @@ for r in rows:
             cell = f"fell {mm['fall_s']:.2f} s (step {mm['fall_step']})"
         else:
             cell = f"{mm.get('steps_completed', '?')} steps"
+            if "above the ground" in mm["outcome"]:
+                cell += ", then the swing foot did not land"
             if mm.get("recovered_at_step"):
                 cell += f", recovered at step {mm['recovered_at_step']}"
         cells.append(cell)

@@ -93,7 +93,11 @@ pub fn compare_json(sc: &Scenario, all: &[Metrics; 4], capture_step: &Metrics) -
 }
 
 /// The five controllers: [`run_all`]'s four and `capture_step`.
-pub fn run_five(sc: &Scenario, model: &Model, reference: &Arc<Reference>) -> Result<([Metrics; 4], Metrics)> {
+pub fn run_five(
+    sc: &Scenario,
+    model: &Model,
+    reference: &Arc<Reference>,
+) -> Result<([Metrics; 4], Metrics)> {
     let all = run_all(sc, model, reference)?;
     let cs = run_one(sc, model, Arc::clone(reference), Controller::CaptureStep)?.1;
     Ok((all, cs))

@@ -566,7 +566,12 @@ pub fn reference_from_state(
     reference_of(sc, model, p, guess)
 }
 
-fn reference_of(sc: &Scenario, model: &Model, p: Prescription, guess: [f64; 4]) -> Result<Reference> {
+fn reference_of(
+    sc: &Scenario,
+    model: &Model,
+    p: Prescription,
+    guess: [f64; 4],
+) -> Result<Reference> {
     let n = sc.samples();
     let dt = sc.timing.sample_s;
     let (upper, pelvis) = upper_body(model, p.comp)?;

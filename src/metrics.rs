@@ -113,7 +113,11 @@ pub fn walk_metrics(rec: &Recording, recovered_mm: f64) -> Option<WalkMetrics> {
     if rec.steps_planned <= 1 {
         return None;
     }
-    let done: Vec<&crate::sim::StepInfo> = rec.steps.iter().filter(|s| s.touchdown_s.is_some()).collect();
+    let done: Vec<&crate::sim::StepInfo> = rec
+        .steps
+        .iter()
+        .filter(|s| s.touchdown_s.is_some())
+        .collect();
     let (fall_s, fall_step) = match (&rec.fall, rec.end) {
         (Some(f), _) => (Some(f.at_s), Some(f.step)),
         (None, Balance::Fallen { at_s, .. }) => (Some(at_s), Some(rec.steps.len())),
@@ -138,7 +142,10 @@ pub fn walk_metrics(rec: &Recording, recovered_mm: f64) -> Option<WalkMetrics> {
         fall_s,
         fall_step,
         touchdown_s: done.iter().filter_map(|s| s.touchdown_s).collect(),
-        foothold_m: done.iter().map(|s| s.foothold_m.unwrap_or([f64::NAN; 2])).collect(),
+        foothold_m: done
+            .iter()
+            .map(|s| s.foothold_m.unwrap_or([f64::NAN; 2]))
+            .collect(),
         foothold_shift_mm: done
             .iter()
             .map(|s| {

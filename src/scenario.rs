@@ -252,10 +252,16 @@ impl Walk {
         nonneg(self.friction, "friction")?;
         nonneg(self.recovered_mm, "recovered_mm")?;
         if !(self.fall_trunk_tilt_deg > 0.0 && self.fall_trunk_tilt_deg <= 90.0) {
-            return Err(Error::input("walk.fall_trunk_tilt_deg", "expected 0 < tilt <= 90 deg"));
+            return Err(Error::input(
+                "walk.fall_trunk_tilt_deg",
+                "expected 0 < tilt <= 90 deg",
+            ));
         }
         if !(self.fall_com_height_fraction > 0.0 && self.fall_com_height_fraction < 1.0) {
-            return Err(Error::input("walk.fall_com_height_fraction", "expected 0 < fraction < 1"));
+            return Err(Error::input(
+                "walk.fall_com_height_fraction",
+                "expected 0 < fraction < 1",
+            ));
         }
         let c = &self.capture_step;
         let cs = |f: &str| format!("walk.capture_step.{f}");
@@ -279,17 +285,26 @@ impl Walk {
             (c.swing_kd, "swing_kd"),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(Error::input(cs(f), format!("expected a number >= 0, got {v}")));
+                return Err(Error::input(
+                    cs(f),
+                    format!("expected a number >= 0, got {v}"),
+                ));
             }
         }
         if !(c.replan_every_s.is_finite() && c.replan_every_s > 0.0) {
-            return Err(Error::input(cs("replan_every_s"), "expected a positive period"));
+            return Err(Error::input(
+                cs("replan_every_s"),
+                "expected a positive period",
+            ));
         }
         if c.min_width_m > c.max_width_m {
             return Err(Error::input(cs("min_width_m"), "larger than max_width_m"));
         }
         // The sole of the built-in body is about 0.26 x 0.10 m: b must lie inside it.
-        if c.offset_b_m[0].abs() > 0.13 || c.offset_b_m[1].abs() > 0.05 || !c.offset_b_m.iter().all(|x| x.is_finite()) {
+        if c.offset_b_m[0].abs() > 0.13
+            || c.offset_b_m[1].abs() > 0.05
+            || !c.offset_b_m.iter().all(|x| x.is_finite())
+        {
             return Err(Error::input(
                 cs("offset_b_m"),
                 format!(
@@ -299,7 +314,10 @@ impl Walk {
             ));
         }
         if c.zmp_margin_m >= 0.05 {
-            return Err(Error::input(cs("zmp_margin_m"), "must be less than the sole's half width (0.05 m)"));
+            return Err(Error::input(
+                cs("zmp_margin_m"),
+                "must be less than the sole's half width (0.05 m)",
+            ));
         }
         Ok(())
     }

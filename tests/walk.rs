@@ -10,7 +10,11 @@ use std::path::Path;
 use std::sync::Arc;
 
 fn walk() -> Scenario {
-    Scenario::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/walk-pid.toml"))).unwrap()
+    Scenario::load(Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/walk-pid.toml"
+    )))
+    .unwrap()
 }
 
 fn unperturbed(mut sc: Scenario) -> Scenario {
@@ -47,14 +51,24 @@ fn the_support_changes_and_the_world_stays_continuous() {
         let prev = &rec.steps[k - 1].frame;
         let a = prev.point(rec.com[i - 1]);
         let b = s.frame.point(rec.com[i]);
-        assert!((a - b).norm() < 2e-3, "step {}: CoM jumps {:.2} mm", k + 1, (a - b).norm() * 1e3);
+        assert!(
+            (a - b).norm() < 2e-3,
+            "step {}: CoM jumps {:.2} mm",
+            k + 1,
+            (a - b).norm() * 1e3
+        );
         assert_eq!(rec.step_of[i] as usize, k);
         // The re-solved reference starts where the body is (legs, arms, upper trunk).
         if s.reference_note.is_none() {
             let q = &rec.q[i * 54..(i + 1) * 54];
             let qr = &rec.q_ref[i * 54..(i + 1) * 54];
             for j in (6..54).filter(|&j| j != 27 && j != 29) {
-                assert!((q[j] - qr[j]).abs() < 1e-9, "step {} joint {}", k + 1, j + 1);
+                assert!(
+                    (q[j] - qr[j]).abs() < 1e-9,
+                    "step {} joint {}",
+                    k + 1,
+                    j + 1
+                );
             }
         }
         // The landing impact: the ground pushes up, within the friction cone.
@@ -81,7 +95,10 @@ fn a_fall_names_its_step_and_keeps_the_recording() {
             assert!(m.outcome.contains(&format!("(step {k})")), "{}", m.outcome);
             assert!(m.outcome.contains("fell at t = "), "{}", m.outcome);
             let last = *sim.recording.t.last().unwrap();
-            assert!(last <= t + 1e-9 && last > t - 0.01, "recording ends at {last}, fall at {t}");
+            assert!(
+                last <= t + 1e-9 && last > t - 0.01,
+                "recording ends at {last}, fall at {t}"
+            );
             assert!(!m.balance_kept);
             assert!(w.recovered_at_step.is_none());
         } else {
@@ -120,19 +137,40 @@ fn bad_walk_input_names_the_field() {
     for (path, value, want) in [
         ("timing.steps", ParamValue::Int(0), "timing.steps"),
         ("timing.steps", ParamValue::Int(1001), "timing.steps"),
-        ("walk.capture_step.k_xi", ParamValue::Float(0.5), "k_xi must be > 1"),
-        ("walk.capture_step.offset_b_m.1", ParamValue::Float(0.2), "outside the sole"),
-        ("walk.capture_step.max_width_m", ParamValue::Float(-0.1), "walk.capture_step.max_width_m"),
-        ("walk.capture_step.zmp_margin_m", ParamValue::Float(-0.01), "walk.capture_step.zmp_margin_m"),
+        (
+            "walk.capture_step.k_xi",
+            ParamValue::Float(0.5),
+            "k_xi must be > 1",
+        ),
+        (
+            "walk.capture_step.offset_b_m.1",
+            ParamValue::Float(0.2),
+            "outside the sole",
+        ),
+        (
+            "walk.capture_step.max_width_m",
+            ParamValue::Float(-0.1),
+            "walk.capture_step.max_width_m",
+        ),
+        (
+            "walk.capture_step.zmp_margin_m",
+            ParamValue::Float(-0.01),
+            "walk.capture_step.zmp_margin_m",
+        ),
         ("walk.friction", ParamValue::Float(-1.0), "walk.friction"),
     ] {
         let e = sc.with_values(&[(path, &value)]).unwrap_err().to_string();
         assert!(e.contains(want), "{path}: {e}");
     }
     // And in a file: the line and the field.
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/walk-pid.toml"))
-        .unwrap()
-        .replace("steps = 4", "steps = 0");
-    let e = Scenario::from_toml(&text, "bad.toml").unwrap_err().to_string();
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/walk-pid.toml"
+    ))
+    .unwrap()
+    .replace("steps = 4", "steps = 0");
+    let e = Scenario::from_toml(&text, "bad.toml")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("bad.toml") && e.contains("timing.steps"), "{e}");
 }

@@ -97,7 +97,15 @@ pub fn floating_mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> DMatri
 
 /// Adds the rows of the velocity of `point` (world) on `link`: linear (3) and, when `ang`,
 /// angular (3), from the world axes left by [`crba`] in `data`.
-fn point_rows(model: &Model, data: &Data, link: usize, point: V3, ang: bool, out: &mut DMatrix<f64>, r0: usize) {
+fn point_rows(
+    model: &Model,
+    data: &Data,
+    link: usize,
+    point: V3,
+    ang: bool,
+    out: &mut DMatrix<f64>,
+    r0: usize,
+) {
     for k in 0..3 {
         out[(r0 + k, k)] = 1.0;
     }
@@ -124,8 +132,12 @@ pub fn constraint_jacobian(model: &Model, data: &Data, cs: &[Constraint]) -> DMa
     let mut r = 0;
     for c in cs {
         match c {
-            Constraint::Link { link, point_m } => point_rows(model, data, *link, *point_m, true, &mut jac, r),
-            Constraint::Point { link, point_m } => point_rows(model, data, *link, *point_m, false, &mut jac, r),
+            Constraint::Link { link, point_m } => {
+                point_rows(model, data, *link, *point_m, true, &mut jac, r)
+            }
+            Constraint::Point { link, point_m } => {
+                point_rows(model, data, *link, *point_m, false, &mut jac, r)
+            }
             Constraint::Joints(js) => {
                 for (k, &j) in js.iter().enumerate() {
                     jac[(r + k, 3 + j)] = 1.0;
@@ -144,7 +156,13 @@ pub fn constraint_jacobian(model: &Model, data: &Data, cs: &[Constraint]) -> DMa
 
 /// The impact map: post-impact (base velocity, joint rates) and the impulses, from the
 /// pre-impact joint rates `v` (the base at rest before: the old support foot was held) at `q`.
-pub fn impact(model: &Model, data: &mut Data, q: &[f64], v: &[f64], cs: &[Constraint]) -> Result<ImpactResult> {
+pub fn impact(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    cs: &[Constraint],
+) -> Result<ImpactResult> {
     impact_from(model, data, q, V3::ZERO, v, cs)
 }
 
@@ -168,7 +186,10 @@ pub fn impact_from(
         nu[3 + j] = v[j];
     }
     let bad = |what: &str| Error::input("impact", what.to_string());
-    let chol = me.clone().cholesky().ok_or_else(|| bad("the floating-base mass matrix is not positive definite"))?;
+    let chol = me
+        .clone()
+        .cholesky()
+        .ok_or_else(|| bad("the floating-base mass matrix is not positive definite"))?;
     let minv_jt = chol.solve(&jac.transpose());
     let a = &jac * &minv_jt;
     let rhs = -(&jac * &nu);
@@ -198,7 +219,14 @@ pub fn impact_from(
 
 /// The world velocity of `point_m` on `link` for base velocity `base` and joint rates `v`, from
 /// the axes left in `data` by [`crba`] (or [`impact`]).
-pub fn point_velocity(model: &Model, data: &Data, link: usize, point_m: V3, base: V3, v: &[f64]) -> V3 {
+pub fn point_velocity(
+    model: &Model,
+    data: &Data,
+    link: usize,
+    point_m: V3,
+    base: V3,
+    v: &[f64],
+) -> V3 {
     let mut out = base;
     let mut chain = vec![link];
     chain.extend(model.ancestors(link).iter().map(|&a| a as usize));
@@ -212,7 +240,14 @@ pub fn point_velocity(model: &Model, data: &Data, link: usize, point_m: V3, base
 /// Linear momentum (N·s) and angular momentum about `about_m` (N·m·s) of the links, world, for
 /// base velocity `base` and joint rates `v` at `q`, computed from the links' own velocities (an
 /// independent route from M_e; without the rotors' own spin, which the armature model leaves out).
-pub fn momentum(model: &Model, data: &mut Data, q: &[f64], base: V3, v: &[f64], about_m: V3) -> (V3, V3) {
+pub fn momentum(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    base: V3,
+    v: &[f64],
+    about_m: V3,
+) -> (V3, V3) {
     super::center_of_mass_velocity(model, data, q, v);
     let (mut p, mut l) = (V3::ZERO, V3::ZERO);
     for i in 0..model.nv() {
@@ -259,7 +294,10 @@ mod tests {
             crate::dynamics::forward_kinematics(&m, &mut d, &q);
             let foot = m.swing_foot[0];
             let p = d.o_m_i[foot].point(V3::new(-0.05, 0.0, 0.0));
-            let cs = [Constraint::Point { link: foot, point_m: p }];
+            let cs = [Constraint::Point {
+                link: foot,
+                point_m: p,
+            }];
             let r = impact(&m, &mut d, &q, &v, &cs).unwrap();
             let (p0, l0) = momentum(&m, &mut d, &q, V3::ZERO, &v, p);
             let (p1, l1) = momentum(&m, &mut d, &q, r.base_vel_m_s, &r.v, p);
@@ -285,14 +323,23 @@ mod tests {
             crate::dynamics::forward_kinematics(&m, &mut d, &q);
             let foot = m.swing_foot[0];
             let p = d.o_m_i[foot].point(V3::new(0.05, 0.0, 0.0));
-            let cs = [Constraint::Link { link: foot, point_m: p }];
+            let cs = [Constraint::Link {
+                link: foot,
+                point_m: p,
+            }];
             let r = impact(&m, &mut d, &q, &v, &cs).unwrap();
             let (p0, l0) = momentum(&m, &mut d, &q, V3::ZERO, &v, p);
             let (p1, l1) = momentum(&m, &mut d, &q, r.base_vel_m_s, &r.v, p);
             let imp = &r.impulse;
             let tol = 1e-9 * p0.norm().max(l0.norm()).max(1.0);
-            assert!(((p1 - p0) - V3::new(imp[0], imp[1], imp[2])).norm() < tol, "seed {seed}");
-            assert!(((l1 - l0) - V3::new(imp[3], imp[4], imp[5])).norm() < tol, "seed {seed}");
+            assert!(
+                ((p1 - p0) - V3::new(imp[0], imp[1], imp[2])).norm() < tol,
+                "seed {seed}"
+            );
+            assert!(
+                ((l1 - l0) - V3::new(imp[3], imp[4], imp[5])).norm() < tol,
+                "seed {seed}"
+            );
             crate::dynamics::crba(&m, &mut d, &q);
             let q2 = p + V3::new(0.0, 0.1, 0.0);
             let vq = point_velocity(&m, &d, foot, q2, r.base_vel_m_s, &r.v).norm();

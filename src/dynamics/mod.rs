@@ -25,8 +25,8 @@ pub use com::{center_of_mass, center_of_mass_velocity, com_velocity_from_data, e
 pub use crba::{crba, forward_dynamics_crba};
 pub use fk::{forward_kinematics, forward_kinematics_va, standing_height_m};
 pub use impact::{
-    Constraint, ImpactResult, constraint_jacobian, floating_mass_matrix, impact, impact_from, momentum,
-    point_velocity,
+    Constraint, ImpactResult, constraint_jacobian, floating_mass_matrix, impact, impact_from,
+    momentum, point_velocity,
 };
 pub use polygon::{MAX_POLY, Polygon, lowest_sole_z_m, support_polygon};
 pub use rnea::rnea;

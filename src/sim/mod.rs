@@ -291,6 +291,7 @@ impl Simulation {
             steps: vec![StepInfo::first(&reference)],
             fall: None,
             steps_planned: sc.timing.steps,
+            unfinished: None,
         };
         let sole = gait::standing_sole(&model);
         let data = Data::new(&model);
@@ -403,10 +404,13 @@ impl Simulation {
     /// Returns to a snapshot: the state is restored and the recording cut back to it.
     pub fn restore(&mut self, s: &Snapshot) -> Result<()> {
         self.recording.steps.truncate(s.state.step + 1);
-        if let Some(last) = self.recording.steps.last_mut() {
-            if s.state.touchdown.is_none() {
-                last.touchdown_s = None;
-            }
+        if let Some(last) = self.recording.steps.last_mut()
+            && s.state.touchdown.is_none()
+        {
+            last.touchdown_s = None;
+            last.foothold_m = None;
+            last.capture_point_error_at_touchdown_mm = None;
+            last.impact = None;
         }
         self.recording.fall = s.state.fell.clone();
         if s.state.pivot != self.st.pivot || s.state.step != self.st.step {

@@ -66,6 +66,8 @@ pub struct Recording {
     pub fall: Option<Fall>,
     /// Half-steps the scenario asked for (`timing.steps`).
     pub steps_planned: usize,
+    /// Why a walk stopped short without a fall (its swing foot had not landed by the step's end).
+    pub unfinished: Option<String>,
 }
 
 /// One step of a walk.
@@ -155,6 +157,7 @@ impl Default for Recording {
             steps: Vec::new(),
             fall: None,
             steps_planned: 1,
+            unfinished: None,
         }
     }
 }
@@ -288,6 +291,9 @@ impl Recording {
         self.balance.truncate(n);
         self.pivot_m.truncate(n);
         self.step_of.truncate(n);
+        if self.t.len() < n + 1 {
+            self.unfinished = None;
+        }
     }
 
     /// The outcome of the whole run in words. One half-step: [`outcome_text`] of the end state
@@ -298,35 +304,52 @@ impl Recording {
             return outcome_text(self.end);
         }
         let step_at = |t: f64| -> usize {
-            let i = self.t.iter().position(|&x| x >= t - 1e-12).unwrap_or(self.t.len().saturating_sub(1));
+            let i = self
+                .t
+                .iter()
+                .position(|&x| x >= t - 1e-12)
+                .unwrap_or(self.t.len().saturating_sub(1));
             self.step_of.get(i).map_or(1, |&s| s as usize + 1)
         };
         let mut parts = Vec::new();
-        let lost = self.balance.iter().zip(&self.step_of).find_map(|(b, &k)| match b {
-            Balance::Tipping { since_s, .. } | Balance::Fallen { lost_s: since_s, .. } => {
-                Some((*since_s, k as usize + 1))
-            }
-            _ => None,
-        });
+        let lost = self
+            .balance
+            .iter()
+            .zip(&self.step_of)
+            .find_map(|(b, &k)| match b {
+                Balance::Tipping { since_s, .. }
+                | Balance::Fallen {
+                    lost_s: since_s, ..
+                } => Some((*since_s, k as usize + 1)),
+                _ => None,
+            });
         let lost = lost.or(match self.end {
-            Balance::Tipping { since_s, .. } | Balance::Fallen { lost_s: since_s, .. } => {
-                Some((since_s, step_at(since_s)))
-            }
+            Balance::Tipping { since_s, .. }
+            | Balance::Fallen {
+                lost_s: since_s, ..
+            } => Some((since_s, step_at(since_s))),
             _ => None,
         });
         if let Some((t, k)) = lost {
             parts.push(format!("balance lost at t = {t:.3} s (step {k})"));
         }
         match (&self.fall, self.end) {
-            (Some(f), _) => parts.push(format!("fell at t = {:.3} s (step {}): {}", f.at_s, f.step, f.why)),
+            (Some(f), _) => parts.push(format!(
+                "fell at t = {:.3} s (step {}): {}",
+                f.at_s, f.step, f.why
+            )),
             (None, Balance::Fallen { at_s, .. }) => parts.push(format!(
                 "fell at t = {at_s:.3} s (step {}): the support foot tilted 20 deg",
                 step_at(at_s)
             )),
-            (None, Balance::Diverged { at_s }) => {
-                parts.push(format!("diverged at t = {at_s:.3} s (step {})", step_at(at_s)))
-            }
+            (None, Balance::Diverged { at_s }) => parts.push(format!(
+                "diverged at t = {at_s:.3} s (step {})",
+                step_at(at_s)
+            )),
             _ => {}
+        }
+        if let Some(u) = &self.unfinished {
+            parts.push(u.clone());
         }
         let done = self.steps_completed();
         if parts.is_empty() {
@@ -338,6 +361,9 @@ impl Recording {
 
     /// Steps that ended by a heel strike (and, for the last, the run reached it).
     pub fn steps_completed(&self) -> usize {
-        self.steps.iter().filter(|s| s.touchdown_s.is_some()).count()
+        self.steps
+            .iter()
+            .filter(|s| s.touchdown_s.is_some())
+            .count()
     }
 }

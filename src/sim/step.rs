@@ -79,7 +79,14 @@ impl Simulation {
         let mut zr = r.zmp_ref[li];
         let mut du_swing = [0.0; NJ];
         if self.st.capture.is_some() {
-            self.capture_step_sample(li, &r, &mut zr, &mut q_ref_buf, &mut u_ref_buf, &mut du_swing);
+            self.capture_step_sample(
+                li,
+                &r,
+                &mut zr,
+                &mut q_ref_buf,
+                &mut u_ref_buf,
+                &mut du_swing,
+            );
         }
         let q_ref = &q_ref_buf[..];
         // The regulators read the sensed ZMP (scenario `[sensing]`; ideal: the true one).
@@ -111,6 +118,16 @@ impl Simulation {
             self.u[j] = u_ref[j] + du_zmp[j] + du_loc[j];
         }
         self.record(t, q_ref, u_ref, zr, &du_zmp, &du_loc);
+        if li == self.n
+            && self.st.touchdown != Some(i)
+            && self.st.step + 1 < self.scenario.timing.steps
+        {
+            self.recording.unfinished = Some(format!(
+                "step {} ended with the swing foot {:.0} mm above the ground: the walk cannot go on",
+                self.st.step + 1,
+                self.swing_sole_lowest_m() * 1e3
+            ));
+        }
         if li == self.n || self.st.touchdown == Some(i) {
             self.st.i += 1;
             self.st.stopped |= self.st.touchdown.is_some();
@@ -293,7 +310,8 @@ impl Simulation {
             self.com_vel,
             self.st.step_ref.omega,
         ));
-        rec.capture_point_ref.push(self.st.step_ref.capture_point[li]);
+        rec.capture_point_ref
+            .push(self.st.step_ref.capture_point[li]);
         rec.step_of.push(self.st.step as u16);
         let support = match self.st.balance {
             Balance::Kept => self.sole,

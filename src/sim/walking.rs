@@ -73,7 +73,13 @@ fn swing_task(model: &Model, d: &mut Data, q: &[f64]) -> [f64; 5] {
 /// Jacobian, 5 × 5.
 fn landing_ik(model: &Model, d: &mut Data, q_end: &[f64], shift: [f64; 2]) -> Option<[f64; 5]> {
     let base = swing_task(model, d, q_end);
-    let goal = [base[0] + shift[0], base[1] + shift[1], base[2], base[3], base[4]];
+    let goal = [
+        base[0] + shift[0],
+        base[1] + shift[1],
+        base[2],
+        base[3],
+        base[4],
+    ];
     let mut q = q_end.to_vec();
     let mut dq = [0.0; 5];
     for _ in 0..8 {
@@ -92,7 +98,9 @@ fn landing_ik(model: &Model, d: &mut Data, q_end: &[f64], shift: [f64; 2]) -> Op
                 jac[(k, c)] = (fp[k] - f[k]) / h;
             }
         }
-        let step = jac.lu().solve(&nalgebra::SVector::<f64, 5>::from_column_slice(&r))?;
+        let step = jac
+            .lu()
+            .solve(&nalgebra::SVector::<f64, 5>::from_column_slice(&r))?;
         for (c, &j) in SWING.iter().enumerate() {
             q[j] += step[c];
             dq[c] += step[c];
@@ -138,7 +146,10 @@ impl Simulation {
         // (b) step adjustment: re-plan the landing every period.
         let t_end = (r.len - 1) as f64 * dt;
         let st = self.st.capture.as_mut().expect("capture_step state");
-        if cfg.step_adjust && t + 1e-12 >= st.next_replan_s.max(cfg.replan_from_s) && t < t_end - cfg.replan_until_s {
+        if cfg.step_adjust
+            && t + 1e-12 >= st.next_replan_s.max(cfg.replan_from_s)
+            && t < t_end - cfg.replan_until_s
+        {
             st.next_replan_s = t + cfg.replan_every_s;
             let p = self.st.zmp_sensed;
             let grow = (omega * (t_end - t)).exp();
@@ -173,7 +184,8 @@ impl Simulation {
         if st.ramps.is_empty() {
             // Nothing re-planned yet: the nominal feed-forward; the PD tracks the nominal swing.
             for (k, &j) in SWING.iter().enumerate() {
-                du_swing[j] = cfg.swing_kp * (q_ref[j] - self.st.q[j]) + cfg.swing_kd * (Reference::row(&r.v, li)[j] - self.st.v[j]);
+                du_swing[j] = cfg.swing_kp * (q_ref[j] - self.st.q[j])
+                    + cfg.swing_kd * (Reference::row(&r.v, li)[j] - self.st.v[j]);
                 let _ = k;
             }
             return;
@@ -198,7 +210,8 @@ impl Simulation {
             }
         }
         for &j in &SWING {
-            du_swing[j] = cfg.swing_kp * (q1[j] - self.st.q[j]) + cfg.swing_kd * (v1[j] - self.st.v[j]);
+            du_swing[j] =
+                cfg.swing_kp * (q1[j] - self.st.q[j]) + cfg.swing_kd * (v1[j] - self.st.v[j]);
         }
     }
 
@@ -212,7 +225,10 @@ impl Simulation {
         let tilt = (d.z / d.norm()).clamp(-1.0, 1.0).acos().to_degrees();
         let z0 = self.reference.com[0].z;
         let why = if tilt > w.fall_trunk_tilt_deg {
-            Some(format!("the trunk tilted {tilt:.0} deg (limit {:.0})", w.fall_trunk_tilt_deg))
+            Some(format!(
+                "the trunk tilted {tilt:.0} deg (limit {:.0})",
+                w.fall_trunk_tilt_deg
+            ))
         } else if self.com.z < w.fall_com_height_fraction * z0 {
             Some(format!(
                 "the CoM dropped to {:.2} m ({:.0} % of its start)",
@@ -256,7 +272,13 @@ impl Simulation {
                 Some(1e3 * ((xi[0] - xe[0]).powi(2) + (xi[1] - xe[1]).powi(2)).sqrt());
         }
         let reroot = self.reroot.as_ref().expect("built");
-        let ex = match walk::support_exchange(&self.model, &self.base_model, reroot, &self.st.q, &self.st.v) {
+        let ex = match walk::support_exchange(
+            &self.model,
+            &self.base_model,
+            reroot,
+            &self.st.q,
+            &self.st.v,
+        ) {
             Ok(ex) => ex,
             Err(e) => {
                 self.fall_now(t, format!("the support exchange failed: {e}"));
@@ -272,7 +294,10 @@ impl Simulation {
         }
         let mu = self.scenario.walk.friction;
         if !(ex.checks.normal_impulse_ns > 0.0) {
-            self.fall_now(t, "the landing impulse pulls the foot down (no contact)".into());
+            self.fall_now(
+                t,
+                "the landing impulse pulls the foot down (no contact)".into(),
+            );
             return Ok(());
         }
         if ex.checks.friction_ratio > mu {
@@ -290,9 +315,18 @@ impl Simulation {
         // solve cannot absorb the state's error (its trunk falls over: the CoM is off and the
         // ZMP path is fixed), the nominal half-step (the first step's reference, valid in every
         // step frame of the mirror-symmetric body) and the regulators take the difference.
-        let (next_ref, note) = match gait::reference_from_state(&self.scenario, &self.base_model, &ex.next.q, &ex.next.v, blend) {
+        let (next_ref, note) = match gait::reference_from_state(
+            &self.scenario,
+            &self.base_model,
+            &ex.next.q,
+            &ex.next.v,
+            blend,
+        ) {
             Ok(rf) => (Arc::new(rf), None),
-            Err(e) => (Arc::clone(&self.reference), Some(format!("nominal (the re-solve failed: {e})"))),
+            Err(e) => (
+                Arc::clone(&self.reference),
+                Some(format!("nominal (the re-solve failed: {e})")),
+            ),
         };
         // The next step: the base model (not pivoted), its frame, fresh regulators.
         let sc = &self.scenario;
@@ -321,7 +355,8 @@ impl Simulation {
         self.recording.steps.push(info);
         self.st.step_ref = next_ref;
         let _: &Frame = &self.st.frame;
-        self.u.copy_from_slice(Reference::row(&self.st.step_ref.u, 0));
+        self.u
+            .copy_from_slice(Reference::row(&self.st.step_ref.u, 0));
         self.u_slope = [0.0; NJ];
         self.s_meas = 0.0;
         match self.measure_zmp() {
@@ -331,7 +366,11 @@ impl Simulation {
                 return Ok(());
             }
         }
-        self.st.sensor = ZmpSensor::new(&self.scenario.sensing, self.scenario.timing.sample_s, self.st.zmp_meas);
+        self.st.sensor = ZmpSensor::new(
+            &self.scenario.sensing,
+            self.scenario.timing.sample_s,
+            self.st.zmp_meas,
+        );
         self.st.zmp_sensed = self.st.sensor.measure(self.st.zmp_meas);
         Ok(())
     }

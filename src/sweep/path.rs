@@ -209,7 +209,10 @@ impl Scenario {
                     .or_insert(toml::Value::Integer(self.timing.steps as i64));
             }
             if !tbl.contains_key("walk") {
-                tbl.insert("walk".into(), toml::Value::try_from(&self.walk).map_err(err)?);
+                tbl.insert(
+                    "walk".into(),
+                    toml::Value::try_from(&self.walk).map_err(err)?,
+                );
             }
         }
         Ok(t)

@@ -137,7 +137,10 @@ impl Reroot {
         for i in (0..n).filter(|&i| real(i)) {
             let name = mirror_name(&model.links[i].name);
             let k = find(&name).ok_or_else(|| {
-                Error::input("model", format!("link {} has no mirror link {name}", model.links[i].name))
+                Error::input(
+                    "model",
+                    format!("link {} has no mirror link {name}", model.links[i].name),
+                )
             })?;
             map[i] = Some((k, m0(o[i])));
         }
@@ -160,8 +163,13 @@ impl Reroot {
                 joints,
             });
         }
-        if model.parents[root].is_some() && !groups.iter().any(|g| g.child == root && g.parent.is_none()) {
-            return Err(Error::input("model", "the support sole's root link does not hang from the ground joints"));
+        if model.parents[root].is_some()
+            && !groups.iter().any(|g| g.child == root && g.parent.is_none())
+        {
+            return Err(Error::input(
+                "model",
+                "the support sole's root link does not hang from the ground joints",
+            ));
         }
         Ok(Reroot { map, groups, root })
     }
@@ -172,6 +180,7 @@ impl Reroot {
     ///
     /// `old` is the model the state is of (possibly re-pivoted while the foot tipped), `new` the
     /// model the next step runs on (same links); `d_old`, `d_new` are their scratch workspaces.
+    #[allow(clippy::too_many_arguments)] // two models, two workspaces and the state: one call per step
     pub fn apply(
         &self,
         old: &Model,
@@ -207,7 +216,8 @@ impl Reroot {
             let p = S.mul_v(old_r[pi].mul_v(e) + old_p[pi]);
             Some((r, p))
         };
-        let (r_root, p_root) = pose(self.root).ok_or_else(|| Error::input("model", "unmapped root"))?;
+        let (r_root, p_root) =
+            pose(self.root).ok_or_else(|| Error::input("model", "unmapped root"))?;
         let psi = r_root.m[1][0].atan2(r_root.m[0][0]);
         let rg = M3::rotation(V3::new(0.0, 0.0, 1.0), -psi);
         let tg = -rg.mul_v(p_root);
@@ -360,7 +370,7 @@ mod tests {
         let rr = Reroot::new(&m).unwrap();
         let mut d = Data::new(&m);
         let mut rng = crate::sensing::SplitMix64::new(3);
-        let mut q: Vec<f64> = (0..m.nv()).map(|_| 0.2 * (rng.next_f64() - 0.5)).collect();
+        let q: Vec<f64> = (0..m.nv()).map(|_| 0.2 * (rng.next_f64() - 0.5)).collect();
         let mut v: Vec<f64> = (0..m.nv()).map(|_| rng.next_f64() - 0.5).collect();
         // The new root (old swing toes) must be at rest: stop the swing leg's chain to it by
         // relabelling a state in which the swing toes do not move: zero rates on joints 1-6 and
@@ -371,12 +381,15 @@ mod tests {
         let foot = m.swing_foot[1];
         dynamics::forward_kinematics(&m, &mut d, &q);
         let p = d.o_m_i[foot].p;
-        let cs = [
-            dynamics::Constraint::Link { link: foot, point_m: p },
-        ];
+        let cs = [dynamics::Constraint::Link {
+            link: foot,
+            point_m: p,
+        }];
         let r = dynamics::impact(&m, &mut d, &q, &v, &cs).unwrap();
         let mut d2 = Data::new(&m);
-        let a = rr.apply(&m, &m, &mut d, &mut d2, &q, &r.v, r.base_vel_m_s).unwrap();
+        let a = rr
+            .apply(&m, &m, &mut d, &mut d2, &q, &r.v, r.base_vel_m_s)
+            .unwrap();
         assert!(a.max_position_error_m < 1e-9, "{}", a.max_position_error_m);
         assert!(a.to_old.mirrors());
         // The new root is at rest: the ground joints' rates vanish.
