@@ -142,6 +142,15 @@ impl Prescription {
             let rad: Vec<f64> = v.iter().map(|d| d.to_radians()).collect();
             joints.push((num - 1, Spline::new(&g.times_s, &rad)));
         }
+        let p = Prescription::with_joints(sc, model, joints);
+        p.check(sc, model)?;
+        Ok(p)
+    }
+
+    /// The scenario's ZMP path and compensating joints with the given joint splines (index,
+    /// spline in rad): a re-planned step (issue 19). Not checked against the limits.
+    pub fn with_joints(sc: &Scenario, model: &Model, joints: Vec<(usize, Spline)>) -> Prescription {
+        let g = &sc.gait;
         let z = &sc.zmp_reference;
         let zmp = [
             Spline::new(&z.times_s, &z.x_m),
@@ -165,16 +174,14 @@ impl Prescription {
             b.sort_unstable();
             a == b
         };
-        let p = Prescription {
+        Prescription {
             joints,
             zmp,
             comp,
             subtree,
             same_subtree,
             blend: None,
-        };
-        p.check(sc, model)?;
-        Ok(p)
+        }
     }
 
     fn check(&self, sc: &Scenario, model: &Model) -> Result<()> {
@@ -559,7 +566,19 @@ pub fn reference_from_state(
     v0: &[f64],
     blend_s: f64,
 ) -> Result<Reference> {
-    let p = Prescription::new(sc, model)?.with_start(q0, v0, blend_s);
+    reference_from_prescription(sc, model, Prescription::new(sc, model)?, q0, v0, blend_s)
+}
+
+/// [`reference_from_state`] on a given prescription (a re-planned step's legs).
+pub fn reference_from_prescription(
+    sc: &Scenario,
+    model: &Model,
+    p: Prescription,
+    q0: &[f64],
+    v0: &[f64],
+    blend_s: f64,
+) -> Result<Reference> {
+    let p = p.with_start(q0, v0, blend_s);
     let c = p.comp;
     // The shooting starts from the actual trunk state (the first step's starts from rest).
     let guess = [q0[c[0]], q0[c[1]], v0[c[0]], v0[c[1]]];

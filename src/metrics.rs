@@ -98,13 +98,15 @@ pub struct WalkMetrics {
     pub foothold_m: Vec<[f64; 2]>,
     /// Distance of each landing from the nominal plan's, mm.
     pub foothold_shift_mm: Vec<f64>,
-    /// |ξ − ξ_ref| at each heel strike, mm.
+    /// |ξ − ξ_ref| at each heel strike relative to the landing sole (see
+    /// `StepInfo::capture_point_error_at_touchdown_mm`), mm.
     pub capture_point_error_at_touchdown_mm: Vec<f64>,
     /// The first step from which |ξ − ξ_ref| at heel strike stays under `walk.recovered_mm`
     /// for the rest of a walk that does not fall; null if never.
     pub recovered_at_step: Option<usize>,
-    /// Steps (1-based) that ran on the nominal half-step because the re-solve from the actual
-    /// state failed.
+    /// Steps (1-based) whose reference is not the re-plan from the actual state (it failed:
+    /// the nominal legs blended from the actual state, or the nominal half-step itself; see
+    /// `StepInfo::reference_note`).
     pub nominal_reference_steps: Vec<usize>,
 }
 

@@ -84,12 +84,14 @@ pub struct StepInfo {
     pub foothold_m: Option<[f64; 2]>,
     /// The nominal plan's landing sole centre (world x, y), m.
     pub nominal_foothold_m: [f64; 2],
-    /// |ξ − ξ_ref| at the touch-down, mm.
+    /// |ξ − ξ_ref| at the touch-down relative to the landing sole, mm:
+    /// |(ξ − c) − (ξ_ref − c_nominal)|, c the landing sole's centre reached, c_nominal the plan's
+    /// (a step that moved with ξ caught that much of its error).
     pub capture_point_error_at_touchdown_mm: Option<f64>,
     /// The landing impact's checks.
     pub impact: Option<crate::walk::ImpactChecks>,
-    /// None: the reference was re-solved from the actual state (or is the first step's); else
-    /// why the nominal half-step was used instead.
+    /// None: the reference was re-planned from the actual state (or is the first step's); else
+    /// what was used instead and why (the blended nominal legs, or the nominal half-step).
     pub reference_note: Option<String>,
 }
 

@@ -68,21 +68,14 @@ fn swing_task(model: &Model, d: &mut Data, q: &[f64]) -> [f64; 5] {
     [c[0], c[1], h, z.x, z.y]
 }
 
-/// Swing-joint changes (at the reference's final posture `q_end`) that move the landing sole's
-/// centre by `shift` (x, y) and keep its height and tilt: Newton with a finite-difference
-/// Jacobian, 5 × 5.
-fn landing_ik(model: &Model, d: &mut Data, q_end: &[f64], shift: [f64; 2]) -> Option<[f64; 5]> {
-    let base = swing_task(model, d, q_end);
-    let goal = [
-        base[0] + shift[0],
-        base[1] + shift[1],
-        base[2],
-        base[3],
-        base[4],
-    ];
-    let mut q = q_end.to_vec();
+/// Swing-joint changes from the swing values of `q_base` (a predicted posture at touch-down)
+/// that put the landing sole's centre at `goal` (x, y, lowest-point height) with the sole flat:
+/// Newton with a finite-difference Jacobian, 5 × 5.
+fn landing_ik(model: &Model, d: &mut Data, q_base: &[f64], goal: [f64; 3]) -> Option<[f64; 5]> {
+    let goal = [goal[0], goal[1], goal[2], 0.0, 0.0];
+    let mut q = q_base.to_vec();
     let mut dq = [0.0; 5];
-    for _ in 0..8 {
+    for _ in 0..10 {
         let f = swing_task(model, d, &q);
         let r: Vec<f64> = (0..5).map(|k| goal[k] - f[k]).collect();
         if r.iter().all(|x| x.abs() < 1e-7) {
@@ -129,6 +122,7 @@ impl Simulation {
         let omega = r.omega;
         let xi = crate::capture::capture_point(self.com, self.com_vel, omega);
         let xi_ref = r.capture_point[li];
+        let zr_nominal = *zr;
         // (a) ξ feedback on the ZMP reference, clamped into the sole less the margin.
         if cfg.k_xi > 0.0 {
             let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
@@ -151,20 +145,32 @@ impl Simulation {
             && t < t_end - cfg.replan_until_s
         {
             st.next_replan_s = t + cfg.replan_every_s;
-            let p = self.st.zmp_sensed;
+            // The LIP about the reference: ė_ξ = ω (e_ξ − e_p), e_p held, gives the error of ξ
+            // at the planned touch-down; the landing moves by it (Khadiv's u_T about the plan).
             let grow = (omega * (t_end - t)).exp();
-            let xi_end_ref = r.capture_point[r.len - 1];
-            let nominal = r.landing_center_m;
             let mut shift = [0.0; 2];
             for k in 0..2 {
-                let pred = p[k] + (xi[k] - p[k]) * grow;
-                shift[k] = pred - xi_end_ref[k] - cfg.offset_b_m[k];
+                let e_p = self.st.zmp_sensed[k] - zr_nominal[k];
+                let e_xi = xi[k] - xi_ref[k];
+                shift[k] = e_p + (e_xi - e_p) * grow - cfg.offset_b_m[k];
             }
+            let nominal = r.landing_center_m;
             shift[0] = shift[0].clamp(-cfg.max_adjust_x_m, cfg.max_adjust_x_m);
             let y = (nominal[1] + shift[1]).clamp(cfg.min_width_m, cfg.max_width_m);
             shift[1] = y - nominal[1];
+            // The posture predicted at touch-down: the reference's, plus the actual deviation of
+            // every joint but the swing leg's (the support leg and trunk keep their error).
             let q_end = Reference::row(&r.q, r.len - 1);
-            if let Some(dq) = landing_ik(&self.base_model, &mut self.data_ff, q_end, shift) {
+            let q_now_ref = Reference::row(&r.q, li);
+            let mut q_pred = q_end.to_vec();
+            for j in 0..NJ {
+                if !SWING.contains(&j) {
+                    q_pred[j] += self.st.q[j] - q_now_ref[j];
+                }
+            }
+            let h_end = swing_task(&self.base_model, &mut self.data_ff, q_end)[2];
+            let goal = [nominal[0] + shift[0], nominal[1] + shift[1], h_end];
+            if let Some(dq) = landing_ik(&self.base_model, &mut self.data_ff, &q_pred, goal) {
                 let mut add = [0.0; 5];
                 for k in 0..5 {
                     add[k] = dq[k] - st.planned[k];
@@ -265,11 +271,16 @@ impl Simulation {
         let r = Arc::clone(&self.st.step_ref);
         let xi = crate::capture::capture_point(self.com, self.com_vel, r.omega);
         let xe = r.capture_point[li.min(r.len - 1)];
+        // ξ's error relative to the landing sole: (ξ − c) − (ξ_ref − c_nominal), with c the sole's
+        // centre actually reached and c_nominal the plan's: what the next step starts with (a
+        // step that moved with ξ has caught this much of its error).
+        let c = gait::swing_sole_center(&self.model, &mut self.data_ff, &self.st.q);
+        let cn = r.landing_center_m;
+        let e = [(xi[0] - c[0]) - (xe[0] - cn[0]), (xi[1] - c[1]) - (xe[1] - cn[1])];
         {
             let s = self.recording.steps.last_mut().expect("a step");
             s.touchdown_s = Some(t);
-            s.capture_point_error_at_touchdown_mm =
-                Some(1e3 * ((xi[0] - xe[0]).powi(2) + (xi[1] - xe[1]).powi(2)).sqrt());
+            s.capture_point_error_at_touchdown_mm = Some(1e3 * e[0].hypot(e[1]));
         }
         let reroot = self.reroot.as_ref().expect("built");
         let ex = match walk::support_exchange(
@@ -315,18 +326,32 @@ impl Simulation {
         // solve cannot absorb the state's error (its trunk falls over: the CoM is off and the
         // ZMP path is fixed), the nominal half-step (the first step's reference, valid in every
         // step frame of the mirror-symmetric body) and the regulators take the difference.
-        let (next_ref, note) = match gait::reference_from_state(
-            &self.scenario,
-            &self.base_model,
-            &ex.next.q,
-            &ex.next.v,
-            blend,
-        ) {
+        let sc = &self.scenario;
+        let (q0, v0) = (&ex.next.q, &ex.next.v);
+        let cs = &sc.walk.capture_step;
+        let landing = if self.controller == Controller::CaptureStep && cs.step_adjust {
+            walk::Landing::FollowCapturePoint {
+                max_dx_m: cs.max_adjust_x_m,
+                min_y_m: cs.min_width_m,
+                max_y_m: cs.max_width_m,
+            }
+        } else {
+            walk::Landing::Nominal
+        };
+        let replanned = walk::replan_legs(sc, &self.base_model, &self.reference, q0, v0, landing).and_then(|p| {
+            gait::reference_from_prescription(sc, &self.base_model, p, q0, v0, blend)
+        });
+        // Where the re-plan fails, the nominal legs blended from the actual state; where that
+        // fails too, the nominal half-step itself.
+        let (next_ref, note) = match replanned {
             Ok(rf) => (Arc::new(rf), None),
-            Err(e) => (
-                Arc::clone(&self.reference),
-                Some(format!("nominal (the re-solve failed: {e})")),
-            ),
+            Err(e) => match gait::reference_from_state(sc, &self.base_model, q0, v0, blend) {
+                Ok(rf) => (Arc::new(rf), Some(format!("blended nominal legs (the re-plan failed: {e})"))),
+                Err(e2) => (
+                    Arc::clone(&self.reference),
+                    Some(format!("nominal (the re-plan failed: {e}; the blend failed: {e2})")),
+                ),
+            },
         };
         // The next step: the base model (not pivoted), its frame, fresh regulators.
         let sc = &self.scenario;

@@ -9,8 +9,10 @@
 //! the old one is released at rest. Then the tree is re-rooted at the landing sole
 //! ([`Reroot`]), and the next half-step runs in the new step frame.
 
+mod replan;
 mod reroot;
 
+pub use replan::{Landing, replan_legs};
 pub use reroot::{Frame, Relabelled, Reroot};
 
 use crate::dynamics::{self, Constraint, Data, ImpactResult};
