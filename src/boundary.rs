@@ -7,13 +7,19 @@
 //! "Largest" is along the amplitude list from its smallest value: the last amplitude before the
 //! first one that fails (None when the smallest already fails). A run whose simulation diverges
 //! or errs counts as balance lost at that amplitude.
+//!
+//! Walking on (issue 19): with `timing.steps = N > 1` the boundary runs the five controllers
+//! ([`Controller::ALL5`], `capture_step` too) and adds per controller `walk_deg`, the largest
+//! amplitude at which all N half-steps complete without a fall, per pattern and overall (the
+//! smallest over the four patterns, [`Boundary::walk_deg`]). With N = 1 it is the paper's: the
+//! four controllers of the ablation and no walk fields.
 
 use crate::error::{Error, Result};
-use crate::gait::{self, Reference};
-use crate::metrics;
+use crate::experiment;
+use crate::gait::Reference;
 use crate::model::Model;
 use crate::scenario::Scenario;
-use crate::sim::{Controller, Simulation};
+use crate::sim::Controller;
 use serde::Serialize;
 use std::sync::Arc;
 
@@ -48,17 +54,25 @@ pub struct Point {
     pub capture_kept: bool,
     /// Norm of the perturbed joints' error at the end, deg (NaN when the run failed).
     pub final_error_deg: f64,
+    /// A walk (N > 1 half-steps): the heel strikes reached (0 when the run failed); None for the
+    /// single half-step.
+    pub steps_completed: Option<usize>,
+    /// A walk: all N half-steps completed without a fall; None for the single half-step.
+    pub walked: Option<bool>,
 }
 
 impl Point {
-    /// A run that failed or diverged before it could be measured: balance lost.
-    fn failed(amplitude_deg: f64) -> Point {
+    /// A run that failed or diverged before it could be measured: balance lost (and, on a walk
+    /// of `steps` > 1 half-steps, no step completed).
+    fn failed(amplitude_deg: f64, steps: usize) -> Point {
         Point {
             amplitude_deg,
             balance_kept: false,
             small: false,
             capture_kept: false,
             final_error_deg: f64::NAN,
+            steps_completed: (steps > 1).then_some(0),
+            walked: (steps > 1).then_some(false),
         }
     }
 }
@@ -66,7 +80,7 @@ impl Point {
 /// One controller on one pattern.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Curve {
-    /// The controller's name (`baseline`, `zmp_only`, `pid`, `fuzzy`).
+    /// The controller's name (`baseline`, `zmp_only`, `pid`, `fuzzy`; `capture_step` on a walk).
     pub controller: &'static str,
     /// Largest amplitude at which balance is kept, deg.
     pub balance_deg: Option<f64>,
@@ -74,6 +88,9 @@ pub struct Curve {
     pub small_deg: Option<f64>,
     /// Largest amplitude at which the capture point stays inside the reachable region, deg.
     pub capture_deg: Option<f64>,
+    /// A walk: largest amplitude at which all N half-steps complete without a fall, deg (None
+    /// when not even the smallest does, and always for the single half-step).
+    pub walk_deg: Option<f64>,
     /// Every amplitude's run.
     pub points: Vec<Point>,
 }
@@ -83,7 +100,7 @@ pub struct Curve {
 pub struct Pattern {
     /// Signs of joints 9, 15, 16, 22.
     pub signs: [f64; 4],
-    /// Baseline, zmp_only, pid, fuzzy.
+    /// Baseline, zmp_only, pid, fuzzy (and capture_step on a walk): [`controllers`]' order.
     pub curves: Vec<Curve>,
 }
 
@@ -94,6 +111,45 @@ pub struct Boundary {
     pub amplitudes_deg: Vec<f64>,
     /// One entry per sign pattern.
     pub patterns: Vec<Pattern>,
+    /// Half-steps per run (`timing.steps`; 1: the paper's half-step).
+    pub steps: usize,
+}
+
+impl Boundary {
+    /// A walk: more than one half-step per run.
+    pub fn walking(&self) -> bool {
+        self.steps > 1
+    }
+
+    /// The controllers swept, in order.
+    pub fn controllers(&self) -> Vec<&'static str> {
+        controllers(self.steps).iter().map(|c| c.name()).collect()
+    }
+
+    /// A walk's overall `walk_deg` of one controller: the smallest over the sign patterns (None
+    /// when a pattern has none, when the controller was not swept, or for the single half-step).
+    pub fn walk_deg(&self, controller: &str) -> Option<f64> {
+        if !self.walking() {
+            return None;
+        }
+        let mut out: Option<f64> = None;
+        for p in &self.patterns {
+            let c = p.curves.iter().find(|c| c.controller == controller)?;
+            let w = c.walk_deg?;
+            out = Some(out.map_or(w, |o| o.min(w)));
+        }
+        out
+    }
+}
+
+/// The controllers a boundary of `steps` half-steps runs: the ablation's four
+/// ([`Controller::ALL`]) for the single half-step, all five ([`Controller::ALL5`]) on a walk.
+pub fn controllers(steps: usize) -> &'static [Controller] {
+    if steps > 1 {
+        &Controller::ALL5
+    } else {
+        &Controller::ALL
+    }
 }
 
 /// Checks an amplitude list: non-empty, finite, positive, strictly increasing, at most 45°.
@@ -137,27 +193,25 @@ pub fn perturbed(sc: &Scenario, signs: [f64; 4], amplitude_deg: f64) -> Scenario
     out
 }
 
+/// One run, through [`experiment::run_one`] (the metrics of `run --json`: for the single
+/// half-step exactly [`crate::metrics::metrics`]; on a walk `balance_kept` also says it did not
+/// fall).
 fn one(sc: &Scenario, model: &Model, r: &Arc<Reference>, c: Controller, amp: f64) -> Point {
-    let run = || -> Result<metrics::Metrics> {
-        let mut sim = Simulation::with_reference(sc, model.clone(), Arc::clone(r), c)?;
-        sim.run()?;
-        let p = sc.perturbation.joint_indices();
-        Ok(metrics::metrics(
-            model,
-            &sim.recording,
-            sc.control.zone_mm,
-            &p,
-        ))
-    };
-    match run() {
-        Ok(m) => Point {
-            amplitude_deg: amp,
-            balance_kept: m.balance_kept,
-            small: m.balance_kept && m.perturbed_error_diminishing,
-            capture_kept: m.capture_point_left_region_s.is_none(),
-            final_error_deg: m.perturbed_error_final_deg,
-        },
-        Err(_) => Point::failed(amp),
+    let steps = sc.timing.steps;
+    match experiment::run_one(sc, model, Arc::clone(r), c) {
+        Ok((_, m)) => {
+            let walk = m.walk.as_ref().filter(|_| steps > 1);
+            Point {
+                amplitude_deg: amp,
+                balance_kept: m.balance_kept,
+                small: m.balance_kept && m.perturbed_error_diminishing,
+                capture_kept: m.capture_point_left_region_s.is_none(),
+                final_error_deg: m.perturbed_error_final_deg,
+                steps_completed: walk.map(|w| w.steps_completed),
+                walked: walk.map(|w| w.steps_completed == steps && !w.fell),
+            }
+        }
+        Err(_) => Point::failed(amp, steps),
     }
 }
 
@@ -170,21 +224,29 @@ fn last_before_failure(points: &[Point], ok: impl Fn(&Point) -> bool) -> Option<
         .map(|p| p.amplitude_deg)
 }
 
-/// Sweeps the four patterns × four controllers × `amplitudes_deg` on `threads` threads (at
-/// least one). The model and the reference are built once (the perturbation does not change
-/// them).
+/// Sweeps the four patterns × four controllers (five on a walk, [`controllers`]) ×
+/// `amplitudes_deg` on `threads` threads (at least one). The model and the first half-step's
+/// reference are built once (the perturbation does not change them; a walk re-solves each later
+/// step's reference from its run's own state).
 pub fn boundary(sc: &Scenario, amplitudes_deg: &[f64], threads: usize) -> Result<Boundary> {
     boundary_with_progress(sc, amplitudes_deg, threads, &|_, _| {})
 }
 
-/// The number of runs of a sweep over `amplitudes` amplitudes (patterns × controllers ×
-/// amplitudes).
+/// The number of runs of a sweep of the single half-step over `amplitudes` amplitudes
+/// (patterns × four controllers × amplitudes).
 pub fn runs(amplitudes: usize) -> usize {
-    PATTERNS.len() * Controller::ALL.len() * amplitudes
+    runs_with_steps(amplitudes, 1)
+}
+
+/// The number of runs of a sweep of `steps` half-steps per run over `amplitudes` amplitudes
+/// (patterns × [`controllers`] × amplitudes).
+pub fn runs_with_steps(amplitudes: usize, steps: usize) -> usize {
+    PATTERNS.len() * controllers(steps).len() * amplitudes
 }
 
 /// [`boundary`], calling `progress(done, total)` after each run (from the worker threads, in
-/// completion order; `total` = [`runs`]). The results are the same.
+/// completion order; `total` = [`runs_with_steps`] of the scenario's `timing.steps`). The
+/// results are the same.
 pub fn boundary_with_progress(
     sc: &Scenario,
     amplitudes_deg: &[f64],
@@ -193,7 +255,9 @@ pub fn boundary_with_progress(
 ) -> Result<Boundary> {
     check_amplitudes(amplitudes_deg, "amplitudes")?;
     let model = sc.build_model()?;
-    let reference = Arc::new(gait::reference(sc, &model)?);
+    let reference = Arc::new(crate::gait::reference(sc, &model)?);
+    let steps = sc.timing.steps;
+    let ctls = controllers(steps);
     let scenarios: Vec<Vec<Scenario>> = PATTERNS
         .iter()
         .map(|s| {
@@ -211,8 +275,7 @@ pub fn boundary_with_progress(
     }
     let jobs: Vec<(usize, usize, usize)> = (0..PATTERNS.len())
         .flat_map(|p| {
-            (0..Controller::ALL.len())
-                .flat_map(move |c| (0..amplitudes_deg.len()).map(move |a| (p, c, a)))
+            (0..ctls.len()).flat_map(move |c| (0..amplitudes_deg.len()).map(move |a| (p, c, a)))
         })
         .collect();
     let next = std::sync::atomic::AtomicUsize::new(0);
@@ -231,7 +294,7 @@ pub fn boundary_with_progress(
                             &scenarios[p][a],
                             &model,
                             &reference,
-                            Controller::ALL[c],
+                            ctls[c],
                             amplitudes_deg[a],
                         );
                         out.push((k, pt));
@@ -256,19 +319,26 @@ pub fn boundary_with_progress(
         .enumerate()
         .map(|(p, signs)| Pattern {
             signs: *signs,
-            curves: Controller::ALL
+            curves: ctls
                 .iter()
                 .enumerate()
                 .map(|(c, ctl)| {
-                    let base = (p * Controller::ALL.len() + c) * na;
+                    let base = (p * ctls.len() + c) * na;
                     let pts: Vec<Point> = (0..na)
-                        .map(|a| points[base + a].unwrap_or(Point::failed(amplitudes_deg[a])))
+                        .map(|a| {
+                            points[base + a].unwrap_or(Point::failed(amplitudes_deg[a], steps))
+                        })
                         .collect();
                     Curve {
                         controller: ctl.name(),
                         balance_deg: last_before_failure(&pts, |p| p.balance_kept),
                         small_deg: last_before_failure(&pts, |p| p.small),
                         capture_deg: last_before_failure(&pts, |p| p.capture_kept),
+                        walk_deg: if steps > 1 {
+                            last_before_failure(&pts, |p| p.walked == Some(true))
+                        } else {
+                            None
+                        },
                         points: pts,
                     }
                 })
@@ -278,6 +348,7 @@ pub fn boundary_with_progress(
     Ok(Boundary {
         amplitudes_deg: amplitudes_deg.to_vec(),
         patterns,
+        steps,
     })
 }
 
@@ -339,6 +410,53 @@ mod tests {
         }
     }
 
+    /// `walk_deg` per pattern is the last walked amplitude before the first that does not walk;
+    /// overall the smallest over the patterns, None when one pattern has none.
+    #[test]
+    fn walk_deg_overall_is_the_smallest_over_the_patterns() {
+        let p = |a, w: bool| Point {
+            walked: Some(w),
+            steps_completed: Some(if w { 2 } else { 1 }),
+            ..Point::failed(a, 2)
+        };
+        let curve = |controller, pts: Vec<Point>| Curve {
+            controller,
+            balance_deg: None,
+            small_deg: None,
+            capture_deg: None,
+            walk_deg: last_before_failure(&pts, |p| p.walked == Some(true)),
+            points: pts,
+        };
+        let pattern = |signs, a: [bool; 3], b: [bool; 3]| Pattern {
+            signs,
+            curves: vec![
+                curve("pid", (0..3).map(|k| p(k as f64 + 1.0, a[k])).collect()),
+                curve("fuzzy", (0..3).map(|k| p(k as f64 + 1.0, b[k])).collect()),
+            ],
+        };
+        let mut b = Boundary {
+            amplitudes_deg: vec![1.0, 2.0, 3.0],
+            patterns: vec![
+                pattern(PATTERNS[0], [true, true, true], [true, false, true]),
+                pattern(PATTERNS[1], [true, true, false], [true, true, true]),
+            ],
+            steps: 2,
+        };
+        assert_eq!(b.patterns[0].curves[1].walk_deg, Some(1.0));
+        assert_eq!(b.patterns[1].curves[0].walk_deg, Some(2.0));
+        assert_eq!(b.walk_deg("pid"), Some(2.0));
+        assert_eq!(b.walk_deg("fuzzy"), Some(1.0));
+        assert_eq!(b.walk_deg("baseline"), None);
+        b.patterns[1].curves[1].walk_deg = None;
+        assert_eq!(b.walk_deg("fuzzy"), None);
+        b.steps = 1;
+        assert_eq!(b.walk_deg("pid"), None);
+        assert_eq!(controllers(1), &Controller::ALL);
+        assert_eq!(controllers(4), &Controller::ALL5);
+        assert_eq!(runs_with_steps(3, 4), 60);
+        assert_eq!(runs(3), 48);
+    }
+
     #[test]
     fn largest_is_before_the_first_failure() {
         let p = |a, ok| Point {
@@ -347,6 +465,8 @@ mod tests {
             small: false,
             capture_kept: false,
             final_error_deg: 0.0,
+            steps_completed: None,
+            walked: None,
         };
         let pts = [p(1.0, true), p(2.0, true), p(3.0, false), p(4.0, true)];
         assert_eq!(last_before_failure(&pts, |p| p.balance_kept), Some(2.0));

@@ -551,7 +551,7 @@ impl Solver<'_> {
 /// Solves the reference half-step of a scenario.
 pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
     let p = Prescription::new(sc, model)?;
-    reference_of(sc, model, p, [0.0; 4])
+    reference_of(sc, model, p, [0.0; 4], true)
 }
 
 /// A later step's reference (issue 19): the scenario's half-step in the new step frame, its
@@ -580,16 +580,24 @@ pub fn reference_from_prescription(
 ) -> Result<Reference> {
     let p = p.with_start(q0, v0, blend_s);
     let c = p.comp;
-    // The shooting starts from the actual trunk state (the first step's starts from rest).
-    let guess = [q0[c[0]], q0[c[1]], v0[c[0]], v0[c[1]]];
-    reference_of(sc, model, p, guess)
+    // The trunk starts where it is: first without shooting (the semi-inverse method from the
+    // actual state: no jump in the trunk's reference); where that falls over within the step,
+    // the shooting for the periodic trunk, started from the actual state.
+    let actual = [q0[c[0]], q0[c[1]], v0[c[0]], v0[c[1]]];
+    match reference_of(sc, model, p.clone(), actual, false) {
+        Ok(r) => Ok(r),
+        Err(_) => reference_of(sc, model, p, actual, true),
+    }
 }
 
+/// The semi-inverse solve on a prescription: the compensating joints from `guess`, shot for a
+/// periodic half-step when `shoot_trunk`.
 fn reference_of(
     sc: &Scenario,
     model: &Model,
     p: Prescription,
     guess: [f64; 4],
+    shoot_trunk: bool,
 ) -> Result<Reference> {
     let n = sc.samples();
     let dt = sc.timing.sample_s;
@@ -607,7 +615,11 @@ fn reference_of(
         pelvis,
     };
     s.tabulate(n, dt);
-    let (x, iterations) = shoot(&mut s, n, dt, guess)?;
+    let (x, iterations) = if shoot_trunk {
+        shoot(&mut s, n, dt, guess)?
+    } else {
+        (guess, 0)
+    };
     record(&mut s, n, dt, x, iterations)
 }
 

@@ -83,6 +83,10 @@ enum Cmd {
         /// Amplitudes in degrees, comma-separated, increasing (default 0.25,0.5,…,8).
         #[arg(long)]
         amplitudes: Option<String>,
+        /// Half-steps to walk (sets `timing.steps`; default: the scenario's). Beyond 1 the five
+        /// controllers run and each gets `walk_deg` (all steps without a fall).
+        #[arg(long)]
+        steps: Option<usize>,
         /// JSON output.
         #[arg(long)]
         json: bool,
@@ -131,6 +135,9 @@ enum Cmd {
         /// Amplitudes of the boundary figure, degrees, comma-separated (default: 0.25 to 8 in 0.25 steps, as `boundary`).
         #[arg(long)]
         amplitudes: Option<String>,
+        /// Half-steps to walk (sets `timing.steps`; default: the scenario's).
+        #[arg(long)]
+        steps: Option<usize>,
     },
     /// Write the run as an animated GIF, or a numbered PNG sequence for FILE.png (needs the `gui` feature).
     Animate(cli::animate::AnimateArgs),
@@ -292,8 +299,9 @@ fn run(cmd: Cmd) -> cli::CliResult {
         Cmd::Boundary {
             scenario,
             amplitudes,
+            steps,
             json,
-        } => cli::experiment::boundary_cmd(scenario.as_deref(), amplitudes.as_deref(), json),
+        } => cli::experiment::boundary_cmd(scenario.as_deref(), amplitudes.as_deref(), steps, json),
         Cmd::Fis { cmd } => Ok(cli::fis::run(&cmd, &mut std::io::stdout())?),
         Cmd::Bench { json, quick } => cli::bench::bench_cmd(json, quick),
         Cmd::Animate(a) => cli::animate::animate_cmd(&a),
@@ -324,9 +332,14 @@ fn run(cmd: Cmd) -> cli::CliResult {
             o,
             format,
             amplitudes,
-        } => {
-            cli::figures::figures_cmd(scenario.as_deref(), &o, format.get(), amplitudes.as_deref())
-        }
+            steps,
+        } => cli::figures::figures_cmd(
+            scenario.as_deref(),
+            &o,
+            format.get(),
+            amplitudes.as_deref(),
+            steps,
+        ),
         #[cfg(not(feature = "gui"))]
         Cmd::Screenshot { .. } | Cmd::Figures { .. } => {
             anyhow::bail!("this command needs the `gui` feature: rebuild with `--features gui`")

@@ -408,3 +408,60 @@ fn file_menu_exports_an_animation() {
     assert_eq!(names(&d), vec!["menu.gif"]);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Walking on (issue 19): `--steps 2` on the walk scenario animates the whole walk (its frames
+/// span the run, past the first heel strike, to where it ends), the caption names the step;
+/// a bad `--steps` is one line, exit 2, no file.
+#[test]
+fn steps_animates_a_walk() {
+    let walk = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/walk-pid.toml");
+    for (args, needle) in [
+        (&[walk, "--steps", "0"][..], "timing.steps"),
+        (&[walk, "--steps", "two"][..], "--steps"),
+        (&[walk, "--steps=-1"][..], "--steps"),
+    ] {
+        assert_bad(args, needle, "badsteps", "w.gif");
+    }
+    if !adapter() {
+        return;
+    }
+    // The run the GIF shows, simulated here too: its end and its first heel strike.
+    let sc = halfstep::scenario::Scenario::load(Path::new(walk))
+        .unwrap()
+        .with_values(&[("timing.steps", &halfstep::sweep::ParamValue::Int(2))])
+        .unwrap();
+    let model = sc.build_model().unwrap();
+    let r = halfstep::experiment::reference(&sc, &model).unwrap();
+    let (sim, _) =
+        halfstep::experiment::run_one(&sc, &model, r, halfstep::sim::Controller::Pid).unwrap();
+    let rec = &sim.recording;
+    let end_s = *rec.t.last().unwrap();
+    let strike_s = rec.steps[0].touchdown_s.expect("a heel strike");
+    assert!(
+        rec.steps.len() == 2 && end_s > strike_s + 0.05,
+        "{end_s} {strike_s}"
+    );
+    let d = scratch("steps");
+    let out = d.join("walk.gif");
+    let o = animate(&[
+        walk,
+        "--steps",
+        "2",
+        "--controller",
+        "pid",
+        "--size",
+        "128x96",
+        "--fps",
+        "10",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{e}");
+    assert!(e.contains(&format!("t = 0.000..{end_s:.3} s")), "{e}");
+    let (w, h, delays) = decode_gif(&out);
+    assert_eq!((w, h), (128, 96));
+    assert_eq!(delays.len(), (end_s * 10.0).round().max(1.0) as usize);
+    assert_eq!(names(&d), vec!["walk.gif"]);
+    let _ = std::fs::remove_dir_all(&d);
+}

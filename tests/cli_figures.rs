@@ -580,7 +580,7 @@ fn bad_screenshot_inputs_exit_2_with_one_line() {
     assert_bad(
         &run(base(&["--size", "64x48", "--controller", "lqr"])),
         "controller",
-        "[possible values: baseline, zmp_only, pid, fuzzy]",
+        "[possible values: baseline, zmp_only, pid, fuzzy, capture_step]",
     );
     assert_bad(&run(base(&["--size", "0x0"])), "size 0", "size");
     assert_bad(&run(base(&["--size", "wide"])), "size malformed", "size");
@@ -635,4 +635,53 @@ fn figures_into_an_unwritable_place_exits_2() {
         "figures dir",
         "cannot create",
     );
+}
+
+/// Walking on (issue 19): `figures --steps N` walks N half-steps (checked before anything is
+/// written, one line, exit 2 when bad); the renders are of the walk, their legend names its
+/// planned and actual footholds.
+#[test]
+fn figures_steps_draws_a_walk() {
+    let walk = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/walk-pid.toml");
+    let dir = tmp("figs-steps");
+    let d = dir.to_str().unwrap();
+    for (bad, expect) in [("0", "timing.steps"), ("x", "--steps")] {
+        assert_bad(
+            &halfstep(&["figures", walk, "--steps", bad, "-o", d]),
+            "steps",
+            expect,
+        );
+        assert!(!dir.exists(), "nothing written for --steps {bad}");
+    }
+    if !have_adapter() {
+        return;
+    }
+    let o = halfstep(&[
+        "figures",
+        walk,
+        "--steps",
+        "2",
+        "--format",
+        "svg",
+        "--amplitudes",
+        "1",
+        "-o",
+        d,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for stem in ["fig8a_pid_perspective", "fig10_pid_zmp_top"] {
+        let (texts, _) = svg_texts(&dir.join(format!("{stem}.svg")));
+        for want in ["planned foothold", "actual foothold"] {
+            assert!(
+                texts.iter().any(|t| t == want),
+                "{stem}: {want} in {texts:?}"
+            );
+        }
+    }
+    let (texts, _) = svg_texts(&dir.join("fig8a_pid_perspective.svg"));
+    assert!(
+        texts.iter().any(|t| t.contains("(end of the run)")),
+        "{texts:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

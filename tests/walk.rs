@@ -59,7 +59,11 @@ fn the_support_changes_and_the_world_stays_continuous() {
         );
         assert_eq!(rec.step_of[i] as usize, k);
         // A re-planned (or blended) reference starts where the body is (legs, arms, upper trunk).
-        if !s.reference_note.as_deref().is_some_and(|n| n.starts_with("nominal (")) {
+        if !s
+            .reference_note
+            .as_deref()
+            .is_some_and(|n| n.starts_with("nominal ("))
+        {
             let q = &rec.q[i * 54..(i + 1) * 54];
             let qr = &rec.q_ref[i * 54..(i + 1) * 54];
             for j in (6..54).filter(|&j| j != 27 && j != 29) {

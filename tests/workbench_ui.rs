@@ -644,3 +644,59 @@ fn a_three_input_sugeno_system_opens_for_viewing() {
     // Back to the regulator and its rule grid.
     h.get_by_label("rule ZE ZE");
 }
+
+/// Walking on (issue 19): the half-steps field of the scenario panel re-simulates as any edit
+/// does, the run spans the walk, and the time panel marks each heel strike (and the fall).
+#[test]
+fn half_steps_walk_on_and_the_timeline_marks_the_heel_strikes() {
+    use egui_kittest::kittest::NodeT;
+    use halfstep::workbench::panels::time::MARKERS_LABEL;
+    let mut h = harness(App::paper());
+    let n1 = h.state().len();
+    assert!(
+        h.get_by_label_contains(MARKERS_LABEL)
+            .accesskit_node()
+            .label()
+            .is_some_and(|l| !l.contains("heel strike")),
+        "no heel strike on a single half-step"
+    );
+    h.get_by_label("Body and timing").click();
+    h.run();
+    h.get_by_label("half-steps to walk")
+        .set_value_accesskit(2.0);
+    h.run();
+    h.run();
+    let app = h.state();
+    assert_eq!(app.scenario.timing.steps, 2);
+    assert!(app.can_undo());
+    let run = app.run.as_ref().unwrap();
+    assert!(run.rec.steps.len() == 2, "step 2 begun");
+    assert!(
+        app.len() > n1,
+        "the walk is longer: {} vs {n1} samples",
+        app.len()
+    );
+    let strikes = run.heel_strikes();
+    assert_eq!(strikes.first().map(|s| s.0), Some(1));
+    assert_eq!(strikes[0].1, run.rec.steps[1].start_sample);
+    let label = h
+        .get_by_label_contains(MARKERS_LABEL)
+        .accesskit_node()
+        .label()
+        .unwrap_or_default();
+    assert!(label.contains("heel strike 1 at"), "{label}");
+    if run.rec.fall.is_some() {
+        assert!(label.contains("fell at"), "{label}");
+    }
+    // The default framing holds the whole walk: the posed body of every heel strike, in the world.
+    let b = app.view_bounds();
+    let mut data = halfstep::dynamics::Data::new(&run.model);
+    let mut input = halfstep::scene::SceneInput::default();
+    for &(_, i) in &strikes {
+        halfstep::pose::scene_input_into(&run.model, &mut data, &run.rec, i, 5.0, &mut input);
+        let s = halfstep::scene::Bounds::of_input(&input);
+        for k in 0..3 {
+            assert!(s.min[k] >= b.min[k] - 0.02 && s.max[k] <= b.max[k] + 0.02);
+        }
+    }
+}

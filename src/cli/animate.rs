@@ -30,6 +30,10 @@ pub struct AnimateArgs {
     /// Playback speed: 1 = real time, 0.25 = four times slower.
     #[arg(long, default_value_t = 1.0)]
     pub speed: f64,
+    /// Half-steps to walk (sets `timing.steps`; default: the scenario's). A walk is drawn in the
+    /// world: the body walks on through its step frames, the camera frames the whole walk.
+    #[arg(long)]
+    pub steps: Option<usize>,
     /// Output: FILE.gif (animated GIF) or FILE.png (FILE_0001.png, FILE_0002.png, …).
     #[arg(short = 'o', long = "output")]
     pub o: PathBuf,
@@ -49,10 +53,10 @@ pub fn controller_label(c: halfstep::sim::Controller) -> &'static str {
 }
 
 /// `halfstep animate [SCENARIO] [--controller …] --view NAME --size WxH --fps N [--from T --to T]
-/// [--speed S] -o FILE`.
+/// [--speed S] [--steps N] -o FILE`.
 #[cfg(feature = "gui")]
 pub fn animate_cmd(a: &AnimateArgs) -> CliResult {
-    use super::experiment::{controller_or_scenario, load_scenario, run_one};
+    use super::experiment::{controller_or_scenario, load_with_steps, run_one};
     use anyhow::Context;
     use halfstep::render::animation::{self as anim, Clip, Framing, Spec};
     use halfstep::scene::{BodyStyle, parse_size};
@@ -62,13 +66,15 @@ pub fn animate_cmd(a: &AnimateArgs) -> CliResult {
     anim::check_size(w, h).context("--size")?;
     anim::check_rate(a.fps, a.speed)?;
     anim::check_output(&a.o)?;
-    let sc = load_scenario(a.scenario.as_deref())?;
+    let sc = load_with_steps(a.scenario.as_deref(), a.steps)?;
     let controller = controller_or_scenario(a.controller.map(crate::ControllerArg::get), &sc);
     let mut off = open_offscreen()?;
     let model = sc.build_model()?;
     let reference =
         std::sync::Arc::new(halfstep::gait::reference(&sc, &model).context("reference motion")?);
-    let planned_s = reference.time(reference.len - 1);
+    // The planned run: its half-steps one after the other (the default end; a walk may stop
+    // sooner, see below).
+    let planned_s = reference.time(reference.len - 1) * sc.timing.steps as f64;
     let (from, to) = (a.from.unwrap_or(0.0), a.to.unwrap_or(planned_s));
     anim::check_range(from, to, planned_s)?;
     let (sim, _) = run_one(&sc, &model, reference, controller)?;

@@ -249,39 +249,90 @@ pub fn parse_amplitudes(s: Option<&str>) -> CliResult<Vec<f64>> {
     Ok(a)
 }
 
-/// `halfstep boundary [SCENARIO] [--amplitudes A,B,…] [--json]`.
-pub fn boundary_cmd(path: Option<&Path>, amplitudes: Option<&str>, json_out: bool) -> CliResult {
+/// `halfstep boundary [SCENARIO] [--amplitudes A,B,…] [--steps N] [--json]`. With N > 1 (the
+/// flag's or the scenario's `timing.steps`) the five controllers run and each gets `walk_deg`
+/// (per pattern and overall: the largest amplitude at which all N half-steps complete without a
+/// fall); with N = 1 the output is the paper's boundary, four controllers, no walk keys.
+pub fn boundary_cmd(
+    path: Option<&Path>,
+    amplitudes: Option<&str>,
+    steps: Option<usize>,
+    json_out: bool,
+) -> CliResult {
     let amps = parse_amplitudes(amplitudes)?;
-    let sc = load_scenario(path)?;
+    let sc = load_with_steps(path, steps)?;
+    let n = sc.timing.steps;
+    let total = halfstep::boundary::runs_with_steps(amps.len(), n);
     let t0 = Instant::now();
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-    let bar = super::progress::bar(halfstep::boundary::runs(amps.len()) as u64, "boundary");
+    let bar = super::progress::bar(total as u64, "boundary");
     let b = halfstep::boundary::boundary_with_progress(&sc, &amps, threads, &|done, _| {
         bar.set_position(done as u64)
     });
     bar.finish_and_clear();
     let b = b?;
     let elapsed = t0.elapsed().as_secs_f64();
+    let f = |x: Option<f64>| x.map_or("none".to_string(), |v| format!("{v:.2}"));
     if json_out {
-        println!("{}", boundary_json(&sc, &b));
+        let mut v = boundary_json(&sc, &b);
+        if b.walking() {
+            // The walk's keys, added to the paper's (which stay as they are).
+            v["steps"] = json!(n);
+            let mut overall = serde_json::Map::new();
+            for c in b.controllers() {
+                overall.insert(c.into(), json!(b.walk_deg(c)));
+            }
+            v["walk_deg"] = serde_json::Value::Object(overall);
+            if let Some(pats) = v["patterns"].as_array_mut() {
+                for (pj, p) in pats.iter_mut().zip(&b.patterns) {
+                    for c in &p.curves {
+                        let o = &mut pj[c.controller];
+                        o["walk_deg"] = json!(c.walk_deg);
+                        o["walked"] = json!(
+                            c.points
+                                .iter()
+                                .map(|q| q.walked == Some(true))
+                                .collect::<Vec<_>>()
+                        );
+                        o["steps_completed"] = json!(
+                            c.points
+                                .iter()
+                                .map(|q| q.steps_completed.unwrap_or(0))
+                                .collect::<Vec<_>>()
+                        );
+                    }
+                }
+            }
+        }
+        println!("{v}");
     } else {
+        let walk = if b.walking() {
+            format!(", {n} half-steps per run")
+        } else {
+            String::new()
+        };
         println!(
-            "{}: the small-disturbance boundary over {} amplitudes ({:.2}..{:.2} deg), {} runs in {elapsed:.1} s",
+            "{}: the small-disturbance boundary over {} amplitudes ({:.2}..{:.2} deg){walk}, {total} runs in {elapsed:.1} s",
             sc.name,
             amps.len(),
             amps[0],
             amps[amps.len() - 1],
-            amps.len() * 16
         );
-        println!(
-            "largest amplitude (deg) that keeps balance / that is small / that keeps the capture point in the reachable region"
-        );
+        if b.walking() {
+            println!(
+                "largest amplitude (deg) that keeps balance / that is small / that keeps the capture point in the reachable region / that walks all {n} half-steps without a fall"
+            );
+        } else {
+            println!(
+                "largest amplitude (deg) that keeps balance / that is small / that keeps the capture point in the reachable region"
+            );
+        }
+        let w = if b.walking() { 29 } else { 22 };
         let mut head = format!("{:<22}", "signs of 9,15,16,22");
-        for c in halfstep::sim::Controller::ALL {
-            let _ = write!(head, "{:>22}", c.name());
+        for c in b.controllers() {
+            let _ = write!(head, "{c:>w$}");
         }
         println!("{head}");
-        let f = |x: Option<f64>| x.map_or("none".to_string(), |v| format!("{v:.2}"));
         for p in &b.patterns {
             let signs: String = p
                 .signs
@@ -290,13 +341,23 @@ pub fn boundary_cmd(path: Option<&Path>, amplitudes: Option<&str>, json_out: boo
                 .collect();
             let mut line = format!("{signs:<22}");
             for c in &p.curves {
-                let cell = format!(
+                let mut cell = format!(
                     "{} / {} / {}",
                     f(c.balance_deg),
                     f(c.small_deg),
                     f(c.capture_deg)
                 );
-                let _ = write!(line, "{cell:>22}");
+                if b.walking() {
+                    let _ = write!(cell, " / {}", f(c.walk_deg));
+                }
+                let _ = write!(line, "{cell:>w$}");
+            }
+            println!("{line}");
+        }
+        if b.walking() {
+            let mut line = format!("{:<22}", "walk_deg, all signs");
+            for c in b.controllers() {
+                let _ = write!(line, "{:>w$}", f(b.walk_deg(c)));
             }
             println!("{line}");
         }

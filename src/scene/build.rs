@@ -147,10 +147,11 @@ fn push_bodies(input: &SceneInput, scene: &mut Scene) {
     }
 }
 
-/// The sole, support polygon and reachable region outlines, and the zone around the current
-/// reference ZMP (outline on top, fill on the ground).
+/// The sole, support polygon and reachable region outlines, a walk's footholds, and the zone
+/// around the current reference ZMP (outline on top, fill on the ground).
 fn push_outlines_and_zone(input: &SceneInput, scene: &mut Scene) {
     let p = &input.palette;
+    push_footholds(input, scene);
     for sole in &input.soles {
         push_loop(
             &mut scene.overlay_lines,
@@ -197,6 +198,37 @@ fn push_outlines_and_zone(input: &SceneInput, scene: &mut Scene) {
             prev = q;
         }
         debug_assert_eq!(scene.ground.len(), base + 3 * ZONE_SEGMENTS);
+    }
+}
+
+/// A walk's footholds: a ring at each planned one, a disc at each actual one and a line from
+/// the planned to the actual landing (the foothold's error), on top.
+fn push_footholds(input: &SceneInput, scene: &mut Scene) {
+    let p = &input.palette;
+    for (a, b) in input.footholds_planned.iter().zip(&input.footholds_actual) {
+        scene.overlay_lines.push(seg(
+            [a[0], a[1], 0.0],
+            [b[0], b[1], 0.0],
+            0.0,
+            p.foothold_actual,
+            p.outline_width_px,
+        ));
+    }
+    for q in &input.footholds_planned {
+        scene.overlay_markers.push(marker(
+            [q[0], q[1], 0.0],
+            p.foothold_planned,
+            p.marker_px * 1.3,
+            MarkerShape::Ring,
+        ));
+    }
+    for q in &input.footholds_actual {
+        scene.overlay_markers.push(marker(
+            [q[0], q[1], 0.0],
+            p.foothold_actual,
+            p.marker_px * 0.8,
+            MarkerShape::Disc,
+        ));
     }
 }
 

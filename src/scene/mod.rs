@@ -173,6 +173,11 @@ pub struct Palette {
     pub capture_point_ref: Rgba,
     /// Outline of the reachable region (support sole and the swing sole at its landing).
     pub reach_region: Rgba,
+    /// A walk's planned footholds (the nominal landing of each step): rings on the ground.
+    pub foothold_planned: Rgba,
+    /// A walk's actual footholds (where each heel strike landed): discs on the ground, with a
+    /// line from the planned one.
+    pub foothold_actual: Rgba,
     /// Joint-axis lines.
     pub joint_axis: Rgba,
     /// Marker outlines.
@@ -217,6 +222,8 @@ impl Default for Palette {
             capture_point: [0.50, 0.0, 0.62, 1.0],
             capture_point_ref: [0.74, 0.60, 0.92, 1.0],
             reach_region: [0.35, 0.20, 0.50, 1.0],
+            foothold_planned: [0.0, 0.55, 0.58, 1.0],
+            foothold_actual: [0.80, 0.10, 0.16, 1.0],
             joint_axis: [0.80, 0.60, 0.0, 1.0],
             outline: [0.08, 0.08, 0.08, 1.0],
             stick_width_px: 4.0,
@@ -262,6 +269,12 @@ pub struct SceneInput {
     pub capture_point_ref_trace: Vec<Xy>,
     /// Outline of the reachable region (convex, any winding), metres; empty to omit.
     pub reach_region: Vec<Xy>,
+    /// A walk's planned footholds (the nominal landing sole centre of each step begun), metres;
+    /// empty to omit (a single half-step).
+    pub footholds_planned: Vec<Xy>,
+    /// A walk's actual footholds (the landing sole centre of each heel strike reached), metres,
+    /// in the order of the planned ones; empty to omit.
+    pub footholds_actual: Vec<Xy>,
     /// Actual centre of mass, metres; drawn with its ground projection.
     pub com_m: Option<Xyz>,
     /// Reference centre of mass, metres (optional, drawn as a ring on the ground).
@@ -300,6 +313,8 @@ impl Default for SceneInput {
             capture_point_trace: Vec::new(),
             capture_point_ref_trace: Vec::new(),
             reach_region: Vec::new(),
+            footholds_planned: Vec::new(),
+            footholds_actual: Vec::new(),
             com_m: None,
             com_ref_m: None,
             show_joint_axes: false,

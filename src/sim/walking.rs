@@ -276,7 +276,10 @@ impl Simulation {
         // step that moved with ξ has caught this much of its error).
         let c = gait::swing_sole_center(&self.model, &mut self.data_ff, &self.st.q);
         let cn = r.landing_center_m;
-        let e = [(xi[0] - c[0]) - (xe[0] - cn[0]), (xi[1] - c[1]) - (xe[1] - cn[1])];
+        let e = [
+            (xi[0] - c[0]) - (xe[0] - cn[0]),
+            (xi[1] - c[1]) - (xe[1] - cn[1]),
+        ];
         {
             let s = self.recording.steps.last_mut().expect("a step");
             s.touchdown_s = Some(t);
@@ -338,18 +341,24 @@ impl Simulation {
         } else {
             walk::Landing::Nominal
         };
-        let replanned = walk::replan_legs(sc, &self.base_model, &self.reference, q0, v0, landing).and_then(|p| {
-            gait::reference_from_prescription(sc, &self.base_model, p, q0, v0, blend)
-        });
+        let replanned = walk::replan_legs(sc, &self.base_model, &self.reference, q0, v0, landing)
+            .and_then(|p| {
+                gait::reference_from_prescription(sc, &self.base_model, p, q0, v0, blend)
+            });
         // Where the re-plan fails, the nominal legs blended from the actual state; where that
         // fails too, the nominal half-step itself.
         let (next_ref, note) = match replanned {
             Ok(rf) => (Arc::new(rf), None),
             Err(e) => match gait::reference_from_state(sc, &self.base_model, q0, v0, blend) {
-                Ok(rf) => (Arc::new(rf), Some(format!("blended nominal legs (the re-plan failed: {e})"))),
+                Ok(rf) => (
+                    Arc::new(rf),
+                    Some(format!("blended nominal legs (the re-plan failed: {e})")),
+                ),
                 Err(e2) => (
                     Arc::clone(&self.reference),
-                    Some(format!("nominal (the re-plan failed: {e}; the blend failed: {e2})")),
+                    Some(format!(
+                        "nominal (the re-plan failed: {e}; the blend failed: {e2})"
+                    )),
                 ),
             },
         };

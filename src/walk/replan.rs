@@ -109,7 +109,10 @@ pub fn replan_legs(
     let ankle_off = ankle0 - d.o_m_i[ankle].p;
     // Where the hip and the orientations start, against the path: faded out over the step.
     let hip_off = hip0 - d.o_m_i[hip].p - V3::new(d0.x, d0.y, 0.0);
-    let (zp_off, zf_off) = (zp0 - d.o_m_i[pelvis].r.col(2), zf0 - d.o_m_i[ankle].r.col(2));
+    let (zp_off, zf_off) = (
+        zp0 - d.o_m_i[pelvis].r.col(2),
+        zf0 - d.o_m_i[ankle].r.col(2),
+    );
     let times = &sc.gait.times_s;
     let t_end = times.last().copied().unwrap_or(0.0);
     let shift = match landing {
@@ -122,7 +125,11 @@ pub fn replan_legs(
             let (ch, sh) = ((w * t_end).cosh(), (w * t_end).sinh());
             let e = (d0 * ch + dd0 * (sh / w)) + (d0 * (w * sh) + dd0 * ch) * (1.0 / w);
             let y0 = nominal.landing_center_m[1];
-            V3::new(e.x.clamp(-max_dx_m, max_dx_m), (y0 + e.y).clamp(min_y_m, max_y_m) - y0, 0.0)
+            V3::new(
+                e.x.clamp(-max_dx_m, max_dx_m),
+                (y0 + e.y).clamp(min_y_m, max_y_m) - y0,
+                0.0,
+            )
         }
     };
     let mut vals = vec![[0.0; 10]; times.len()];
@@ -151,7 +158,14 @@ pub fn replan_legs(
             let z = d.o_m_i[pelvis].r.col(2);
             [p.x, p.y, p.z, z.x, z.y]
         };
-        if !ik5(model, &mut d, &mut q, SUPPORT, &sup, [hip_goal.x, hip_goal.y, hip_goal.z, zp.x, zp.y]) {
+        if !ik5(
+            model,
+            &mut d,
+            &mut q,
+            SUPPORT,
+            &sup,
+            [hip_goal.x, hip_goal.y, hip_goal.z, zp.x, zp.y],
+        ) {
             return Err(Error::input(
                 "walk",
                 format!(
@@ -167,7 +181,14 @@ pub fn replan_legs(
             let z = d.o_m_i[ankle].r.col(2);
             [p.x, p.y, p.z, z.x, z.y]
         };
-        if !ik5(model, &mut d, &mut q, SWING, &swi, [ank_goal.x, ank_goal.y, ank_goal.z, zf.x, zf.y]) {
+        if !ik5(
+            model,
+            &mut d,
+            &mut q,
+            SWING,
+            &swi,
+            [ank_goal.x, ank_goal.y, ank_goal.z, zf.x, zf.y],
+        ) {
             return Err(Error::input(
                 "walk",
                 format!("re-planning: the swing foot cannot follow its path at t = {t:.3} s"),

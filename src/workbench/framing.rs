@@ -1,5 +1,5 @@
 //! The 3D view's default framing: a camera preset aimed and zoomed so that everything the view
-//! shows stays in the picture over the whole half-step — the reference and both regulators'
+//! shows stays in the picture over the whole half-step (a walk: the whole walk, in the world) — the reference and both regulators'
 //! runs (and the previous run, when it is shown), at every time, not only at the first sample.
 //! The camera follows it until the user orbits, pans or zooms; a preset button returns to it.
 
@@ -68,8 +68,10 @@ impl App {
             };
             let mut data = Data::new(&r.model);
             let n = r.rec.len();
-            for s in 0..FRAMING_SAMPLES {
-                let i = s * (n - 1) / (FRAMING_SAMPLES - 1);
+            // A walk: as many samples per half-step as a single half-step has.
+            let m = FRAMING_SAMPLES * r.rec.steps.len().max(1);
+            for s in 0..m {
+                let i = s * (n - 1) / (m - 1);
                 crate::pose::scene_input_into(&r.model, &mut data, &r.rec, i, zone, &mut input);
                 if k == 2 {
                     // The previous run: its actual body, as the view draws it.

@@ -35,12 +35,38 @@ pub struct RunResult {
 }
 
 impl RunResult {
-    /// The outcome in words.
+    /// The outcome in words (a walk's: [`Recording::walk_outcome`]).
     pub fn outcome(&self) -> String {
         match &self.error {
             Some(e) => format!("stopped: {e}"),
+            None if crate::pose::is_walk(&self.rec) => self.rec.walk_outcome(),
             None => outcome_text(self.balance),
         }
+    }
+
+    /// The first sample at or after `t_s` (the last one when none is).
+    fn sample_at(&self, t_s: f64) -> usize {
+        let t = &self.rec.t;
+        t.iter()
+            .position(|&x| x >= t_s - 1e-9)
+            .unwrap_or(t.len().saturating_sub(1))
+    }
+
+    /// A walk's heel strikes: (step, 1-based, whose swing foot landed; its sample). Empty for a
+    /// single half-step.
+    pub fn heel_strikes(&self) -> Vec<(usize, usize)> {
+        if !crate::pose::is_walk(&self.rec) {
+            return Vec::new();
+        }
+        let steps = self.rec.steps.iter().enumerate();
+        steps
+            .filter_map(|(k, s)| s.touchdown_s.map(|t| (k + 1, self.sample_at(t))))
+            .collect()
+    }
+
+    /// The sample of a walk's fall ([`Recording::fall`]), if it fell.
+    pub fn fall_sample(&self) -> Option<usize> {
+        self.rec.fall.as_ref().map(|f| self.sample_at(f.at_s))
     }
 }
 

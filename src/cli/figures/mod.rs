@@ -222,18 +222,20 @@ fn local_name(l: impl Into<halfstep::sim::Controller>) -> &'static str {
     l.into().name()
 }
 
-/// `halfstep figures [SCENARIO] -o DIR [--format png|svg|both] [--amplitudes A,B,…]`: Figs.
-/// 5–11, the time series, the boundary (over `amplitudes`, deg; `boundary`'s default when
-/// absent), `metrics.md` and `figures.md`.
+/// `halfstep figures [SCENARIO] -o DIR [--format png|svg|both] [--amplitudes A,B,…] [--steps N]`:
+/// Figs. 5–11, the time series, the boundary (over `amplitudes`, deg; `boundary`'s default when
+/// absent), `metrics.md` and `figures.md`; `steps` sets `timing.steps` (a walk: the renders
+/// show it in the world, with its footholds).
 pub fn figures_cmd(
     path: Option<&Path>,
     dir: &Path,
     format: Format,
     amplitudes: Option<&str>,
+    steps: Option<usize>,
 ) -> CliResult {
     let t0 = Instant::now();
     let amps = super::experiment::parse_amplitudes(amplitudes)?;
-    let sc = load_scenario(path)?;
+    let sc = super::experiment::load_with_steps(path, steps)?;
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     if !dir.is_dir() {
         bail!("{}: not a directory", dir.display());

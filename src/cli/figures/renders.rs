@@ -96,6 +96,18 @@ pub(super) fn controller_figures(
     let (t0_ms, t1_ms) = (rec.t[0] * 1e3, rec.t[last] * 1e3);
     let mut d = Drawer::new(job.model, rec, sc.control.zone_mm);
     let p = Palette::default();
+    // A walk (`--steps`): drawn in the world, with its planned and actual footholds.
+    let walk = halfstep::pose::is_walk(rec);
+    let footholds = || {
+        walk.then(|| {
+            [
+                LegendItem::new("planned foothold", rgb8(p.foothold_planned), Mark::Ring),
+                LegendItem::new("actual foothold", rgb8(p.foothold_actual), Mark::Dot),
+            ]
+        })
+        .into_iter()
+        .flatten()
+    };
 
     // Figs. 8–9: stick diagrams, reference vs actual, start | end.
     let (st_a, st_r) = (BodyStyle::Stick, BodyStyle::Stick);
@@ -129,8 +141,9 @@ pub(super) fn controller_figures(
                 view.name()
             ),
             caption: format!(
-                "scenario {}, run with controller {shown} · left t = {t0_ms:.0} ms, right t = {t1_ms:.0} ms (end of the half-step) · {grid}",
-                sc.name
+                "scenario {}, run with controller {shown} · left t = {t0_ms:.0} ms, right t = {t1_ms:.0} ms (end of the {}) · {grid}",
+                sc.name,
+                if walk { "run" } else { "half-step" }
             ),
             panels: vec![
                 panel(
@@ -158,7 +171,10 @@ pub(super) fn controller_figures(
                 LegendItem::new("centre of mass", rgb8(p.com), Mark::Dot),
                 LegendItem::new("capture point ξ", rgb8(p.capture_point), Mark::Dot),
                 LegendItem::new("support polygon", rgb8(p.support_outline), Mark::Outline),
-            ],
+            ]
+            .into_iter()
+            .chain(footholds())
+            .collect(),
         };
         let stem = format!("{fig_sticks}{sub}_{name}_{}", view.name());
         written.extend(write_annotated(&img, &a, job.dir, &stem, job.format)?);
@@ -229,7 +245,10 @@ pub(super) fn controller_figures(
                 Mark::Outline,
             ),
             LegendItem::new("soles", rgb8(p.sole_outline), Mark::Outline),
-        ],
+        ]
+        .into_iter()
+        .chain(footholds())
+        .collect(),
     };
     let stem = format!("{fig_zmp}_{name}_zmp_top");
     written.extend(write_annotated(&img, &a, job.dir, &stem, job.format)?);

@@ -294,7 +294,13 @@ pub fn render_frames(
         times.render_s += (t1 - t0).as_secs_f64();
         let t_s = clip.rec.t[i];
         if strip > 0 {
-            rgba.extend(draw_caption(width, strip, &caption_text(t_s, &clip.label))?);
+            let mut text = caption_text(t_s, &clip.label);
+            if crate::pose::is_walk(clip.rec) {
+                // A walk: which half-step this frame is in.
+                let k = clip.rec.step_of.get(i).map_or(1, |&k| usize::from(k) + 1);
+                text.push_str(&format!("   step {k}/{}", clip.rec.steps_planned));
+            }
+            rgba.extend(draw_caption(width, strip, &text)?);
         }
         times.caption_s += t1.elapsed().as_secs_f64();
         on_frame(Frame { index, t_s, rgba })?;

@@ -53,6 +53,8 @@ const ZMP_TRUE: Color32 = Color32::from_rgb(242, 115, 0);
 const XI: Color32 = Color32::from_rgb(190, 80, 230);
 const XI_REF: Color32 = Color32::from_rgb(189, 153, 235);
 const ZONE: Color32 = Color32::from_rgb(130, 130, 130);
+/// A walk's heel strikes (the time panel's marker colour).
+const HEEL_STRIKE: Color32 = Color32::from_rgb(90, 190, 90);
 
 /// One curve of a time plot: its legend name, look, recording and value at sample `i`.
 struct Curve<'a> {
@@ -103,6 +105,9 @@ struct Shared {
     cursor_ms: f64,
     span_ms: (f64, f64),
     width: f32,
+    /// A walk's heel strikes, ms (a dashed line each; every value of a walk's sample is in its
+    /// step's frame, so positions jump there).
+    strikes_ms: Vec<f64>,
 }
 
 /// The visible range and size of plot `p`.
@@ -146,6 +151,11 @@ fn plots_ui(ui: &mut Ui, app: &App) -> Option<f64> {
             run.rec.t.last().map_or(0.0, |t| finite(t * 1e3)),
         ),
         width: (avail / columns as f32 - 16.0).max(160.0),
+        strikes_ms: run
+            .heel_strikes()
+            .iter()
+            .map(|&(_, i)| i as f64 * app.dt() * 1e3)
+            .collect(),
     };
     let mut clicked: Option<f64> = None;
     egui::ScrollArea::vertical()
@@ -397,6 +407,13 @@ fn time_plot(ui: &mut Ui, tp: &TimePlot, sh: &Shared) -> Option<f64> {
             if let Some((name, y)) = tp.hline {
                 p.hline(HLine::new(name, y).color(RED));
             }
+            for &t in &sh.strikes_ms {
+                p.vline(
+                    VLine::new("heel strike", t)
+                        .color(HEEL_STRIKE)
+                        .style(LineStyle::dashed_dense()),
+                );
+            }
             p.vline(VLine::new("cursor", sh.cursor_ms).color(Color32::GRAY));
             p.pointer_coordinate()
         });
@@ -432,19 +449,30 @@ fn margin_mm(rec: &Recording, i: usize) -> f64 {
 /// The title of the ZMP path plot (not a time plot).
 pub const ZMP_PATH_TITLE: &str = "ZMP path under the feet (top view)";
 
-/// The ZMP path under the feet (x/y, mm), with the support polygon at the cursor; its legend
-/// is a row of coloured names above it.
+/// The ZMP path under the feet (x/y, mm, in the world: a walk's samples by their step frames),
+/// with the support polygon at the cursor and a walk's footholds; its legend is a row of
+/// coloured names above it.
 fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, width: f32) {
+    use crate::pose::world_xy;
     title(ui, ZMP_PATH_TITLE);
     let support = Color32::from_rgb(120, 120, 120);
+    let walk = crate::pose::is_walk(rec);
+    let (mut planned, mut actual) = (Vec::new(), Vec::new());
+    crate::pose::footholds_into(rec, rec.len(), &mut planned, &mut actual);
+    let mm =
+        |v: &[[f64; 2]]| -> Vec<[f64; 2]> { v.iter().map(|q| [q[0] * 1e3, q[1] * 1e3]).collect() };
     ui.horizontal_wrapped(|ui| {
         ui.spacing_mut().item_spacing.x = 10.0;
-        for (name, c) in [
+        let mut names = vec![
             ("support polygon at the cursor", support),
             ("ZMP reference", ZMP_REF),
             ("ZMP", ZMP_TRUE),
             ("ZMP at the cursor", PALETTE[3]),
-        ] {
+        ];
+        if walk {
+            names.extend([("planned foothold", PALETTE[2]), ("actual foothold", RED)]);
+        }
+        for (name, c) in names {
             ui.label(RichText::new(name).color(c).small());
         }
     });
@@ -462,6 +490,7 @@ fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, width: f32) {
                 let pts: Vec<[f64; 2]> = poly
                     .points()
                     .iter()
+                    .map(|q| world_xy(rec, cursor, *q))
                     .map(|q| [q[0] * 1e3, q[1] * 1e3])
                     .collect();
                 p.polygon(Polygon::new("support polygon", pts).stroke((1.5, support)));
@@ -474,11 +503,26 @@ fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, width: f32) {
                     .collect::<Vec<_>>()
                     .into()
             };
-            p.line(Line::new("ZMP reference", path(&|i| rec.zmp_ref[i])).color(ZMP_REF));
-            p.line(Line::new("ZMP", path(&|i| rec.zmp[i])).color(ZMP_TRUE));
+            let zmp_ref = |i| world_xy(rec, i, rec.zmp_ref[i]);
+            p.line(Line::new("ZMP reference", path(&zmp_ref)).color(ZMP_REF));
+            p.line(Line::new("ZMP", path(&|i| world_xy(rec, i, rec.zmp[i]))).color(ZMP_TRUE));
+            if walk {
+                p.points(
+                    Points::new("planned foothold", mm(&planned))
+                        .radius(5.0)
+                        .filled(false)
+                        .color(PALETTE[2]),
+                );
+                p.points(
+                    Points::new("actual foothold", mm(&actual))
+                        .radius(4.0)
+                        .color(RED),
+                );
+            }
             if let Some(z) = rec
                 .zmp
                 .get(cursor)
+                .map(|z| world_xy(rec, cursor, *z))
                 .filter(|z| z[0].is_finite() && z[1].is_finite())
             {
                 p.points(

@@ -44,6 +44,9 @@ fn pid_table(ui: &mut Ui, id: &str, pid: &mut ScheduledPid, unit: &str, drag: &m
     }
 }
 
+/// The most half-steps the panel's field offers (the scenario file allows more).
+pub const MAX_STEPS: usize = 20;
+
 /// The scenario panel (left).
 pub fn ui(ui: &mut Ui, app: &mut App) {
     let before = app.scenario.clone();
@@ -171,7 +174,7 @@ fn fuzzy_scales(ui: &mut Ui, sc: &mut Scenario, drag: &mut bool) {
         });
 }
 
-/// Body mass and height, duration, sample time, the touch-down end.
+/// Body mass and height, duration, sample time, half-steps to walk, the touch-down end.
 fn body_and_timing(ui: &mut Ui, sc: &mut Scenario, drag: &mut bool) {
     egui::CollapsingHeader::new("Body and timing")
         .default_open(false)
@@ -198,6 +201,21 @@ fn body_and_timing(ui: &mut Ui, sc: &mut Scenario, drag: &mut bool) {
                 let mut ms = sc.timing.sample_s * 1e3;
                 *drag |= num(ui, "sample time", &mut ms, 1.0..=100.0, 0.1, " ms").1;
                 sc.timing.sample_s = ms * 1e-3;
+                ui.end_row();
+                ui.label("half-steps");
+                let steps = sc.timing.steps;
+                let r = ui
+                    .add(egui::DragValue::new(&mut sc.timing.steps).range(1..=MAX_STEPS))
+                    .on_hover_text(
+                        "timing.steps: half-steps to walk (1: the paper's half-step); at each \
+                         heel strike the support changes to the landing foot",
+                    );
+                r.widget_info(|| {
+                    let mut i = egui::WidgetInfo::drag_value(true, steps as f64);
+                    i.label = Some("half-steps to walk".into());
+                    i
+                });
+                *drag |= r.dragged();
                 ui.end_row();
             });
             ui.checkbox(

@@ -110,8 +110,13 @@ fn speed_text(s: f64) -> String {
     }
 }
 
+/// The accessible label of the marker strip starts with this; it then lists the markers
+/// ("heel strike 1 at 412 ms; fell at 725 ms (step 2): …").
+pub const MARKERS_LABEL: &str = "time markers";
+
 /// The strip under the scrubber: the selected range, where the ZMP left the zone, double
-/// support, balance lost, the cursor; a click moves the cursor. `n` > 0 samples.
+/// support (a walk: each heel strike, and the fall), balance lost, the cursor; a click moves the
+/// cursor. `n` > 0 samples. Its accessible label lists the markers ([`MARKERS_LABEL`]).
 fn markers(ui: &mut Ui, app: &mut App, n: usize) {
     let (rect, resp) = ui.allocate_exact_size(
         egui::vec2(ui.spacing().slider_width, 14.0),
@@ -128,8 +133,12 @@ fn markers(ui: &mut Ui, app: &mut App, n: usize) {
         );
         p.rect_filled(sel, 0.0, Color32::from_rgba_unmultiplied(70, 130, 220, 60));
     }
+    let mut said: Vec<String> = Vec::new();
+    let ms = |i: usize| i as f64 * app.dt() * 1e3;
     if let Some(run) = &app.run {
+        let walk = crate::pose::is_walk(&run.rec);
         if let Some(i) = run.left_zone {
+            said.push(format!("ZMP left the zone at {:.0} ms", ms(i)));
             p.vline(x_of(i), rect.y_range(), egui::Stroke::new(2.0, ORANGE));
             p.text(
                 egui::pos2(x_of(i) + 3.0, rect.center().y),
@@ -139,8 +148,40 @@ fn markers(ui: &mut Ui, app: &mut App, n: usize) {
                 ORANGE,
             );
         }
-        if let Some(i) = run.double_support.or(run.double_support_ref) {
-            let green = Color32::from_rgb(90, 190, 90);
+        let green = Color32::from_rgb(90, 190, 90);
+        // A walk: a marker at every heel strike (the support exchange) and at the fall.
+        for (k, i) in run.heel_strikes() {
+            p.vline(x_of(i), rect.y_range(), egui::Stroke::new(2.0, green));
+            p.text(
+                egui::pos2(x_of(i) - 3.0, rect.center().y),
+                egui::Align2::RIGHT_CENTER,
+                format!("heel strike {k}"),
+                egui::FontId::proportional(10.0),
+                green,
+            );
+            said.push(format!("heel strike {k} at {:.0} ms", ms(i)));
+        }
+        if let (Some(i), Some(f)) = (run.fall_sample(), &run.rec.fall) {
+            p.vline(x_of(i), rect.y_range(), egui::Stroke::new(3.0, RED));
+            p.text(
+                egui::pos2(x_of(i) - 3.0, rect.center().y),
+                egui::Align2::RIGHT_CENTER,
+                "fell",
+                egui::FontId::proportional(10.0),
+                RED,
+            );
+            said.push(format!(
+                "fell at {:.0} ms (step {}): {}",
+                ms(i),
+                f.step,
+                f.why
+            ));
+        }
+        if let Some(i) = run
+            .double_support
+            .or(run.double_support_ref)
+            .filter(|_| !walk)
+        {
             p.vline(x_of(i), rect.y_range(), egui::Stroke::new(2.0, green));
             p.text(
                 egui::pos2(x_of(i) - 3.0, rect.center().y),
@@ -153,6 +194,7 @@ fn markers(ui: &mut Ui, app: &mut App, n: usize) {
                 egui::FontId::proportional(10.0),
                 green,
             );
+            said.push(format!("double support at {:.0} ms", ms(i)));
         }
         if let Some(i) = run.lost {
             p.vline(x_of(i), rect.y_range(), egui::Stroke::new(2.0, RED));
@@ -163,8 +205,11 @@ fn markers(ui: &mut Ui, app: &mut App, n: usize) {
                 egui::FontId::proportional(10.0),
                 RED,
             );
+            said.push(format!("balance lost at {:.0} ms", ms(i)));
         }
     }
+    let label = format!("{MARKERS_LABEL}: {}", said.join("; "));
+    resp.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, &label));
     p.vline(
         x_of(app.cursor),
         rect.y_range(),

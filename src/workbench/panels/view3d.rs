@@ -23,6 +23,13 @@ pub fn ui(ui: &mut Ui, app: &mut App, view: &mut View3d) {
         }
         ui.small("drag: orbit · right/middle drag: pan · scroll: zoom");
     });
+    if app
+        .run
+        .as_ref()
+        .is_some_and(|r| crate::pose::is_walk(&r.rec))
+    {
+        walk_legend(ui);
+    }
     let size = ui.available_size();
     let ppp = ui.ctx().pixels_per_point();
     let want = [
@@ -80,7 +87,8 @@ pub fn ui(ui: &mut Ui, app: &mut App, view: &mut View3d) {
         }
     }
     if let Some(r) = &app.run
-        && r.lost.is_some_and(|l| app.cursor >= l)
+        && (r.lost.is_some_and(|l| app.cursor >= l)
+            || r.fall_sample().is_some_and(|f| app.cursor >= f))
     {
         ui.painter().text(
             rect.left_top() + egui::vec2(8.0, 8.0),
@@ -90,4 +98,25 @@ pub fn ui(ui: &mut Ui, app: &mut App, view: &mut View3d) {
             RED,
         );
     }
+}
+
+/// The legend of what a walk adds to the picture: its planned and actual footholds (the scene
+/// palette's colours).
+fn walk_legend(ui: &mut Ui) {
+    let p = crate::scene::Palette::default();
+    let c = |c: crate::scene::Rgba| {
+        let [r, g, b] = [0, 1, 2].map(|k| (c[k].clamp(0.0, 1.0) * 255.0).round() as u8);
+        Color32::from_rgb(r, g, b)
+    };
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 12.0;
+        ui.small("walk:");
+        for (name, col) in [
+            ("planned foothold (ring)", p.foothold_planned),
+            ("actual foothold (disc)", p.foothold_actual),
+        ] {
+            ui.label(egui::RichText::new(name).color(c(col)).small().strong());
+        }
+        ui.small("(world frame; the body walks on through its step frames)");
+    });
 }
