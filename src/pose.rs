@@ -427,10 +427,10 @@ mod tests {
     /// (a proper rotation), and the head's and the pelvis's centres of mass move less than 5 mm.
     /// Returns the two scene inputs.
     fn assert_continuous(model: &Model, rec: &Recording, x: usize) -> (SceneInput, SceneInput) {
-        let mut d = Data::new(&model);
+        let mut d = Data::new(model);
         let pose = |i: usize, d: &mut Data| {
             let mut inp = SceneInput::default();
-            scene_input_into(&model, d, &rec, i, 5.0, &mut inp);
+            scene_input_into(model, d, rec, i, 5.0, &mut inp);
             inp
         };
         let (a, b) = (pose(x - 1, &mut d), pose(x, &mut d));
@@ -463,9 +463,9 @@ mod tests {
         // re-rooting may move: the pelvis's is on the support hip), in each sample's frame.
         for (name, l) in [("head", model.head), ("pelvis", model.pelvis)] {
             let at = |i: usize, d: &mut Data| {
-                dynamics::forward_kinematics(&model, d, Recording::row(&rec.q, i));
+                dynamics::forward_kinematics(model, d, Recording::row(&rec.q, i));
                 let p = d.o_m_i[l].point(model.links[l].inertia.com_m);
-                sample_frame(&rec, i).map_or(p, |f| f.point(p))
+                sample_frame(rec, i).map_or(p, |f| f.point(p))
             };
             let (p0, p1) = (at(x - 1, &mut d), at(x, &mut d));
             assert!(
