@@ -586,7 +586,12 @@ pub fn reference_from_prescription(
     let actual = [q0[c[0]], q0[c[1]], v0[c[0]], v0[c[1]]];
     match reference_of(sc, model, p.clone(), actual, false) {
         Ok(r) => Ok(r),
-        Err(_) => reference_of(sc, model, p, actual, true),
+        Err(e) => reference_of(sc, model, p, actual, true).map_err(|e2| {
+            Error::input(
+                "gait",
+                format!("from the actual trunk state: {e}; shot for a periodic trunk: {e2}"),
+            )
+        }),
     }
 }
 
