@@ -3,6 +3,8 @@
 # lateral/medial sign patterns of joints (9, 15, 16, 22) at 0, 3 and 5 deg, for the five
 # controllers. Writes one JSON line per run (halfstep sweep) and prints the table of the README.
 # Usage: scripts/walk_findings.sh [path/to/halfstep] [OUT.jsonl]
+#   KXI=0 scripts/walk_findings.sh ...   the same with capture_step's ξ feedback on the ZMP off
+#                                        (walk.capture_step.k_xi = 0: step adjustment only)
 set -euo pipefail
 BIN="${1:-target/release/halfstep}"
 OUT="${2:-$(mktemp -d)/walk_findings.jsonl}"
@@ -12,7 +14,9 @@ for amp in 0 3 5; do
   for k in 0 1 2 3; do
     read -r a b c d <<< "${PATTERNS[$k]}"
     part="$(mktemp -u).jsonl"
-    "$BIN" sweep scenarios/walk-pid.toml -o "$part" \
+    extra=()
+    if [ -n "${KXI:-}" ]; then extra=(--param "walk.capture_step.k_xi=$KXI"); fi
+    "$BIN" sweep scenarios/walk-pid.toml -o "$part" "${extra[@]}" \
       --controllers baseline,zmp_only,pid,fuzzy,capture_step \
       --param "perturbation.offsets_deg.9=$(python3 -c "print($a*$amp)")" \
       --param "perturbation.offsets_deg.15=$(python3 -c "print($b*$amp)")" \

@@ -332,6 +332,9 @@ pub struct Reference {
     pub shooting_iterations: usize,
     /// The swing sole's centre at the last sample (the planned landing, x y on the ground), m.
     pub landing_center_m: [f64; 2],
+    /// A later step's re-planned reference whose semi-inverse solve broke down in its last 10 %
+    /// (the ground reaction would pull): valid to this time, its last sample held after, s.
+    pub valid_to_s: Option<f64>,
 }
 
 impl Reference {
@@ -378,6 +381,8 @@ struct Solver<'a> {
     upper: usize,
     /// The link the upper body hangs from (the pelvis in the paper's tree).
     pelvis: usize,
+    /// A later step's solve: its last 10 % may be held (see `Reference::valid_to_s`).
+    tail_ok: bool,
 }
 
 /// The split of the tree that the semi-inverse method uses: the upper body is the subtree of
@@ -551,7 +556,7 @@ impl Solver<'_> {
 /// Solves the reference half-step of a scenario.
 pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
     let p = Prescription::new(sc, model)?;
-    reference_of(sc, model, p, [0.0; 4], true)
+    reference_of(sc, model, p, [0.0; 4], true, false)
 }
 
 /// A later step's reference (issue 19): the scenario's half-step in the new step frame, its
@@ -584,9 +589,9 @@ pub fn reference_from_prescription(
     // actual state: no jump in the trunk's reference); where that falls over within the step,
     // the shooting for the periodic trunk, started from the actual state.
     let actual = [q0[c[0]], q0[c[1]], v0[c[0]], v0[c[1]]];
-    match reference_of(sc, model, p.clone(), actual, false) {
+    match reference_of(sc, model, p.clone(), actual, false, true) {
         Ok(r) => Ok(r),
-        Err(e) => reference_of(sc, model, p, actual, true).map_err(|e2| {
+        Err(e) => reference_of(sc, model, p, actual, true, true).map_err(|e2| {
             Error::input(
                 "gait",
                 format!("from the actual trunk state: {e}; shot for a periodic trunk: {e2}"),
@@ -596,13 +601,14 @@ pub fn reference_from_prescription(
 }
 
 /// The semi-inverse solve on a prescription: the compensating joints from `guess`, shot for a
-/// periodic half-step when `shoot_trunk`.
+/// periodic half-step when `shoot_trunk`; `later`: a later step's (its last 10 % may be held).
 fn reference_of(
     sc: &Scenario,
     model: &Model,
     p: Prescription,
     guess: [f64; 4],
     shoot_trunk: bool,
+    later: bool,
 ) -> Result<Reference> {
     let n = sc.samples();
     let dt = sc.timing.sample_s;
@@ -618,6 +624,7 @@ fn reference_of(
         lower: Vec::with_capacity(2 * n + 1),
         upper,
         pelvis,
+        tail_ok: later,
     };
     s.tabulate(n, dt);
     let (x, iterations) = if shoot_trunk {
@@ -712,6 +719,7 @@ fn record(s: &mut Solver, n: usize, dt: f64, x: [f64; 4], iterations: usize) -> 
         reach_region: Polygon::default(),
         shooting_iterations: iterations,
         landing_center_m: [0.0; 2],
+        valid_to_s: None,
     };
     let mut d = Data::new(model);
     let held = JointSet::first(6);
@@ -737,12 +745,32 @@ fn record(s: &mut Solver, n: usize, dt: f64, x: [f64; 4], iterations: usize) -> 
             };
         }
         out.tau[row.clone()].copy_from_slice(tau);
-        let z = dynamics::zmp_from_wrench(&d.root_wrench).ok_or_else(|| {
-            Error::input(
-                "gait",
-                format!("the reference loses ground contact at t = {t:.3} s"),
-            )
-        })?;
+        let z = match dynamics::zmp_from_wrench(&d.root_wrench) {
+            Some(z) => z,
+            // A later step's reference may end early: its last 10 % held (see `valid_to_s`).
+            None if s.tail_ok && i > 0 && i * 10 >= 9 * (len - 1) => {
+                out.valid_to_s = Some((i - 1) as f64 * dt);
+                for k in i..len {
+                    let (prev, cur) = ((k - 1) * NJ, k * NJ);
+                    out.q.copy_within(prev..prev + NJ, cur);
+                    out.u.copy_within(prev..prev + NJ, cur);
+                    out.tau.copy_within(prev..prev + NJ, cur);
+                    out.v[cur..cur + NJ].fill(0.0);
+                    out.a[cur..cur + NJ].fill(0.0);
+                    out.zmp_ref.push(p.zmp_ref(k as f64 * dt));
+                    out.zmp.push(*out.zmp.last().expect("a sample"));
+                    out.com.push(*out.com.last().expect("a sample"));
+                    out.com_vel.push(V3::ZERO);
+                }
+                break;
+            }
+            None => {
+                return Err(Error::input(
+                    "gait",
+                    format!("the reference loses ground contact at t = {t:.3} s"),
+                ));
+            }
+        };
         out.q[row.clone()].copy_from_slice(&q);
         out.v[row.clone()].copy_from_slice(&v);
         out.a[row].copy_from_slice(&a);

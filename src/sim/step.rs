@@ -171,6 +171,10 @@ impl Simulation {
             && (self.swing_sole_lowest_m() <= 0.0 || self.lands_at_the_planned_end())
         {
             self.st.touchdown = Some(self.st.i);
+            if self.scenario.timing.steps > 1 && self.st.step + 1 == self.scenario.timing.steps {
+                // The walk's last heel strike: recorded, no exchange (the run ends here).
+                self.record_touchdown();
+            }
             if self.st.step + 1 < self.scenario.timing.steps {
                 // Walking on: the support changes now; the post-impact state is the next step's
                 // first sample (the pre-impact one is kept in the step's summary).

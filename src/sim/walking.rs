@@ -261,30 +261,40 @@ impl Simulation {
     }
 
     /// The support exchange at the heel strike just found (state at sample `st.i`, pre-impact).
-    pub(super) fn exchange(&mut self) -> Result<()> {
-        let i = self.st.i;
+    /// The heel strike just found, into the step's summary: its time, the landing sole's centre
+    /// (world) and ξ's error relative to it, (ξ − c) − (ξ_ref − c_nominal), with c the sole's
+    /// centre reached and c_nominal the plan's: what the next step starts with (a step that
+    /// moved with ξ has caught this much of its error).
+    pub(super) fn record_touchdown(&mut self) {
         let t = self.time();
-        let li = i - self.st.step_start;
-        if self.reroot.is_none() {
-            self.reroot = Some(Reroot::new(&self.base_model)?);
-        }
+        let li = self.st.i - self.st.step_start;
         let r = Arc::clone(&self.st.step_ref);
         let xi = crate::capture::capture_point(self.com, self.com_vel, r.omega);
         let xe = r.capture_point[li.min(r.len - 1)];
-        // ξ's error relative to the landing sole: (ξ − c) − (ξ_ref − c_nominal), with c the sole's
-        // centre actually reached and c_nominal the plan's: what the next step starts with (a
-        // step that moved with ξ has caught this much of its error).
         let c = gait::swing_sole_center(&self.model, &mut self.data_ff, &self.st.q);
         let cn = r.landing_center_m;
         let e = [
             (xi[0] - c[0]) - (xe[0] - cn[0]),
             (xi[1] - c[1]) - (xe[1] - cn[1]),
         ];
-        {
-            let s = self.recording.steps.last_mut().expect("a step");
-            s.touchdown_s = Some(t);
-            s.capture_point_error_at_touchdown_mm = Some(1e3 * e[0].hypot(e[1]));
+        let w = self
+            .st
+            .frame
+            .point(crate::spatial::V3::new(c[0], c[1], 0.0));
+        let s = self.recording.steps.last_mut().expect("a step");
+        s.touchdown_s = Some(t);
+        s.foothold_m = Some([w.x, w.y]);
+        s.capture_point_error_at_touchdown_mm = Some(1e3 * e[0].hypot(e[1]));
+    }
+
+    /// The support exchange at the heel strike just found (state at sample `st.i`, pre-impact).
+    pub(super) fn exchange(&mut self) -> Result<()> {
+        let i = self.st.i;
+        let t = self.time();
+        if self.reroot.is_none() {
+            self.reroot = Some(Reroot::new(&self.base_model)?);
         }
+        self.record_touchdown();
         let reroot = self.reroot.as_ref().expect("built");
         let ex = match walk::support_exchange(
             &self.model,
@@ -348,7 +358,12 @@ impl Simulation {
         // Where the re-plan fails, the nominal legs blended from the actual state; where that
         // fails too, the nominal half-step itself.
         let (next_ref, note) = match replanned {
-            Ok(rf) => (Arc::new(rf), None),
+            Ok(rf) => {
+                let note = rf.valid_to_s.map(|t| {
+                    format!("re-planned, valid to {t:.3} s (the semi-inverse solve breaks down after it: its last sample is held)")
+                });
+                (Arc::new(rf), note)
+            }
             Err(e) => match gait::reference_from_state(sc, &self.base_model, q0, v0, blend) {
                 Ok(rf) => (
                     Arc::new(rf),
