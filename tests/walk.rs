@@ -178,3 +178,53 @@ fn bad_walk_input_names_the_field() {
         .to_string();
     assert!(e.contains("bad.toml") && e.contains("timing.steps"), "{e}");
 }
+
+/// The chain impact → re-rooting → re-planned step is exact enough that the unperturbed walk's
+/// second landing is where the plan puts it (< 2 mm) with ξ on its reference (< 2 mm).
+#[test]
+fn the_unperturbed_second_step_lands_on_plan() {
+    let sc = unperturbed(walk());
+    let sim = run(&sc, Controller::Pid);
+    let rec = &sim.recording;
+    assert!(rec.steps_completed() >= 2, "{}", sim.outcome());
+    for s in &rec.steps[..2] {
+        let f = s.foothold_m.unwrap();
+        let shift = (f[0] - s.nominal_foothold_m[0]).hypot(f[1] - s.nominal_foothold_m[1]);
+        assert!(shift < 2e-3, "landing {:.1} mm off the plan", shift * 1e3);
+        let e = s.capture_point_error_at_touchdown_mm.unwrap();
+        assert!(e < 2.0, "ξ {e:.1} mm off at touch-down");
+    }
+}
+
+/// capture_step's step adjustment steps outward of ξ: pushed outward (pattern − − + + at 5°) it
+/// lands more than 0.2 m outward of the plan, and ξ relative to that landing is closer to its
+/// reference than with the PID controller, which keeps the planned foothold.
+#[test]
+fn capture_step_steps_outward_of_the_capture_point() {
+    let mut sc = walk();
+    for (k, s) in [("9", -5.0), ("15", -5.0), ("16", 5.0), ("22", 5.0)] {
+        sc.perturbation.offsets_deg.insert(k.to_string(), s);
+    }
+    let cs = run(&sc, Controller::CaptureStep);
+    let pid = run(&sc, Controller::Pid);
+    let (a, b) = (&cs.recording.steps[0], &pid.recording.steps[0]);
+    let (fa, fb) = (a.foothold_m.unwrap(), b.foothold_m.unwrap());
+    assert!(
+        fa[1] - a.nominal_foothold_m[1] > 0.2,
+        "capture_step landed at y = {:.3}",
+        fa[1]
+    );
+    assert!(
+        (fb[1] - b.nominal_foothold_m[1]).abs() < 0.05,
+        "pid landed at y = {:.3}",
+        fb[1]
+    );
+    let (ea, eb) = (
+        a.capture_point_error_at_touchdown_mm.unwrap(),
+        b.capture_point_error_at_touchdown_mm.unwrap(),
+    );
+    assert!(
+        ea < eb / 2.0,
+        "ξ error at the first landing: capture_step {ea:.0} mm, pid {eb:.0} mm"
+    );
+}
