@@ -104,6 +104,12 @@ pub struct WalkMetrics {
     /// The first step from which |ξ − ξ_ref| at heel strike stays under `walk.recovered_mm`
     /// for the rest of a walk that does not fall; null if never.
     pub recovered_at_step: Option<usize>,
+    /// Per step begun: the landing one step would need to capture ξ (world x, y, found 20 ms into
+    /// the swing by the LIP; null if the step ended before), m.
+    pub capture_landing_m: Vec<Option<[f64; 2]>>,
+    /// Per step begun: how far that landing lies beyond the reach limits (0: reachable; the
+    /// cross-over limit and the widest step of `[walk.capture_step]`), mm.
+    pub capture_landing_beyond_reach_mm: Vec<Option<f64>>,
     /// Steps (1-based) whose reference is not the re-plan from the actual state (it failed:
     /// the nominal legs blended from the actual state, or the nominal half-step itself; see
     /// `StepInfo::reference_note`).
@@ -157,6 +163,12 @@ pub fn walk_metrics(rec: &Recording, recovered_mm: f64) -> Option<WalkMetrics> {
             .collect(),
         capture_point_error_at_touchdown_mm: errs,
         recovered_at_step,
+        capture_landing_m: rec.steps.iter().map(|s| s.capture_landing_m).collect(),
+        capture_landing_beyond_reach_mm: rec
+            .steps
+            .iter()
+            .map(|s| s.capture_landing_beyond_reach_m.map(|x| x * 1e3))
+            .collect(),
         nominal_reference_steps: rec
             .steps
             .iter()

@@ -228,3 +228,18 @@ fn capture_step_steps_outward_of_the_capture_point() {
         "ξ error at the first landing: capture_step {ea:.0} mm, pid {eb:.0} mm"
     );
 }
+
+/// The one-step capture landing of the paper's pattern at 5° lies on the far side of the support
+/// foot, beyond the cross-over limit: no single step can catch it.
+#[test]
+fn the_paper_pattern_needs_a_cross_over_step() {
+    let sc = walk();
+    let model = sc.build_model().unwrap();
+    let r = experiment::reference(&sc, &model).unwrap();
+    let (_, m) = experiment::run_one(&sc, &model, r, Controller::Pid).unwrap();
+    let w = m.walk.unwrap();
+    let u = w.capture_landing_m[0].unwrap();
+    let beyond = w.capture_landing_beyond_reach_mm[0].unwrap();
+    assert!(u[1] < 0.0, "needed landing y = {:.3} m", u[1]);
+    assert!(beyond > 100.0, "{beyond:.0} mm beyond the reach limits");
+}

@@ -90,6 +90,11 @@ pub struct StepInfo {
     pub capture_point_error_at_touchdown_mm: Option<f64>,
     /// The landing impact's checks.
     pub impact: Option<crate::walk::ImpactChecks>,
+    /// The landing one step would need to capture ξ (world x, y), found at the first re-planning
+    /// time of the swing (see `Simulation::capture_demand`), m.
+    pub capture_landing_m: Option<[f64; 2]>,
+    /// How far that landing lies beyond the reach limits (0: within them), m.
+    pub capture_landing_beyond_reach_m: Option<f64>,
     /// None: the reference was re-planned from the actual state (or is the first step's); else
     /// what was used instead and why (the blended nominal legs, or the nominal half-step).
     pub reference_note: Option<String>,
@@ -112,6 +117,8 @@ impl StepInfo {
             nominal_foothold_m: [w.x, w.y],
             capture_point_error_at_touchdown_mm: None,
             impact: None,
+            capture_landing_m: None,
+            capture_landing_beyond_reach_m: None,
             reference_note: None,
         }
     }

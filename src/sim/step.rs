@@ -78,6 +78,12 @@ impl Simulation {
         u_ref_buf.copy_from_slice(Reference::row(&r.u, li));
         let mut zr = r.zmp_ref[li];
         let mut du_swing = [0.0; NJ];
+        let cs = &self.scenario.walk.capture_step;
+        if self.scenario.timing.steps > 1
+            && li == (cs.replan_from_s / self.scenario.timing.sample_s).round() as usize
+        {
+            self.capture_demand(li, &r);
+        }
         if self.st.capture.is_some() {
             self.capture_step_sample(
                 li,

@@ -221,6 +221,42 @@ impl Simulation {
         }
     }
 
+    /// What one step would have to do, for any controller (the one-step capture region of the
+    /// LIP, Koolen et al. 2012, reduced to its centre): at `li` (the first re-planning time) the
+    /// landing that puts ξ at touch-down where the plan has it, with the ZMP held at its current
+    /// offset, u* = u_nom + e_p + (e_ξ − e_p) e^{ω (T − t)}; and how far u* lies beyond the reach
+    /// limits of `[walk.capture_step]` (the cross-over limit `min_width_m`, `max_width_m`,
+    /// `max_adjust_x_m`), m. Into the step's summary.
+    pub(super) fn capture_demand(&mut self, li: usize, r: &Reference) {
+        let cfg = &self.scenario.walk.capture_step;
+        let dt = self.scenario.timing.sample_s;
+        let t = li as f64 * dt;
+        let t_end = (r.len - 1) as f64 * dt;
+        let xi = crate::capture::capture_point(self.com, self.com_vel, r.omega);
+        let grow = (r.omega * (t_end - t)).exp();
+        let nominal = r.landing_center_m;
+        let mut u = [0.0; 2];
+        for k in 0..2 {
+            let e_p = self.st.zmp_sensed[k] - r.zmp_ref[li][k];
+            let e_xi = xi[k] - r.capture_point[li][k];
+            u[k] = nominal[k] + e_p + (e_xi - e_p) * grow;
+        }
+        let dx = (u[0] - nominal[0]).abs() - cfg.max_adjust_x_m;
+        let dy = if u[1] < cfg.min_width_m {
+            cfg.min_width_m - u[1]
+        } else {
+            u[1] - cfg.max_width_m
+        };
+        let beyond = dx.max(0.0).hypot(dy.max(0.0));
+        let w = self
+            .st
+            .frame
+            .point(crate::spatial::V3::new(u[0], u[1], 0.0));
+        let s = self.recording.steps.last_mut().expect("a step");
+        s.capture_landing_m = Some([w.x, w.y]);
+        s.capture_landing_beyond_reach_m = Some(beyond);
+    }
+
     /// The walk-level fall test (trunk tilt, CoM height) on the frames of the last ZMP
     /// measurement.
     pub(super) fn check_fall(&mut self, t1: f64) {
