@@ -3,7 +3,7 @@
 //! smoothly re-planned swing leg, swing-leg tracking).
 
 use super::*;
-use crate::walk::{self, Frame, Reroot};
+use crate::walk::{self, Reroot};
 
 /// The swing-leg joints the step adjustment re-plans and tracks (indices: hip roll 16, hip
 /// pitch 18, knee 19, ankle roll 22, ankle pitch 24).
@@ -189,10 +189,9 @@ impl Simulation {
         let off = st.offsets(t);
         if st.ramps.is_empty() {
             // Nothing re-planned yet: the nominal feed-forward; the PD tracks the nominal swing.
-            for (k, &j) in SWING.iter().enumerate() {
+            for &j in &SWING {
                 du_swing[j] = cfg.swing_kp * (q_ref[j] - self.st.q[j])
                     + cfg.swing_kd * (Reference::row(&r.v, li)[j] - self.st.v[j]);
-                let _ = k;
             }
             return;
         }
@@ -439,7 +438,6 @@ impl Simulation {
         info.reference_note = note;
         self.recording.steps.push(info);
         self.st.step_ref = next_ref;
-        let _: &Frame = &self.st.frame;
         self.u
             .copy_from_slice(Reference::row(&self.st.step_ref.u, 0));
         self.u_slope = [0.0; NJ];
