@@ -128,6 +128,24 @@ pub fn footholds_into(rec: &Recording, i: usize, planned: &mut Vec<Xy>, actual: 
     }
 }
 
+/// The one-step capture landings of a walk up to sample `i` (world x, y): for every step begun
+/// by then that has one (`StepInfo::capture_landing_m`, found early in its swing), its planned
+/// foothold and the landing, `[planned, landing]`. Empty for a single half-step.
+pub fn capture_landings_into(rec: &Recording, i: usize, out: &mut Vec<[Xy; 2]>) {
+    out.clear();
+    if !is_walk(rec) || rec.is_empty() {
+        return;
+    }
+    let i = i.min(rec.len() - 1);
+    out.extend(
+        rec.steps
+            .iter()
+            .filter(|s| s.start_sample <= i)
+            .filter_map(|s| Some([s.nominal_foothold_m, s.capture_landing_m?]))
+            .filter(|[_, q]| q[0].is_finite() && q[1].is_finite()),
+    );
+}
+
 /// The ground a walk's picture needs: a grid centre and half size (m) on multiples of 0.5 m
 /// that hold the start and every foothold with 0.6 m to spare (at least the default 1 m).
 /// None for a single half-step (the caller's grid is kept).
@@ -274,8 +292,9 @@ pub fn previous_into(
 /// the support polygon, the ZMP and capture-point traces up to sample `i` (non-finite capture
 /// points left out), the reachable region, the zone (half-width `zone_mm`) and the CoM, all in
 /// the world (a walk's samples by their step frames, see [`sample_frame`]); for a walk also the
-/// footholds ([`footholds_into`]) and a ground grid holding them ([`walk_grid`]). Styles,
-/// palette and (but for a walk's) grid in `input` are left as they are.
+/// footholds ([`footholds_into`]) and a ground grid holding them ([`walk_grid`]), and the
+/// one-step capture landings ([`capture_landings_into`]). Styles, palette and (but for a
+/// walk's) grid in `input` are left as they are.
 pub fn scene_input_into(
     model: &Model,
     data: &mut Data,
@@ -368,6 +387,7 @@ pub fn scene_input_into(
         &mut input.footholds_planned,
         &mut input.footholds_actual,
     );
+    capture_landings_into(rec, i, &mut input.capture_landings);
     if let Some((c, h)) = walk_grid(rec) {
         input.grid_center_m = c;
         input.grid_half_extent_m = h;
@@ -544,6 +564,39 @@ mod tests {
         assert_eq!(b.footholds_actual.len(), 2);
     }
 
+    /// Perturbed (the scenario's default), step 1's one-step capture landing lies beyond the
+    /// support foot (y < 0): the scene has it, paired with step 1's planned foothold, and draws
+    /// it (a cross and a line in its own colour).
+    #[test]
+    fn a_walk_shows_the_one_step_capture_landing() {
+        let (model, rec) = walk(2, true);
+        let u = rec.steps[0]
+            .capture_landing_m
+            .expect("step 1 has a capture landing");
+        assert!(u[1] < 0.0, "beyond the support foot: {u:?}");
+        let mut inp = SceneInput::default();
+        scene_input_into(&model, &mut Data::new(&model), &rec, 0, 5.0, &mut inp);
+        assert_eq!(
+            inp.capture_landings[0],
+            [rec.steps[0].nominal_foothold_m, u]
+        );
+        let last = rec.len() - 1;
+        scene_input_into(&model, &mut Data::new(&model), &rec, last, 5.0, &mut inp);
+        let n = rec
+            .steps
+            .iter()
+            .filter(|s| s.capture_landing_m.is_some())
+            .count();
+        assert_eq!(inp.capture_landings.len(), n);
+        let scene = crate::scene::build_scene(&inp);
+        let c = inp.palette.capture_landing;
+        let lines = scene.overlay_lines.iter().filter(|l| l.color == c).count();
+        assert_eq!(lines, 3 * n, "a line and a cross per capture landing");
+        let b = crate::scene::Bounds::of_input(&inp);
+        let inside = (0..2).all(|k| (b.min[k]..=b.max[k]).contains(&u[k]));
+        assert!(inside, "framed: {u:?} in {b:?}");
+    }
+
     /// A single half-step is posed as before the walk: no frame, no footholds, the caller's grid.
     #[test]
     fn a_single_half_step_has_no_frame_and_no_footholds() {
@@ -560,6 +613,10 @@ mod tests {
         let last = rec.len() - 1;
         scene_input_into(&model, &mut Data::new(&model), rec, last, 5.0, &mut inp);
         assert!(inp.footholds_planned.is_empty() && inp.footholds_actual.is_empty());
+        assert!(inp.capture_landings.is_empty(), "no capture landing");
+        let mut cl = vec![[[1.0; 2]; 2]];
+        capture_landings_into(rec, last, &mut cl);
+        assert!(cl.is_empty());
         assert_eq!(inp.grid_center_m, SceneInput::default().grid_center_m);
         assert_eq!(inp.zmp_actual_trace, rec.zmp);
         assert_eq!(inp.com_m, Some(rec.com[last].to_array()));

@@ -65,7 +65,7 @@ impl Bounds {
         }
     }
     /// Grows the box to contain the visible bodies, soles, support polygon, ZMP traces, reachable
-    /// region, reference capture point, a walk's footholds and CoM of an input (not the actual capture point, which
+    /// region, reference capture point, a walk's footholds (capture landings included) and CoM of an input (not the actual capture point, which
     /// runs off when balance is lost).
     pub fn extend_input(&mut self, input: &SceneInput) {
         if input.actual_style != BodyStyle::Hidden {
@@ -87,7 +87,8 @@ impl Bounds {
             .chain(&input.reach_region)
             .chain(&input.capture_point_ref_trace)
             .chain(&input.footholds_planned)
-            .chain(&input.footholds_actual);
+            .chain(&input.footholds_actual)
+            .chain(input.capture_landings.iter().map(|pl| &pl[1]));
         for q in ground {
             self.extend([q[0], q[1], 0.0]);
         }

@@ -201,10 +201,36 @@ fn push_outlines_and_zone(input: &SceneInput, scene: &mut Scene) {
     }
 }
 
+/// Half the arm length of a capture landing's cross on the ground, m.
+const CAPTURE_CROSS_M: f64 = 0.02;
+
 /// A walk's footholds: a ring at each planned one, a disc at each actual one and a line from
-/// the planned to the actual landing (the foothold's error), on top.
+/// the planned to the actual landing (the foothold's error), on top; under them a cross at each
+/// one-step capture landing with a thin line from its step's planned foothold.
 fn push_footholds(input: &SceneInput, scene: &mut Scene) {
     let p = &input.palette;
+    for [a, b] in &input.capture_landings {
+        if !(a.iter().chain(b).all(|v| v.is_finite())) {
+            continue;
+        }
+        scene.overlay_lines.push(seg(
+            [a[0], a[1], 0.0],
+            [b[0], b[1], 0.0],
+            0.0,
+            p.capture_landing,
+            p.outline_width_px * 0.5,
+        ));
+        let d = CAPTURE_CROSS_M;
+        for (u, v) in [(d, d), (d, -d)] {
+            scene.overlay_lines.push(seg(
+                [b[0] - u, b[1] - v, 0.0],
+                [b[0] + u, b[1] + v, 0.0],
+                0.0,
+                p.capture_landing,
+                p.outline_width_px * 1.25,
+            ));
+        }
+    }
     for (a, b) in input.footholds_planned.iter().zip(&input.footholds_actual) {
         scene.overlay_lines.push(seg(
             [a[0], a[1], 0.0],

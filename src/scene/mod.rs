@@ -178,6 +178,9 @@ pub struct Palette {
     /// A walk's actual footholds (where each heel strike landed): discs on the ground, with a
     /// line from the planned one.
     pub foothold_actual: Rgba,
+    /// A walk's one-step capture landings (where one step would have to land to capture the
+    /// capture point): crosses on the ground, with a thin line from the planned foothold.
+    pub capture_landing: Rgba,
     /// Joint-axis lines.
     pub joint_axis: Rgba,
     /// Marker outlines.
@@ -224,6 +227,7 @@ impl Default for Palette {
             reach_region: [0.35, 0.20, 0.50, 1.0],
             foothold_planned: [0.0, 0.55, 0.58, 1.0],
             foothold_actual: [0.80, 0.10, 0.16, 1.0],
+            capture_landing: [0.52, 0.52, 0.0, 1.0],
             joint_axis: [0.80, 0.60, 0.0, 1.0],
             outline: [0.08, 0.08, 0.08, 1.0],
             stick_width_px: 4.0,
@@ -275,6 +279,9 @@ pub struct SceneInput {
     /// A walk's actual footholds (the landing sole centre of each heel strike reached), metres,
     /// in the order of the planned ones; empty to omit.
     pub footholds_actual: Vec<Xy>,
+    /// A walk's one-step capture landings of the steps begun, metres, each with the planned
+    /// foothold of its step: `[planned, landing]`; empty to omit (a single half-step).
+    pub capture_landings: Vec<[Xy; 2]>,
     /// Actual centre of mass, metres; drawn with its ground projection.
     pub com_m: Option<Xyz>,
     /// Reference centre of mass, metres (optional, drawn as a ring on the ground).
@@ -315,6 +322,7 @@ impl Default for SceneInput {
             reach_region: Vec::new(),
             footholds_planned: Vec::new(),
             footholds_actual: Vec::new(),
+            capture_landings: Vec::new(),
             com_m: None,
             com_ref_m: None,
             show_joint_axes: false,

@@ -96,13 +96,19 @@ pub(super) fn controller_figures(
     let (t0_ms, t1_ms) = (rec.t[0] * 1e3, rec.t[last] * 1e3);
     let mut d = Drawer::new(job.model, rec, sc.control.zone_mm);
     let p = Palette::default();
-    // A walk (`--steps`): drawn in the world, with its planned and actual footholds.
+    // A walk (`--steps`): drawn in the world, with its planned and actual footholds and its
+    // one-step capture landings.
     let walk = halfstep::pose::is_walk(rec);
     let footholds = || {
         walk.then(|| {
             [
                 LegendItem::new("planned foothold", rgb8(p.foothold_planned), Mark::Ring),
                 LegendItem::new("actual foothold", rgb8(p.foothold_actual), Mark::Dot),
+                LegendItem::new(
+                    "one-step capture landing",
+                    rgb8(p.capture_landing),
+                    Mark::Cross,
+                ),
             ]
         })
         .into_iter()

@@ -450,7 +450,8 @@ fn margin_mm(rec: &Recording, i: usize) -> f64 {
 pub const ZMP_PATH_TITLE: &str = "ZMP path under the feet (top view)";
 
 /// The ZMP path under the feet (x/y, mm, in the world: a walk's samples by their step frames),
-/// with the support polygon at the cursor and a walk's footholds; its legend is a row of
+/// with the support polygon at the cursor and a walk's footholds and one-step capture landings
+/// (crosses, each with a line from its step's planned foothold); its legend is a row of
 /// coloured names above it.
 fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, width: f32) {
     use crate::pose::world_xy;
@@ -459,6 +460,9 @@ fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, width: f32) {
     let walk = crate::pose::is_walk(rec);
     let (mut planned, mut actual) = (Vec::new(), Vec::new());
     crate::pose::footholds_into(rec, rec.len(), &mut planned, &mut actual);
+    let mut capture = Vec::new();
+    crate::pose::capture_landings_into(rec, rec.len(), &mut capture);
+    let capture_c = PALETTE[4];
     let mm =
         |v: &[[f64; 2]]| -> Vec<[f64; 2]> { v.iter().map(|q| [q[0] * 1e3, q[1] * 1e3]).collect() };
     ui.horizontal_wrapped(|ui| {
@@ -470,7 +474,11 @@ fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, width: f32) {
             ("ZMP at the cursor", PALETTE[3]),
         ];
         if walk {
-            names.extend([("planned foothold", PALETTE[2]), ("actual foothold", RED)]);
+            names.extend([
+                ("planned foothold", PALETTE[2]),
+                ("actual foothold", RED),
+                ("one-step capture landing", capture_c),
+            ]);
         }
         for (name, c) in names {
             ui.label(RichText::new(name).color(c).small());
@@ -517,6 +525,20 @@ fn zmp_path(ui: &mut Ui, rec: &Recording, cursor: usize, width: f32) {
                     Points::new("actual foothold", mm(&actual))
                         .radius(4.0)
                         .color(RED),
+                );
+                for pl in &capture {
+                    p.line(
+                        Line::new("one-step capture landing", mm(pl))
+                            .width(1.0)
+                            .color(capture_c),
+                    );
+                }
+                let landings: Vec<[f64; 2]> = capture.iter().map(|pl| pl[1]).collect();
+                p.points(
+                    Points::new("one-step capture landing", mm(&landings))
+                        .shape(egui_plot::MarkerShape::Cross)
+                        .radius(5.0)
+                        .color(capture_c),
                 );
             }
             if let Some(z) = rec

@@ -100,8 +100,8 @@ pub fn ui(ui: &mut Ui, app: &mut App, view: &mut View3d) {
     }
 }
 
-/// The legend of what a walk adds to the picture: its planned and actual footholds (the scene
-/// palette's colours).
+/// The legend of what a walk adds to the picture: its planned and actual footholds and each
+/// step's one-step capture landing (a cross; the scene palette's colours).
 fn walk_legend(ui: &mut Ui) {
     let p = crate::scene::Palette::default();
     let c = |c: crate::scene::Rgba| {
@@ -114,6 +114,7 @@ fn walk_legend(ui: &mut Ui) {
         for (name, col) in [
             ("planned foothold (ring)", p.foothold_planned),
             ("actual foothold (disc)", p.foothold_actual),
+            ("one-step capture landing", p.capture_landing),
         ] {
             ui.label(egui::RichText::new(name).color(c(col)).small().strong());
         }
