@@ -327,10 +327,12 @@ impl Walk {
 /// (a) capture-point feedback on the ZMP reference in the IHMC form
 /// p_ref' = p_ref + k_xi (ξ − ξ_ref), clamped into the sole less `zmp_margin_m` (error dynamics
 /// ė = −ω (k_xi − 1) e: stable only for k_xi > 1), (b) step adjustment: during the swing the
-/// landing sole's centre moves by the predicted ξ error at touch-down,
-/// Δu = (ξ − p) e^{ω (T − t)} + p − ξ_ref(T) (Khadiv et al.'s u_T with the reference's own
-/// offset b), within the reach limits, the swing leg re-planned by smooth ramps and tracked by
-/// a joint PD.
+/// landing sole's centre moves by the predicted ξ error at touch-down, linearised about the
+/// reference: Δu = e_p + (e_ξ − e_p) e^{ω (T − t)} − b, e_ξ = ξ − ξ_ref(t), e_p = p − p_ref(t)
+/// held (Khadiv et al.'s u_T about the plan, whose own DCM offset is kept), within the reach
+/// limits, by IK at the posture predicted for touch-down, the swing leg re-planned by smooth
+/// ramps and tracked by a joint PD; each later step's re-plan also moves its landing by ξ's
+/// predicted error (`walk::Landing::FollowCapturePoint`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CaptureStep {
@@ -340,8 +342,8 @@ pub struct CaptureStep {
     pub zmp_margin_m: f64,
     /// Step adjustment on (b).
     pub step_adjust: bool,
-    /// Extra offset of ξ at touch-down inside the new sole beyond the reference's (x, y), m
-    /// (y toward the new sole's medial side); within the sole's half size.
+    /// b: an extra offset of ξ at touch-down from the landing sole's centre beyond the
+    /// reference's (x, y in the current step frame), m; within the sole's half size.
     pub offset_b_m: [f64; 2],
     /// Largest change of the landing point along x, m.
     pub max_adjust_x_m: f64,
