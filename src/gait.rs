@@ -277,6 +277,11 @@ impl Prescription {
 /// The centre of the swing foot's sole points (foot body and toes) at `q`, on the ground (x, y), m.
 pub fn swing_sole_center(model: &Model, d: &mut Data, q: &[f64]) -> [f64; 2] {
     dynamics::forward_kinematics(model, d, q);
+    swing_sole_center_from(model, d)
+}
+
+/// [`swing_sole_center`] from the link poses already in `d`.
+pub fn swing_sole_center_from(model: &Model, d: &Data) -> [f64; 2] {
     let (mut c, mut k) = (V3::ZERO, 0.0);
     for &l in &model.swing_foot {
         for p in &model.links[l].sole_m {

@@ -261,6 +261,8 @@ impl Simulation {
             Some(LocalKind::Fuzzy) => LocalRegulator::Fuzzy(Box::new(FuzzyLocal::new(sc, None)?)),
         };
         let gain_names = gain_names(sc);
+        // A walk reserves up to 8 half-steps (a 1000-step walk would reserve gigabytes up front;
+        // past 8 the recording grows by doubling).
         let cap = (n + 1) * sc.timing.steps.min(8);
         let recording = Recording {
             dt: sc.timing.sample_s,
@@ -323,7 +325,7 @@ impl Simulation {
                 step_ref,
                 frame: crate::walk::Frame::IDENTITY,
                 fell: None,
-                capture: (controller == Controller::CaptureStep).then(CaptureStepState::default),
+                capture: (controller == Controller::CaptureStep).then(CaptureStepState::new),
             },
             recording,
             n,

@@ -300,9 +300,8 @@ impl Recording {
         self.balance.truncate(n);
         self.pivot_m.truncate(n);
         self.step_of.truncate(n);
-        if self.t.len() < n + 1 {
-            self.unfinished = None;
-        }
+        // Set only at a step's last sample, which a truncated recording no longer reaches.
+        self.unfinished = None;
     }
 
     /// The outcome of the whole run in words. One half-step: [`outcome_text`] of the end state

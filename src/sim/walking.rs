@@ -3,11 +3,7 @@
 //! smoothly re-planned swing leg, swing-leg tracking).
 
 use super::*;
-use crate::walk::{self, Reroot};
-
-/// The swing-leg joints the step adjustment re-plans and tracks (indices: hip roll 16, hip
-/// pitch 18, knee 19, ankle roll 22, ankle pitch 24).
-const SWING: [usize; 5] = [15, 17, 18, 21, 23];
+use crate::walk::{self, Newton, Reroot, SWING};
 
 /// One smooth re-planning ramp: from `t0_s` to `t1_s` (step-local times) the swing joints move
 /// by `dq` with a quintic smoothstep (zero velocity and acceleration at both ends), so a new
@@ -32,6 +28,15 @@ pub struct CaptureStepState {
 }
 
 impl CaptureStepState {
+    /// A step's fresh state, its ramps reserved (one per re-planning period: ~20 per step), so
+    /// that re-planning does not allocate in the per-sample path.
+    pub fn new() -> CaptureStepState {
+        CaptureStepState {
+            ramps: Vec::with_capacity(64),
+            ..CaptureStepState::default()
+        }
+    }
+
     /// Offsets (q, v, a) of the swing joints at step-local time t.
     fn offsets(&self, t: f64) -> [[f64; 3]; 5] {
         let mut out = [[0.0; 3]; 5];
@@ -59,48 +64,30 @@ impl CaptureStepState {
     }
 }
 
-/// The swing sole's centre and its tilt (z axis's x, y) at `q`: the step adjustment's task.
-fn swing_task(model: &Model, d: &mut Data, q: &[f64]) -> [f64; 5] {
-    let c = gait::swing_sole_center(model, d, q);
-    let foot = &d.o_m_i[model.swing_foot[0]];
-    let z = foot.r.col(2);
+/// The swing sole's centre, its lowest point's height and its tilt (z axis's x, y), from the
+/// link poses in `d`: the step adjustment's task.
+fn swing_task(model: &Model, d: &Data) -> [f64; 5] {
+    let c = gait::swing_sole_center_from(model, d);
+    let z = d.o_m_i[model.swing_foot[0]].r.col(2);
     let h = dynamics::lowest_sole_z_m(model, d, &model.swing_foot);
     [c[0], c[1], h, z.x, z.y]
 }
 
+/// The step adjustment's IK settings.
+const LANDING: Newton = Newton {
+    iters: 10,
+    h: 1e-6,
+    tol: 1e-7,
+    accept: 1e-4,
+    max_step: f64::INFINITY,
+};
+
 /// Swing-joint changes from the swing values of `q_base` (a predicted posture at touch-down)
-/// that put the landing sole's centre at `goal` (x, y, lowest-point height) with the sole flat:
-/// Newton with a finite-difference Jacobian, 5 × 5.
+/// that put the landing sole's centre at `goal` (x, y, lowest-point height) with the sole flat.
 fn landing_ik(model: &Model, d: &mut Data, q_base: &[f64], goal: [f64; 3]) -> Option<[f64; 5]> {
     let goal = [goal[0], goal[1], goal[2], 0.0, 0.0];
     let mut q = q_base.to_vec();
-    let mut dq = [0.0; 5];
-    for _ in 0..10 {
-        let f = swing_task(model, d, &q);
-        let r: Vec<f64> = (0..5).map(|k| goal[k] - f[k]).collect();
-        if r.iter().all(|x| x.abs() < 1e-7) {
-            return Some(dq);
-        }
-        let mut jac = nalgebra::SMatrix::<f64, 5, 5>::zeros();
-        for (c, &j) in SWING.iter().enumerate() {
-            let h = 1e-6;
-            q[j] += h;
-            let fp = swing_task(model, d, &q);
-            q[j] -= h;
-            for k in 0..5 {
-                jac[(k, c)] = (fp[k] - f[k]) / h;
-            }
-        }
-        let step = jac
-            .lu()
-            .solve(&nalgebra::SVector::<f64, 5>::from_column_slice(&r))?;
-        for (c, &j) in SWING.iter().enumerate() {
-            q[j] += step[c];
-            dq[c] += step[c];
-        }
-    }
-    let f = swing_task(model, d, &q);
-    ((0..5).all(|k| (goal[k] - f[k]).abs() < 1e-4)).then_some(dq)
+    walk::ik5(model, d, &mut q, SWING, &swing_task, goal, LANDING)
 }
 
 impl Simulation {
@@ -168,7 +155,8 @@ impl Simulation {
                     q_pred[j] += self.st.q[j] - q_now_ref[j];
                 }
             }
-            let h_end = swing_task(&self.base_model, &mut self.data_ff, q_end)[2];
+            dynamics::forward_kinematics(&self.base_model, &mut self.data_ff, q_end);
+            let h_end = swing_task(&self.base_model, &self.data_ff)[2];
             let goal = [nominal[0] + shift[0], nominal[1] + shift[1], h_end];
             if let Some(dq) = landing_ik(&self.base_model, &mut self.data_ff, &q_pred, goal) {
                 let mut add = [0.0; 5];
@@ -186,32 +174,27 @@ impl Simulation {
                 }
             }
         }
-        let off = st.offsets(t);
-        if st.ramps.is_empty() {
-            // Nothing re-planned yet: the nominal feed-forward; the PD tracks the nominal swing.
-            for &j in &SWING {
-                du_swing[j] = cfg.swing_kp * (q_ref[j] - self.st.q[j])
-                    + cfg.swing_kd * (Reference::row(&r.v, li)[j] - self.st.v[j]);
-            }
-            return;
-        }
+        // The swing reference: the step's own, plus the re-planning ramps (none yet: as is).
         let (mut q1, mut v1, mut a1) = ([0.0; NJ], [0.0; NJ], [0.0; NJ]);
         q1.copy_from_slice(Reference::row(&r.q, li));
         v1.copy_from_slice(Reference::row(&r.v, li));
         a1.copy_from_slice(Reference::row(&r.a, li));
-        for (k, &j) in SWING.iter().enumerate() {
-            q1[j] += off[k][0];
-            v1[j] += off[k][1];
-            a1[j] += off[k][2];
-            q_ref[j] = q1[j];
-        }
-        // u_ref' = inverse dynamics of the re-planned reference (the trunk is not re-solved,
-        // so its ZMP moves off the prescribed path by the swing leg's change).
-        let tau = dynamics::rnea(&self.base_model, &mut self.data_ff, &q1, &v1, &a1);
-        let m = &self.base_model;
-        for j in 6..NJ {
-            if m.gain[j] != 0.0 {
-                u_ref[j] = (tau[j] + m.damping_nms[j] * v1[j]) / m.gain[j];
+        if !st.ramps.is_empty() {
+            let off = st.offsets(t);
+            for (k, &j) in SWING.iter().enumerate() {
+                q1[j] += off[k][0];
+                v1[j] += off[k][1];
+                a1[j] += off[k][2];
+                q_ref[j] = q1[j];
+            }
+            // u_ref' = inverse dynamics of the re-planned reference (the trunk is not
+            // re-solved, so its ZMP moves off the prescribed path by the swing leg's change).
+            let tau = dynamics::rnea(&self.base_model, &mut self.data_ff, &q1, &v1, &a1);
+            let m = &self.base_model;
+            for j in 6..NJ {
+                if m.gain[j] != 0.0 {
+                    u_ref[j] = (tau[j] + m.damping_nms[j] * v1[j]) / m.gain[j];
+                }
             }
         }
         for &j in &SWING {
@@ -432,7 +415,7 @@ impl Simulation {
         self.st.step_start = i;
         self.st.frame = frame.compose(&ex.next.to_old);
         if self.st.capture.is_some() {
-            self.st.capture = Some(CaptureStepState::default());
+            self.st.capture = Some(CaptureStepState::new());
         }
         let mut info = StepInfo::starting(&next_ref, self.recording.len(), self.st.frame);
         info.reference_note = note;

@@ -13,6 +13,7 @@ mod replan;
 mod reroot;
 
 pub use replan::{Landing, replan_legs};
+pub(crate) use replan::{Newton, SWING, ik5};
 pub use reroot::{Frame, Relabelled, Reroot};
 
 use crate::dynamics::{self, Constraint, Data, ImpactResult};

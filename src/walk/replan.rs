@@ -21,49 +21,87 @@ use crate::spatial::V3;
 
 /// Support-leg joints solved (7, 9, 10, 13, 15).
 const SUPPORT: [usize; 5] = [6, 8, 9, 12, 14];
-/// Swing-leg joints solved (16, 18, 19, 22, 24).
-const SWING: [usize; 5] = [15, 17, 18, 21, 23];
+/// The swing leg's five main joints (16 hip roll, 18 hip pitch, 19 knee, 22 ankle roll, 24 ankle
+/// pitch): what the re-plan solves and `capture_step` re-plans and tracks.
+pub(crate) const SWING: [usize; 5] = [15, 17, 18, 21, 23];
 
-/// Newton on five joints for a five-component task (finite-difference Jacobian).
-fn ik5(
+/// The settings of [`ik5`]'s Newton iteration.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Newton {
+    /// Iterations at most.
+    pub iters: usize,
+    /// Finite-difference step, rad.
+    pub h: f64,
+    /// Converged when every residual is below this.
+    pub tol: f64,
+    /// Accepted after the last iteration when every residual is below this.
+    pub accept: f64,
+    /// Largest change of a joint per iteration, rad.
+    pub max_step: f64,
+}
+
+/// The re-plan's settings.
+const REPLAN: Newton = Newton {
+    iters: 20,
+    h: 1e-7,
+    tol: 1e-9,
+    accept: 1e-6,
+    max_step: 0.3,
+};
+
+/// Newton on five joints for a five-component task of the link poses (finite-difference
+/// Jacobian): `q` is moved in place; returns the joints' total change, or None when it does not
+/// reach the goal.
+pub(crate) fn ik5(
     model: &Model,
     d: &mut Data,
     q: &mut [f64],
     joints: [usize; 5],
-    task: &dyn Fn(&Data) -> [f64; 5],
+    task: &dyn Fn(&Model, &Data) -> [f64; 5],
     goal: [f64; 5],
-) -> bool {
-    for _ in 0..20 {
+    n: Newton,
+) -> Option<[f64; 5]> {
+    let mut dq = [0.0; 5];
+    for _ in 0..n.iters {
         dynamics::forward_kinematics(model, d, q);
-        let f = task(d);
-        let r: Vec<f64> = (0..5).map(|k| goal[k] - f[k]).collect();
-        if r.iter().all(|x| x.abs() < 1e-9) {
-            return true;
+        let f = task(model, d);
+        let r: [f64; 5] = std::array::from_fn(|k| goal[k] - f[k]);
+        if r.iter().all(|x| x.abs() < n.tol) {
+            return Some(dq);
         }
         let mut jac = nalgebra::SMatrix::<f64, 5, 5>::zeros();
         for (c, &j) in joints.iter().enumerate() {
-            let h = 1e-7;
-            q[j] += h;
+            q[j] += n.h;
             dynamics::forward_kinematics(model, d, q);
-            let fp = task(d);
-            q[j] -= h;
+            let fp = task(model, d);
+            q[j] -= n.h;
             for k in 0..5 {
-                jac[(k, c)] = (fp[k] - f[k]) / h;
+                jac[(k, c)] = (fp[k] - f[k]) / n.h;
             }
         }
-        let Some(step) = jac
+        let step = jac
             .lu()
-            .solve(&nalgebra::SVector::<f64, 5>::from_column_slice(&r))
-        else {
-            return false;
-        };
+            .solve(&nalgebra::SVector::<f64, 5>::from_column_slice(&r))?;
         for (c, &j) in joints.iter().enumerate() {
-            q[j] += step[c].clamp(-0.3, 0.3);
+            let s = step[c].clamp(-n.max_step, n.max_step);
+            q[j] += s;
+            dq[c] += s;
         }
     }
     dynamics::forward_kinematics(model, d, q);
-    let f = task(d);
-    (0..5).all(|k| (goal[k] - f[k]).abs() < 1e-6)
+    let f = task(model, d);
+    (0..5)
+        .all(|k| (goal[k] - f[k]).abs() < n.accept)
+        .then_some(dq)
+}
+
+/// A point of one link and the tilt (z axis's x, y) of another: the legs' IK tasks.
+fn point_and_tilt(point_link: usize, tilt_link: usize) -> impl Fn(&Model, &Data) -> [f64; 5] {
+    move |_, d| {
+        let p = d.o_m_i[point_link].p;
+        let z = d.o_m_i[tilt_link].r.col(2);
+        [p.x, p.y, p.z, z.x, z.y]
+    }
 }
 
 /// How the next landing is chosen by [`replan_legs`].
@@ -153,19 +191,9 @@ pub fn replan_legs(
             }
         }
         let zp = rp_n.col(2) + zp_off * fade;
-        let sup = |d: &Data| {
-            let p = d.o_m_i[hip].p;
-            let z = d.o_m_i[pelvis].r.col(2);
-            [p.x, p.y, p.z, z.x, z.y]
-        };
-        if !ik5(
-            model,
-            &mut d,
-            &mut q,
-            SUPPORT,
-            &sup,
-            [hip_goal.x, hip_goal.y, hip_goal.z, zp.x, zp.y],
-        ) {
+        let hip_task = point_and_tilt(hip, pelvis);
+        let hip_goal = [hip_goal.x, hip_goal.y, hip_goal.z, zp.x, zp.y];
+        if ik5(model, &mut d, &mut q, SUPPORT, &hip_task, hip_goal, REPLAN).is_none() {
             return Err(Error::input(
                 "walk",
                 format!(
@@ -176,19 +204,19 @@ pub fn replan_legs(
             ));
         }
         let zf = rf_n.col(2) + zf_off * fade;
-        let swi = |d: &Data| {
-            let p = d.o_m_i[ankle].p;
-            let z = d.o_m_i[ankle].r.col(2);
-            [p.x, p.y, p.z, z.x, z.y]
-        };
-        if !ik5(
+        let ankle_task = point_and_tilt(ankle, ankle);
+        let ankle_goal = [ank_goal.x, ank_goal.y, ank_goal.z, zf.x, zf.y];
+        if ik5(
             model,
             &mut d,
             &mut q,
             SWING,
-            &swi,
-            [ank_goal.x, ank_goal.y, ank_goal.z, zf.x, zf.y],
-        ) {
+            &ankle_task,
+            ankle_goal,
+            REPLAN,
+        )
+        .is_none()
+        {
             return Err(Error::input(
                 "walk",
                 format!("re-planning: the swing foot cannot follow its path at t = {t:.3} s"),
