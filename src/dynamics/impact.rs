@@ -109,9 +109,7 @@ fn point_rows(
     for k in 0..3 {
         out[(r0 + k, k)] = 1.0;
     }
-    let mut chain = vec![link];
-    chain.extend(model.ancestors(link).iter().map(|&a| a as usize));
-    for j in chain {
+    for j in chain(model, link) {
         let s = data.sw[j];
         let lin = s.lin + s.ang.cross(point);
         for (k, x) in lin.to_array().into_iter().enumerate() {
@@ -123,6 +121,11 @@ fn point_rows(
             }
         }
     }
+}
+
+/// `link` and its ancestors: the joints that move it.
+fn chain(model: &Model, link: usize) -> impl Iterator<Item = usize> + '_ {
+    std::iter::once(link).chain(model.ancestors(link).iter().map(|&a| a as usize))
 }
 
 /// The constraint Jacobian ((rows) × (3 + n)) of `cs` at the poses left in `data` by [`crba`].
@@ -228,9 +231,7 @@ pub fn point_velocity(
     v: &[f64],
 ) -> V3 {
     let mut out = base;
-    let mut chain = vec![link];
-    chain.extend(model.ancestors(link).iter().map(|&a| a as usize));
-    for j in chain {
+    for j in chain(model, link) {
         let s = data.sw[j];
         out += (s.lin + s.ang.cross(point_m)) * v[j];
     }

@@ -19,7 +19,7 @@
 use crate::dynamics::{self, Data};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::spatial::{M3, V3};
+use crate::spatial::{M3, Se3, V3};
 
 /// An affine map x ↦ r x + p whose r may be a reflection (a step frame in the world).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,7 +38,7 @@ impl Frame {
     };
     /// Apply to a point.
     pub fn point(&self, x: V3) -> V3 {
-        self.r.mul_v(x) + self.p
+        self.se3().point(x)
     }
     /// Apply to a free vector (a velocity).
     pub fn vector(&self, x: V3) -> V3 {
@@ -46,18 +46,23 @@ impl Frame {
     }
     /// `self ∘ o`.
     pub fn compose(&self, o: &Frame) -> Frame {
-        Frame {
-            r: self.r.mul(&o.r),
-            p: self.r.mul_v(o.p) + self.p,
+        Frame::from(self.se3().compose(&o.se3()))
+    }
+    /// The inverse map (rᵀ inverts a reflection as it does a rotation).
+    pub fn inverse(&self) -> Frame {
+        Frame::from(self.se3().inverse())
+    }
+    /// The same arithmetic as a rigid transform's (`Se3`'s point, compose and inverse hold for
+    /// any orthogonal r); kept a type of its own because r may be a reflection, which the
+    /// spatial algebra's motion and force maps must never see.
+    fn se3(&self) -> Se3 {
+        Se3 {
+            r: self.r,
+            p: self.p,
         }
     }
-    /// The inverse map.
-    pub fn inverse(&self) -> Frame {
-        let rt = self.r.transpose();
-        Frame {
-            r: rt,
-            p: -rt.mul_v(self.p),
-        }
+    fn from(x: Se3) -> Frame {
+        Frame { r: x.r, p: x.p }
     }
     /// Whether it mirrors (det −1).
     pub fn mirrors(&self) -> bool {
