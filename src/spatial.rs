@@ -81,6 +81,36 @@ impl V3 {
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
+    /// Component `k` replaced by `x`.
+    #[inline(always)]
+    pub fn with(self, k: usize, x: f64) -> V3 {
+        let mut a = self.to_array();
+        a[k] = x;
+        V3::from_array(a)
+    }
+    /// `rot(K, s, c) · self` for `t = (s, c)`, coordinate axis `K` as a constant (the same
+    /// arithmetic as [`Axis::rot_mul`], bit for bit): `(i, j)` = the next two axes, cyclic.
+    #[inline(always)]
+    pub fn rot_axis<const K: usize>(self, t: (f64, f64)) -> V3 {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        let (s, c) = t;
+        let (vi, vj) = (self.get(i), self.get(j));
+        self.with(i, c * vi - s * vj).with(j, s * vi + c * vj)
+    }
+    /// `rot(K, s, c)ᵀ · self` (as [`Axis::rot_tr_mul`], bit for bit).
+    #[inline(always)]
+    pub fn rot_tr_axis<const K: usize>(self, t: (f64, f64)) -> V3 {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        let (s, c) = t;
+        let (vi, vj) = (self.get(i), self.get(j));
+        self.with(i, c * vi + s * vj).with(j, c * vj - s * vi)
+    }
+    /// `self × e_K x`, component `K` exactly zero.
+    #[inline(always)]
+    pub fn cross_axis<const K: usize>(self, x: f64) -> V3 {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        V3::ZERO.with(i, self.get(j) * x).with(j, -(self.get(i) * x))
+    }
 }
 
 impl Add for V3 {
@@ -681,6 +711,250 @@ impl Abi {
     }
 }
 
+/// A symmetric 3×3 matrix by its six distinct entries: the diagonal `d` and the off-diagonal
+/// `o`, where `o[k]` is the entry of the two axes other than `k` (`o[0] = yz`, `o[1] = zx`,
+/// `o[2] = xy`), so a rotation about axis `k` leaves `d[k]` and mixes the rest as below.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sym3 {
+    /// Diagonal entries xx, yy, zz.
+    pub d: [f64; 3],
+    /// Off-diagonal entries yz, zx, xy.
+    pub o: [f64; 3],
+}
+
+impl Sym3 {
+    /// The zero matrix.
+    pub const ZERO: Sym3 = Sym3 {
+        d: [0.0; 3],
+        o: [0.0; 3],
+    };
+    /// Entry `(r, s)`.
+    #[inline(always)]
+    pub fn get(&self, r: usize, s: usize) -> f64 {
+        if r == s { self.d[r] } else { self.o[3 - r - s] }
+    }
+    /// Column (= row) `k`.
+    #[inline(always)]
+    pub fn col(&self, k: usize) -> V3 {
+        V3::new(self.get(0, k), self.get(1, k), self.get(2, k))
+    }
+    /// The upper triangle of `m` (the caller's `m` is symmetric).
+    #[inline(always)]
+    pub fn from_upper(m: &M3) -> Sym3 {
+        let m = &m.m;
+        Sym3 {
+            d: [m[0][0], m[1][1], m[2][2]],
+            o: [m[1][2], m[0][2], m[0][1]],
+        }
+    }
+    /// As a full matrix.
+    #[inline(always)]
+    pub fn to_m3(&self) -> M3 {
+        let (d, o) = (&self.d, &self.o);
+        M3 {
+            m: [[d[0], o[2], o[1]], [o[2], d[1], o[0]], [o[1], o[0], d[2]]],
+        }
+    }
+    /// `self · v`.
+    #[inline(always)]
+    pub fn mul_v(&self, v: V3) -> V3 {
+        let (d, o) = (&self.d, &self.o);
+        V3::new(
+            d[0] * v.x + o[2] * v.y + o[1] * v.z,
+            o[2] * v.x + d[1] * v.y + o[0] * v.z,
+            o[1] * v.x + o[0] * v.y + d[2] * v.z,
+        )
+    }
+    /// Element-wise sum in place.
+    #[inline(always)]
+    pub fn add_assign(&mut self, x: &Sym3) {
+        for k in 0..3 {
+            self.d[k] += x.d[k];
+            self.o[k] += x.o[k];
+        }
+    }
+    /// `R S Rᵀ` for `R` the rotation about axis `K` with sine and cosine `t = (s, c)`, given
+    /// `t2 = (sin 2θ, cos 2θ)`: column `K` turns like a vector, the `(i, j)` block's traceless
+    /// part turns by 2θ (8 products instead of 24).
+    #[inline(always)]
+    pub fn rot_axis<const K: usize>(&self, t: (f64, f64), t2: (f64, f64)) -> Sym3 {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        let ((s, c), (s2, c2)) = (t, t2);
+        let mut r = *self;
+        // column K: (S_iK, S_jK) = (o[j], o[i])
+        let (sik, sjk) = (self.o[j], self.o[i]);
+        r.o[j] = c * sik - s * sjk;
+        r.o[i] = s * sik + c * sjk;
+        let h = 0.5 * (self.d[i] + self.d[j]);
+        let dd = 0.5 * (self.d[i] - self.d[j]);
+        let e = self.o[K];
+        let d2 = c2 * dd - s2 * e;
+        r.d[i] = h + d2;
+        r.d[j] = h - d2;
+        r.o[K] = s2 * dd + c2 * e;
+        r
+    }
+}
+
+impl M3 {
+    /// `R m Rᵀ` for `R` the rotation about axis `K` (see [`Sym3::rot_axis`]): row and column `K`
+    /// turn like vectors; of the `(i, j)` block the trace and the antisymmetric part stay and
+    /// the symmetric traceless part turns by 2θ (12 products instead of 24).
+    #[inline(always)]
+    pub fn conj_axis<const K: usize>(&self, t: (f64, f64), t2: (f64, f64)) -> M3 {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        let ((s, c), (s2, c2)) = (t, t2);
+        let m = &self.m;
+        let mut r = *self;
+        r.m[i][K] = c * m[i][K] - s * m[j][K];
+        r.m[j][K] = s * m[i][K] + c * m[j][K];
+        r.m[K][i] = c * m[K][i] - s * m[K][j];
+        r.m[K][j] = s * m[K][i] + c * m[K][j];
+        let h = 0.5 * (m[i][i] + m[j][j]);
+        let dd = 0.5 * (m[i][i] - m[j][j]);
+        let e = 0.5 * (m[i][j] + m[j][i]);
+        let w = 0.5 * (m[i][j] - m[j][i]);
+        let d2 = c2 * dd - s2 * e;
+        let e2 = s2 * dd + c2 * e;
+        r.m[i][i] = h + d2;
+        r.m[j][j] = h - d2;
+        r.m[i][j] = e2 + w;
+        r.m[j][i] = e2 - w;
+        r
+    }
+}
+
+/// An articulated-body inertia stored by its distinct entries (21 of 36): the symmetric blocks
+/// `a`, `c` and the full `b`, as in [`Abi`] (`f = a·lin + b·ang`, `n = bᵀ·lin + c·ang`). The
+/// kernels are specialised to a revolute joint about coordinate axis `K` of its frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SymAbi {
+    /// Linear–linear block.
+    pub a: Sym3,
+    /// Linear–angular block.
+    pub b: M3,
+    /// Angular–angular block.
+    pub c: Sym3,
+}
+
+impl SymAbi {
+    /// Zero.
+    pub const ZERO: SymAbi = SymAbi {
+        a: Sym3::ZERO,
+        b: M3::ZERO,
+        c: Sym3::ZERO,
+    };
+    /// From a full [`Abi`] (its upper triangles).
+    #[inline(always)]
+    pub fn from_abi(x: &Abi) -> SymAbi {
+        SymAbi {
+            a: Sym3::from_upper(&x.a),
+            b: x.b,
+            c: Sym3::from_upper(&x.c),
+        }
+    }
+    /// As a full [`Abi`].
+    #[inline(always)]
+    pub fn to_abi(&self) -> Abi {
+        Abi {
+            a: self.a.to_m3(),
+            b: self.b,
+            c: self.c.to_m3(),
+        }
+    }
+    /// `self · v`.
+    #[inline(always)]
+    pub fn mul_motion(&self, v: &Motion) -> Force {
+        Force {
+            f: self.a.mul_v(v.lin) + self.b.mul_v(v.ang),
+            n: self.b.tr_mul_v(v.lin) + self.c.mul_v(v.ang),
+        }
+    }
+    /// `self · m` for a motion whose components `K` (linear and angular) are zero, such as
+    /// `v × S q̇` for a joint about axis `K`: 24 products instead of 36.
+    #[inline(always)]
+    pub fn mul_motion_perp<const K: usize>(&self, m: &Motion) -> Force {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        let (li, lj) = (m.lin.get(i), m.lin.get(j));
+        let (ai, aj) = (m.ang.get(i), m.ang.get(j));
+        let (a, b, c) = (&self.a, &self.b, &self.c);
+        Force {
+            f: a.col(i) * li + a.col(j) * lj + (b.col(i) * ai + b.col(j) * aj),
+            n: b.row(i) * li + b.row(j) * lj + (c.col(i) * ai + c.col(j) * aj),
+        }
+    }
+    /// Element-wise sum in place.
+    #[inline(always)]
+    pub fn add_assign(&mut self, x: &SymAbi) {
+        self.a.add_assign(&x.a);
+        self.b = self.b.add(&x.b);
+        self.c.add_assign(&x.c);
+    }
+    /// Rotated into the parent's axes, `R I Rᵀ` blockwise for `R` the rotation about axis `K`
+    /// (`t = (sin θ, cos θ)`, `t2 = (sin 2θ, cos 2θ)`).
+    #[inline(always)]
+    pub fn rot_axis<const K: usize>(&self, t: (f64, f64), t2: (f64, f64)) -> SymAbi {
+        SymAbi {
+            a: self.a.rot_axis::<K>(t, t2),
+            b: self.b.conj_axis::<K>(t, t2),
+            c: self.c.rot_axis::<K>(t, t2),
+        }
+    }
+    /// Shifted by the translation `p` (the child's origin in the parent, axes already the
+    /// parent's): `b' = b − a P`, `c' = c + P b + (P b')ᵀ` (`P = [p]×`; the same as
+    /// [`Abi::translated`]'s `c + P b − bᵀ P − P a P`).
+    #[inline(always)]
+    pub fn translated(&self, p: V3) -> SymAbi {
+        let a = self.a.to_m3();
+        let b = &self.b;
+        let mut b2 = *b;
+        // row r of a P is (row r of a) × p
+        for r in 0..3 {
+            let x = a.row(r).cross(p);
+            b2.m[r][0] -= x.x;
+            b2.m[r][1] -= x.y;
+            b2.m[r][2] -= x.z;
+        }
+        // column s of P m is p × (column s of m); entry (r, s) of c' is
+        // c_rs + (P b)_rs + (P b')_sr, of which only the upper triangle is kept.
+        let pb = |m: &M3, r: usize, s: usize| p.cross(m.col(s)).get(r);
+        let mut c = self.c;
+        for k in 0..3 {
+            c.d[k] += pb(b, k, k) + pb(&b2, k, k);
+            let (r, s) = ((k + 1) % 3, (k + 2) % 3);
+            c.o[k] += pb(b, r, s) + pb(&b2, s, r);
+        }
+        SymAbi {
+            a: self.a,
+            b: b2,
+            c,
+        }
+    }
+    /// The joint's column `U = I S` for `S` the unit angular motion about axis `K`, and the
+    /// rank-1 update `I −= U Uᵀ / d` with `d = S·U + armature`; returns `(U, 1/d)`. 21 products.
+    #[inline(always)]
+    pub fn sub_rank1_axis<const K: usize>(&mut self, armature: f64) -> (Force, f64) {
+        let u = Force {
+            f: self.b.col(K),
+            n: self.c.col(K),
+        };
+        let dinv = 1.0 / (u.n.get(K) + armature);
+        let (f, n) = (u.f.to_array(), u.n.to_array());
+        let (wf, wn) = ((u.f * dinv).to_array(), (u.n * dinv).to_array());
+        for k in 0..3 {
+            let (r, s) = ((k + 1) % 3, (k + 2) % 3);
+            self.a.d[k] -= f[k] * wf[k];
+            self.a.o[k] -= f[r] * wf[s];
+            self.c.d[k] -= n[k] * wn[k];
+            self.c.o[k] -= n[r] * wn[s];
+            for (col, w) in wn.iter().enumerate() {
+                self.b.m[k][col] -= f[k] * w;
+            }
+        }
+        (u, dinv)
+    }
+}
+
 /// Sine and cosine of `x` (rad), to within 1 ulp of the correctly rounded values for
 /// |x| < 1e5 (FreeBSD's `__kernel_sin`/`__kernel_cos` after a two-constant Cody–Waite reduction);
 /// larger or non-finite arguments fall back to `f64::sin_cos`. About 3× faster than libm's pair.
@@ -699,6 +973,36 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         1 => (c, -s),
         2 => (-s, -c),
         _ => (-c, s),
+    }
+}
+
+/// [`sin_cos`] of every `x[i]` into `out[i]`, bit for bit the same values, written so that the
+/// compiler can vectorise it (the quadrant chosen by comparisons instead of a `match`);
+/// arguments out of `sin_cos`'s range are redone one by one afterwards.
+#[inline]
+pub fn sin_cos_into(x: &[f64], out: &mut [(f64, f64)]) {
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17e+00;
+    const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11;
+    let mut all_in_range = true;
+    for (o, &x) in out.iter_mut().zip(x) {
+        all_in_range &= x.abs() < 1e5;
+        let n = (x * std::f64::consts::FRAC_2_PI).round();
+        let r = (x - n * PIO2_1) - n * PIO2_1T;
+        let (s, c) = kernel_sin_cos(r);
+        // n mod 4 in 0..4, as `(n as i64) & 3` is for negative n too
+        let k = n - 4.0 * (n * 0.25).floor();
+        let odd = k == 1.0 || k == 3.0;
+        let (s1, c1) = if odd { (c, s) } else { (s, c) };
+        let s2 = if k >= 2.0 { -s1 } else { s1 };
+        let c2 = if k == 1.0 || k == 2.0 { -c1 } else { c1 };
+        *o = (s2, c2);
+    }
+    if !all_in_range {
+        for (o, &x) in out.iter_mut().zip(x) {
+            if !(x.abs() < 1e5) {
+                *o = x.sin_cos();
+            }
+        }
     }
 }
 
@@ -815,6 +1119,26 @@ mod tests {
     }
 
     #[test]
+    fn sin_cos_into_is_sin_cos_bit_for_bit() {
+        let mut xs: Vec<f64> = (0..20_000).map(|k| (k as f64 - 10_000.0) * 0.003_7).collect();
+        xs.extend([0.0, -0.0, 1e5, -2e5, 99_999.9, f64::NAN, f64::INFINITY, 1e300]);
+        for k in -8..8 {
+            let b = k as f64 * std::f64::consts::FRAC_PI_4;
+            xs.extend([b, b.next_up(), b.next_down()]);
+        }
+        let mut out = vec![(0.0, 0.0); xs.len()];
+        sin_cos_into(&xs, &mut out);
+        for (&x, &(s, c)) in xs.iter().zip(&out) {
+            let (s0, c0) = sin_cos(x);
+            assert!(
+                s.to_bits() == s0.to_bits() && c.to_bits() == c0.to_bits()
+                    || (x.is_nan() || x.is_infinite()) && s.is_nan() && c.is_nan(),
+                "{x}: {s} {c} vs {s0} {c0}"
+            );
+        }
+    }
+
+    #[test]
     fn axis_helpers_match_matrices() {
         let (s, c) = 0.37f64.sin_cos();
         let v = V3::new(0.3, -1.2, 0.8);
@@ -886,5 +1210,92 @@ mod tests {
         let g1 = i.mul_motion(&v);
         let g2 = Abi::from_inertia(&i).mul_motion(&v);
         assert!((g1.f - g2.f).norm() < 1e-13 && (g1.n - g2.n).norm() < 1e-13);
+    }
+
+    #[test]
+    fn sym_abi_kernels_match_the_full_ones() {
+        // A generic articulated inertia (not from one rigid body): two bodies, transformed.
+        let i1 = Inertia {
+            mass_kg: 2.5,
+            com_m: V3::new(0.05, -0.02, 0.2),
+            i_com: M3::diag(V3::new(0.1, 0.2, 0.05)),
+        };
+        let i2 = Inertia {
+            mass_kg: 1.3,
+            com_m: V3::new(-0.1, 0.3, 0.02),
+            i_com: M3::diag(V3::new(0.03, 0.02, 0.04)),
+        };
+        let mut full = Abi::from_inertia(&i1).transformed(&x());
+        full.add_assign(&Abi::from_inertia(&i2));
+        full.sub_rank1(&full.col_axis(Axis::Y), 1.0 / (full.c.m[1][1] + 0.4));
+        let sym = SymAbi::from_abi(&full);
+        let close = |a: &Abi, b: &Abi, tol: f64| {
+            for (x, y) in [(&a.a, &b.a), (&a.b, &b.b), (&a.c, &b.c)] {
+                for r in 0..3 {
+                    for c in 0..3 {
+                        assert!((x.m[r][c] - y.m[r][c]).abs() < tol, "{a:?}\n{b:?}");
+                    }
+                }
+            }
+        };
+        close(&sym.to_abi(), &full, 1e-12);
+        let (s, c) = 0.83f64.sin_cos();
+        let t2 = (2.0 * s * c, c * c - s * s);
+        let p = V3::new(0.12, -0.31, 0.44);
+        let v = Motion {
+            lin: V3::new(0.3, 1.0, -0.2),
+            ang: V3::new(-0.7, 0.1, 0.4),
+        };
+        for (k, ax) in [Axis::X, Axis::Y, Axis::Z].into_iter().enumerate() {
+            let x = Se3 {
+                r: ax.rot(s, c),
+                p,
+            };
+            let want = full.transformed(&x);
+            let got = match k {
+                0 => sym.rot_axis::<0>((s, c), t2),
+                1 => sym.rot_axis::<1>((s, c), t2),
+                _ => sym.rot_axis::<2>((s, c), t2),
+            }
+            .translated(p);
+            close(&got.to_abi(), &want, 1e-12);
+            // the rank-1 update and the column U
+            let mut a = full;
+            let u = a.col_axis(ax);
+            a.sub_rank1(&u, 1.0 / (u.n.get(k) + 0.25));
+            let mut b = sym;
+            let (ub, _) = match k {
+                0 => b.sub_rank1_axis::<0>(0.25),
+                1 => b.sub_rank1_axis::<1>(0.25),
+                _ => b.sub_rank1_axis::<2>(0.25),
+            };
+            assert!((ub.f - u.f).norm() < 1e-15 && (ub.n - u.n).norm() < 1e-15);
+            close(&b.to_abi(), &a, 1e-12);
+            // products with a motion perpendicular to the axis
+            let m = Motion {
+                lin: v.lin.with(k, 0.0),
+                ang: v.ang.with(k, 0.0),
+            };
+            let f1 = full.mul_motion(&m);
+            let f2 = match k {
+                0 => sym.mul_motion_perp::<0>(&m),
+                1 => sym.mul_motion_perp::<1>(&m),
+                _ => sym.mul_motion_perp::<2>(&m),
+            };
+            let f3 = sym.mul_motion(&m);
+            assert!((f1.f - f2.f).norm() < 1e-13 && (f1.n - f2.n).norm() < 1e-13);
+            assert!((f1.f - f3.f).norm() < 1e-13 && (f1.n - f3.n).norm() < 1e-13);
+            // vector rotations and the axis cross product, bit for bit
+            let w = V3::new(0.3, -1.2, 0.8);
+            let (r1, r2, r3) = match k {
+                0 => (w.rot_axis::<0>((s, c)), w.rot_tr_axis::<0>((s, c)), w.cross_axis::<0>(1.7)),
+                1 => (w.rot_axis::<1>((s, c)), w.rot_tr_axis::<1>((s, c)), w.cross_axis::<1>(1.7)),
+                _ => (w.rot_axis::<2>((s, c)), w.rot_tr_axis::<2>((s, c)), w.cross_axis::<2>(1.7)),
+            };
+            assert_eq!(r1, ax.rot_mul(s, c, w));
+            assert_eq!(r2, ax.rot_tr_mul(s, c, w));
+            assert!((r3 - w.cross(ax.unit() * 1.7)).norm() == 0.0);
+            assert_eq!(r3.get(k), 0.0);
+        }
     }
 }

@@ -1,9 +1,17 @@
 //! The articulated-body algorithm: forward dynamics with exactly held joints.
+//!
+//! Every joint is a revolute about a coordinate axis `K` of its frame, so the per-joint work is
+//! specialised to `K` (a constant: `match` once per joint, then [`joint_backward`] and
+//! [`joint_forward`] for that axis): the motion subspace `S` is the unit angular column `K`,
+//! `U = I S` is a column of the articulated inertia, the rank-1 update touches its 21 distinct
+//! entries ([`SymAbi`]), the bias `c = v × S q̇` has zero components `K`, and the articulated
+//! inertia turns into the parent's axes by a rotation about `K` (8–12 products per 3×3 block
+//! instead of 24).
 
-use super::kernels::{base_acc, n_axis, set_ang, x_abi, x_force, x_inv_motion};
+use super::kernels::{base_acc, set_ang, x_force_k, x_inv_motion_k, x_sym_abi_k};
 use super::{Data, JointSet};
 use crate::model::Model;
-use crate::spatial::{Force, Motion, sin_cos};
+use crate::spatial::{Axis, Force, Motion, SymAbi, sin_cos_into};
 
 /// Articulated-body algorithm: joint accelerations (into `data.qdd`, rad/s²) for torques `tau`
 /// (N·m), with armature. Joints in `held` are held: their acceleration is zero and their reaction
@@ -19,87 +27,150 @@ pub fn aba<'a>(
     let n = model.nv();
     // Held joints whose ancestors are all held: nothing above them needs their articulated inertia.
     let mut held_root = JointSet::EMPTY;
+    sin_cos_into(&q[..n], &mut data.sc[..n]);
     for i in 0..n {
-        let sc = sin_cos(q[i]);
-        data.sc[i] = sc;
+        let sc = data.sc[i];
         if held.contains(i) && model.parents[i].is_none_or(|p| held_root.contains(p)) {
             // Held with every ancestor held: at rest relative to the ground (held joints have
             // zero velocity), and nothing above needs its articulated inertia.
             held_root.0 |= 1 << i;
             data.v[i] = Motion::ZERO;
-            data.c[i] = Motion::ZERO;
             continue;
         }
-        let vp = match model.parents[i] {
-            Some(p) => x_inv_motion(model, i, sc, &data.v[p]),
-            None => Motion::ZERO,
-        };
-        let mut v = vp;
-        set_ang(&mut v, model.axes[i].index(), qd[i]);
-        data.v[i] = v;
-        data.c[i] = v.cross_axis(model.axes[i], qd[i]);
-        data.ia[i] = data.abi0[i];
-        data.pa[i] = if model.massless[i] {
-            Force::ZERO
-        } else {
-            let inertia = &model.links[i].inertia;
-            v.cross_force(&inertia.mul_motion(&v))
-        };
+        let args = (model, &mut *data, i, sc, qd[i]);
+        match model.axes[i] {
+            Axis::X => joint_velocity::<0>(args),
+            Axis::Y => joint_velocity::<1>(args),
+            Axis::Z => joint_velocity::<2>(args),
+        }
     }
     for i in (0..n).rev() {
         if held_root.contains(i) {
             continue;
         }
-        let k = model.axes[i].index();
-        let parent_needs = model.parents[i].is_some_and(|p| !held_root.contains(p));
-        if held.contains(i) {
-            if parent_needs {
-                let ia = data.ia[i];
-                let pa = data.pa[i] + ia.mul_motion(&data.c[i]);
-                let p = model.parents[i].unwrap_or(0);
-                let sc = data.sc[i];
-                let t = x_abi(model, i, sc, &ia);
-                data.ia[p].add_assign(&t);
-                data.pa[p] += x_force(model, i, sc, &pa);
-            }
-            continue;
+        let args = (model, &mut *data, i, qd[i], tau[i], held.contains(i));
+        let parent_needs = model.parents[i].filter(|&p| !held_root.contains(p));
+        match model.axes[i] {
+            Axis::X => joint_backward::<0>(args, parent_needs),
+            Axis::Y => joint_backward::<1>(args, parent_needs),
+            Axis::Z => joint_backward::<2>(args, parent_needs),
         }
-        let ia = data.ia[i];
-        let u = ia.col_axis(model.axes[i]);
-        let d = n_axis(&u, k) + model.armature_kgm2[i];
-        let dinv = 1.0 / d;
-        let uu = tau[i] - n_axis(&data.pa[i], k);
+    }
+    for i in 0..n {
+        let args = (model, &mut *data, i, qd[i], held.contains(i), held_root.contains(i));
+        match model.axes[i] {
+            Axis::X => joint_forward::<0>(args),
+            Axis::Y => joint_forward::<1>(args),
+            Axis::Z => joint_forward::<2>(args),
+        }
+    }
+    &data.qdd
+}
+
+/// One joint of the first pass, about axis `K`: `v = X v_parent + S q̇`, the link's own
+/// articulated inertia and bias force `v ×* I v`.
+#[inline(always)]
+fn joint_velocity<const K: usize>(
+    (model, data, i, sc, qd): (&Model, &mut Data, usize, (f64, f64), f64),
+) {
+    let mut v = match model.parents[i] {
+        Some(p) => x_inv_motion_k::<K>(model, i, sc, &data.v[p]),
+        None => Motion::ZERO,
+    };
+    v.ang = v.ang.with(K, v.ang.get(K) + qd);
+    data.v[i] = v;
+    data.pa[i] = if model.massless[i] {
+        Force::ZERO
+    } else {
+        let inertia = &model.links[i].inertia;
+        v.cross_force(&inertia.mul_motion(&v))
+    };
+}
+
+/// One joint of the backward pass, about axis `K`: with `c = v × S q̇` and `p = pᴬ + Iᴬ c`,
+/// `U = Iᴬ S`, `d = Sᵀ U + armature`, `u = τ − Sᵀ p` (kept for the forward pass); the parent
+/// (`parent`, when it needs it) gets `Iᴬ − U Uᵀ/d` and `p + U u/d`. A held joint passes
+/// `Iᴬ` and `p` on whole.
+#[inline(always)]
+fn joint_backward<const K: usize>(
+    (model, data, i, qd, tau, is_held): (&Model, &mut Data, usize, f64, f64, bool),
+    parent: Option<usize>,
+) {
+    let v = &data.v[i];
+    let c = Motion {
+        lin: v.lin.cross_axis::<K>(qd),
+        ang: v.ang.cross_axis::<K>(qd),
+    };
+    // A leaf's articulated inertia is its rigid one; the others' were started by their first
+    // child (below), so that no pass copies every link's inertia into the workspace.
+    let mut ia = if model.children[i].is_empty() {
+        data.abi0[i]
+    } else {
+        data.ia[i]
+    };
+    let mut pa = data.pa[i] + ia.mul_motion_perp::<K>(&c);
+    if !is_held {
+        let (u, dinv) = ia.sub_rank1_axis::<K>(model.armature_kgm2[i]);
+        let uu = tau - pa.n.get(K);
         data.uf[i] = u;
         data.dinv[i] = dinv;
         data.uu[i] = uu;
-        if parent_needs {
-            let mut ia2 = ia;
-            ia2.sub_rank1(&u, dinv);
-            let pa = data.pa[i] + ia2.mul_motion(&data.c[i]) + u * (uu * dinv);
-            let p = model.parents[i].unwrap_or(0);
-            let sc = data.sc[i];
-            let t = x_abi(model, i, sc, &ia2);
-            data.ia[p].add_assign(&t);
-            data.pa[p] += x_force(model, i, sc, &pa);
+        if parent.is_some() {
+            pa += u * (uu * dinv);
         }
     }
-    let a0 = base_acc(model);
-    for i in 0..n {
+    if let Some(p) = parent {
         let sc = data.sc[i];
-        let ap = match model.parents[i] {
-            Some(p) => x_inv_motion(model, i, sc, &data.a[p]),
-            None => x_inv_motion(model, i, sc, &a0),
-        };
-        let mut a = ap + data.c[i];
-        if held.contains(i) {
-            data.qdd[i] = 0.0;
+        let t = x_sym_abi_k::<K>(model, i, sc, &ia);
+        // The backward pass meets the parent's children last-first: the last one starts it.
+        if model.children[p].last() == Some(&i) {
+            data.ia[p] = if model.massless[p] {
+                t
+            } else {
+                let mut x = data.abi0[p];
+                x.add_assign(&t);
+                x
+            };
         } else {
-            let u = &data.uf[i];
-            let qdd = (data.uu[i] - (u.f.dot(a.lin) + u.n.dot(a.ang))) * data.dinv[i];
-            data.qdd[i] = qdd;
-            set_ang(&mut a, model.axes[i].index(), qdd);
+            data.ia[p].add_assign(&t);
         }
-        data.a[i] = a;
+        data.pa[p] += x_force_k::<K>(model, i, sc, &pa);
     }
-    &data.qdd
+}
+
+/// One joint of the forward pass, about axis `K`: `a = X a_parent + c + S q̈` with
+/// `q̈ = (u − Uᵀ X a_parent) / d` (zero for a held joint).
+#[inline(always)]
+fn joint_forward<const K: usize>(
+    (model, data, i, qd, is_held, at_rest): (&Model, &mut Data, usize, f64, bool, bool),
+) {
+    let sc = data.sc[i];
+    let ap = match model.parents[i] {
+        Some(p) => x_inv_motion_k::<K>(model, i, sc, &data.a[p]),
+        None => x_inv_motion_k::<K>(model, i, sc, &base_acc(model)),
+    };
+    let mut a = ap;
+    if !at_rest {
+        let v = &data.v[i];
+        a.lin += v.lin.cross_axis::<K>(qd);
+        a.ang += v.ang.cross_axis::<K>(qd);
+    }
+    if is_held {
+        data.qdd[i] = 0.0;
+    } else {
+        let u = &data.uf[i];
+        let qdd = (data.uu[i] - (u.f.dot(ap.lin) + u.n.dot(ap.ang))) * data.dinv[i];
+        data.qdd[i] = qdd;
+        set_ang(&mut a, K, qdd);
+    }
+    data.a[i] = a;
+}
+
+/// `SymAbi` is the workspace's articulated inertia; the rigid inertias of the links, once.
+pub(super) fn link_inertias(model: &Model) -> Vec<SymAbi> {
+    model
+        .links
+        .iter()
+        .map(|l| SymAbi::from_abi(&crate::spatial::Abi::from_inertia(&l.inertia)))
+        .collect()
 }

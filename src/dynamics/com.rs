@@ -3,7 +3,7 @@
 use super::kernels::{compose_joint, joint_transform, set_ang, x_inv_motion};
 use super::{Data, forward_kinematics};
 use crate::model::Model;
-use crate::spatial::{Motion, V3, sin_cos};
+use crate::spatial::{Motion, V3, sin_cos_into};
 
 /// Centre of mass at `q` (world, m), into `data.com`; also updates the link poses.
 pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> V3 {
@@ -24,8 +24,9 @@ pub fn center_of_mass_velocity(model: &Model, data: &mut Data, q: &[f64], qd: &[
     let n = model.nv();
     let mut s = V3::ZERO;
     let mut sv = V3::ZERO;
+    sin_cos_into(&q[..n], &mut data.sc[..n]);
     for i in 0..n {
-        let sc = sin_cos(q[i]);
+        let sc = data.sc[i];
         let (op, vp) = match model.parents[i] {
             Some(p) => (
                 compose_joint(model, i, sc, &data.o_m_i[p]),

@@ -3,13 +3,14 @@
 use super::Data;
 use super::kernels::{compose_joint, forward_link, joint_transform};
 use crate::model::{Model, Shape};
-use crate::spatial::{Motion, sin_cos};
+use crate::spatial::{Motion, sin_cos_into};
 
 /// Link poses in the world (`o_m_i`) at configuration `q` (rad).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
-    for i in 0..model.nv() {
-        let sc = sin_cos(q[i]);
-        data.sc[i] = sc;
+    let n = model.nv();
+    sin_cos_into(&q[..n], &mut data.sc[..n]);
+    for i in 0..n {
+        let sc = data.sc[i];
         data.o_m_i[i] = match model.parents[i] {
             Some(p) => compose_joint(model, i, sc, &data.o_m_i[p]),
             None => joint_transform(model, i, sc),
@@ -20,8 +21,10 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
 /// Link poses, spatial velocities and accelerations (gravity excluded: `a` is the true
 /// acceleration) at `(q, v, a)`.
 pub fn forward_kinematics_va(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
-    for i in 0..model.nv() {
-        let sc = sin_cos(q[i]);
+    let n = model.nv();
+    sin_cos_into(&q[..n], &mut data.sc[..n]);
+    for i in 0..n {
+        let sc = data.sc[i];
         data.li_m_i[i] = joint_transform(model, i, sc);
         forward_link(model, data, i, sc, qd[i], qdd[i], &Motion::ZERO);
     }

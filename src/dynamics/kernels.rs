@@ -3,7 +3,7 @@
 
 use super::Data;
 use crate::model::Model;
-use crate::spatial::{Abi, Force, Motion, Se3, V3};
+use crate::spatial::{Force, Motion, Se3, SymAbi, V3};
 
 #[inline(always)]
 pub(super) fn joint_transform(model: &Model, i: usize, sc: (f64, f64)) -> Se3 {
@@ -82,20 +82,6 @@ pub(super) fn x_force(model: &Model, i: usize, sc: (f64, f64), f: &Force) -> For
     }
 }
 
-/// Articulated inertia from link i's frame into the parent's frame.
-#[inline(always)]
-pub(super) fn x_abi(model: &Model, i: usize, sc: (f64, f64), ia: &Abi) -> Abi {
-    if model.placement_rot_identity[i] {
-        let (s, c) = sc;
-        let a = model.axes[i].conj(s, c, &ia.a);
-        let b = model.axes[i].conj(s, c, &ia.b);
-        let cc = model.axes[i].conj(s, c, &ia.c);
-        Abi::translated(a, b, cc, model.offsets[i])
-    } else {
-        ia.transformed(&joint_transform(model, i, sc))
-    }
-}
-
 #[inline(always)]
 pub(super) fn base_acc(model: &Model) -> Motion {
     Motion {
@@ -151,4 +137,77 @@ pub(super) fn set_ang(m: &mut Motion, k: usize, x: f64) {
 #[inline(always)]
 pub(super) fn n_axis(f: &Force, k: usize) -> f64 {
     f.n.get(k)
+}
+
+/// [`x_inv_motion`] for a joint about coordinate axis `K` (a constant; the same arithmetic).
+#[inline(always)]
+pub(super) fn x_inv_motion_k<const K: usize>(
+    model: &Model,
+    i: usize,
+    sc: (f64, f64),
+    m: &Motion,
+) -> Motion {
+    let lin = if model.placement_zero[i] {
+        m.lin
+    } else {
+        m.lin - model.offsets[i].cross(m.ang)
+    };
+    if model.placement_rot_identity[i] {
+        Motion {
+            lin: lin.rot_tr_axis::<K>(sc),
+            ang: m.ang.rot_tr_axis::<K>(sc),
+        }
+    } else {
+        let r = model.axes[i].post_mul(&model.joints[i].placement.r, sc.0, sc.1);
+        Motion {
+            lin: r.tr_mul_v(lin),
+            ang: r.tr_mul_v(m.ang),
+        }
+    }
+}
+
+/// [`x_force`] for a joint about coordinate axis `K` (a constant; the same arithmetic).
+#[inline(always)]
+pub(super) fn x_force_k<const K: usize>(
+    model: &Model,
+    i: usize,
+    sc: (f64, f64),
+    f: &Force,
+) -> Force {
+    let (ff, nn) = if model.placement_rot_identity[i] {
+        (f.f.rot_axis::<K>(sc), f.n.rot_axis::<K>(sc))
+    } else {
+        let r = model.axes[i].post_mul(&model.joints[i].placement.r, sc.0, sc.1);
+        (r.mul_v(f.f), r.mul_v(f.n))
+    };
+    if model.placement_zero[i] {
+        Force { f: ff, n: nn }
+    } else {
+        Force {
+            f: ff,
+            n: nn + model.offsets[i].cross(ff),
+        }
+    }
+}
+
+/// Articulated inertia from link i's frame into the parent's frame, for a joint about
+/// coordinate axis `K`: the axis rotation blockwise, then the placement's translation.
+#[inline(always)]
+pub(super) fn x_sym_abi_k<const K: usize>(
+    model: &Model,
+    i: usize,
+    sc: (f64, f64),
+    ia: &SymAbi,
+) -> SymAbi {
+    if model.placement_rot_identity[i] {
+        let (s, c) = sc;
+        let r = ia.rot_axis::<K>(sc, (2.0 * s * c, c * c - s * s));
+        if model.placement_zero[i] {
+            r
+        } else {
+            r.translated(model.offsets[i])
+        }
+    } else {
+        SymAbi::from_abi(&ia.to_abi().transformed(&joint_transform(model, i, sc)))
+    }
 }

@@ -8,7 +8,7 @@
 //! ground). No function here allocates, but [`impact`] (once per step).
 
 use crate::model::Model;
-use crate::spatial::{Abi, Force, M3, Motion, Se3, V3};
+use crate::spatial::{Force, M3, Motion, Se3, SymAbi, V3};
 
 mod aba;
 mod com;
@@ -84,15 +84,15 @@ pub struct Data {
     pub com: V3,
     /// Velocity of the centre of mass, m/s (world), from [`center_of_mass_velocity`].
     pub com_vel: V3,
-    ia: Vec<Abi>,
+    ia: Vec<SymAbi>,
     pa: Vec<Force>,
-    c: Vec<Motion>,
     uf: Vec<Force>,
     dinv: Vec<f64>,
     uu: Vec<f64>,
     crb: Vec<(f64, V3, M3)>,
     sw: Vec<Motion>,
-    abi0: Vec<Abi>,
+    /// The links' rigid inertias as articulated ones (ABA's starting point).
+    abi0: Vec<SymAbi>,
     sc: Vec<(f64, f64)>,
     chol: nalgebra::DMatrix<f64>,
 }
@@ -113,19 +113,14 @@ impl Data {
             mass_matrix: vec![0.0; n * n],
             com: V3::ZERO,
             com_vel: V3::ZERO,
-            ia: vec![Abi::default(); n],
+            ia: vec![SymAbi::ZERO; n],
             pa: vec![Force::ZERO; n],
-            c: vec![Motion::ZERO; n],
             uf: vec![Force::ZERO; n],
             dinv: vec![0.0; n],
             uu: vec![0.0; n],
             crb: vec![(0.0, V3::ZERO, M3::ZERO); n],
             sw: vec![Motion::ZERO; n],
-            abi0: model
-                .links
-                .iter()
-                .map(|l| Abi::from_inertia(&l.inertia))
-                .collect(),
+            abi0: aba::link_inertias(model),
             sc: vec![(0.0, 1.0); n],
             chol: nalgebra::DMatrix::zeros(n, n),
         }

@@ -3,7 +3,7 @@
 use super::Data;
 use super::kernels::{base_acc, n_axis, set_ang, x_force, x_inv_motion};
 use crate::model::Model;
-use crate::spatial::{Force, Motion, sin_cos};
+use crate::spatial::{Force, Motion, sin_cos_into};
 
 /// Recursive Newton–Euler: the joint torques `τ = M(q)a + armature·a + h(q, v)` (into
 /// `data.tau`, N·m) and the ground reaction wrench (`data.root_wrench`, world frame about the
@@ -17,9 +17,9 @@ pub fn rnea<'a>(
 ) -> &'a [f64] {
     let n = model.nv();
     let a0 = base_acc(model);
+    sin_cos_into(&q[..n], &mut data.sc[..n]);
     for i in 0..n {
-        let sc = sin_cos(q[i]);
-        data.sc[i] = sc;
+        let sc = data.sc[i];
         let k = model.axes[i].index();
         let (vp, ap) = match model.parents[i] {
             Some(p) => (
