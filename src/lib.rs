@@ -27,6 +27,7 @@ pub mod model;
 pub mod pose;
 #[cfg(feature = "gui")]
 pub mod render;
+pub mod robot;
 pub mod scenario;
 pub mod scene;
 pub mod sensing;

@@ -141,6 +141,8 @@ enum Cmd {
     },
     /// Write the run as an animated GIF, or a numbered PNG sequence for FILE.png (needs the `gui` feature).
     Animate(cli::animate::AnimateArgs),
+    /// Check a robot's URDF (and its joint-role map): tree, masses, roles; with --sole, the tree re-rooted at that sole.
+    ImportUrdf(cli::import::ImportArgs),
     /// Many runs: a grid or Latin hypercube of parameter values, one JSON line per run.
     Sweep(cli::sweep::SweepArgs),
     /// Time the core algorithms (median ns per call).
@@ -306,6 +308,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
         Cmd::Bench { json, quick } => cli::bench::bench_cmd(json, quick),
         Cmd::Animate(a) => cli::animate::animate_cmd(&a),
         Cmd::Sweep(a) => cli::sweep::sweep_cmd(&a),
+        Cmd::ImportUrdf(a) => cli::import::import_cmd(&a),
         #[cfg(feature = "gui")]
         Cmd::Screenshot {
             scenario,

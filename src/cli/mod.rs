@@ -7,6 +7,7 @@ pub mod experiment;
 #[cfg(feature = "gui")]
 pub mod figures;
 pub mod fis;
+pub mod import;
 pub mod progress;
 pub mod sweep;
 

@@ -1,6 +1,21 @@
 //! URDF export (and import of the same subset) of a [`Model`]: the plain rigid-body tree, fixed
 //! base at the ground, joint names carrying the paper's numbers (`j07_r_ankle_pitch`).
 //! Fictitious (massless) links are written without `<inertial>`, which Pinocchio and RBDL accept.
+//!
+//! [`import`] (in `import.rs`) reads any robot's URDF: fixed joints merged, any axis, any element
+//! order, the root's mass and every inertia's orientation kept, geometry recorded (issue 23).
+//! [`from_urdf`] stays the strict reader of [`to_urdf`]'s own subset.
+
+mod geometry;
+mod import;
+#[cfg(test)]
+mod import_tests;
+
+pub use geometry::{Geometry, GeometryShape, convex_hull};
+pub use import::{
+    ImportOptions, Imported, ImportedJoint, LinkFrame, MergedJoint, MimicLock, import,
+    resolve_package,
+};
 
 use crate::error::{Error, Result};
 use crate::model::{Actuator, Joint, Link, Model, Role};
@@ -13,14 +28,14 @@ pub fn link_name(model: &Model, i: usize) -> String {
 }
 
 /// URDF's roll-pitch-yaw of a rotation, R = Rz(yaw) Ry(pitch) Rx(roll) (nalgebra's convention).
-fn rpy(r: &M3) -> [f64; 3] {
+pub(crate) fn rpy(r: &M3) -> [f64; 3] {
     let m = nalgebra::Matrix3::from_fn(|i, j| r.m[i][j]);
     let (roll, pitch, yaw) = nalgebra::Rotation3::from_matrix_unchecked(m).euler_angles();
     [roll, pitch, yaw]
 }
 
 /// The rotation of URDF's roll-pitch-yaw.
-fn from_rpy(r: [f64; 3]) -> M3 {
+pub(crate) fn from_rpy(r: [f64; 3]) -> M3 {
     let m = nalgebra::Rotation3::from_euler_angles(r[0], r[1], r[2]);
     let mut out = M3::IDENTITY;
     for i in 0..3 {
