@@ -8,6 +8,7 @@
 
 mod geometry;
 mod import;
+mod parse;
 #[cfg(test)]
 mod import_tests;
 
