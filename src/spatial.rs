@@ -109,7 +109,9 @@ impl V3 {
     #[inline(always)]
     pub fn cross_axis<const K: usize>(self, x: f64) -> V3 {
         let (i, j) = ((K + 1) % 3, (K + 2) % 3);
-        V3::ZERO.with(i, self.get(j) * x).with(j, -(self.get(i) * x))
+        V3::ZERO
+            .with(i, self.get(j) * x)
+            .with(j, -(self.get(i) * x))
     }
 }
 
@@ -1120,8 +1122,19 @@ mod tests {
 
     #[test]
     fn sin_cos_into_is_sin_cos_bit_for_bit() {
-        let mut xs: Vec<f64> = (0..20_000).map(|k| (k as f64 - 10_000.0) * 0.003_7).collect();
-        xs.extend([0.0, -0.0, 1e5, -2e5, 99_999.9, f64::NAN, f64::INFINITY, 1e300]);
+        let mut xs: Vec<f64> = (0..20_000)
+            .map(|k| (k as f64 - 10_000.0) * 0.003_7)
+            .collect();
+        xs.extend([
+            0.0,
+            -0.0,
+            1e5,
+            -2e5,
+            99_999.9,
+            f64::NAN,
+            f64::INFINITY,
+            1e300,
+        ]);
         for k in -8..8 {
             let b = k as f64 * std::f64::consts::FRAC_PI_4;
             xs.extend([b, b.next_up(), b.next_down()]);
@@ -1247,10 +1260,7 @@ mod tests {
             ang: V3::new(-0.7, 0.1, 0.4),
         };
         for (k, ax) in [Axis::X, Axis::Y, Axis::Z].into_iter().enumerate() {
-            let x = Se3 {
-                r: ax.rot(s, c),
-                p,
-            };
+            let x = Se3 { r: ax.rot(s, c), p };
             let want = full.transformed(&x);
             let got = match k {
                 0 => sym.rot_axis::<0>((s, c), t2),
@@ -1288,9 +1298,21 @@ mod tests {
             // vector rotations and the axis cross product, bit for bit
             let w = V3::new(0.3, -1.2, 0.8);
             let (r1, r2, r3) = match k {
-                0 => (w.rot_axis::<0>((s, c)), w.rot_tr_axis::<0>((s, c)), w.cross_axis::<0>(1.7)),
-                1 => (w.rot_axis::<1>((s, c)), w.rot_tr_axis::<1>((s, c)), w.cross_axis::<1>(1.7)),
-                _ => (w.rot_axis::<2>((s, c)), w.rot_tr_axis::<2>((s, c)), w.cross_axis::<2>(1.7)),
+                0 => (
+                    w.rot_axis::<0>((s, c)),
+                    w.rot_tr_axis::<0>((s, c)),
+                    w.cross_axis::<0>(1.7),
+                ),
+                1 => (
+                    w.rot_axis::<1>((s, c)),
+                    w.rot_tr_axis::<1>((s, c)),
+                    w.cross_axis::<1>(1.7),
+                ),
+                _ => (
+                    w.rot_axis::<2>((s, c)),
+                    w.rot_tr_axis::<2>((s, c)),
+                    w.cross_axis::<2>(1.7),
+                ),
             };
             assert_eq!(r1, ax.rot_mul(s, c, w));
             assert_eq!(r2, ax.rot_tr_mul(s, c, w));

@@ -57,7 +57,14 @@ pub fn aba<'a>(
         }
     }
     for i in 0..n {
-        let args = (model, &mut *data, i, qd[i], held.contains(i), held_root.contains(i));
+        let args = (
+            model,
+            &mut *data,
+            i,
+            qd[i],
+            held.contains(i),
+            held_root.contains(i),
+        );
         match model.axes[i] {
             Axis::X => joint_forward::<0>(args),
             Axis::Y => joint_forward::<1>(args),
@@ -101,38 +108,37 @@ fn joint_backward<const K: usize>(
         lin: v.lin.cross_axis::<K>(qd),
         ang: v.ang.cross_axis::<K>(qd),
     };
-    // A leaf's articulated inertia is its rigid one; the others' were started by their first
-    // child (below), so that no pass copies every link's inertia into the workspace.
-    let mut ia = if model.children[i].is_empty() {
-        data.abi0[i]
-    } else {
-        data.ia[i]
-    };
+    // In place: a joint's articulated inertia is not needed once its parent has it. A leaf's is
+    // its rigid one; the others' were started by their first child (below), so that no pass
+    // copies every link's inertia into the workspace.
+    let (before, from_i) = data.ia.split_at_mut(i);
+    let ia = &mut from_i[0];
+    if model.children[i].is_empty() {
+        *ia = data.abi0[i];
+    }
     let mut pa = data.pa[i] + ia.mul_motion_perp::<K>(&c);
     if !is_held {
         let (u, dinv) = ia.sub_rank1_axis::<K>(model.armature_kgm2[i]);
         let uu = tau - pa.n.get(K);
-        data.uf[i] = u;
-        data.dinv[i] = dinv;
-        data.uu[i] = uu;
+        data.ud[i] = (u, dinv, uu);
         if parent.is_some() {
             pa += u * (uu * dinv);
         }
     }
     if let Some(p) = parent {
         let sc = data.sc[i];
-        let t = x_sym_abi_k::<K>(model, i, sc, &ia);
+        let t = x_sym_abi_k::<K>(model, i, sc, ia);
+        let to = &mut before[p];
         // The backward pass meets the parent's children last-first: the last one starts it.
         if model.children[p].last() == Some(&i) {
-            data.ia[p] = if model.massless[p] {
-                t
+            if model.massless[p] {
+                *to = t;
             } else {
-                let mut x = data.abi0[p];
-                x.add_assign(&t);
-                x
-            };
+                *to = data.abi0[p];
+                to.add_assign(&t);
+            }
         } else {
-            data.ia[p].add_assign(&t);
+            to.add_assign(&t);
         }
         data.pa[p] += x_force_k::<K>(model, i, sc, &pa);
     }
@@ -158,8 +164,8 @@ fn joint_forward<const K: usize>(
     if is_held {
         data.qdd[i] = 0.0;
     } else {
-        let u = &data.uf[i];
-        let qdd = (data.uu[i] - (u.f.dot(ap.lin) + u.n.dot(ap.ang))) * data.dinv[i];
+        let (u, dinv, uu) = &data.ud[i];
+        let qdd = (uu - (u.f.dot(ap.lin) + u.n.dot(ap.ang))) * dinv;
         data.qdd[i] = qdd;
         set_ang(&mut a, K, qdd);
     }

@@ -86,9 +86,8 @@ pub struct Data {
     pub com_vel: V3,
     ia: Vec<SymAbi>,
     pa: Vec<Force>,
-    uf: Vec<Force>,
-    dinv: Vec<f64>,
-    uu: Vec<f64>,
+    /// ABA's per-joint `(U = Iᴬ S, 1/d, u)` for the forward pass.
+    ud: Vec<(Force, f64, f64)>,
     crb: Vec<(f64, V3, M3)>,
     sw: Vec<Motion>,
     /// The links' rigid inertias as articulated ones (ABA's starting point).
@@ -115,9 +114,7 @@ impl Data {
             com_vel: V3::ZERO,
             ia: vec![SymAbi::ZERO; n],
             pa: vec![Force::ZERO; n],
-            uf: vec![Force::ZERO; n],
-            dinv: vec![0.0; n],
-            uu: vec![0.0; n],
+            ud: vec![(Force::ZERO, 0.0, 0.0); n],
             crb: vec![(0.0, V3::ZERO, M3::ZERO); n],
             sw: vec![Motion::ZERO; n],
             abi0: aba::link_inertias(model),
