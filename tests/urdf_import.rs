@@ -15,7 +15,11 @@ fn tmp(tag: &str) -> PathBuf {
 }
 
 fn run(args: &[&str]) -> Output {
-    Command::new(exe()).arg("import-urdf").args(args).output().unwrap()
+    Command::new(exe())
+        .arg("import-urdf")
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 fn link(name: &str, mass: f64, extra: &str) -> String {
@@ -41,24 +45,60 @@ fn biped() -> Vec<String> {
     for (s, y) in [("r", "-0.1"), ("l", "0.1")] {
         let names = ["hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"];
         let axes = ["1 0 0", "0 1 0", "0 1 0", "0 1 0", "1 0 0"];
-        let off = [format!("0 {y} -0.1"), "0 0 0".into(), "0 0 -0.4".into(), "0 0 -0.4".into(), "0 0 0".into()];
+        let off = [
+            format!("0 {y} -0.1"),
+            "0 0 0".into(),
+            "0 0 -0.4".into(),
+            "0 0 -0.4".into(),
+            "0 0 0".into(),
+        ];
         let mut parent = "pelvis".to_string();
         for k in 0..5 {
             let l = format!("{s}_{}_link", names[k]);
             let extra = if k == 4 { FOOT_BOX } else { "" };
             p.push(link(&l, 1.0, extra));
-            p.push(joint(&format!("{s}_{}", names[k]), "revolute", &parent, &l, &off[k], axes[k]));
+            p.push(joint(
+                &format!("{s}_{}", names[k]),
+                "revolute",
+                &parent,
+                &l,
+                &off[k],
+                axes[k],
+            ));
             parent = l;
         }
         p.push("  <link name=\"".to_string() + s + "_sole\"/>\n");
-        p.push(joint(&format!("{s}_sole_fix"), "fixed", &parent, &format!("{s}_sole"), "0 0 -0.06", "0 0 0"));
+        p.push(joint(
+            &format!("{s}_sole_fix"),
+            "fixed",
+            &parent,
+            &format!("{s}_sole"),
+            "0 0 -0.06",
+            "0 0 0",
+        ));
     }
     p.push(link("torso_1", 3.0, ""));
-    p.push(joint("torso_pitch", "revolute", "pelvis", "torso_1", "0 0 0.1", "0 1 0"));
+    p.push(joint(
+        "torso_pitch",
+        "revolute",
+        "pelvis",
+        "torso_1",
+        "0 0 0.1",
+        "0 1 0",
+    ));
     p.push(link("torso_2", 10.0, ""));
-    p.push(joint("torso_roll", "revolute", "torso_1", "torso_2", "0 0 0", "-1 0 0"));
+    p.push(joint(
+        "torso_roll",
+        "revolute",
+        "torso_1",
+        "torso_2",
+        "0 0 0",
+        "-1 0 0",
+    ));
     p.push(link("head", 2.0, ""));
-    p.push(joint("neck_fix", "fixed", "torso_2", "head", "0 0 0.5", "0 0 0"));
+    p.push(joint(
+        "neck_fix", "fixed", "torso_2", "head", "0 0 0.5", "0 0 0",
+    ));
     p.push(link("finger", 0.1, ""));
     p.push(
         "  <joint name=\"finger_j\" type=\"revolute\"><parent link=\"head\"/><child link=\"finger\"/>\
@@ -69,7 +109,10 @@ fn biped() -> Vec<String> {
 }
 
 fn robot(parts: &[String]) -> String {
-    format!("<?xml version=\"1.0\"?>\n<robot name=\"biped\">\n{}</robot>\n", parts.concat())
+    format!(
+        "<?xml version=\"1.0\"?>\n<robot name=\"biped\">\n{}</robot>\n",
+        parts.concat()
+    )
 }
 
 const MAP: &str = r#"perturbed = ["r_ankle_roll", "-l_hip_roll"]
@@ -105,7 +148,12 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
 
 /// The error of a failed run: exit 2, one line `halfstep: …`.
 fn one_line_error(o: &Output) -> String {
-    assert_eq!(o.status.code(), Some(2), "stdout {}", String::from_utf8_lossy(&o.stdout));
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "stdout {}",
+        String::from_utf8_lossy(&o.stdout)
+    );
     let e = String::from_utf8_lossy(&o.stderr).to_string();
     assert_eq!(e.trim_end().lines().count(), 1, "{e}");
     assert!(e.starts_with("halfstep: "), "{e}");
@@ -120,15 +168,30 @@ fn prints_the_tree_masses_and_roles() {
     let o = run(&[&urdf, "--map", &map]);
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(out.contains("12 movable joints, root link `pelvis`"), "{out}");
-    assert!(out.contains("└ r_hip_roll  axis (1.000, 0.000, 0.000) → +x  parent pelvis"), "{out}");
-    assert!(out.contains("torso_roll  axis (-1.000, 0.000, 0.000) → −x"), "{out}");
+    assert!(
+        out.contains("12 movable joints, root link `pelvis`"),
+        "{out}"
+    );
+    assert!(
+        out.contains("└ r_hip_roll  axis (1.000, 0.000, 0.000) → +x  parent pelvis"),
+        "{out}"
+    );
+    assert!(
+        out.contains("torso_roll  axis (-1.000, 0.000, 0.000) → −x"),
+        "{out}"
+    );
     assert!(out.contains("[legs.right.knee]"), "{out}");
     assert!(out.contains("[trunk.zmp_y (−)]"), "{out}");
     assert!(out.contains("total mass 30.100 kg"), "{out}");
     assert!(out.contains("neck_fix : head into torso_2"), "{out}");
-    assert!(out.contains("finger_j (follows torso_pitch ×1) locked at 0.2 rad"), "{out}");
-    assert!(out.contains("right sole `r_sole`: 4 points (from the collision geometry)"), "{out}");
+    assert!(
+        out.contains("finger_j (follows torso_pitch ×1) locked at 0.2 rad"),
+        "{out}"
+    );
+    assert!(
+        out.contains("right sole `r_sole`: 4 points (from the collision geometry)"),
+        "{out}"
+    );
     let _ = std::fs::remove_dir_all(d);
 }
 
@@ -148,19 +211,27 @@ fn json_and_the_rerooted_dynamics() {
     let state = write(
         &d,
         "s.json",
-        &serde_json::json!({"q": vec![0.0; 12], "v": vec![0.0; 12], "a": vec![0.0; 12]}).to_string(),
+        &serde_json::json!({"q": vec![0.0; 12], "v": vec![0.0; 12], "a": vec![0.0; 12]})
+            .to_string(),
     );
     let o = run(&[&urdf, "--sole", "r_sole", "--state", &state, "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let f = v["dynamics"]["ground_reaction"]["force"].as_array().unwrap();
+    let f = v["dynamics"]["ground_reaction"]["force"]
+        .as_array()
+        .unwrap();
     let fz = f[2].as_f64().unwrap();
     assert!((fz - 9.81 * 30.1).abs() < 1e-9, "{fz}");
     assert!(f[0].as_f64().unwrap().abs() < 1e-12);
     // A state of the wrong length: one line naming the file and the field.
     let bad = write(&d, "bad.json", r#"{"q": [0], "v": [0], "a": [0]}"#);
-    let e = one_line_error(&run(&[&urdf, "--sole", "r_sole", "--state", &bad, "--json"]));
-    assert!(e.contains("bad.json: field `q`: expected 12 numbers"), "{e}");
+    let e = one_line_error(&run(&[
+        &urdf, "--sole", "r_sole", "--state", &bad, "--json",
+    ]));
+    assert!(
+        e.contains("bad.json: field `q`: expected 12 numbers"),
+        "{e}"
+    );
     let _ = std::fs::remove_dir_all(d);
 }
 
@@ -168,7 +239,11 @@ fn json_and_the_rerooted_dynamics() {
 fn bad_urdfs_exit_2_with_one_line() {
     let d = tmp("bad");
     let base = biped();
-    let find = |name: &str| base.iter().position(|s| s.contains(&format!("name=\"{name}\""))).unwrap();
+    let find = |name: &str| {
+        base.iter()
+            .position(|s| s.contains(&format!("name=\"{name}\"")))
+            .unwrap()
+    };
     // Line of part k: 1 xml, 2 robot, then one part per line.
     let line = |k: usize| k + 3;
     let mut cases: Vec<(Vec<String>, String)> = Vec::new();
@@ -177,27 +252,86 @@ fn bad_urdfs_exit_2_with_one_line() {
     p[k] = "<!-- cut -->\n".into();
     cases.push((p, "link `torso_1`: a second root".into()));
     let mut p = base.clone();
-    p[k] = joint("torso_pitch", "floating", "pelvis", "torso_1", "0 0 0", "1 0 0");
+    p[k] = joint(
+        "torso_pitch",
+        "floating",
+        "pelvis",
+        "torso_1",
+        "0 0 0",
+        "1 0 0",
+    );
     cases.push((
         p,
         format!("biped.urdf:{}: joint `torso_pitch`: type `floating`: the tree needs a fixed base (halfstep roots it at a sole)", line(k)),
     ));
     let mut p = base.clone();
-    p[k] = joint("torso_pitch", "prismatic", "pelvis", "torso_1", "0 0 0", "1 0 0");
-    cases.push((p, format!("biped.urdf:{}: joint `torso_pitch`: type `prismatic`: the tree is revolute only", line(k))));
+    p[k] = joint(
+        "torso_pitch",
+        "prismatic",
+        "pelvis",
+        "torso_1",
+        "0 0 0",
+        "1 0 0",
+    );
+    cases.push((
+        p,
+        format!(
+            "biped.urdf:{}: joint `torso_pitch`: type `prismatic`: the tree is revolute only",
+            line(k)
+        ),
+    ));
     let mut p = base.clone();
-    p[k] = joint("torso_pitch", "revolute", "head", "torso_1", "0 0 0", "1 0 0");
+    p[k] = joint(
+        "torso_pitch",
+        "revolute",
+        "head",
+        "torso_1",
+        "0 0 0",
+        "1 0 0",
+    );
     cases.push((p, "closes a loop".into()));
     let mut p = base.clone();
-    p[k] = joint("torso_pitch", "revolute", "pelvis", "torso_x", "0 0 0", "1 0 0");
-    cases.push((p, format!("biped.urdf:{}: joint `torso_pitch`: child link `torso_x` is not a <link> of this file", line(k))));
+    p[k] = joint(
+        "torso_pitch",
+        "revolute",
+        "pelvis",
+        "torso_x",
+        "0 0 0",
+        "1 0 0",
+    );
+    cases.push((
+        p,
+        format!(
+            "biped.urdf:{}: joint `torso_pitch`: child link `torso_x` is not a <link> of this file",
+            line(k)
+        ),
+    ));
     let mut p = base.clone();
-    p[k] = joint("torso_pitch", "revolute", "pelvis", "torso_1", "0 0 0", "0 0 0");
-    cases.push((p, format!("biped.urdf:{}: joint `torso_pitch`: axis `0 0 0` is zero", line(k))));
+    p[k] = joint(
+        "torso_pitch",
+        "revolute",
+        "pelvis",
+        "torso_1",
+        "0 0 0",
+        "0 0 0",
+    );
+    cases.push((
+        p,
+        format!(
+            "biped.urdf:{}: joint `torso_pitch`: axis `0 0 0` is zero",
+            line(k)
+        ),
+    ));
     let mut p = base.clone();
     let h = find("head");
     p[h] = "  <link name=\"head\"><visual><geometry><mesh filename=\"package://no_pkg/head.stl\"/></geometry></visual></link>\n".into();
-    cases.push((p, format!("biped.urdf:{}: link `head` <mesh>: `package://no_pkg/head.stl`: package not found", line(h))));
+    cases.push((
+        p,
+        format!(
+            "biped.urdf:{}: link `head` <mesh>: `package://no_pkg/head.stl`: package not found",
+            line(h)
+        ),
+    ));
     for (parts, want) in cases {
         let urdf = write(&d, "biped.urdf", &robot(&parts));
         let e = one_line_error(&run(&[&urdf]));
@@ -233,7 +367,10 @@ fn bad_maps_exit_2_with_one_line() {
             "fuzzy[0]: joint `finger_j` is a mimic joint, locked at its offset",
         ),
         (
-            MAP.replace("fuzzy = [\"r_ankle_pitch\"]", "fuzzy = [\"r_ankle_pitch\"]\nlegz = 1"),
+            MAP.replace(
+                "fuzzy = [\"r_ankle_pitch\"]",
+                "fuzzy = [\"r_ankle_pitch\"]\nlegz = 1",
+            ),
             "legz = 1",
             "unknown field `legz`",
         ),
@@ -242,7 +379,10 @@ fn bad_maps_exit_2_with_one_line() {
         let map = write(&d, "m.toml", &text);
         let e = one_line_error(&run(&[&urdf, "--map", &map]));
         let prefix = format!("halfstep: {}:{}: ", map, line_of(&text, at));
-        assert!(e.starts_with(&prefix) && e.contains(want), "got  {e}\nwant {prefix}…{want}");
+        assert!(
+            e.starts_with(&prefix) && e.contains(want),
+            "got  {e}\nwant {prefix}…{want}"
+        );
     }
     let _ = std::fs::remove_dir_all(d);
 }

@@ -5,7 +5,7 @@
 use super::CliResult;
 use anyhow::{Context, bail};
 use halfstep::dynamics::{self, Data};
-use halfstep::robot::{JointSource, RobotMap, Rerooted, reroot};
+use halfstep::robot::{JointSource, Rerooted, RobotMap, reroot};
 use halfstep::spatial::{Axis, Se3};
 use halfstep::urdf::{ImportOptions, Imported, import};
 use serde_json::{Value, json};
@@ -58,7 +58,13 @@ pub fn load(args: &ImportArgs) -> CliResult<Imported> {
         base_dir: args
             .urdf
             .parent()
-            .map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p })
+            .map(|p| {
+                if p.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    p
+                }
+            })
             .map(Path::to_path_buf),
     };
     Ok(import(&text, &args.urdf.display().to_string(), &opts)?)
@@ -79,10 +85,9 @@ fn read_state(v: &Value, key: &str, imp: &Imported, file: &str) -> CliResult<Vec
     }
     let mut out = vec![0.0; n];
     for (k, e) in arr.iter().enumerate() {
-        let x = e
-            .as_f64()
-            .filter(|x| x.is_finite())
-            .with_context(|| format!("{file}: field `{key}`[{k}]: expected a finite number, got {e}"))?;
+        let x = e.as_f64().filter(|x| x.is_finite()).with_context(|| {
+            format!("{file}: field `{key}`[{k}]: expected a finite number, got {e}")
+        })?;
         let i = imp.urdf_order[k];
         // The URDF's angle → the model's (axis sign).
         out[i] = imp.joints[i].sign * x;

@@ -260,7 +260,10 @@ impl Checker<'_> {
                 return Err(self.err(
                     n.span(),
                     &k,
-                    format!("joint `{}` is listed twice; expected each joint once", j.name),
+                    format!(
+                        "joint `{}` is listed twice; expected each joint once",
+                        j.name
+                    ),
                 ));
             }
             out.push(j);
@@ -352,7 +355,10 @@ impl RobotMap {
             return Err(c.err(
                 raw.legs.left.sole.span(),
                 "legs.left.sole",
-                format!("link `{}` is also the right sole; expected two soles", left.sole_link),
+                format!(
+                    "link `{}` is also the right sole; expected two soles",
+                    left.sole_link
+                ),
             ));
         }
         let zmp_x = c.role(&raw.trunk.zmp_x, "trunk.zmp_x")?;

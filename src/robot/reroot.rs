@@ -153,7 +153,14 @@ impl Builder<'_> {
                 role: Role::SupportLeg,
                 actuator: j.actuator,
             };
-            let k = self.push(nj, parent, JointSource::Imported { index: i, sign: -1.0 });
+            let k = self.push(
+                nj,
+                parent,
+                JointSource::Imported {
+                    index: i,
+                    sign: -1.0,
+                },
+            );
             self.emit(parent, k);
         }
         let kids: Vec<usize> = match body {
@@ -175,7 +182,14 @@ impl Builder<'_> {
                 role: self.roles[c],
                 actuator: j.actuator,
             };
-            let k = self.push(nj, Some(c), JointSource::Imported { index: c, sign: 1.0 });
+            let k = self.push(
+                nj,
+                Some(c),
+                JointSource::Imported {
+                    index: c,
+                    sign: 1.0,
+                },
+            );
             self.emit(Some(c), k);
         }
     }
@@ -191,7 +205,10 @@ pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result
     let lf = *imp.link_frames.get(sole_link).ok_or_else(|| {
         Error::input(
             format!("--sole {sole_link}"),
-            format!("not a link of {}; expected the URDF link of a sole", imp.file),
+            format!(
+                "not a link of {}; expected the URDF link of a sole",
+                imp.file
+            ),
         )
     })?;
     for g in ["ground_roll", "ground_pitch", "ground_yaw"] {
@@ -302,7 +319,10 @@ pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result
             };
             let Some(k) = link_of(f.body) else { continue };
             // The sole link's origin in the world at q = 0, dropped onto the ground.
-            let o = ground_in_root.inverse().compose(&pose(f.body).compose(&f.in_body)).p;
+            let o = ground_in_root
+                .inverse()
+                .compose(&pose(f.body).compose(&f.in_body))
+                .p;
             let inv = pd.o_m_i[k].inverse();
             links[k].sole_m = leg
                 .sole_polygon_m

@@ -17,7 +17,9 @@ fn paper() -> (Model, Imported) {
 const PAPER_MAP: &str = include_str!("../../assets/robots/halfstep-paper.toml");
 
 fn vecs(n: usize, k: usize) -> Vec<f64> {
-    (0..n).map(|i| (0.3 + (i * 13 + k * 7) as f64 * 0.77).sin() * 0.4).collect()
+    (0..n)
+        .map(|i| (0.3 + (i * 13 + k * 7) as f64 * 0.77).sin() * 0.4)
+        .collect()
 }
 
 #[test]
@@ -35,7 +37,10 @@ fn the_paper_map_checks_against_the_export() {
     let foot = &m.links[m.support_foot[0]];
     assert_eq!(map.right.sole_polygon_m.len(), foot.sole_m.len());
     for (p, s) in map.right.sole_polygon_m.iter().zip(&foot.sole_m) {
-        assert!((p[0] - s.x).abs() < 1e-9 && (p[1] - s.y).abs() < 1e-9, "{p:?} {s:?}");
+        assert!(
+            (p[0] - s.x).abs() < 1e-9 && (p[1] - s.y).abs() < 1e-9,
+            "{p:?} {s:?}"
+        );
     }
     assert!(!map.right.polygon_from_geometry);
 }
@@ -62,15 +67,25 @@ fn bad_maps_name_file_line_and_key() {
         ),
     ];
     for (text, want) in cases {
-        let e = RobotMap::parse(&text, "m.toml", &imp).unwrap_err().to_string();
-        assert!(e.starts_with("m.toml:") && e.contains(want), "got  {e}\nwant {want}");
+        let e = RobotMap::parse(&text, "m.toml", &imp)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("m.toml:") && e.contains(want),
+            "got  {e}\nwant {want}"
+        );
         assert!(!e.contains('\n'));
     }
     // Two roles: the line is the second use.
     let text = PAPER_MAP.replace("zmp_y = \"j30_lumbar_roll", "zmp_y = \"j28_lumbar_pitch");
-    let e = RobotMap::parse(&text, "m.toml", &imp).unwrap_err().to_string();
+    let e = RobotMap::parse(&text, "m.toml", &imp)
+        .unwrap_err()
+        .to_string();
     let line = text.lines().position(|l| l.starts_with("zmp_y")).unwrap() + 1;
-    assert!(e.starts_with(&format!("m.toml:{line}: trunk.zmp_y: ")), "{e}");
+    assert!(
+        e.starts_with(&format!("m.toml:{line}: trunk.zmp_y: ")),
+        "{e}"
+    );
     assert!(e.contains("already has the role `trunk.zmp_x`"), "{e}");
     // A sole with no geometry and no polygon.
     let text: String = PAPER_MAP
@@ -78,7 +93,9 @@ fn bad_maps_name_file_line_and_key() {
         .filter(|l| !l.starts_with("sole_polygon_m") && !l.starts_with("  ["))
         .map(|l| format!("{l}\n"))
         .collect();
-    let e = RobotMap::parse(&text, "m.toml", &imp).unwrap_err().to_string();
+    let e = RobotMap::parse(&text, "m.toml", &imp)
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("legs.right.sole: link `l06_foot_r` has no collision box, sphere or cylinder"),
         "{e}"
@@ -105,7 +122,14 @@ fn rerooted_at_the_support_foot_matches_the_builtin_body() {
     let t0 = rnea(&m, &mut d0, &q, &v, &a).to_vec();
     let mm = &rr.model;
     let mut d1 = Data::new(mm);
-    let t1 = rnea(mm, &mut d1, &rr.to_rerooted(&q), &rr.to_rerooted(&v), &rr.to_rerooted(&a)).to_vec();
+    let t1 = rnea(
+        mm,
+        &mut d1,
+        &rr.to_rerooted(&q),
+        &rr.to_rerooted(&v),
+        &rr.to_rerooted(&a),
+    )
+    .to_vec();
     let t1 = rr.from_rerooted(&t1);
     let worst = (6..n).map(|i| (t0[i] - t1[i]).abs()).fold(0.0, f64::max);
     assert!(worst < 1e-10, "{worst:e}");
@@ -156,16 +180,24 @@ fn rerooted_at_the_other_foot_is_the_same_body() {
     let s_new = d.o_m_i[2].compose(&rr.link_frame[2].inverse());
     let s_old = body_pose(2);
     for k in 2..mm.nv() {
-        let new_rel = s_new.inverse().compose(&d.o_m_i[k].compose(&rr.link_frame[k].inverse()));
+        let new_rel = s_new
+            .inverse()
+            .compose(&d.o_m_i[k].compose(&rr.link_frame[k].inverse()));
         let old_rel = s_old.inverse().compose(&body_pose(k));
         let e = (new_rel.p - old_rel.p).norm()
-            + (0..3).map(|c| (new_rel.r.col(c) - old_rel.r.col(c)).norm()).sum::<f64>();
+            + (0..3)
+                .map(|c| (new_rel.r.col(c) - old_rel.r.col(c)).norm())
+                .sum::<f64>();
         assert!(e < 1e-12, "link {k} {}: {e:e}", mm.links[k].name);
     }
     // Ground reaction = m (c̈ − g), c̈ from central differences of the CoM along q + v t + a t²/2.
     let v = rr.to_rerooted(&vecs(n, 5));
     let a = rr.to_rerooted(&vecs(n, 6));
-    let at = |t: f64| -> Vec<f64> { (0..mm.nv()).map(|i| qn[i] + v[i] * t + 0.5 * a[i] * t * t).collect() };
+    let at = |t: f64| -> Vec<f64> {
+        (0..mm.nv())
+            .map(|i| qn[i] + v[i] * t + 0.5 * a[i] * t * t)
+            .collect()
+    };
     let h = 1e-4;
     let c = |t: f64, d: &mut Data| center_of_mass(mm, d, &at(t));
     let cdd = (c(h, &mut d) - c(0.0, &mut d) * 2.0 + c(-h, &mut d)) * (1.0 / (h * h));
@@ -181,4 +213,3 @@ fn rerooted_at_the_other_foot_is_the_same_body() {
     assert!((w.f - V3::new(0.0, 0.0, 9.81 * mm.total_mass_kg)).norm() < 1e-9);
     assert!((w.n - com.cross(w.f)).norm() < 1e-9);
 }
-

@@ -26,8 +26,8 @@
 //!   negated and swapped where `sign` is −1.
 
 use super::geometry::Geometry;
-use super::parse::{Kind, RawJoint, RawLink, inertial, link_geometry, read_joint};
 pub use super::parse::resolve_package;
+use super::parse::{Kind, RawJoint, RawLink, inertial, link_geometry, read_joint};
 use crate::error::{Error, Result};
 use crate::model::{Actuator, Joint, Link, Model, Role};
 use crate::spatial::{Axis, Inertia, M3, Se3, V3};
@@ -212,7 +212,10 @@ pub fn import(text: &str, file: &str, opts: &ImportOptions) -> Result<Imported> 
         if let Some(&k) = link_ix.get(&name) {
             return Err(Error::input(
                 what,
-                format!("defined twice (first at line {}); expected unique link names", links[k].line),
+                format!(
+                    "defined twice (first at line {}); expected unique link names",
+                    links[k].line
+                ),
             ));
         }
         let inertia = inertial(l, &what)?;
@@ -225,7 +228,10 @@ pub fn import(text: &str, file: &str, opts: &ImportOptions) -> Result<Imported> 
         });
     }
     if links.is_empty() {
-        return Err(Error::input(at(robot), format!("robot `{robot_name}`: no <link>")));
+        return Err(Error::input(
+            at(robot),
+            format!("robot `{robot_name}`: no <link>"),
+        ));
     }
 
     // Joints, each checked against the links.
@@ -240,7 +246,10 @@ pub fn import(text: &str, file: &str, opts: &ImportOptions) -> Result<Imported> 
         if let Some(&k) = seen_joint.get(&rj.name) {
             return Err(Error::input(
                 what,
-                format!("defined twice (first at line {}); expected unique joint names", joints[k].line),
+                format!(
+                    "defined twice (first at line {}); expected unique joint names",
+                    joints[k].line
+                ),
             ));
         }
         for (role, l) in [("parent", &rj.parent), ("child", &rj.child)] {
@@ -273,13 +282,17 @@ pub fn import(text: &str, file: &str, opts: &ImportOptions) -> Result<Imported> 
     }
 
     // The root: the one link that is no joint's child.
-    let roots: Vec<usize> = (0..links.len()).filter(|&i| parent_joint[i].is_none()).collect();
+    let roots: Vec<usize> = (0..links.len())
+        .filter(|&i| parent_joint[i].is_none())
+        .collect();
     let root = match roots.as_slice() {
         [r] => *r,
         [] => {
             return Err(Error::input(
                 at(robot),
-                format!("robot `{robot_name}`: every link is some joint's child (a loop); expected one root link"),
+                format!(
+                    "robot `{robot_name}`: every link is some joint's child (a loop); expected one root link"
+                ),
             ));
         }
         [a, b, ..] => {
@@ -360,13 +373,22 @@ pub fn import(text: &str, file: &str, opts: &ImportOptions) -> Result<Imported> 
                             r,
                         },
                     );
-                    frame[c] = (Some(k), Se3 { r: r.transpose(), p: V3::ZERO });
+                    frame[c] = (
+                        Some(k),
+                        Se3 {
+                            r: r.transpose(),
+                            p: V3::ZERO,
+                        },
+                    );
                 }
                 Kind::Fixed => {
                     let mut o = j.origin;
                     if let Some(m) = &j.mimic {
                         o = o.compose(&Se3 {
-                            r: M3::rotation(j.axis * (1.0 / j.axis.norm().max(1e-300)), m.offset_rad),
+                            r: M3::rotation(
+                                j.axis * (1.0 / j.axis.norm().max(1e-300)),
+                                m.offset_rad,
+                            ),
                             p: V3::ZERO,
                         });
                         mimic.push(m.clone());
@@ -376,11 +398,14 @@ pub fn import(text: &str, file: &str, opts: &ImportOptions) -> Result<Imported> 
                         Some(b) => joints[b].child.clone(),
                         None => links[root].name.clone(),
                     };
-                    merged.push((k, MergedJoint {
-                        name: j.name.clone(),
-                        child_link: j.child.clone(),
-                        into,
-                    }));
+                    merged.push((
+                        k,
+                        MergedJoint {
+                            name: j.name.clone(),
+                            child_link: j.child.clone(),
+                            into,
+                        },
+                    ));
                 }
             }
             stack.push(c);
@@ -405,8 +430,8 @@ pub fn import(text: &str, file: &str, opts: &ImportOptions) -> Result<Imported> 
             p = mov[&pk].parent_body;
         }
         for &c in chain.iter().rev() {
-            if !index_of.contains_key(&c) {
-                index_of.insert(c, order.len());
+            if let std::collections::hash_map::Entry::Vacant(e) = index_of.entry(c) {
+                e.insert(order.len());
                 order.push(c);
             }
         }

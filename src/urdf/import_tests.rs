@@ -18,7 +18,15 @@ fn link(name: &str, mass: f64, com: &str, rpy: &str, diag: [f64; 3]) -> String {
     )
 }
 
-fn joint(name: &str, ty: &str, parent: &str, child: &str, xyz: &str, rpy: &str, axis: &str) -> String {
+fn joint(
+    name: &str,
+    ty: &str,
+    parent: &str,
+    child: &str,
+    xyz: &str,
+    rpy: &str,
+    axis: &str,
+) -> String {
     format!(
         "  <joint name=\"{name}\" type=\"{ty}\"><parent link=\"{parent}\"/><child link=\"{child}\"/>\
          <origin xyz=\"{xyz}\" rpy=\"{rpy}\"/><axis xyz=\"{axis}\"/><limit lower=\"-1\" upper=\"2\" effort=\"1\" velocity=\"1\"/></joint>\n"
@@ -26,7 +34,10 @@ fn joint(name: &str, ty: &str, parent: &str, child: &str, xyz: &str, rpy: &str, 
 }
 
 fn robot(parts: &[String]) -> String {
-    format!("<?xml version=\"1.0\"?>\n<robot name=\"t\">\n{}</robot>\n", parts.concat())
+    format!(
+        "<?xml version=\"1.0\"?>\n<robot name=\"t\">\n{}</robot>\n",
+        parts.concat()
+    )
 }
 
 /// A small chain: base → (revolute) a → (fixed) a_tip, a → (revolute, tilted axis) b.
@@ -37,7 +48,15 @@ fn small(axis_b: &str) -> Vec<String> {
         link("a_tip", 0.5, "0 0.05 0", "0 0 0", [0.001, 0.002, 0.003]),
         link("b", 2.0, "0 0 -0.2", "0 0 0", [0.04, 0.05, 0.06]),
         joint("ja", "revolute", "base", "a", "0 0.1 0", "0 0 0", "0 1 0"),
-        joint("jtip", "fixed", "a", "a_tip", "0.3 0 0", "0 0 1.5707963267948966", "0 0 0"),
+        joint(
+            "jtip",
+            "fixed",
+            "a",
+            "a_tip",
+            "0.3 0 0",
+            "0 0 1.5707963267948966",
+            "0 0 0",
+        ),
         joint("jb", "continuous", "a", "b", "0.2 0 0", "0.1 0 0", axis_b),
     ]
 }
@@ -101,7 +120,12 @@ fn merges_fixed_joints_with_the_parallel_axis_theorem() {
 
 #[test]
 fn any_axis_turns_about_the_urdf_direction() {
-    for (axis, want_sign) in [("0 0.6 0.8", 1.0), ("0 -3 0", -1.0), ("1 1 1", 1.0), ("0.3 -0.1 -0.9", -1.0)] {
+    for (axis, want_sign) in [
+        ("0 0.6 0.8", 1.0),
+        ("0 -3 0", -1.0),
+        ("1 1 1", 1.0),
+        ("0.3 -0.1 -0.9", -1.0),
+    ] {
         let imp = import(&robot(&small(axis)), "t.urdf", &opts()).unwrap();
         let jb = imp.joint_index("jb").unwrap();
         assert_eq!(imp.joints[jb].sign, want_sign, "{axis}");
@@ -171,7 +195,10 @@ fn mimic_joints_are_locked_at_their_offset() {
     assert_eq!(f.body, imp.joint_index("jb"));
     let want = M3::rotation(V3::new(0.0, 0.0, 1.0), 0.5);
     // Link b's frame: jb's axis is x, so R = I and m's frame is the locked rotation.
-    assert!((f.in_body.r.mul_v(V3::new(1.0, 0.0, 0.0)) - want.mul_v(V3::new(1.0, 0.0, 0.0))).norm() < 1e-15);
+    assert!(
+        (f.in_body.r.mul_v(V3::new(1.0, 0.0, 0.0)) - want.mul_v(V3::new(1.0, 0.0, 0.0))).norm()
+            < 1e-15
+    );
 }
 
 #[test]
@@ -213,8 +240,13 @@ fn package_paths_resolve_against_the_search_path() {
     assert_eq!(resolve_package("package://other/a.stl", &o), None);
     let mut parts = small("1 0 0");
     parts[0] = "<link name=\"base\">\n<visual><geometry>\n<mesh filename=\"package://nopkg/x.stl\"/></geometry></visual></link>\n".into();
-    let e = import(&robot(&parts), "t.urdf", &o).unwrap_err().to_string();
-    assert!(e.starts_with("t.urdf:5: link `base` <mesh>: `package://nopkg/x.stl`: package not found"), "{e}");
+    let e = import(&robot(&parts), "t.urdf", &o)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("t.urdf:5: link `base` <mesh>: `package://nopkg/x.stl`: package not found"),
+        "{e}"
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
 
@@ -297,10 +329,17 @@ fn bad_inputs_name_file_line_and_element() {
     p.push(link("d", 1.0, "0 0 0", "0 0 0", [1.0, 1.0, 1.0]));
     p.push(joint("jc", "revolute", "d", "c", "0 0 0", "0 0 0", "1 0 0"));
     p.push(joint("jd", "revolute", "c", "d", "0 0 0", "0 0 0", "1 0 0"));
-    let e = import(&robot(&p), "t.urdf", &opts()).unwrap_err().to_string();
-    assert!(e.starts_with("t.urdf:12: joint `jc`: closes a loop through link `c`; expected a tree"), "{e}");
+    let e = import(&robot(&p), "t.urdf", &opts())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("t.urdf:12: joint `jc`: closes a loop through link `c`; expected a tree"),
+        "{e}"
+    );
     // Malformed XML.
-    let e = import("<robot><link name=\"a\"></robot>", "t.urdf", &opts()).unwrap_err().to_string();
+    let e = import("<robot><link name=\"a\"></robot>", "t.urdf", &opts())
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("t.urdf:1:"), "{e}");
 }
 
@@ -320,7 +359,11 @@ fn round_trip_of_the_builtin_export_gives_the_same_rnea() {
         assert_eq!(imp.joints[i].sign, 1.0);
     }
     let n = m.nv();
-    let f = |k: usize, s: f64| (0..n).map(|i| ((i * 7 + k) as f64 * s).sin()).collect::<Vec<_>>();
+    let f = |k: usize, s: f64| {
+        (0..n)
+            .map(|i| ((i * 7 + k) as f64 * s).sin())
+            .collect::<Vec<_>>()
+    };
     let (q, v, a) = (f(1, 0.37), f(2, 1.3), f(3, 2.1));
     let mut d0 = Data::new(&m);
     let mut d1 = Data::new(&imp.model);
@@ -330,7 +373,8 @@ fn round_trip_of_the_builtin_export_gives_the_same_rnea() {
     for i in 0..n {
         worst = worst.max((t0[i] - t1[i]).abs());
     }
-    let w = (d0.root_wrench.f - d1.root_wrench.f).norm() + (d0.root_wrench.n - d1.root_wrench.n).norm();
+    let w =
+        (d0.root_wrench.f - d1.root_wrench.f).norm() + (d0.root_wrench.n - d1.root_wrench.n).norm();
     assert!(worst <= 1e-12 && w <= 1e-12, "tau {worst:e}, wrench {w:e}");
     let c0 = center_of_mass(&m, &mut d0, &q);
     let c1 = center_of_mass(&imp.model, &mut d1, &q);

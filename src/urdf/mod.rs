@@ -8,9 +8,9 @@
 
 mod geometry;
 mod import;
-mod parse;
 #[cfg(test)]
 mod import_tests;
+mod parse;
 
 pub use geometry::{Geometry, GeometryShape, convex_hull};
 pub use import::{

@@ -43,7 +43,12 @@ pub(super) fn attr_nums<const N: usize>(
     let Some(t) = node.attribute(name) else {
         return Ok(default);
     };
-    let bad = || Error::input(what, format!("`{name}` must be {N} finite numbers, got `{t}`"));
+    let bad = || {
+        Error::input(
+            what,
+            format!("`{name}` must be {N} finite numbers, got `{t}`"),
+        )
+    };
     let v: Vec<f64> = t
         .split_whitespace()
         .map(str::parse::<f64>)
@@ -108,7 +113,8 @@ pub(super) fn inertial(l: Node, what: &str) -> Result<Inertia> {
             format!("mass must be ≥ 0 kg, got {mass}"),
         ));
     }
-    let i = child(ine, "inertia").ok_or_else(|| Error::input(what, "<inertial> has no <inertia>"))?;
+    let i =
+        child(ine, "inertia").ok_or_else(|| Error::input(what, "<inertial> has no <inertia>"))?;
     let g = |k| attr_num(i, k, what);
     let (ixx, ixy, ixz, iyy, iyz, izz) = (
         g("ixx")?,
@@ -163,7 +169,12 @@ pub fn resolve_package(filename: &str, opts: &ImportOptions) -> Option<PathBuf> 
 }
 
 /// The `<collision>` and `<visual>` elements of a link, in the link frame.
-pub(super) fn link_geometry(l: Node, name: &str, opts: &ImportOptions, at: &dyn Fn(Node) -> String) -> Result<Vec<Geometry>> {
+pub(super) fn link_geometry(
+    l: Node,
+    name: &str,
+    opts: &ImportOptions,
+    at: &dyn Fn(Node) -> String,
+) -> Result<Vec<Geometry>> {
     let mut out = Vec::new();
     for g in l
         .children()
@@ -335,4 +346,3 @@ pub(super) fn read_joint(j: Node, w: &str) -> Result<RawJoint> {
         mimic,
     })
 }
-
