@@ -149,6 +149,55 @@ def check(exe, name, urdf, sole, trials, rng, pkg_dirs):
     return max(worst.values())
 
 
+def synthetic_urdf(path, rng):
+    """A random biped-like tree exercising what the real robots do not: tilted and negative
+    axes, rotated joint origins and inertial frames, fixed joints with mass, a continuous joint,
+    elements in shuffled order."""
+
+    def inertial():
+        a = rng.normal(size=(3, 3))
+        i = a @ a.T * 0.01 + np.eye(3) * 0.005
+        c, r = rng.uniform(-0.1, 0.1, 3), rng.uniform(-1.0, 1.0, 3)
+        return (
+            f'<inertial><origin xyz="{c[0]} {c[1]} {c[2]}" rpy="{r[0]} {r[1]} {r[2]}"/>'
+            f'<mass value="{rng.uniform(0.5, 5.0)}"/><inertia ixx="{i[0, 0]}" ixy="{i[0, 1]}" ixz="{i[0, 2]}" '
+            f'iyy="{i[1, 1]}" iyz="{i[1, 2]}" izz="{i[2, 2]}"/></inertial>'
+        )
+
+    links, joints = [f'<link name="base">{inertial()}</link>'], []
+    axes = ["0 -1 0", "-1 0 0", "0 0 -1"]
+
+    def add(name, parent, kind, xyz, k):
+        links.append(f'<link name="{name}">{inertial()}</link>')
+        r = rng.uniform(-0.5, 0.5, 3)
+        ax = axes[k % 3] if k % 2 else " ".join(str(x) for x in rng.normal(size=3))
+        joints.append(
+            f'<joint name="{name}_j" type="{kind}"><parent link="{parent}"/><child link="{name}"/>'
+            f'<origin xyz="{xyz}" rpy="{r[0]} {r[1]} {r[2]}"/><axis xyz="{ax}"/>'
+            f'<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        )
+
+    for side, y in (("r", -0.1), ("l", 0.1)):
+        parent = "base"
+        for k in range(6):
+            name = f"{side}{k}"
+            add(name, parent, "continuous" if k == 3 else "revolute", f"0 {y if k == 0 else 0} {-0.05 if k == 0 else -0.3}", k)
+            parent = name
+        links.append(f'<link name="{side}_sole">{inertial()}</link>')
+        joints.append(
+            f'<joint name="{side}_sole_fix" type="fixed"><parent link="{parent}"/><child link="{side}_sole"/>'
+            f'<origin xyz="0.02 0 -0.08" rpy="0.1 -0.2 0.3"/></joint>'
+        )
+    add("t0", "base", "revolute", "0 0 0.1", 1)
+    add("t1", "t0", "revolute", "0 0 0.2", 2)
+    links.append(f'<link name="head">{inertial()}</link>')
+    joints.append('<joint name="head_fix" type="fixed"><parent link="t1"/><child link="head"/><origin xyz="0 0 0.3" rpy="0 0.3 0"/></joint>')
+    parts = links + joints
+    rng.shuffle(parts)
+    with open(path, "w") as f:
+        f.write('<?xml version="1.0"?>\n<robot name="synthetic">\n' + "\n".join(parts) + "\n</robot>\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     here = os.path.dirname(os.path.abspath(__file__))
@@ -163,11 +212,14 @@ def main():
     tmp = tempfile.mkdtemp()
     paper = os.path.join(tmp, "halfstep_paper.urdf")
     subprocess.run([args.halfstep, "export-urdf", "-o", paper], check=True)
+    synth = os.path.join(tmp, "synthetic.urdf")
+    synthetic_urdf(synth, rng)
     cases = [
         ("Talos (talos_reduced_box)", f"{robots}/talos_data/robots/talos_reduced_box.urdf", "right_sole_link"),
         ("Talos (talos_reduced, left sole)", f"{robots}/talos_data/robots/talos_reduced.urdf", "left_sole_link"),
         ("Unitree G1 (29 dof)", f"{robots}/g1_description/urdf/g1_29dof_rev_1_0.urdf", "right_ankle_roll_link"),
         ("halfstep paper body (export-urdf, left foot)", paper, "l24_foot_l"),
+        ("synthetic (tilted/negative axes, rotated frames, shuffled)", synth, "r_sole"),
     ]
     worst = 0.0
     for name, urdf, sole in cases:
