@@ -340,6 +340,9 @@ pub struct Reference {
     /// A later step's re-planned reference whose semi-inverse solve broke down in its last 10 %
     /// (the ground reaction would pull): valid to this time, its last sample held after, s.
     pub valid_to_s: Option<f64>,
+    /// The shift of the prescribed ZMP path this step's solve used (a later step steered to the
+    /// periodic end state; zero otherwise). `zmp_ref` includes it.
+    pub zmp_shift: ZmpShift,
 }
 
 impl Reference {
@@ -388,6 +391,57 @@ struct Solver<'a> {
     pelvis: usize,
     /// A later step's solve: its last 10 % may be held (see `Reference::valid_to_s`).
     tail_ok: bool,
+    /// The shift of the prescribed ZMP path (zero but for a later step steered to its end state).
+    shift: ZmpShift,
+}
+
+/// Basis functions per axis of a [`ZmpShift`].
+pub const ZMP_SHIFT_BASIS: usize = 4;
+
+/// A shift of the prescribed ZMP path over a half-step of duration T, zero at both ends (the
+/// ZMP reference stays continuous within a step and the next step starts on the nominal path):
+/// Δp_k(t) = Σ_j c_kj s^(j+1) (1 − s), s = t / T, for k = x, y and j = 0 … 3. A later step (issue 19) whose trunk starts where the body is chooses
+/// the coefficients (the least-norm ones) so that the compensating joints end the step in the
+/// periodic gait's end state (see [`reference_from_prescription`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ZmpShift {
+    /// T, s (0: no shift).
+    pub duration_s: f64,
+    /// Coefficients c_kj (k = x, y), m.
+    pub c_m: [[f64; ZMP_SHIFT_BASIS]; 2],
+    /// The fraction of the shift that steers the trunk all the way that the sole allowed
+    /// (1: the trunk ends the step in the periodic state).
+    pub fraction: f64,
+}
+
+impl ZmpShift {
+    /// Δp at time t (x, y), m.
+    pub fn eval(&self, t: f64) -> [f64; 2] {
+        if self.duration_s <= 0.0 {
+            return [0.0; 2];
+        }
+        let s = (t / self.duration_s).clamp(0.0, 1.0);
+        let mut out = [0.0; 2];
+        let mut b = s * (1.0 - s);
+        for j in 0..ZMP_SHIFT_BASIS {
+            for k in 0..2 {
+                out[k] += self.c_m[k][j] * b;
+            }
+            b *= s;
+        }
+        out
+    }
+
+    /// The largest |Δp| over the half-step (sampled at 1 ms), m.
+    pub fn max_abs_m(&self) -> f64 {
+        let n = (self.duration_s * 1e3).ceil().max(1.0) as usize;
+        (0..=n)
+            .map(|i| {
+                let d = self.eval(i as f64 * self.duration_s / n as f64);
+                d[0].hypot(d[1])
+            })
+            .fold(0.0, f64::max)
+    }
 }
 
 /// The split of the tree that the semi-inverse method uses: the upper body is the subtree of
@@ -411,6 +465,12 @@ fn upper_body(model: &Model, comp: [usize; 2]) -> Result<(usize, usize)> {
 }
 
 impl Solver<'_> {
+    /// The ZMP reference the solve follows at t: the prescription's plus the shift, m.
+    fn zmp_ref(&self, t: f64) -> [f64; 2] {
+        let (z, d) = (self.p.zmp_ref(t), self.shift.eval(t));
+        [z[0] + d[0], z[1] + d[1]]
+    }
+
     /// Tabulates the lower body at every half sample of a half-step of `n` samples.
     fn tabulate(&mut self, n: usize, dt: f64) {
         self.half_dt = dt / 2.0;
@@ -462,7 +522,7 @@ impl Solver<'_> {
                 self.data.root_wrench
             }
         };
-        let zr = p.zmp_ref(t);
+        let zr = self.zmp_ref(t);
         let moment = |w: &Force| [w.n.x - zr[1] * w.f.z, w.n.y + zr[0] * w.f.z];
         let b0 = moment(&w0);
         // World-frame composite inertia (mass, first moment, inertia about the origin) of each
@@ -566,20 +626,28 @@ pub fn reference(sc: &Scenario, model: &Model) -> Result<Reference> {
 
 /// A later step's reference (issue 19): the scenario's half-step in the new step frame, its
 /// legs, arms and upper trunk starting at the actual post-impact state `(q0, v0)` and blending
-/// into the nominal motion over `blend_s` (see [`Blend`]); the compensating joints by the same
-/// shooting as the first step. The limits are not checked again: the blend starts where the
-/// body actually is.
+/// into the nominal motion over `blend_s` (see [`Blend`]); the compensating joints as
+/// [`reference_from_prescription`] solves them. The limits are not checked again: the blend
+/// starts where the body actually is.
 pub fn reference_from_state(
     sc: &Scenario,
     model: &Model,
     q0: &[f64],
     v0: &[f64],
     blend_s: f64,
+    end: Option<[f64; 4]>,
 ) -> Result<Reference> {
-    reference_from_prescription(sc, model, Prescription::new(sc, model)?, q0, v0, blend_s)
+    reference_from_prescription(sc, model, Prescription::new(sc, model)?, q0, v0, blend_s, end)
 }
 
-/// [`reference_from_state`] on a given prescription (a re-planned step's legs).
+/// [`reference_from_state`] on a given prescription (a re-planned step's legs). The trunk
+/// (the two compensating joints) starts where it is, so its reference does not jump; being an
+/// inverted pendulum it would drift from there, so with `end` = the periodic gait's end state of
+/// the compensating joints (pitch, roll, their rates: the first step's last sample) the ZMP path
+/// is shifted ([`ZmpShift`], zero at both ends) so that the trunk ends the step there, provided
+/// the shifted path stays inside the sole by half the scenario's margin. Failing that (or with
+/// no `end`), the unshifted solve from the actual state; where that falls over within the step,
+/// the shooting for a periodic trunk from the actual state.
 pub fn reference_from_prescription(
     sc: &Scenario,
     model: &Model,
@@ -587,22 +655,151 @@ pub fn reference_from_prescription(
     q0: &[f64],
     v0: &[f64],
     blend_s: f64,
+    end: Option<[f64; 4]>,
 ) -> Result<Reference> {
     let p = p.with_start(q0, v0, blend_s);
     let c = p.comp;
-    // The trunk starts where it is: first without shooting (the semi-inverse method from the
-    // actual state: no jump in the trunk's reference); where that falls over within the step,
-    // the shooting for the periodic trunk, started from the actual state.
     let actual = [q0[c[0]], q0[c[1]], v0[c[0]], v0[c[1]]];
+    let mut steered_err = None;
+    if let Some(end) = end {
+        match reference_steered(sc, model, &p, actual, end) {
+            Ok(r) => return Ok(r),
+            Err(e) => steered_err = Some(e),
+        }
+    }
+    let why = steered_err.map(|e| format!("steered to the periodic end state: {e}; "));
+    let why = why.unwrap_or_default();
     match reference_of(sc, model, p.clone(), actual, false, true) {
         Ok(r) => Ok(r),
         Err(e) => reference_of(sc, model, p, actual, true, true).map_err(|e2| {
             Error::input(
                 "gait",
-                format!("from the actual trunk state: {e}; shot for a periodic trunk: {e2}"),
+                format!("{why}from the actual trunk state: {e}; shot for a periodic trunk: {e2}"),
             )
         }),
     }
+}
+
+/// The trunk from `actual` steered to `end` by a ZMP shift (see [`reference_from_prescription`]).
+fn reference_steered(
+    sc: &Scenario,
+    model: &Model,
+    p: &Prescription,
+    actual: [f64; 4],
+    end: [f64; 4],
+) -> Result<Reference> {
+    let n = sc.samples();
+    let dt = sc.timing.sample_s;
+    let (upper, pelvis) = upper_body(model, p.comp)?;
+    let mut s = Solver {
+        model,
+        p,
+        data: Data::new(model),
+        q: vec![0.0; NJ],
+        v: vec![0.0; NJ],
+        a: vec![0.0; NJ],
+        half_dt: dt / 2.0,
+        lower: Vec::with_capacity(2 * n + 1),
+        upper,
+        pelvis,
+        tail_ok: true,
+        shift: ZmpShift {
+            duration_s: n as f64 * dt,
+            c_m: [[0.0; ZMP_SHIFT_BASIS]; 2],
+            fraction: 1.0,
+        },
+    };
+    s.tabulate(n, dt);
+    let (nc, dtc) = if n.is_multiple_of(2) {
+        (n / 2, 2.0 * dt)
+    } else {
+        (n, dt)
+    };
+    const NC: usize = 2 * ZMP_SHIFT_BASIS;
+    let set = |s: &mut Solver, c: &[f64; NC]| {
+        for j in 0..ZMP_SHIFT_BASIS {
+            s.shift.c_m[0][j] = c[j];
+            s.shift.c_m[1][j] = c[ZMP_SHIFT_BASIS + j];
+        }
+    };
+    let residual = |xt: [f64; 4]| std::array::from_fn::<f64, 4, _>(|k| xt[k] - end[k]);
+    let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // The trunk's end state is nearly affine in the coefficients: Gauss-Newton with the
+    // least-norm step dc = Jᵀ (J Jᵀ)⁻¹ r and a finite-difference Jacobian from the coarse grid,
+    // refreshed now and then (as `shoot`).
+    let mut c = [0.0; NC];
+    let mut r = residual(s.run(n, dt, actual, |_, _, _| {})?);
+    let mut jac = [[0.0; NC]; 4];
+    let mut iterations = 0;
+    const TOL: f64 = 1e-9;
+    while norm(&r) > TOL {
+        iterations += 1;
+        if iterations > 12 {
+            return Err(Error::input(
+                "gait",
+                format!("the ZMP shift did not converge (end-state residual {:.2e})", norm(&r)),
+            ));
+        }
+        if iterations == 1 || iterations == 2 || iterations % 4 == 0 {
+            set(&mut s, &c);
+            let rc = residual(s.run(nc, dtc, actual, |_, _, _| {})?);
+            for k in 0..NC {
+                let mut cp = c;
+                let h = 1e-6;
+                cp[k] += h;
+                set(&mut s, &cp);
+                let rp = residual(s.run(nc, dtc, actual, |_, _, _| {})?);
+                for i in 0..4 {
+                    jac[i][k] = (rp[i] - rc[i]) / h;
+                }
+            }
+        }
+        let jjt: [[f64; 4]; 4] = std::array::from_fn(|i| {
+            std::array::from_fn(|l| (0..NC).map(|k| jac[i][k] * jac[l][k]).sum())
+        });
+        let y = solve4(jjt, r)
+            .ok_or_else(|| Error::input("gait", "the ZMP shift has a singular Jacobian"))?;
+        for k in 0..NC {
+            c[k] -= (0..4).map(|i| jac[i][k] * y[i]).sum::<f64>();
+        }
+        set(&mut s, &c);
+        r = residual(s.run(n, dt, actual, |_, _, _| {})?);
+    }
+    // The shifted path must stay on the sole, half the scenario's margin kept; where the full
+    // shift would not, the largest fraction α of it that does (bisection; the trunk then ends
+    // the step part of the way to the periodic state).
+    let sole = standing_sole(model);
+    let keep = 0.5 * sc.zmp_reference.margin_m;
+    let full = s.shift.c_m;
+    let fits = |s: &mut Solver, alpha: f64| -> bool {
+        s.shift.c_m = full.map(|row| row.map(|x| alpha * x));
+        (0..=n).all(|i| sole.signed_distance(s.zmp_ref(i as f64 * dt)) >= keep)
+            && s.run(n, dt, actual, |_, _, _| {}).is_ok()
+    };
+    let mut alpha = 1.0;
+    if !fits(&mut s, 1.0) {
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..10 {
+            let mid = 0.5 * (lo + hi);
+            if fits(&mut s, mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        if lo < 0.05 || !fits(&mut s, lo) {
+            return Err(Error::input(
+                "gait",
+                format!(
+                    "the ZMP shift it needs ({:.0} mm at most) leaves the sole",
+                    1e3 * ZmpShift { c_m: full, ..s.shift }.max_abs_m()
+                ),
+            ));
+        }
+        alpha = lo;
+    }
+    s.shift.fraction = alpha;
+    record(&mut s, n, dt, actual, iterations)
 }
 
 /// The semi-inverse solve on a prescription: the compensating joints from `guess`, shot for a
@@ -630,6 +827,7 @@ fn reference_of(
         upper,
         pelvis,
         tail_ok: later,
+        shift: ZmpShift::default(),
     };
     s.tabulate(n, dt);
     let (x, iterations) = if shoot_trunk {
@@ -725,6 +923,7 @@ fn record(s: &mut Solver, n: usize, dt: f64, x: [f64; 4], iterations: usize) -> 
         shooting_iterations: iterations,
         landing_center_m: [0.0; 2],
         valid_to_s: None,
+        zmp_shift: s.shift,
     };
     let mut d = Data::new(model);
     let held = JointSet::first(6);
@@ -762,7 +961,7 @@ fn record(s: &mut Solver, n: usize, dt: f64, x: [f64; 4], iterations: usize) -> 
                     out.tau.copy_within(prev..prev + NJ, cur);
                     out.v[cur..cur + NJ].fill(0.0);
                     out.a[cur..cur + NJ].fill(0.0);
-                    out.zmp_ref.push(p.zmp_ref(k as f64 * dt));
+                    out.zmp_ref.push(s.zmp_ref(k as f64 * dt));
                     out.zmp.push(*out.zmp.last().expect("a sample"));
                     out.com.push(*out.com.last().expect("a sample"));
                     out.com_vel.push(V3::ZERO);
@@ -779,7 +978,7 @@ fn record(s: &mut Solver, n: usize, dt: f64, x: [f64; 4], iterations: usize) -> 
         out.q[row.clone()].copy_from_slice(&q);
         out.v[row.clone()].copy_from_slice(&v);
         out.a[row].copy_from_slice(&a);
-        out.zmp_ref.push(p.zmp_ref(t));
+        out.zmp_ref.push(s.zmp_ref(t));
         out.zmp.push(z);
         let (c, cd) = dynamics::center_of_mass_velocity(model, &mut d, &q, &v);
         out.com.push(c);
@@ -830,6 +1029,23 @@ fn solve4(mut a: [[f64; 4]; 4], mut b: [f64; 4]) -> Option<[f64; 4]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_zmp_shift_is_zero_at_both_ends_and_linear_in_its_coefficients() {
+        let mut z = ZmpShift {
+            duration_s: 0.5,
+            c_m: [[0.01, -0.02, 0.03, 0.04], [-0.05, 0.0, 0.02, 0.01]],
+            fraction: 1.0,
+        };
+        assert_eq!(z.eval(0.0), [0.0; 2]);
+        assert!(z.eval(0.5)[0].abs() < 1e-15 && z.eval(0.5)[1].abs() < 1e-15);
+        let a = z.eval(0.2);
+        z.c_m = z.c_m.map(|r| r.map(|x| 2.0 * x));
+        let b = z.eval(0.2);
+        assert!((b[0] - 2.0 * a[0]).abs() < 1e-15 && (b[1] - 2.0 * a[1]).abs() < 1e-15);
+        assert!(z.max_abs_m() >= b[0].hypot(b[1]));
+        assert_eq!(ZmpShift::default().eval(0.3), [0.0; 2]);
+    }
 
     #[test]
     fn spline_interpolates_and_is_c2() {

@@ -114,6 +114,12 @@ pub struct WalkMetrics {
     /// the nominal legs blended from the actual state, or the nominal half-step itself; see
     /// `StepInfo::reference_note`).
     pub nominal_reference_steps: Vec<usize>,
+    /// Per step begun: the largest shift of its ZMP reference path that steered its trunk to the
+    /// periodic gait's end state (null: the first step, or not steered), mm.
+    pub trunk_steer_mm: Vec<Option<f64>>,
+    /// Per step begun: the fraction of the full steering shift the sole allowed (1: the trunk
+    /// ends the step in the periodic state; null: not steered).
+    pub trunk_steer_fraction: Vec<Option<f64>>,
 }
 
 /// The walk metrics of a recording (None for a single half-step).
@@ -173,9 +179,15 @@ pub fn walk_metrics(rec: &Recording, recovered_mm: f64) -> Option<WalkMetrics> {
             .steps
             .iter()
             .enumerate()
-            .filter(|(_, s)| s.reference_note.is_some())
+            .filter(|(_, s)| {
+                s.reference_note
+                    .as_deref()
+                    .is_some_and(|n| !n.starts_with("re-planned"))
+            })
             .map(|(k, _)| k + 1)
             .collect(),
+        trunk_steer_mm: rec.steps.iter().map(|s| s.trunk_steer_mm).collect(),
+        trunk_steer_fraction: rec.steps.iter().map(|s| s.trunk_steer_fraction).collect(),
     })
 }
 

@@ -243,3 +243,51 @@ fn the_paper_pattern_needs_a_cross_over_step() {
     assert!(u[1] < 0.0, "needed landing y = {:.3} m", u[1]);
     assert!(beyond > 100.0, "{beyond:.0} mm beyond the reach limits");
 }
+
+/// Unperturbed, the paper's controllers walk on: the impact of each heel strike takes speed
+/// out of the gait, and each later step's trunk, started where it is, is steered back to the
+/// periodic gait's end state by a shift of its ZMP path (`gait::ZmpShift`), all the way.
+#[test]
+fn the_unperturbed_walk_goes_on() {
+    let mut sc = unperturbed(walk());
+    sc.timing.steps = 4;
+    let sim = run(&sc, Controller::Pid);
+    let rec = &sim.recording;
+    assert!(rec.fall.is_none(), "{}", sim.outcome());
+    assert_eq!(rec.steps_completed(), 4, "{}", sim.outcome());
+    assert_eq!(rec.steps[0].trunk_steer_mm, None);
+    for s in &rec.steps[1..] {
+        let mm = s.trunk_steer_mm.expect("steered");
+        assert!(mm > 1.0 && mm < 100.0, "{mm} mm");
+        assert_eq!(s.trunk_steer_fraction, Some(1.0));
+    }
+}
+
+/// A later step's trunk starts at its actual state and ends at the requested end state; the
+/// ZMP reference it follows starts and ends on the nominal path.
+#[test]
+fn a_steered_trunk_ends_where_it_was_sent() {
+    let sc = walk();
+    let model = sc.build_model().unwrap();
+    let r0 = gait::reference(&sc, &model).unwrap();
+    let (n, c) = (r0.len - 1, sc.gait.compensating.map(|k| k - 1));
+    let row = |x: &[f64], i: usize| x[i * 54..(i + 1) * 54].to_vec();
+    let (q0, mut v0) = (row(&r0.q, 0), row(&r0.v, 0));
+    v0[c[0]] += 0.05;
+    v0[c[1]] -= 0.05;
+    let (qe, ve) = (row(&r0.q, n), row(&r0.v, n));
+    let end = [qe[c[0]], qe[c[1]], ve[c[0]], ve[c[1]]];
+    let r = gait::reference_from_state(&sc, &model, &q0, &v0, sc.walk.blend_s, Some(end)).unwrap();
+    assert!(r.zmp_shift.duration_s > 0.0 && r.zmp_shift.fraction == 1.0);
+    let (q, v) = (row(&r.q, n), row(&r.v, n));
+    let got = [q[c[0]], q[c[1]], v[c[0]], v[c[1]]];
+    for k in 0..4 {
+        assert!((got[k] - end[k]).abs() < 1e-6, "{k}: {} vs {}", got[k], end[k]);
+    }
+    assert!((v[c[0]] - v0[c[0]]).abs() > 0.0);
+    for i in [0, n] {
+        let (a, b) = (r.zmp_ref[i], r0.zmp_ref[i]);
+        assert!((a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12);
+    }
+    assert!(r.zmp_shift.max_abs_m() > 1e-4);
+}

@@ -98,6 +98,13 @@ pub struct StepInfo {
     /// None: the reference was re-planned from the actual state (or is the first step's); else
     /// what was used instead and why (the blended nominal legs, or the nominal half-step).
     pub reference_note: Option<String>,
+    /// A later step whose trunk was steered to the periodic gait's end state: the largest shift
+    /// of its ZMP path that took (`gait::ZmpShift`), mm; None for the first step, or where the
+    /// shift would leave the sole (the trunk then starts where it is and drifts).
+    pub trunk_steer_mm: Option<f64>,
+    /// The fraction of the full steering shift used (1: the trunk ends in the periodic state;
+    /// less where the sole cuts it short); None where not steered.
+    pub trunk_steer_fraction: Option<f64>,
 }
 
 impl StepInfo {
@@ -120,6 +127,8 @@ impl StepInfo {
             capture_landing_m: None,
             capture_landing_beyond_reach_m: None,
             reference_note: None,
+            trunk_steer_mm: None,
+            trunk_steer_fraction: None,
         }
     }
 }

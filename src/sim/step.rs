@@ -192,8 +192,9 @@ impl Simulation {
 
     /// Walking on: the step reached its planned end with the swing sole within
     /// [`LANDING_GAP_M`] of the ground (the nominal gait lands at its last sample): it lands.
+    /// Walks only (the last step's too); a single half-step keeps the paper's rule.
     fn lands_at_the_planned_end(&self) -> bool {
-        self.st.step + 1 < self.scenario.timing.steps
+        self.scenario.timing.steps > 1
             && self.st.i - self.st.step_start == self.n
             && self.swing_sole_lowest_m() <= LANDING_GAP_M
     }

@@ -369,9 +369,16 @@ impl Simulation {
         } else {
             walk::Landing::Nominal
         };
+        // The trunk's end state to steer to: the periodic gait's (the first step's last sample;
+        // the same in every step frame of the mirror-symmetric body).
+        let end = {
+            let (r0, c) = (&self.reference, sc.gait.compensating);
+            let (q, v) = (Reference::row(&r0.q, r0.len - 1), Reference::row(&r0.v, r0.len - 1));
+            Some([q[c[0] - 1], q[c[1] - 1], v[c[0] - 1], v[c[1] - 1]])
+        };
         let replanned = walk::replan_legs(sc, &self.base_model, &self.reference, q0, v0, landing)
             .and_then(|p| {
-                gait::reference_from_prescription(sc, &self.base_model, p, q0, v0, blend)
+                gait::reference_from_prescription(sc, &self.base_model, p, q0, v0, blend, end)
             });
         // Where the re-plan fails, the nominal legs blended from the actual state; where that
         // fails too, the nominal half-step itself.
@@ -382,7 +389,7 @@ impl Simulation {
                 });
                 (Arc::new(rf), note)
             }
-            Err(e) => match gait::reference_from_state(sc, &self.base_model, q0, v0, blend) {
+            Err(e) => match gait::reference_from_state(sc, &self.base_model, q0, v0, blend, end) {
                 Ok(rf) => (
                     Arc::new(rf),
                     Some(format!("blended nominal legs (the re-plan failed: {e})")),
@@ -419,6 +426,11 @@ impl Simulation {
         }
         let mut info = StepInfo::starting(&next_ref, self.recording.len(), self.st.frame);
         info.reference_note = note;
+        let shift = next_ref.zmp_shift;
+        if shift.duration_s > 0.0 {
+            info.trunk_steer_mm = Some(1e3 * shift.max_abs_m());
+            info.trunk_steer_fraction = Some(shift.fraction);
+        }
         self.recording.steps.push(info);
         self.st.step_ref = next_ref;
         self.u
