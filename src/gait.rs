@@ -637,7 +637,15 @@ pub fn reference_from_state(
     blend_s: f64,
     end: Option<[f64; 4]>,
 ) -> Result<Reference> {
-    reference_from_prescription(sc, model, Prescription::new(sc, model)?, q0, v0, blend_s, end)
+    reference_from_prescription(
+        sc,
+        model,
+        Prescription::new(sc, model)?,
+        q0,
+        v0,
+        blend_s,
+        end,
+    )
 }
 
 /// [`reference_from_state`] on a given prescription (a re-planned step's legs). The trunk
@@ -717,10 +725,9 @@ fn reference_steered(
     };
     const NC: usize = 2 * ZMP_SHIFT_BASIS;
     let set = |s: &mut Solver, c: &[f64; NC]| {
-        for j in 0..ZMP_SHIFT_BASIS {
-            s.shift.c_m[0][j] = c[j];
-            s.shift.c_m[1][j] = c[ZMP_SHIFT_BASIS + j];
-        }
+        let (x, y) = c.split_at(ZMP_SHIFT_BASIS);
+        s.shift.c_m[0].copy_from_slice(x);
+        s.shift.c_m[1].copy_from_slice(y);
     };
     let residual = |xt: [f64; 4]| std::array::from_fn::<f64, 4, _>(|k| xt[k] - end[k]);
     let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -737,7 +744,10 @@ fn reference_steered(
         if iterations > 12 {
             return Err(Error::input(
                 "gait",
-                format!("the ZMP shift did not converge (end-state residual {:.2e})", norm(&r)),
+                format!(
+                    "the ZMP shift did not converge (end-state residual {:.2e})",
+                    norm(&r)
+                ),
             ));
         }
         if iterations == 1 || iterations == 2 || iterations % 4 == 0 {
@@ -792,7 +802,11 @@ fn reference_steered(
                 "gait",
                 format!(
                     "the ZMP shift it needs ({:.0} mm at most) leaves the sole",
-                    1e3 * ZmpShift { c_m: full, ..s.shift }.max_abs_m()
+                    1e3 * ZmpShift {
+                        c_m: full,
+                        ..s.shift
+                    }
+                    .max_abs_m()
                 ),
             ));
         }

@@ -282,7 +282,12 @@ fn a_steered_trunk_ends_where_it_was_sent() {
     let (q, v) = (row(&r.q, n), row(&r.v, n));
     let got = [q[c[0]], q[c[1]], v[c[0]], v[c[1]]];
     for k in 0..4 {
-        assert!((got[k] - end[k]).abs() < 1e-6, "{k}: {} vs {}", got[k], end[k]);
+        assert!(
+            (got[k] - end[k]).abs() < 1e-6,
+            "{k}: {} vs {}",
+            got[k],
+            end[k]
+        );
     }
     assert!((v[c[0]] - v0[c[0]]).abs() > 0.0);
     for i in [0, n] {

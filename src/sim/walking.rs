@@ -373,7 +373,10 @@ impl Simulation {
         // the same in every step frame of the mirror-symmetric body).
         let end = {
             let (r0, c) = (&self.reference, sc.gait.compensating);
-            let (q, v) = (Reference::row(&r0.q, r0.len - 1), Reference::row(&r0.v, r0.len - 1));
+            let (q, v) = (
+                Reference::row(&r0.q, r0.len - 1),
+                Reference::row(&r0.v, r0.len - 1),
+            );
             Some([q[c[0] - 1], q[c[1] - 1], v[c[0] - 1], v[c[1] - 1]])
         };
         let replanned = walk::replan_legs(sc, &self.base_model, &self.reference, q0, v0, landing)
