@@ -382,3 +382,16 @@ fn round_trip_of_the_builtin_export_gives_the_same_rnea() {
     // The old reader still reads the export.
     assert_eq!(from_urdf(&text, "h.urdf").unwrap().nv(), n);
 }
+
+/// A `<mimic>` tag on a fixed joint (Talos's grippers) leaves it a plain fixed joint.
+#[test]
+fn mimic_on_a_fixed_joint_is_ignored() {
+    let mut parts = small("1 0 0");
+    parts[5] = "  <joint name=\"jtip\" type=\"fixed\"><parent link=\"a\"/><child link=\"a_tip\"/>\
+                <origin xyz=\"0.3 0 0\"/><mimic joint=\"ja\" offset=\"0.7\"/></joint>\n"
+        .into();
+    let imp = import(&robot(&parts), "t.urdf", &opts()).unwrap();
+    assert!(imp.mimic.is_empty());
+    assert_eq!(imp.merged.len(), 1);
+    assert_eq!(imp.link_frames["a_tip"].in_body.r, M3::IDENTITY);
+}
