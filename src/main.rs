@@ -371,7 +371,7 @@ fn main() -> ExitCode {
     }
 }
 
-const HEADLESS: &str = "headless commands still work: run, compare, boundary, reference, screenshot, figures, animate, sweep, fis, dynamics, model, export-urdf, bench";
+const HEADLESS: &str = "headless commands still work: run, compare, boundary, reference, screenshot, figures, animate, sweep, fis, dynamics, model, export-urdf, import-urdf, bench";
 
 #[cfg(feature = "gui")]
 fn workbench() -> ExitCode {
