@@ -652,10 +652,11 @@ pub fn reference_from_state(
 /// (the two compensating joints) starts where it is, so its reference does not jump; being an
 /// inverted pendulum it would drift from there, so with `end` = the periodic gait's end state of
 /// the compensating joints (pitch, roll, their rates: the first step's last sample) the ZMP path
-/// is shifted ([`ZmpShift`], zero at both ends) so that the trunk ends the step there, provided
-/// the shifted path stays inside the sole by half the scenario's margin. Failing that (or with
-/// no `end`), the unshifted solve from the actual state; where that falls over within the step,
-/// the shooting for a periodic trunk from the actual state.
+/// is shifted ([`ZmpShift`], zero at both ends) so that the trunk ends the step there. The
+/// shifted path must stay inside the sole by half the scenario's margin; where the full shift
+/// does not, the largest fraction of it that does (`ZmpShift::fraction`, at least 5 %). Failing
+/// that (or with no `end`), the unshifted solve from the actual state; where that falls over
+/// within the step, the shooting for a periodic trunk from the actual state.
 pub fn reference_from_prescription(
     sc: &Scenario,
     model: &Model,
