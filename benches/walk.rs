@@ -9,8 +9,9 @@
 //!   outside the timing;
 //! - the same two on the unperturbed walk (offsets 0), which gets one step further.
 //!
-//! The perturbed walk falls in step 2 and the unperturbed one in step 3 (the README's finding):
-//! each bench prints what its run did, so the times compare with the steps actually simulated.
+//! The perturbed walk falls in step 2; the unperturbed one walks all 4 steps since each later
+//! step's trunk is steered (the README's finding): each bench prints what its run did, so the
+//! times compare with the steps actually simulated.
 //!
 //! `cargo bench --no-default-features --bench walk`.
 
