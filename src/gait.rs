@@ -734,7 +734,8 @@ fn reference_steered(
     let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     // The trunk's end state is nearly affine in the coefficients: Gauss-Newton with the
     // least-norm step dc = Jᵀ (J Jᵀ)⁻¹ r and a finite-difference Jacobian from the coarse grid,
-    // refreshed every fourth iteration (chord iterations: the same converged shift, 14 % less time than refreshing at the second iteration too, as `shoot` does).
+    // refreshed at every fourth iteration (chord iterations: the same converged shift, and 14 %
+    // less time than refreshing at the second iteration too, as `shoot` does).
     let mut c = [0.0; NC];
     let mut r = residual(s.run(n, dt, actual, |_, _, _| {})?);
     let mut jac = [[0.0; NC]; 4];
