@@ -464,7 +464,36 @@ fn upper_body(model: &Model, comp: [usize; 2]) -> Result<(usize, usize)> {
     Ok((root, pelvis))
 }
 
-impl Solver<'_> {
+impl<'a> Solver<'a> {
+    /// The solver of a half-step of `n` samples of `dt` on prescription `p`, its lower body
+    /// tabulated; `tail_ok`: a later step's (its last 10 % may be held).
+    fn new(
+        model: &'a Model,
+        p: &'a Prescription,
+        n: usize,
+        dt: f64,
+        tail_ok: bool,
+        shift: ZmpShift,
+    ) -> Result<Solver<'a>> {
+        let (upper, pelvis) = upper_body(model, p.comp)?;
+        let mut s = Solver {
+            model,
+            p,
+            data: Data::new(model),
+            q: vec![0.0; NJ],
+            v: vec![0.0; NJ],
+            a: vec![0.0; NJ],
+            half_dt: dt / 2.0,
+            lower: Vec::with_capacity(2 * n + 1),
+            upper,
+            pelvis,
+            tail_ok,
+            shift,
+        };
+        s.tabulate(n, dt);
+        Ok(s)
+    }
+
     /// The ZMP reference the solve follows at t: the prescription's plus the shift, m.
     fn zmp_ref(&self, t: f64) -> [f64; 2] {
         let (z, d) = (self.p.zmp_ref(t), self.shift.eval(t));
@@ -699,26 +728,12 @@ fn reference_steered(
 ) -> Result<Reference> {
     let n = sc.samples();
     let dt = sc.timing.sample_s;
-    let (upper, pelvis) = upper_body(model, p.comp)?;
-    let mut s = Solver {
-        model,
-        p,
-        data: Data::new(model),
-        q: vec![0.0; NJ],
-        v: vec![0.0; NJ],
-        a: vec![0.0; NJ],
-        half_dt: dt / 2.0,
-        lower: Vec::with_capacity(2 * n + 1),
-        upper,
-        pelvis,
-        tail_ok: true,
-        shift: ZmpShift {
-            duration_s: n as f64 * dt,
-            c_m: [[0.0; ZMP_SHIFT_BASIS]; 2],
-            fraction: 1.0,
-        },
+    let shift = ZmpShift {
+        duration_s: n as f64 * dt,
+        c_m: [[0.0; ZMP_SHIFT_BASIS]; 2],
+        fraction: 1.0,
     };
-    s.tabulate(n, dt);
+    let mut s = Solver::new(model, p, n, dt, true, shift)?;
     let (nc, dtc) = if n.is_multiple_of(2) {
         (n / 2, 2.0 * dt)
     } else {
@@ -830,22 +845,7 @@ fn reference_of(
 ) -> Result<Reference> {
     let n = sc.samples();
     let dt = sc.timing.sample_s;
-    let (upper, pelvis) = upper_body(model, p.comp)?;
-    let mut s = Solver {
-        model,
-        p: &p,
-        data: Data::new(model),
-        q: vec![0.0; NJ],
-        v: vec![0.0; NJ],
-        a: vec![0.0; NJ],
-        half_dt: dt / 2.0,
-        lower: Vec::with_capacity(2 * n + 1),
-        upper,
-        pelvis,
-        tail_ok: later,
-        shift: ZmpShift::default(),
-    };
-    s.tabulate(n, dt);
+    let mut s = Solver::new(model, &p, n, dt, later, ZmpShift::default())?;
     let (x, iterations) = if shoot_trunk {
         shoot(&mut s, n, dt, guess)?
     } else {
