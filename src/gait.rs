@@ -343,6 +343,9 @@ pub struct Reference {
     /// The shift of the prescribed ZMP path this step's solve used (a later step steered to the
     /// periodic end state; zero otherwise). `zmp_ref` includes it.
     pub zmp_shift: ZmpShift,
+    /// What a steered solve leaves for the next step's (its full coefficients and Jacobian);
+    /// `None` for an unsteered reference.
+    pub steer_warm: Option<SteerWarm>,
 }
 
 impl Reference {
@@ -397,6 +400,33 @@ struct Solver<'a> {
 
 /// Basis functions per axis of a [`ZmpShift`].
 pub const ZMP_SHIFT_BASIS: usize = 4;
+
+/// Coefficients of a [`ZmpShift`], x then y.
+const NC: usize = 2 * ZMP_SHIFT_BASIS;
+
+/// Where a later step's trunk is steered to (see [`reference_from_prescription`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Steer {
+    /// The compensating joints' end state to reach (pitch, roll in rad; their rates in rad/s):
+    /// the periodic gait's.
+    pub end: [f64; 4],
+    /// The previous step's solve, to start from (`None`: from no shift, a fresh Jacobian).
+    pub warm: Option<SteerWarm>,
+}
+
+/// A steered solve's result that the next step's solve starts from: the shift coefficients it
+/// converged to (before any cut to a fraction) and the Jacobian of the trunk's end state in them.
+/// Every step's solve is the same half-step in its own step frame, so the next step's map is
+/// nearly the same: its Gauss–Newton starts there and uses that Jacobian for its chord
+/// iterations (refreshed at the fourth iteration, or at once when an iteration does not halve
+/// the residual).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SteerWarm {
+    /// Coefficients c_kj (x then y), m.
+    pub c_m: [f64; NC],
+    /// ∂(end state) / ∂c, rad / m and rad/s / m.
+    pub jacobian: [[f64; NC]; 4],
+}
 
 /// A shift of the prescribed ZMP path over a half-step of duration T, zero at both ends (the
 /// ZMP reference stays continuous within a step and the next step starts on the nominal path):
@@ -664,7 +694,7 @@ pub fn reference_from_state(
     q0: &[f64],
     v0: &[f64],
     blend_s: f64,
-    end: Option<[f64; 4]>,
+    steer: Option<Steer>,
 ) -> Result<Reference> {
     reference_from_prescription(
         sc,
@@ -673,18 +703,19 @@ pub fn reference_from_state(
         q0,
         v0,
         blend_s,
-        end,
+        steer,
     )
 }
 
 /// [`reference_from_state`] on a given prescription (a re-planned step's legs). The trunk
 /// (the two compensating joints) starts where it is, so its reference does not jump; being an
-/// inverted pendulum it would drift from there, so with `end` = the periodic gait's end state of
-/// the compensating joints (pitch, roll, their rates: the first step's last sample) the ZMP path
+/// inverted pendulum it would drift from there, so with `steer` (its `end` = the periodic gait's
+/// end state of the compensating joints: pitch, roll, their rates, the first step's last sample;
+/// its `warm` = the previous step's [`SteerWarm`], `Reference::steer_warm`) the ZMP path
 /// is shifted ([`ZmpShift`], zero at both ends) so that the trunk ends the step there. The
 /// shifted path must stay inside the sole by half the scenario's margin; where the full shift
 /// does not, the largest fraction of it that does (`ZmpShift::fraction`, at least 5 %). Failing
-/// that (or with no `end`), the unshifted solve from the actual state; where that falls over
+/// that (or with no `steer`), the unshifted solve from the actual state; where that falls over
 /// within the step, the shooting for a periodic trunk from the actual state.
 pub fn reference_from_prescription(
     sc: &Scenario,
@@ -693,14 +724,14 @@ pub fn reference_from_prescription(
     q0: &[f64],
     v0: &[f64],
     blend_s: f64,
-    end: Option<[f64; 4]>,
+    steer: Option<Steer>,
 ) -> Result<Reference> {
     let p = p.with_start(q0, v0, blend_s);
     let c = p.comp;
     let actual = [q0[c[0]], q0[c[1]], v0[c[0]], v0[c[1]]];
     let mut steered_err = None;
-    if let Some(end) = end {
-        match reference_steered(sc, model, &p, actual, end) {
+    if let Some(steer) = steer {
+        match reference_steered(sc, model, &p, actual, steer) {
             Ok(r) => return Ok(r),
             Err(e) => steered_err = Some(e),
         }
@@ -718,16 +749,18 @@ pub fn reference_from_prescription(
     }
 }
 
-/// The trunk from `actual` steered to `end` by a ZMP shift (see [`reference_from_prescription`]).
+/// The trunk from `actual` steered to `steer.end` by a ZMP shift (see
+/// [`reference_from_prescription`]).
 fn reference_steered(
     sc: &Scenario,
     model: &Model,
     p: &Prescription,
     actual: [f64; 4],
-    end: [f64; 4],
+    steer: Steer,
 ) -> Result<Reference> {
     let n = sc.samples();
     let dt = sc.timing.sample_s;
+    let end = steer.end;
     let shift = ZmpShift {
         duration_s: n as f64 * dt,
         c_m: [[0.0; ZMP_SHIFT_BASIS]; 2],
@@ -739,7 +772,6 @@ fn reference_steered(
     } else {
         (n, dt)
     };
-    const NC: usize = 2 * ZMP_SHIFT_BASIS;
     let set = |s: &mut Solver, c: &[f64; NC]| {
         let (x, y) = c.split_at(ZMP_SHIFT_BASIS);
         s.shift.c_m[0].copy_from_slice(x);
@@ -747,13 +779,32 @@ fn reference_steered(
     };
     let residual = |xt: [f64; 4]| std::array::from_fn::<f64, 4, _>(|k| xt[k] - end[k]);
     let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // Every fine-grid run keeps its trajectory: the last one is the recorded reference's.
+    let mut traj = vec![[0.0; 4]; n + 1];
+    let fine = |s: &mut Solver, traj: &mut [[f64; 4]]| {
+        s.run(n, dt, actual, |i, q, v| traj[i] = [q[0], q[1], v[0], v[1]])
+            .map(residual)
+    };
     // The trunk's end state is nearly affine in the coefficients: Gauss-Newton with the
     // least-norm step dc = Jᵀ (J Jᵀ)⁻¹ r and a finite-difference Jacobian from the coarse grid,
     // refreshed at every fourth iteration (chord iterations: the same converged shift, and 14 %
-    // less time than refreshing at the second iteration too, as `shoot` does).
-    let mut c = [0.0; NC];
-    let mut r = residual(s.run(n, dt, actual, |_, _, _| {})?);
-    let mut jac = [[0.0; NC]; 4];
+    // less time than refreshing at the second iteration too, as `shoot` does). A warm start
+    // (the previous step's coefficients and Jacobian) skips the first Jacobian; where its
+    // coefficients make the trunk fall, it starts from no shift with that Jacobian.
+    let (mut c, mut jac, mut refresh) = match steer.warm {
+        Some(w) => (w.c_m, w.jacobian, false),
+        None => ([0.0; NC], [[0.0; NC]; 4], true),
+    };
+    set(&mut s, &c);
+    let mut r = match fine(&mut s, &mut traj) {
+        Ok(r) => r,
+        Err(_) if steer.warm.is_some() => {
+            c = [0.0; NC];
+            set(&mut s, &c);
+            fine(&mut s, &mut traj)?
+        }
+        Err(e) => return Err(e),
+    };
     let mut iterations = 0;
     const TOL: f64 = 1e-9;
     while norm(&r) > TOL {
@@ -767,7 +818,7 @@ fn reference_steered(
                 ),
             ));
         }
-        if iterations == 1 || iterations % 4 == 0 {
+        if refresh {
             set(&mut s, &c);
             let rc = residual(s.run(nc, dtc, actual, |_, _, _| {})?);
             for k in 0..NC {
@@ -786,25 +837,47 @@ fn reference_steered(
         });
         let y = solve4(jjt, r)
             .ok_or_else(|| Error::input("gait", "the ZMP shift has a singular Jacobian"))?;
+        let dc: [f64; NC] = std::array::from_fn(|k| -(0..4).map(|i| jac[i][k] * y[i]).sum::<f64>());
         for k in 0..NC {
-            c[k] -= (0..4).map(|i| jac[i][k] * y[i]).sum::<f64>();
+            c[k] += dc[k];
         }
         set(&mut s, &c);
-        r = residual(s.run(n, dt, actual, |_, _, _| {})?);
+        let r_new = fine(&mut s, &mut traj)?;
+        // Broyden's rank-one update J += (Δr − J Δc) Δcᵀ / |Δc|² keeps the Jacobian near the
+        // map's at no cost; one that does not halve the residual is refreshed at once.
+        let dc2: f64 = dc.iter().map(|x| x * x).sum();
+        if dc2 > 0.0 {
+            for i in 0..4 {
+                let jdc: f64 = (0..NC).map(|k| jac[i][k] * dc[k]).sum();
+                let e = (r_new[i] - r[i] - jdc) / dc2;
+                for k in 0..NC {
+                    jac[i][k] += e * dc[k];
+                }
+            }
+        }
+        refresh = norm(&r_new) > 0.5 * norm(&r);
+        r = r_new;
     }
+    let warm = SteerWarm {
+        c_m: c,
+        jacobian: jac,
+    };
     // The shifted path must stay on the sole, half the scenario's margin kept; where the full
     // shift would not, the largest fraction α of it that does (bisection; the trunk then ends
-    // the step part of the way to the periodic state).
+    // the step part of the way to the periodic state). The full shift's run is the last one
+    // of the loop above (it did not fail).
     let sole = standing_sole(model);
     let keep = 0.5 * sc.zmp_reference.margin_m;
     let full = s.shift.c_m;
+    let on_sole =
+        |s: &Solver| (0..=n).all(|i| sole.signed_distance(s.zmp_ref(i as f64 * dt)) >= keep);
     let fits = |s: &mut Solver, alpha: f64| -> bool {
         s.shift.c_m = full.map(|row| row.map(|x| alpha * x));
-        (0..=n).all(|i| sole.signed_distance(s.zmp_ref(i as f64 * dt)) >= keep)
-            && s.run(n, dt, actual, |_, _, _| {}).is_ok()
+        on_sole(s) && s.run(n, dt, actual, |_, _, _| {}).is_ok()
     };
-    let mut alpha = 1.0;
-    if !fits(&mut s, 1.0) {
+    let mut out = if on_sole(&s) {
+        record(&mut s, n, dt, Trunk::Run(&traj), iterations)?
+    } else {
         let (mut lo, mut hi) = (0.0, 1.0);
         for _ in 0..10 {
             let mid = 0.5 * (lo + hi);
@@ -827,10 +900,11 @@ fn reference_steered(
                 ),
             ));
         }
-        alpha = lo;
-    }
-    s.shift.fraction = alpha;
-    record(&mut s, n, dt, actual, iterations)
+        s.shift.fraction = lo;
+        record(&mut s, n, dt, Trunk::From(actual), iterations)?
+    };
+    out.steer_warm = Some(warm);
+    Ok(out)
 }
 
 /// The semi-inverse solve on a prescription: the compensating joints from `guess`, shot for a
@@ -851,7 +925,7 @@ fn reference_of(
     } else {
         (guess, 0)
     };
-    record(&mut s, n, dt, x, iterations)
+    record(&mut s, n, dt, Trunk::From(x), iterations)
 }
 
 /// The shooting on the compensating joints' initial state (pitch, roll, their rates) for a
@@ -907,20 +981,38 @@ fn shoot(s: &mut Solver, n: usize, dt: f64, guess: [f64; 4]) -> Result<([f64; 4]
     Ok((x, iterations))
 }
 
-/// The final pass from the shot initial state `x`: every sample's state, controls, ZMP, CoM and
-/// capture point.
-fn record(s: &mut Solver, n: usize, dt: f64, x: [f64; 4], iterations: usize) -> Result<Reference> {
+/// The compensating joints' trajectory a reference is recorded from.
+enum Trunk<'t> {
+    /// Run from this initial state (pitch, roll, their rates).
+    From([f64; 4]),
+    /// Already run with the solver's shift: per sample (pitch, roll, their rates).
+    Run(&'t [[f64; 4]]),
+}
+
+/// The final pass over the compensating joints' trajectory: every sample's state, controls,
+/// ZMP, CoM and capture point.
+fn record(s: &mut Solver, n: usize, dt: f64, trunk: Trunk, iterations: usize) -> Result<Reference> {
     let (model, p) = (s.model, s.p);
     let len = n + 1;
     let mut qs = vec![0.0; len * NJ];
     let mut vs = vec![0.0; len * NJ];
     let comp = p.comp;
-    s.run(n, dt, x, |i, qc, vc| {
+    let mut put = |i: usize, qc: [f64; 2], vc: [f64; 2]| {
         for k in 0..2 {
             qs[i * NJ + comp[k]] = qc[k];
             vs[i * NJ + comp[k]] = vc[k];
         }
-    })?;
+    };
+    match trunk {
+        Trunk::From(x) => {
+            s.run(n, dt, x, put)?;
+        }
+        Trunk::Run(traj) => {
+            for (i, x) in traj.iter().enumerate().take(len) {
+                put(i, [x[0], x[1]], [x[2], x[3]]);
+            }
+        }
+    }
     let mut out = Reference {
         dt,
         len,
@@ -940,6 +1032,7 @@ fn record(s: &mut Solver, n: usize, dt: f64, x: [f64; 4], iterations: usize) -> 
         landing_center_m: [0.0; 2],
         valid_to_s: None,
         zmp_shift: s.shift,
+        steer_warm: None,
     };
     let mut d = Data::new(model);
     let held = JointSet::first(6);

@@ -277,7 +277,9 @@ fn a_steered_trunk_ends_where_it_was_sent() {
     v0[c[1]] -= 0.05;
     let (qe, ve) = (row(&r0.q, n), row(&r0.v, n));
     let end = [qe[c[0]], qe[c[1]], ve[c[0]], ve[c[1]]];
-    let r = gait::reference_from_state(&sc, &model, &q0, &v0, sc.walk.blend_s, Some(end)).unwrap();
+    let steer = |warm| Some(gait::Steer { end, warm });
+    let r =
+        gait::reference_from_state(&sc, &model, &q0, &v0, sc.walk.blend_s, steer(None)).unwrap();
     assert!(r.zmp_shift.duration_s > 0.0 && r.zmp_shift.fraction == 1.0);
     let (q, v) = (row(&r.q, n), row(&r.v, n));
     let got = [q[c[0]], q[c[1]], v[c[0]], v[c[1]]];
@@ -295,4 +297,24 @@ fn a_steered_trunk_ends_where_it_was_sent() {
         assert!((a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12);
     }
     assert!(r.zmp_shift.max_abs_m() > 1e-4);
+    // Warm-started from that solve (as the next step is), another state's solve reaches the same
+    // end state and the same shift as a cold one, to the solver's tolerance.
+    v0[c[1]] += 0.01;
+    let warm = r.steer_warm.expect("a steered solve leaves its warm start");
+    let cold = gait::reference_from_state(&sc, &model, &q0, &v0, sc.walk.blend_s, steer(None));
+    let hot = gait::reference_from_state(&sc, &model, &q0, &v0, sc.walk.blend_s, steer(Some(warm)));
+    let (cold, hot) = (cold.unwrap(), hot.unwrap());
+    for i in 0..=n {
+        let (a, b) = (cold.zmp_ref[i], hot.zmp_ref[i]);
+        assert!(
+            (a[0] - b[0]).abs() < 1e-7 && (a[1] - b[1]).abs() < 1e-7,
+            "sample {i}"
+        );
+    }
+    let q = row(&hot.q, n);
+    assert!((q[c[0]] - end[0]).abs() < 1e-6 && (q[c[1]] - end[1]).abs() < 1e-6);
+    assert_ne!(
+        hot.zmp_shift, r.zmp_shift,
+        "the warm start is not the answer"
+    );
 }

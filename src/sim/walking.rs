@@ -370,14 +370,18 @@ impl Simulation {
             walk::Landing::Nominal
         };
         // The trunk's end state to steer to: the periodic gait's (the first step's last sample;
-        // the same in every step frame of the mirror-symmetric body).
+        // the same in every step frame of the mirror-symmetric body); the solve starts from the
+        // previous step's steering where there was one.
         let end = {
             let (r0, c) = (&self.reference, sc.gait.compensating);
             let (q, v) = (
                 Reference::row(&r0.q, r0.len - 1),
                 Reference::row(&r0.v, r0.len - 1),
             );
-            Some([q[c[0] - 1], q[c[1] - 1], v[c[0] - 1], v[c[1] - 1]])
+            Some(gait::Steer {
+                end: [q[c[0] - 1], q[c[1] - 1], v[c[0] - 1], v[c[1] - 1]],
+                warm: self.st.step_ref.steer_warm,
+            })
         };
         let replanned = walk::replan_legs(sc, &self.base_model, &self.reference, q0, v0, landing)
             .and_then(|p| {
