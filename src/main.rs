@@ -23,6 +23,8 @@ struct Cli {
 enum Cmd {
     /// Write the model as URDF (the plain rigid-body tree; joint names carry the paper's numbers).
     ExportUrdf {
+        /// Scenario whose body to write (default: the built-in paper body, 75 kg, 1.75 m).
+        scenario: Option<PathBuf>,
         /// Output file (stdout if absent).
         #[arg(short, long)]
         o: Option<PathBuf>,
@@ -31,6 +33,8 @@ enum Cmd {
     Dynamics,
     /// Print the joints, link masses, total mass, standing height and CoM.
     Model {
+        /// Scenario whose body to describe (default: the built-in paper body).
+        scenario: Option<PathBuf>,
         /// JSON output.
         #[arg(long)]
         json: bool,
@@ -39,7 +43,7 @@ enum Cmd {
     Reference {
         /// Scenario file (default: the built-in paper scenario).
         scenario: Option<PathBuf>,
-        /// Write every sample as CSV.
+        /// Write every sample as CSV (t, q and q̇ of every joint, ZMP reference and actual, CoM).
         #[arg(long)]
         csv: Option<PathBuf>,
         /// JSON summary.
@@ -53,7 +57,7 @@ enum Cmd {
         /// Controller: baseline (u_ref only), zmp_only, pid or fuzzy (default: the scenario's local regulator).
         #[arg(long, value_enum, ignore_case = true)]
         controller: Option<ControllerArg>,
-        /// Write every sample as CSV.
+        /// Write every sample as CSV (ZMP, CoM, capture point, per joint q, q̇, q_ref, u_ref, Δu; gains).
         #[arg(long)]
         csv: Option<PathBuf>,
         /// Half-steps to walk (sets `timing.steps`; default: the scenario's).
@@ -272,9 +276,11 @@ fn one_line(e: &clap::Error) -> String {
 
 fn run(cmd: Cmd) -> cli::CliResult {
     match cmd {
-        Cmd::ExportUrdf { o } => cli::core::export_urdf(o.as_deref()),
+        Cmd::ExportUrdf { scenario, o } => {
+            cli::core::export_urdf(scenario.as_deref(), o.as_deref())
+        }
         Cmd::Dynamics => cli::core::dynamics_cmd(),
-        Cmd::Model { json } => cli::core::model_cmd(json),
+        Cmd::Model { scenario, json } => cli::core::model_cmd(scenario.as_deref(), json),
         Cmd::Reference {
             scenario,
             csv,

@@ -102,7 +102,8 @@ fn yes() -> bool {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
-    /// Classical fourth-order Runge–Kutta (control input held over the sample).
+    /// Classical fourth-order Runge–Kutta (over a sample the corrections Δu are held, u_ref is
+    /// interpolated linearly to the next sample's value).
     Rk4,
     /// Semi-implicit (symplectic) Euler.
     SemiImplicitEuler,

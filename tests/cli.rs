@@ -341,3 +341,104 @@ fn compare_json_matches_the_golden_file() {
     let want = strip(include_str!("golden/compare.json").trim());
     assert_eq!(got, want, "compare --json changed: see the doc comment");
 }
+
+/// The masses `<mass value="…"/>` of a URDF, in the file's order.
+fn urdf_masses(text: &str) -> Vec<f64> {
+    text.split("<mass value=\"")
+        .skip(1)
+        .map(|t| t.split('"').next().unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn export_urdf_and_model_describe_the_scenarios_body() {
+    let dir = std::env::temp_dir().join(format!("halfstep-body-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let paper = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/paper-pid.toml"
+    ))
+    .unwrap();
+    let small = paper
+        .replace("mass_kg = 75.0", "mass_kg = 60.0")
+        .replace("height_m = 1.75", "height_m = 1.62");
+    assert_ne!(small, paper);
+    let sc = dir.join("small.toml");
+    std::fs::write(&sc, small).unwrap();
+    let sc = sc.to_str().unwrap();
+    let urdf = dir.join("small.urdf");
+    let o = halfstep(&["export-urdf", sc, "-o", urdf.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let masses = urdf_masses(&std::fs::read_to_string(&urdf).unwrap());
+    let m = json(&halfstep(&["model", sc, "--json"], None));
+    let total = m["total_mass_kg"].as_f64().unwrap();
+    assert!((total - 60.0).abs() < 1e-9, "{total}");
+    let links: Vec<f64> = m["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j["link_mass_kg"].as_f64().unwrap())
+        .filter(|&x| x > 0.0)
+        .collect();
+    assert_eq!(masses.len(), links.len());
+    for (a, b) in masses.iter().zip(&links) {
+        assert!((a - b).abs() <= 1e-12 * b.max(1.0), "{a} vs {b}");
+    }
+    // Without a scenario: the built-in 75 kg body, which the default export still writes.
+    let o = halfstep(&["export-urdf"], None);
+    let total: f64 = urdf_masses(&String::from_utf8_lossy(&o.stdout))
+        .iter()
+        .sum();
+    let expected: f64 = masses.iter().sum::<f64>() * 75.0 / 60.0;
+    assert!(
+        (total - expected).abs() < 1e-6 * expected,
+        "{total} vs {expected}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_csvs_carry_every_joints_velocity() {
+    let dir = std::env::temp_dir().join(format!("halfstep-csv-v-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for cmd in ["run", "reference"] {
+        let p = dir.join(format!("{cmd}.csv"));
+        let o = halfstep(&[cmd, "--csv", p.to_str().unwrap()], None);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = std::fs::read_to_string(&p).unwrap();
+        let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+        let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| {
+                l.split(',')
+                    .map(|x| x.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        let col = |name: &str| {
+            let k = head
+                .iter()
+                .position(|h| *h == name)
+                .unwrap_or_else(|| panic!("{cmd}: {name}"));
+            rows.iter().map(|r| r[k]).collect::<Vec<f64>>()
+        };
+        let t = col("t_s");
+        // Each joint's q̇ column is the derivative of its q column (central differences, to
+        // the O(dt²) of the difference over the whole run).
+        for j in [9, 15, 28, 30] {
+            let (q, v) = (col(&format!("q{j:02}_rad")), col(&format!("v{j:02}_rad_s")));
+            let scale = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert!(scale > 1e-3, "{cmd}: joint {j} moves");
+            for i in 1..t.len() - 1 {
+                let d = (q[i + 1] - q[i - 1]) / (t[i + 1] - t[i - 1]);
+                assert!(
+                    (d - v[i]).abs() < 0.02 * scale,
+                    "{cmd}: joint {j} at t = {}: {d} vs {}",
+                    t[i],
+                    v[i]
+                );
+            }
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

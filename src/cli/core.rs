@@ -15,6 +15,19 @@ pub fn plain_model() -> Model {
         .expect("plain model")
 }
 
+/// The plain rigid-body tree of a scenario's body (its `[body]` mass, height and body file), or
+/// the built-in paper body without a scenario.
+pub fn plain_model_of(scenario: Option<&Path>) -> CliResult<Model> {
+    let Some(path) = scenario else {
+        return Ok(plain_model());
+    };
+    let sc = super::experiment::load_scenario(Some(path))?;
+    let m = sc
+        .build_model()
+        .with_context(|| format!("{}: the body", path.display()))?;
+    Ok(m.with_actuators(|_| Actuator::None)?)
+}
+
 /// [`halfstep::io::write_atomic`] (the one atomic write, which removes its temporary file on
 /// failure) with the path in the error.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
@@ -22,9 +35,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> CliResult {
         .with_context(|| format!("cannot write {}", path.display()))
 }
 
-/// `halfstep export-urdf [-o FILE]`.
-pub fn export_urdf(out: Option<&Path>) -> CliResult {
-    let text = halfstep::urdf::to_urdf(&plain_model(), "halfstep_humanoid54");
+/// `halfstep export-urdf [SCENARIO] [-o FILE]`: the scenario's body (default: the built-in
+/// paper body).
+pub fn export_urdf(scenario: Option<&Path>, out: Option<&Path>) -> CliResult {
+    let text = halfstep::urdf::to_urdf(&plain_model_of(scenario)?, "halfstep_humanoid54");
     match out {
         Some(p) => write_atomic(p, text.as_bytes()),
         None => {
@@ -183,8 +197,8 @@ fn read_impact(
 }
 
 /// `halfstep model [--json]`.
-pub fn model_cmd(json_out: bool) -> CliResult {
-    let m = plain_model();
+pub fn model_cmd(scenario: Option<&Path>, json_out: bool) -> CliResult {
+    let m = plain_model_of(scenario)?;
     let mut d = Data::new(&m);
     let com = dynamics::center_of_mass(&m, &mut d, &vec![0.0; NJ]);
     let height = halfstep::dynamics::standing_height_m(&m);

@@ -65,12 +65,18 @@ pub fn reference_cmd(path: Option<&Path>, csv: Option<&Path>, json_out: bool) ->
         for j in 1..=NJ {
             let _ = write!(head, ",q{j:02}_rad");
         }
+        for j in 1..=NJ {
+            let _ = write!(head, ",v{j:02}_rad_s");
+        }
         head.push_str(",zmp_ref_x_m,zmp_ref_y_m,zmp_x_m,zmp_y_m,com_x_m,com_y_m,com_z_m");
         let _ = writeln!(s, "{head}");
         for i in 0..r.len {
             let _ = write!(s, "{:.6}", r.time(i));
             for j in 0..NJ {
                 let _ = write!(s, ",{:.9e}", r.q[i * NJ + j]);
+            }
+            for j in 0..NJ {
+                let _ = write!(s, ",{:.9e}", r.v[i * NJ + j]);
             }
             let (zr, z, c) = (r.zmp_ref[i], r.zmp[i], r.com[i]);
             let _ = writeln!(

@@ -3,8 +3,9 @@
 //! [`Recording`] of every sample.
 //!
 //! Per sample tᵢ: the ZMP at tᵢ (the ground reaction under the control of the previous sample),
-//! read through the sensor model (`[sensing]`: low-pass, delay, noise), gives ΔZMP; the regulators update; u is held over the sample
-//! while the integrator advances (RK4 or semi-implicit Euler, `substeps` steps); the new ZMP and
+//! read through the sensor model (`[sensing]`: low-pass, delay, noise), gives ΔZMP; the regulators update; over the sample the
+//! corrections Δu_ZMP + Δu_local are held and u_ref is interpolated linearly to the next sample's
+//! value (a known feed-forward; `step.rs`, `integrate`) while the integrator advances (RK4 or semi-implicit Euler, `substeps` steps); the new ZMP and
 //! the balance state are evaluated. While the ZMP is strictly inside the sole, joints 1–6 are held
 //! exactly (hybrid ABA). When it reaches the edge, the ground joint whose axis runs along that
 //! edge (1: roll, 2: pitch) is freed about a pivot on the edge: the run reports "balance lost at

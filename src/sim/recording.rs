@@ -185,8 +185,8 @@ impl Recording {
     /// version and the scenario (name, hash), a header, then per sample time, ZMP (actual,
     /// reference), CoM, ZMP margin to the support polygon's edge, balance state, the sensed ZMP,
     /// the capture point (actual, reference) and its margin to the reachable region, per joint
-    /// (01–54) q, q_ref (rad), u_ref, Δu_ZMP, Δu_local, then the scheduled gains (empty when
-    /// not defined). SI units.
+    /// (01–54) q (rad), q̇ (`vNN_rad_s`, rad/s), q_ref (rad), u_ref, Δu_ZMP, Δu_local, then the
+    /// scheduled gains (empty when not defined). SI units.
     pub fn to_csv(&self, sc: &Scenario, range: std::ops::Range<usize>) -> String {
         let rec = self;
         let range = range.start.min(rec.len())..range.end.min(rec.len());
@@ -206,7 +206,7 @@ impl Recording {
         for j in 1..=NJ {
             let _ = write!(
                 head,
-                ",q{j:02}_rad,q_ref{j:02}_rad,u_ref{j:02},du_zmp{j:02},du_local{j:02}"
+                ",q{j:02}_rad,v{j:02}_rad_s,q_ref{j:02}_rad,u_ref{j:02},du_zmp{j:02},du_local{j:02}"
             );
         }
         for g in &rec.gain_names {
@@ -255,8 +255,8 @@ impl Recording {
                 let k = i * NJ + j;
                 let _ = write!(
                     s,
-                    ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
-                    rec.q[k], rec.q_ref[k], rec.u_ref[k], rec.du_zmp[k], rec.du_local[k]
+                    ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
+                    rec.q[k], rec.v[k], rec.q_ref[k], rec.u_ref[k], rec.du_zmp[k], rec.du_local[k]
                 );
             }
             for g in 0..ng {
