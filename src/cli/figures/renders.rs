@@ -216,7 +216,7 @@ pub(super) fn controller_figures(
     let img = side_by_side(full, zoom, pw, zh)?;
     let a = Annotation {
         title: format!(
-            "Fig. {}: {shown} regulator, ZMP and capture point under the feet over the half-step (top view: x forward → right, y left → up)",
+            "Fig. {}: {shown} regulator, ZMP and capture point under the feet over the half-step (top view: x forward to the right, y left upward)",
             fig_no(fig_zmp)
         ),
         caption: format!(
