@@ -1,6 +1,53 @@
-//! File helpers of the core (no GUI dependency): the atomic write that every save goes through.
+//! File helpers of the core (no GUI dependency): the atomic write that every save goes through,
+//! and the interruption flag that long loops check between units of work.
 
 use std::path::Path;
+use std::sync::atomic::{AtomicI32, Ordering};
+
+/// The signal that asked to stop (0: none). Set by [`request_interrupt`] from a signal handler.
+static INTERRUPT: AtomicI32 = AtomicI32::new(0);
+
+/// Asks every long loop that checks [`interrupted`] to stop at its next unit of work.
+/// `signal` is the signal's number (SIGINT 2, SIGTERM 15; a value ≤ 0 counts as 2): the
+/// binary exits with 128 + it. Async-signal-safe (one atomic store): the binary's SIGINT and
+/// SIGTERM handlers call it. The library itself installs no handler.
+pub fn request_interrupt(signal: i32) {
+    INTERRUPT.store(if signal > 0 { signal } else { 2 }, Ordering::SeqCst);
+}
+
+/// The signal of a pending interruption request ([`request_interrupt`]), if any.
+pub fn interrupted() -> Option<i32> {
+    match INTERRUPT.load(Ordering::SeqCst) {
+        0 => None,
+        s => Some(s),
+    }
+}
+
+/// Forgets a pending interruption request (tests; a caller that handled it).
+pub fn clear_interrupt() {
+    INTERRUPT.store(0, Ordering::SeqCst);
+}
+
+/// The name of a signal number as the messages write it: `SIGINT`, `SIGTERM`, else `signal N`.
+pub fn signal_name(signal: i32) -> String {
+    match signal {
+        2 => "SIGINT".into(),
+        15 => "SIGTERM".into(),
+        s => format!("signal {s}"),
+    }
+}
+
+/// `Err` naming the signal when an interruption was requested ([`request_interrupt`]): the
+/// check that long loops make between units of work (`?` on it stops them).
+pub fn check_interrupt() -> crate::Result<()> {
+    match interrupted() {
+        None => Ok(()),
+        Some(s) => Err(crate::Error::input(
+            "interrupted",
+            format!("by {}", signal_name(s)),
+        )),
+    }
+}
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so a
 /// crash never leaves a half-written file; on failure the temporary file is removed. The

@@ -12,7 +12,8 @@ use std::process::ExitCode;
 #[command(
     name = "halfstep",
     version,
-    about = "Humanoid balance-control workbench (PID vs fuzzy, ZMP)"
+    about = "Humanoid balance-control workbench (PID vs fuzzy, ZMP)",
+    after_help = cli::interrupt::HELP
 )]
 struct Cli {
     #[command(subcommand)]
@@ -123,6 +124,7 @@ enum Cmd {
         o: PathBuf,
     },
     /// Write the paper's figures (Figs. 5–11), the time series and the boundary as PNG and/or SVG, with metrics.md and figures.md, into a directory (needs the `gui` feature).
+    #[command(after_help = cli::interrupt::HELP)]
     Figures {
         /// Scenario file (default: the built-in paper scenario).
         scenario: Option<PathBuf>,
@@ -140,10 +142,12 @@ enum Cmd {
         steps: Option<usize>,
     },
     /// Write the run as an animated GIF, or a numbered PNG sequence for FILE.png (needs the `gui` feature).
+    #[command(after_help = cli::interrupt::HELP)]
     Animate(cli::animate::AnimateArgs),
     /// Check a robot's URDF (and its joint-role map): tree, masses, roles; with --sole, the tree re-rooted at that sole.
     ImportUrdf(cli::import::ImportArgs),
     /// Many runs: a grid or Latin hypercube of parameter values, one JSON line per run.
+    #[command(after_help = cli::interrupt::HELP)]
     Sweep(cli::sweep::SweepArgs),
     /// Time the core algorithms (median ns per call).
     Bench {
@@ -362,11 +366,17 @@ fn main() -> ExitCode {
     let Some(cmd) = cli.cmd else {
         return workbench();
     };
+    // The commands that check for a signal between their units of work (`cli::interrupt`);
+    // the others keep the default handling (a signal ends them at once).
+    if matches!(cmd, Cmd::Sweep(_) | Cmd::Figures { .. } | Cmd::Animate(_)) {
+        cli::interrupt::install();
+    }
     match run(cmd) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("halfstep: {e:#}");
-            ExitCode::from(2)
+            // 130 (SIGINT) / 143 (SIGTERM) when a signal stopped it, whatever error it gave.
+            ExitCode::from(cli::interrupt::exit_code().unwrap_or(2))
         }
     }
 }

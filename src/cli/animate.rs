@@ -77,7 +77,10 @@ pub fn animate_cmd(a: &AnimateArgs) -> CliResult {
     let planned_s = reference.time(reference.len - 1) * sc.timing.steps as f64;
     let (from, to) = (a.from.unwrap_or(0.0), a.to.unwrap_or(planned_s));
     anim::check_range(from, to, planned_s)?;
+    let nothing = || format!("nothing written to {}", a.o.display());
+    super::interrupt::check(nothing)?;
     let (sim, _) = run_one(&sc, &model, reference, controller)?;
+    super::interrupt::check(nothing)?;
     let rec = &sim.recording;
     let end_s = rec.t.last().copied().unwrap_or(0.0);
     // The run may end early (touch-down, a fall): the default end follows it.
@@ -100,10 +103,21 @@ pub fn animate_cmd(a: &AnimateArgs) -> CliResult {
         label: format!("{} · {}", sc.name, controller_label(controller)),
     };
     let bar = super::progress::bar(spec.times_s.len() as u64, "animate");
+    // A signal stops the export after the frame being encoded: `unwind_if_interrupted` unwinds
+    // the encoder thread, whose output (the temporary file or folder) removes itself on drop.
     let r = anim::export(&mut off, &clip, &spec, &a.o, &|done, _| {
-        bar.set_position(done as u64)
+        bar.set_position(done as u64);
+        super::interrupt::unwind_if_interrupted();
     });
     bar.finish_and_clear();
+    if r.is_err() {
+        super::interrupt::check(|| {
+            format!(
+                "nothing written to {} (its temporary file is removed)",
+                a.o.display()
+            )
+        })?;
+    }
     let r = r?;
     let t = r.times;
     let shown = match r.files.as_slice() {

@@ -139,10 +139,10 @@ pub fn surface_text(fis: &Fis, n: usize) -> Result<String> {
     Ok(s)
 }
 
-/// Writes [`surface_text`] of the system in `file` to `csv`.
+/// Writes [`surface_text`] of the system in `file` to `csv` (atomically).
 pub fn surface_csv(file: &Path, n: usize, csv: &Path) -> Result<()> {
     let text = surface_text(&Fis::load(file)?, n)?;
-    std::fs::write(csv, text).map_err(|source| Error::Io {
+    halfstep::io::write_atomic(csv, text.as_bytes()).map_err(|source| Error::Io {
         path: csv.display().to_string(),
         source,
     })

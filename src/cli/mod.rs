@@ -8,6 +8,7 @@ pub mod experiment;
 pub mod figures;
 pub mod fis;
 pub mod import;
+pub mod interrupt;
 pub mod progress;
 pub mod sweep;
 

@@ -93,20 +93,45 @@ pub fn sweep_cmd(a: &SweepArgs) -> CliResult {
         .append(true)
         .open(&a.o)
         .with_context(|| format!("-o: cannot open {name}"))?;
+    // The file's whole lines, bytes: a line that cannot be written whole is cut back to it.
+    let mut whole = file
+        .metadata()
+        .with_context(|| format!("-o: cannot read {name}"))?
+        .len();
     let bar = progress::bar(todo.len() as u64, "sweep");
     let cache = ReferenceCache::new();
     let t0 = Instant::now();
-    sweep::run_parallel(&sc, &plan, &todo, a.threads, &cache, |_, line| {
-        // One write of the whole line, then flush: a kill loses at most the runs in flight.
-        file.write_all(sweep::line_text(&line).as_bytes())
-            .and_then(|()| file.flush())
-            .map_err(|e| halfstep::Error::Io {
-                path: name.clone(),
-                source: e,
-            })?;
+    let mut appended = 0usize;
+    let ran = sweep::run_parallel(&sc, &plan, &todo, a.threads, &cache, |_, line| {
+        // One write of the whole line, then flush: a kill loses at most the runs in flight;
+        // a signal (SIGINT, SIGTERM) only stops new runs, the lines of those in flight are
+        // written; a failed write (a full disk) leaves the file at its last whole line.
+        let text = sweep::line_text(&line);
+        if let Err(e) = file.write_all(text.as_bytes()).and_then(|()| file.flush()) {
+            let cut = file.set_len(whole).map_or_else(
+                |c| format!("cutting it back to its last whole line failed too: {c}"),
+                |()| "the file ends at its last whole line".to_string(),
+            );
+            return Err(halfstep::Error::input(
+                name.clone(),
+                format!("cannot append a line: {e}; {cut}"),
+            ));
+        }
+        whole += text.len() as u64;
+        appended += 1;
         bar.inc(1);
         Ok(())
-    })?;
+    });
+    if let Err(e) = ran {
+        bar.finish_and_clear();
+        if halfstep::io::interrupted().is_some() {
+            return Err(super::interrupt::error(&format!(
+                "{appended} lines appended to {name}, every line whole; `--resume` runs the {} points left",
+                todo.len() - appended
+            )));
+        }
+        return Err(e.into());
+    }
     bar.finish_and_clear();
     let s = t0.elapsed().as_secs_f64();
     println!(

@@ -92,7 +92,9 @@ pub fn line_text(line: &Value) -> String {
 /// Runs `points` on `threads` threads (0: all cores) and hands each line to `on_line` on the
 /// calling thread, as each run finishes (so one writer appends whole lines). `on_line`
 /// returning an error stops the sweep (runs in flight finish, no new one starts) and is
-/// returned.
+/// returned. An interruption request ([`crate::io::request_interrupt`]: the binary's SIGINT
+/// and SIGTERM handlers) stops it too, within 0.1 s plus the runs in flight, whose lines are
+/// still handed to `on_line`; the interruption's error is then returned.
 pub fn run_parallel(
     base: &Scenario,
     plan: &Plan,
@@ -103,6 +105,7 @@ pub fn run_parallel(
 ) -> Result<()> {
     use rayon::prelude::*;
     use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::mpsc::RecvTimeoutError;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -117,22 +120,37 @@ pub fn run_parallel(
                     .par_iter()
                     .enumerate()
                     .for_each_with(tx, |tx, (k, p)| {
-                        if !stop.load(Ordering::Relaxed) {
+                        let go =
+                            !stop.load(Ordering::Relaxed) && crate::io::interrupted().is_none();
+                        if go {
                             let _ = tx.send((k, run_point(base, plan, p, cache)));
                         }
                     })
             })
         });
-        let mut result = Ok(());
-        for (k, line) in rx {
-            if result.is_ok() {
-                result = on_line(points[k], line);
-                if result.is_err() {
-                    stop.store(true, Ordering::Relaxed);
+        let (mut result, mut handed) = (Ok(()), 0);
+        loop {
+            // Woken at least every 0.1 s to see an interruption request while runs go on.
+            match rx.recv_timeout(std::time::Duration::from_millis(100)) {
+                Ok((k, line)) if result.is_ok() => {
+                    handed += 1;
+                    result = on_line(points[k], line);
+                    if result.is_err() {
+                        stop.store(true, Ordering::Relaxed);
+                    }
                 }
+                Ok(_) | Err(RecvTimeoutError::Timeout) => {}
+                Err(RecvTimeoutError::Disconnected) => break,
+            }
+            if crate::io::interrupted().is_some() {
+                stop.store(true, Ordering::Relaxed);
             }
         }
-        result
+        // Points skipped because of an interruption: its error (not when every line came).
+        result.and_then(|()| match handed < points.len() {
+            true => crate::io::check_interrupt(),
+            false => Ok(()),
+        })
     })
 }
 

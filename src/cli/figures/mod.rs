@@ -244,6 +244,17 @@ pub fn figures_cmd(
     let model = sc.build_model()?;
     let bar = super::progress::bar(FIGURE_STEPS, "figures");
     let reference = Arc::new(gait::reference(&sc, &model).context("reference motion")?);
+    // Between figures: a signal (SIGINT, SIGTERM) stops here, every file written whole.
+    let stop = |written: &[PathBuf]| {
+        super::interrupt::check(|| {
+            format!(
+                "{} files written whole in {}, the other figures and figures.md not written",
+                written.len(),
+                dir.display()
+            )
+        })
+    };
+    stop(&[])?;
     let runs = run_four(&sc, &model, &reference)?;
     bar.inc(1);
     let mut written: Vec<PathBuf> = Vec::new();
@@ -261,6 +272,7 @@ pub fn figures_cmd(
             dir,
             format,
         };
+        stop(&written)?;
         written.extend(renders::controller_figures(&mut off, &job, &bar)?);
     }
 
@@ -278,6 +290,7 @@ pub fn figures_cmd(
             palette: &palette,
         };
         let stem = format!("{fig}t_{}_zmp_time", local.name());
+        stop(&written)?;
         written.extend(write_plot(&p, dir, &stem, format)?);
         bar.inc(1);
     }
@@ -292,11 +305,14 @@ pub fn figures_cmd(
         runs: &named,
         joints: &joints,
     };
+    stop(&written)?;
     written.extend(write_plot(&p, dir, "perturbed_errors_time", format)?);
     bar.inc(1);
     let p = series::EffortPlot { runs: &named };
+    stop(&written)?;
     written.extend(write_plot(&p, dir, "effort_time", format)?);
     bar.inc(1);
+    stop(&written)?;
 
     // The small-disturbance boundary: amplitude vs final perturbed error, per sign pattern.
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
@@ -310,8 +326,10 @@ pub fn figures_cmd(
     bar.inc(1);
 
     // Figs. 5–7: the fuzzy regulator's membership functions and transfer surface.
+    stop(&written)?;
     let fis = halfstep::sim::load_fis(&sc)?;
     written.extend(fuzzy_figures(&sc, &fis, dir, format, &bar)?);
+    stop(&written)?;
 
     let metrics: Vec<(&str, Metrics)> = Controller::ALL
         .iter()
