@@ -421,13 +421,52 @@ impl PyRecording {
     }
 }
 
+/// How often a computation that released the GIL looks for a signal (Ctrl-C), at most.
+pub(crate) const SIGNAL_CHECK: std::time::Duration = std::time::Duration::from_millis(50);
+
+/// Runs Python's signal handlers (Ctrl-C's raises KeyboardInterrupt) from a thread that
+/// released the GIL: takes it for the check. Their exception, if any.
+pub(crate) fn check_signals() -> PyResult<()> {
+    Python::attach(|py| py.check_signals())
+}
+
+/// `experiment::run_one` stepped here, so that Ctrl-C stops a long run within
+/// [`SIGNAL_CHECK`] plus one sample: the same simulation, and the same metrics (keep the two
+/// alike: `test_run.py` compares them with the binary's).
+fn run_one_interruptible(
+    sc: &halfstep::scenario::Scenario,
+    model: &halfstep::model::Model,
+    reference: std::sync::Arc<halfstep::gait::Reference>,
+    c: Controller,
+) -> PyResult<(halfstep::sim::Simulation, halfstep::metrics::Metrics)> {
+    use halfstep::metrics;
+    let mut sim =
+        halfstep::sim::Simulation::with_reference(sc, model.clone(), reference, c).map_err(verr)?;
+    let mut checked = Instant::now();
+    while !sim.done() {
+        sim.step().map_err(verr)?;
+        if checked.elapsed() >= SIGNAL_CHECK {
+            check_signals()?;
+            checked = Instant::now();
+        }
+    }
+    let perturbed = sc.perturbation.joint_indices();
+    let mut m = metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed);
+    m.walk = metrics::walk_metrics(&sim.recording, sc.walk.recovered_mm);
+    if let Some(w) = &m.walk {
+        m.balance_kept = m.balance_kept && !w.fell;
+        m.swing_touchdown_s = w.touchdown_s.first().copied();
+    }
+    Ok((sim, m))
+}
+
 /// run(scenario, controller=None, cache=None) -> Recording
 ///
 /// Simulates the perturbed half-step with one controller ("baseline", "zmp_only", "pid",
 /// "fuzzy"; None: the scenario's local regulator), as `halfstep run --json` does: model,
 /// reference, simulation, metrics. With `cache` (a ReferenceCache) the model and reference are
 /// solved once per distinct body and gait and reused (the sweep's cache). The GIL is released
-/// while the core runs.
+/// while the core runs; Ctrl-C interrupts the simulation within 0.1 s (KeyboardInterrupt).
 #[pyfunction]
 #[pyo3(signature = (scenario, controller = None, cache = None))]
 fn run(
@@ -442,17 +481,17 @@ fn run(
         Some(name) => parse_controller(name)?,
         None => Controller::from(sc.control.local),
     };
-    let out = py.detach(move || -> halfstep::Result<_> {
+    let out = py.detach(move || -> PyResult<_> {
         let t0 = Instant::now();
         let (sim, m) = match &cache {
             None => {
-                let model = sc.build_model()?;
-                let reference = experiment::reference(&sc, &model)?;
-                experiment::run_one(&sc, &model, reference, c)?
+                let model = sc.build_model().map_err(verr)?;
+                let reference = experiment::reference(&sc, &model).map_err(verr)?;
+                run_one_interruptible(&sc, &model, reference, c)?
             }
             Some(cache) => {
-                let (model, reference) = cache.inner.get(&sc)?;
-                experiment::run_one(&sc, &model, reference, c)?
+                let (model, reference) = cache.inner.get(&sc).map_err(verr)?;
+                run_one_interruptible(&sc, &model, reference, c)?
             }
         };
         let json = experiment::run_json(&sc, c, &m);
@@ -460,7 +499,7 @@ fn run(
         let rec = sim.recording;
         Ok((rec, json, outcome, t0.elapsed().as_secs_f64()))
     });
-    let (rec, json, outcome, core_s) = out.map_err(verr)?;
+    let (rec, json, outcome, core_s) = out?;
     Ok(PyRecording {
         rec,
         controller: c,

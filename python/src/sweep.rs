@@ -167,7 +167,8 @@ impl PySweep {
     /// Runs the points `indices` (None: all) and returns their lines in the order given, each
     /// exactly as `halfstep sweep` writes it (compact JSON and "\n"). `threads`: the core's
     /// threads for this call (0: all cores; 1: on the calling thread). The GIL is released.
-    /// A point that cannot run is a line with its status, never an exception.
+    /// A point that cannot run is a line with its status, never an exception. Ctrl-C stops
+    /// it after the runs in flight (KeyboardInterrupt; their lines are dropped).
     #[pyo3(signature = (indices = None, threads = 1))]
     fn run(
         &self,
@@ -181,12 +182,18 @@ impl PySweep {
             .map(|&i| self.get(i))
             .collect::<PyResult<Vec<_>>>()?;
         let (base, plan, cache) = (&self.base, &self.plan, &*self.cache.inner);
-        let lines = py.detach(|| -> halfstep::Result<Vec<String>> {
+        py.detach(|| -> PyResult<Vec<String>> {
             if threads == 1 {
-                return Ok(points
-                    .iter()
-                    .map(|p| sweep::line_text(&sweep::run_point(base, plan, p, cache)))
-                    .collect());
+                let mut out = Vec::with_capacity(points.len());
+                let mut checked = std::time::Instant::now();
+                for p in &points {
+                    out.push(sweep::line_text(&sweep::run_point(base, plan, p, cache)));
+                    if checked.elapsed() >= crate::SIGNAL_CHECK {
+                        crate::check_signals()?;
+                        checked = std::time::Instant::now();
+                    }
+                }
+                return Ok(out);
             }
             let mut out = vec![String::new(); points.len()];
             // run_parallel hands lines back as they finish; each goes to its point's place.
@@ -199,16 +206,43 @@ impl PySweep {
                         m
                     });
             let mut used: std::collections::HashMap<usize, usize> = Default::default();
-            sweep::run_parallel(base, plan, &points, threads, cache, |p, line| {
-                let u = used.entry(p.index).or_insert(0);
-                let k = pos[&p.index][*u];
-                *u += 1;
-                out[k] = sweep::line_text(&line);
-                Ok(())
-            })?;
+            // The sweep on a thread of its own; this one (Python's main thread, for Ctrl-C)
+            // looks for signals meanwhile and, on one, asks the core to stop.
+            let done = std::sync::atomic::AtomicBool::new(false);
+            let (ran, interrupted) = std::thread::scope(|s| {
+                let worker = s.spawn(|| {
+                    let r = sweep::run_parallel(base, plan, &points, threads, cache, |p, line| {
+                        let u = used.entry(p.index).or_insert(0);
+                        let k = pos[&p.index][*u];
+                        *u += 1;
+                        out[k] = sweep::line_text(&line);
+                        Ok(())
+                    });
+                    done.store(true, std::sync::atomic::Ordering::SeqCst);
+                    r
+                });
+                let mut interrupted = None;
+                while !done.load(std::sync::atomic::Ordering::SeqCst) {
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                    if interrupted.is_none()
+                        && let Err(e) = crate::check_signals()
+                    {
+                        halfstep::io::request_interrupt(2);
+                        interrupted = Some(e);
+                    }
+                }
+                let ran = worker
+                    .join()
+                    .unwrap_or_else(|_| Err(halfstep::Error::input("sweep", "a thread panicked")));
+                (ran, interrupted)
+            });
+            if let Some(e) = interrupted {
+                halfstep::io::clear_interrupt();
+                return Err(e);
+            }
+            ran.map_err(verr)?;
             Ok(out)
-        });
-        lines.map_err(verr)
+        })
     }
 
     /// resume(text, name) -> (done, keep_bytes)
