@@ -433,6 +433,8 @@ fn a_read_only_folder_is_one_line_naming_the_path_and_nothing_is_written() {
     };
     let d = m.0.to_str().unwrap();
     let sweep_out = format!("{d}/a.jsonl");
+    // The rendering commands' cases are added with the `gui` feature only.
+    #[cfg_attr(not(feature = "gui"), allow(unused_mut))]
     let mut cases: Vec<(Vec<String>, String)> = vec![(
         sweep_args(&sweep_out, &[])
             .iter()

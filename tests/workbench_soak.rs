@@ -670,14 +670,14 @@ fn fuzzy_action(b: &mut Bench, rng: &mut Rng) -> String {
                 let l = labels(b, "remove set ", None);
                 let l = rng.pick(&l).cloned().unwrap_or_default();
                 click(b, &l, None);
-                format!("{l}")
+                l
             }
         }
         _ => {
             let l = labels(b, "firing joint ", None);
             let l = rng.pick(&l).cloned().unwrap_or_default();
             click(b, &l, None);
-            format!("{l}")
+            l
         }
     }
 }

@@ -54,6 +54,7 @@ pub fn error(what: &str) -> anyhow::Error {
 
 /// Err([`error`]) when a signal came: the check between units of work. `what` says what is
 /// left on disk (called only then).
+#[cfg_attr(not(feature = "gui"), allow(dead_code))] // figures, animate
 pub fn check(what: impl FnOnce() -> String) -> CliResult {
     match halfstep::io::interrupted() {
         None => Ok(()),
@@ -69,6 +70,7 @@ pub struct Unwind;
 /// progress callback cannot return an error (`render::animation::export`, whose encoder
 /// thread then drops its output, removing the temporary file, and whose render loop stops at
 /// its next frame). The caller turns the resulting error into [`check`]'s.
+#[cfg_attr(not(feature = "gui"), allow(dead_code))] // figures, animate
 pub fn unwind_if_interrupted() {
     if halfstep::io::interrupted().is_some() {
         std::panic::panic_any(Unwind);

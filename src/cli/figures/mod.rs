@@ -316,7 +316,20 @@ pub fn figures_cmd(
 
     // The small-disturbance boundary: amplitude vs final perturbed error, per sign pattern.
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-    let b = halfstep::boundary::boundary(&sc, &amps, threads).context("boundary sweep")?;
+    // On a thread of its own (it writes nothing), so that a signal need not wait for its
+    // hundreds of runs: they end with the process.
+    let job = {
+        let (sc, amps) = (sc.clone(), amps.clone());
+        std::thread::spawn(move || halfstep::boundary::boundary(&sc, &amps, threads))
+    };
+    while !job.is_finished() {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        stop(&written)?;
+    }
+    let b = job
+        .join()
+        .map_err(|_| anyhow::anyhow!("boundary sweep: a thread panicked"))?
+        .context("boundary sweep")?;
     written.extend(write_plot(
         &plots::BoundaryPlot(&b),
         dir,
