@@ -8,17 +8,19 @@
 //!
 //! Asserted: no panic; after every action the scenario validates, the cursor and the range are
 //! inside the run, a run exists, a cancelled dialog changed nothing; at the end of every epoch
-//! undoing everything gives back the starting scenario's `Scenario::hash` (and redoing
-//! everything the epoch's last one); the undo history is bounded (200 steps, pushed past it at
-//! the end); egui's memory and the process's RSS stay within stated bounds.
+//! (150 actions) undoing everything gives back the starting scenario's `Scenario::hash`, and
+//! every fourth epoch redoing everything gives back the epoch's newest one; the undo history is
+//! bounded (200 steps: pushed past it at the end, the oldest are dropped); egui's memory and the
+//! process's RSS stay within stated bounds.
 //!
 //! Cost: every edit re-simulates both regulators and the metrics panel then simulates the
 //! ablation's two other runs (4 half-steps of the paper scenario per edit), so edits are about a
 //! third of the actions and body/timing edits (a new reference) rarer still; the scenario is
 //! the paper's (PID, perturbed) with `timing.sample_s` = 4 ms: 103 samples instead of 410, 18 ms
-//! for an edit's four runs instead of 71 ms (balance is still kept by both regulators). Set
-//! `HALFSTEP_SOAK_ACTIONS` for a longer run, `HALFSTEP_SOAK_SEED` for another seed (the failure
-//! message names both, and the last actions).
+//! for an edit's four runs instead of 71 ms, measured at load ≈ 8 (balance is still kept by both
+//! regulators). Set `HALFSTEP_SOAK_ACTIONS` (default 2000) for a longer run,
+//! `HALFSTEP_SOAK_SEED` (default 21) for another seed; a failure names the seed, and a broken
+//! invariant the last 12 actions.
 #![cfg(feature = "gui")]
 
 use adapter::Bench;
