@@ -31,6 +31,13 @@ pub fn run_one(
 ) -> Result<(Simulation, Metrics)> {
     let mut sim = Simulation::with_reference(sc, model.clone(), reference, controller)?;
     sim.run()?;
+    let m = run_metrics(sc, model, &sim);
+    Ok((sim, m))
+}
+
+/// The metrics of a finished run of `sc` on `model` (those of [`run_one`]; a caller that steps
+/// the simulation itself, e.g. to check for signals, gets the same object).
+pub fn run_metrics(sc: &Scenario, model: &Model, sim: &Simulation) -> Metrics {
     let perturbed = sc.perturbation.joint_indices();
     let mut m = metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed);
     m.walk = metrics::walk_metrics(&sim.recording, sc.walk.recovered_mm);
@@ -38,7 +45,7 @@ pub fn run_one(
         m.balance_kept = m.balance_kept && !w.fell;
         m.swing_touchdown_s = w.touchdown_s.first().copied();
     }
-    Ok((sim, m))
+    m
 }
 
 /// Runs the four controllers of the ablation (baseline, zmp_only, pid, fuzzy) on one scenario,

@@ -431,15 +431,14 @@ pub(crate) fn check_signals() -> PyResult<()> {
 }
 
 /// `experiment::run_one` stepped here, so that Ctrl-C stops a long run within
-/// [`SIGNAL_CHECK`] plus one sample: the same simulation, and the same metrics (keep the two
-/// alike: `test_run.py` compares them with the binary's).
+/// [`SIGNAL_CHECK`] plus one sample: the same simulation, and the same metrics
+/// (`experiment::run_metrics`).
 fn run_one_interruptible(
     sc: &halfstep::scenario::Scenario,
     model: &halfstep::model::Model,
     reference: std::sync::Arc<halfstep::gait::Reference>,
     c: Controller,
 ) -> PyResult<(halfstep::sim::Simulation, halfstep::metrics::Metrics)> {
-    use halfstep::metrics;
     let mut sim =
         halfstep::sim::Simulation::with_reference(sc, model.clone(), reference, c).map_err(verr)?;
     let mut checked = Instant::now();
@@ -450,13 +449,7 @@ fn run_one_interruptible(
             checked = Instant::now();
         }
     }
-    let perturbed = sc.perturbation.joint_indices();
-    let mut m = metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed);
-    m.walk = metrics::walk_metrics(&sim.recording, sc.walk.recovered_mm);
-    if let Some(w) = &m.walk {
-        m.balance_kept = m.balance_kept && !w.fell;
-        m.swing_touchdown_s = w.touchdown_s.first().copied();
-    }
+    let m = halfstep::experiment::run_metrics(sc, model, &sim);
     Ok((sim, m))
 }
 
