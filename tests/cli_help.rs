@@ -44,10 +44,10 @@ fn subcommands(help: &str) -> Vec<String> {
             if rest.starts_with(' ') {
                 continue; // a wrapped description line
             }
-            if let Some(name) = rest.split_whitespace().next() {
-                if name != "help" {
-                    names.push(name.to_string());
-                }
+            if let Some(name) = rest.split_whitespace().next()
+                && name != "help"
+            {
+                names.push(name.to_string());
             }
         }
     }
@@ -62,7 +62,10 @@ fn render_into(path: &mut Vec<String>, out: &mut String) {
     } else {
         format!("halfstep {}", path.join(" "))
     };
-    out.push_str(&format!("## {title}\n\n```text\n{}\n```\n\n", text.trim_end()));
+    out.push_str(&format!(
+        "## {title}\n\n```text\n{}\n```\n\n",
+        text.trim_end()
+    ));
     for name in subcommands(&text) {
         path.push(name);
         render_into(path, out);
@@ -103,7 +106,10 @@ fn cli_reference_page_matches_the_binary() {
     let names = subcommands(&top);
     assert!(names.len() >= 10, "too few subcommands parsed: {names:?}");
     for n in &names {
-        assert!(want.contains(&format!("## halfstep {n}\n")), "no section for {n}");
+        assert!(
+            want.contains(&format!("## halfstep {n}\n")),
+            "no section for {n}"
+        );
     }
     if std::env::var_os("HALFSTEP_BLESS").is_some() {
         std::fs::write(&page, &want).expect("write the page");

@@ -205,7 +205,10 @@ fn shell(command: &str, dir: &Path) -> (bool, String) {
     let _ = std::fs::remove_file(&out_file);
     match status {
         Some(s) => (s.success(), text),
-        None => (false, format!("{text}\n<timed out after {COMMAND_TIMEOUT:?}>")),
+        None => (
+            false,
+            format!("{text}\n<timed out after {COMMAND_TIMEOUT:?}>"),
+        ),
     }
 }
 
@@ -394,10 +397,7 @@ fn scenario_reference_matches_the_scenario_types() {
         "scenario paths missing from docs/guide/formats.md: {missing:?}"
     );
     // And the other way: every path on the page exists (`inline` is a whole fuzzy system).
-    let known: BTreeSet<String> = leaves
-        .iter()
-        .flat_map(|p| [p.clone(), strip(p)])
-        .collect();
+    let known: BTreeSet<String> = leaves.iter().flat_map(|p| [p.clone(), strip(p)]).collect();
     let stale: Vec<_> = page
         .iter()
         .filter(|p| !known.contains(*p) && p.as_str() != "control.fuzzy.inline")
