@@ -13,11 +13,13 @@
 
 mod local;
 mod recording;
+mod resume;
 mod step;
 mod walking;
 
 pub use local::{FuzzyLocal, LocalRegulator, fuzzy_inputs, gain_names, load_fis};
 pub use recording::{Fall, Recording, StepInfo};
+pub use resume::{Previous, Resume};
 pub use walking::CaptureStepState;
 
 use crate::control::{LocalPid, ScheduledGain, ZmpRegulator, ZoneTest, apply_twins};
@@ -28,7 +30,7 @@ use crate::gait::{self, Reference};
 use crate::model::{Model, NJ};
 use crate::scenario::{LocalKind, Method, Scenario};
 use crate::sensing::ZmpSensor;
-use crate::spatial::V3;
+use crate::spatial::{Se3, V3};
 use std::fmt::Write as _;
 use std::sync::Arc;
 
@@ -157,11 +159,18 @@ struct State {
     capture: Option<CaptureStepState>,
 }
 
-/// A cheap copy of a simulation at a sample, to fork from.
+/// A cheap copy of a simulation at a sample, to fork from: the state, and what the next sample
+/// reads of the last measurement (the CoM, its velocity, the link poses), so that a run
+/// restored to it goes on bit for bit as the original did.
 #[derive(Clone, Debug)]
 pub struct Snapshot {
     state: State,
     rec_len: usize,
+    com: V3,
+    com_vel: V3,
+    /// The links' world poses of the last measurement (the support polygon of a tipping foot
+    /// and the swing sole's height are read from them at the next sample).
+    frames: Vec<Se3>,
 }
 
 impl Snapshot {
@@ -202,6 +211,11 @@ pub struct Simulation {
     reroot: Option<crate::walk::Reroot>,
     /// Scratch workspace of the capture_step controller (re-planning, feed-forward).
     data_ff: Data,
+    /// Take a [`Snapshot`] before every sample whose index is a multiple of this (0: none);
+    /// see [`Simulation::keep_checkpoints`].
+    checkpoint_every: usize,
+    /// The snapshots taken so far, in sample order.
+    checkpoints: Vec<Snapshot>,
 }
 
 const FALL_TILT_RAD: f64 = 20.0 * std::f64::consts::PI / 180.0;
@@ -255,11 +269,7 @@ impl Simulation {
             }
         }
         let v = Reference::row(&reference.v, 0).to_vec();
-        let local = match controller.local() {
-            None => LocalRegulator::Off,
-            Some(LocalKind::Pid) => LocalRegulator::Pid(LocalPid::new(&sc.control)?),
-            Some(LocalKind::Fuzzy) => LocalRegulator::Fuzzy(Box::new(FuzzyLocal::new(sc, None)?)),
-        };
+        let local = resume::new_local(sc, controller)?;
         let gain_names = gain_names(sc);
         // A walk reserves up to 8 half-steps (a 1000-step walk would reserve gigabytes up front;
         // past 8 the recording grows by doubling).
@@ -342,6 +352,8 @@ impl Simulation {
             s_meas: 0.0,
             reroot: None,
             data_ff: Data::new(&model_ff),
+            checkpoint_every: 0,
+            checkpoints: Vec::new(),
         };
         // The ZMP at t = 0 under the reference control.
         sim.u.copy_from_slice(Reference::row(&sim.reference.u, 0));
@@ -400,7 +412,22 @@ impl Simulation {
         Snapshot {
             state: self.st.clone(),
             rec_len: self.recording.len(),
+            com: self.com,
+            com_vel: self.com_vel,
+            frames: self.data.o_m_i.clone(),
         }
+    }
+
+    /// From now on, take a [`Snapshot`] before every sample whose index is a multiple of
+    /// `every` (0: stop), for [`Simulation::resume`] after a later control edit. Each costs a
+    /// copy of the state (an allocation every `every` samples, not per sample).
+    pub fn keep_checkpoints(&mut self, every: usize) {
+        self.checkpoint_every = every;
+    }
+
+    /// The snapshots taken so far (see [`Simulation::keep_checkpoints`]), in sample order.
+    pub fn take_checkpoints(&mut self) -> Vec<Snapshot> {
+        std::mem::take(&mut self.checkpoints)
     }
 
     /// Returns to a snapshot: the state is restored and the recording cut back to it.
@@ -423,9 +450,30 @@ impl Simulation {
             self.data = Data::new(&self.model);
         }
         self.st = s.state.clone();
+        self.com = s.com;
+        self.com_vel = s.com_vel;
+        if self.data.o_m_i.len() == s.frames.len() {
+            self.data.o_m_i.copy_from_slice(&s.frames);
+        }
+        // A walk's step summary gets the capture demand at the first re-planning sample: a run
+        // restored to or before it finds it again (or, stopping earlier, has none).
+        let li = s.state.i - s.state.step_start;
+        if self.scenario.timing.steps > 1
+            && li <= self.replan_sample()
+            && let Some(last) = self.recording.steps.last_mut()
+        {
+            last.capture_landing_m = None;
+            last.capture_landing_beyond_reach_m = None;
+        }
         self.recording.truncate(s.rec_len);
         self.recording.end = self.st.balance;
         Ok(())
+    }
+
+    /// The step-local sample of a walk's first re-planning time (`capture_demand`).
+    fn replan_sample(&self) -> usize {
+        (self.scenario.walk.capture_step.replan_from_s / self.scenario.timing.sample_s).round()
+            as usize
     }
 
     /// Replaces the scenario's control parameters from the current sample on (live tuning):

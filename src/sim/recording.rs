@@ -284,6 +284,35 @@ impl Recording {
     pub fn row(x: &[f64], i: usize) -> &[f64] {
         &x[i * NJ..(i + 1) * NJ]
     }
+    /// Appends the first `n` samples of `other` (a run of the same scenario layout: the same
+    /// gain names) to this recording's per-sample arrays, keeping this recording's reserved
+    /// capacity; the per-step summaries are not touched. For a resumed run (snapshots only).
+    pub(super) fn extend_from_prefix(&mut self, other: &Recording, n: usize) {
+        let n = n.min(other.len());
+        let g = other.gain_names.len();
+        self.t.extend_from_slice(&other.t[..n]);
+        self.q.extend_from_slice(&other.q[..n * NJ]);
+        self.v.extend_from_slice(&other.v[..n * NJ]);
+        self.q_ref.extend_from_slice(&other.q_ref[..n * NJ]);
+        self.u_ref.extend_from_slice(&other.u_ref[..n * NJ]);
+        self.du_zmp.extend_from_slice(&other.du_zmp[..n * NJ]);
+        self.du_local.extend_from_slice(&other.du_local[..n * NJ]);
+        self.gains.extend_from_slice(&other.gains[..n * g]);
+        self.zmp.extend_from_slice(&other.zmp[..n]);
+        self.zmp_sensed.extend_from_slice(&other.zmp_sensed[..n]);
+        self.zmp_ref.extend_from_slice(&other.zmp_ref[..n]);
+        self.com.extend_from_slice(&other.com[..n]);
+        self.com_vel.extend_from_slice(&other.com_vel[..n]);
+        self.capture_point
+            .extend_from_slice(&other.capture_point[..n]);
+        self.capture_point_ref
+            .extend_from_slice(&other.capture_point_ref[..n]);
+        self.support.extend_from_slice(&other.support[..n]);
+        self.balance.extend_from_slice(&other.balance[..n]);
+        self.pivot_m.extend_from_slice(&other.pivot_m[..n]);
+        self.step_of.extend_from_slice(&other.step_of[..n]);
+    }
+
     pub(super) fn truncate(&mut self, n: usize) {
         let g = self.gain_names.len();
         self.t.truncate(n);

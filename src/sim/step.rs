@@ -62,6 +62,10 @@ impl Simulation {
         if self.done() {
             return Ok(());
         }
+        if self.checkpoint_every > 0 && self.st.i.is_multiple_of(self.checkpoint_every) {
+            let snap = self.snapshot();
+            self.checkpoints.push(snap);
+        }
         let r = self.step_inner();
         self.recording.end = self.st.balance;
         r
@@ -78,10 +82,7 @@ impl Simulation {
         u_ref_buf.copy_from_slice(Reference::row(&r.u, li));
         let mut zr = r.zmp_ref[li];
         let mut du_swing = [0.0; NJ];
-        let cs = &self.scenario.walk.capture_step;
-        if self.scenario.timing.steps > 1
-            && li == (cs.replan_from_s / self.scenario.timing.sample_s).round() as usize
-        {
+        if self.scenario.timing.steps > 1 && li == self.replan_sample() {
             self.capture_demand(li, &r);
         }
         if self.st.capture.is_some() {
@@ -279,38 +280,13 @@ impl Simulation {
         rec.u_ref.extend_from_slice(u_ref);
         rec.du_zmp.extend_from_slice(du_zmp);
         rec.du_local.extend_from_slice(du_loc);
-        for z in &self.st.zmp_reg.joints {
-            if self.st.zmp_on {
-                rec.gains.extend_from_slice(&[
-                    z.gains.kp.value,
-                    z.gains.ki.value,
-                    z.gains.kd.value,
-                ]);
-            } else {
-                rec.gains.extend_from_slice(&[f64::NAN; 3]);
-            }
-        }
-        match &self.st.local {
-            LocalRegulator::Off => {
-                for _ in &self.scenario.control.local_joints {
-                    rec.gains.extend_from_slice(&[f64::NAN; 3]);
-                }
-                rec.gains.push(f64::NAN);
-            }
-            LocalRegulator::Pid(p) => {
-                for (_, g, _) in &p.joints {
-                    rec.gains
-                        .extend_from_slice(&[g.kp.value, g.ki.value, g.kd.value]);
-                }
-                rec.gains.push(f64::NAN);
-            }
-            LocalRegulator::Fuzzy(f) => {
-                for _ in &f.joints {
-                    rec.gains.extend_from_slice(&[f64::NAN; 3]);
-                }
-                rec.gains.push(f.k_fuzzy.value);
-            }
-        }
+        push_gains(
+            &mut rec.gains,
+            self.st.zmp_on,
+            &self.st.zmp_reg,
+            &self.st.local,
+            self.scenario.control.local_joints.len(),
+        );
         rec.zmp.push(self.st.zmp_meas);
         rec.zmp_sensed.push(self.st.zmp_sensed);
         rec.zmp_ref.push(zmp_ref);
@@ -409,5 +385,43 @@ fn nearest_edge(poly: &Polygon, p: [f64; 2]) -> ([f64; 2], usize) {
             (c, if along_x { 0 } else { 1 })
         }
         None => (p, 0),
+    }
+}
+
+/// Appends one sample's scheduled gains (the order of [`gain_names`]; NaN where a gain does
+/// not run): what [`Simulation`] records, and what a resumed run's replay compares.
+pub(super) fn push_gains(
+    gains: &mut Vec<f64>,
+    zmp_on: bool,
+    zmp_reg: &ZmpRegulator,
+    local: &LocalRegulator,
+    n_local: usize,
+) {
+    for z in &zmp_reg.joints {
+        if zmp_on {
+            gains.extend_from_slice(&[z.gains.kp.value, z.gains.ki.value, z.gains.kd.value]);
+        } else {
+            gains.extend_from_slice(&[f64::NAN; 3]);
+        }
+    }
+    match local {
+        LocalRegulator::Off => {
+            for _ in 0..n_local {
+                gains.extend_from_slice(&[f64::NAN; 3]);
+            }
+            gains.push(f64::NAN);
+        }
+        LocalRegulator::Pid(p) => {
+            for (_, g, _) in &p.joints {
+                gains.extend_from_slice(&[g.kp.value, g.ki.value, g.kd.value]);
+            }
+            gains.push(f64::NAN);
+        }
+        LocalRegulator::Fuzzy(f) => {
+            for _ in &f.joints {
+                gains.extend_from_slice(&[f64::NAN; 3]);
+            }
+            gains.push(f.k_fuzzy.value);
+        }
     }
 }
