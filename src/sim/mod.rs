@@ -171,6 +171,9 @@ pub struct Snapshot {
     /// The links' world poses of the last measurement (the support polygon of a tipping foot
     /// and the swing sole's height are read from them at the next sample).
     frames: Vec<Se3>,
+    /// A checkpoint ([`Simulation::keep_checkpoints`]): the local regulator is left out (a
+    /// resumed run puts the replayed one in), so only [`Simulation::resume`] restores it.
+    checkpoint: bool,
 }
 
 impl Snapshot {
@@ -415,7 +418,18 @@ impl Simulation {
             com: self.com,
             com_vel: self.com_vel,
             frames: self.data.o_m_i.clone(),
+            checkpoint: false,
         }
+    }
+
+    /// A snapshot without the local regulator (cheaper: the fuzzy one holds its compiled
+    /// system), for [`Simulation::resume`] only.
+    pub(super) fn checkpoint(&mut self) -> Snapshot {
+        let local = std::mem::replace(&mut self.st.local, LocalRegulator::Off);
+        let mut s = self.snapshot();
+        self.st.local = local;
+        s.checkpoint = true;
+        s
     }
 
     /// From now on, take a [`Snapshot`] before every sample whose index is a multiple of
@@ -430,8 +444,21 @@ impl Simulation {
         std::mem::take(&mut self.checkpoints)
     }
 
-    /// Returns to a snapshot: the state is restored and the recording cut back to it.
+    /// Returns to a snapshot: the state is restored and the recording cut back to it. A
+    /// checkpoint ([`Simulation::take_checkpoints`]) is refused: it is for
+    /// [`Simulation::resume`].
     pub fn restore(&mut self, s: &Snapshot) -> Result<()> {
+        if s.checkpoint {
+            return Err(Error::input(
+                "restore",
+                "a checkpoint holds no regulator state (it is for Simulation::resume)",
+            ));
+        }
+        self.restore_state(s)
+    }
+
+    /// [`Simulation::restore`] of any snapshot (a checkpoint's local regulator is `Off`).
+    pub(super) fn restore_state(&mut self, s: &Snapshot) -> Result<()> {
         self.recording.steps.truncate(s.state.step + 1);
         if let Some(last) = self.recording.steps.last_mut()
             && s.state.touchdown.is_none()

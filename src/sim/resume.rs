@@ -178,36 +178,35 @@ impl Simulation {
         prev: Previous,
     ) -> Result<Resume> {
         let controller = controller.into();
-        let mut sim = Simulation::with_reference(sc, model, reference, controller)?;
-        let start = |sim: Simulation, first_changed| {
-            Ok(Resume::From {
-                sim: Box::new(sim),
-                first_changed,
-            })
-        };
+        let fresh = || Simulation::with_reference(sc, model, reference, controller).map(Box::new);
+        let from = |sim, first_changed| Ok(Resume::From { sim, first_changed });
         if controller == Controller::CaptureStep
             || !control_only(prev.scenario, sc)
             || gain_names(sc) != prev.recording.gain_names
         {
-            return start(sim, 0);
+            return from(fresh()?, 0);
         }
         let (first, at) = first_changed(sc, controller, &prev)?;
         if first == prev.recording.len() && prev.complete {
             return Ok(Resume::Unchanged);
         }
+        let mut sim = fresh()?;
         let Some((k, regs)) = at else {
-            return start(sim, first);
+            return from(sim, first);
         };
         let snap = &prev.checkpoints[k];
         if snap.sample() > 0 {
             sim.recording
                 .extend_from_prefix(prev.recording, snap.rec_len);
             sim.recording.steps = prev.recording.steps[..=snap.state.step].to_vec();
-            sim.restore(snap)?;
+            sim.restore_state(snap)?;
             sim.st.zmp_reg = regs.zmp;
             sim.st.local = regs.local;
             sim.st.zone = regs.zone;
+        } else {
+            // Sample 0 of a fresh run: its regulators are the replay's there already.
+            drop(regs);
         }
-        start(sim, first)
+        from(sim, first)
     }
 }

@@ -63,7 +63,7 @@ impl Simulation {
             return Ok(());
         }
         if self.checkpoint_every > 0 && self.st.i.is_multiple_of(self.checkpoint_every) {
-            let snap = self.snapshot();
+            let snap = self.checkpoint();
             self.checkpoints.push(snap);
         }
         let r = self.step_inner();

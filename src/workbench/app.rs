@@ -2,17 +2,18 @@
 //! the cached model and reference, the two runs, the A/B ghost, fork point, cursor, range,
 //! playback, layout. Tests drive it directly or through the panels.
 
+use super::engine::{self, Done, Engine, Job, Worker};
 use super::files;
 pub use super::state::{Layout, Playback, RunResult, SPEEDS, Status, Tab};
 use crate::dynamics::Data;
-use crate::gait::{self, Reference};
+use crate::gait::Reference;
 use crate::metrics::{self, Metrics};
 use crate::model::Model;
-use crate::scenario::{LocalKind, Scenario};
+use crate::scenario::Scenario;
 use crate::scene::{BodyStyle, Camera, SceneInput, View};
-use crate::sim::{Balance, Controller, Simulation};
+use crate::sim::Controller;
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 /// The whole workbench state, independent of any window.
@@ -29,10 +30,18 @@ pub struct App {
     gesture_base: Option<Scenario>,
     model: Option<Arc<Model>>,
     reference: Option<Arc<Reference>>,
-    /// Hash of what the cached reference depends on ([`App::reference_key`]); None: none cached.
-    ref_key: Option<u64>,
-    /// The reference's start of double support: where its swing foot lands, else its end.
-    planned_touchdown: usize,
+    /// The re-simulation: model, reference and the runs to resume ([`super::engine`]).
+    engine: Arc<Mutex<Engine>>,
+    /// The background re-simulation ([`App::go_live`]); None: every edit re-simulates before
+    /// it returns (tests, the CLI's screenshot).
+    worker: Option<Worker>,
+    /// The number of the last re-simulation asked of the worker.
+    posted: u64,
+    /// The oldest edit whose recording is not shown yet: since when.
+    pending_since: Option<Instant>,
+    /// Per run shown (the regulator's, the other): the sample its last re-simulation started
+    /// from (None: the edit could not change it, it was kept).
+    pub resumed_at: [Option<usize>; 2],
     /// The run with the scenario's regulator.
     pub run: Option<RunResult>,
     /// The same scenario with the other regulator (for the metrics comparison).
@@ -111,8 +120,11 @@ impl App {
             gesture_base: None,
             model: None,
             reference: None,
-            ref_key: None,
-            planned_touchdown: 0,
+            engine: Arc::default(),
+            worker: None,
+            posted: 0,
+            pending_since: None,
+            resumed_at: [Some(0); 2],
             run: None,
             other: None,
             ablation: None,
@@ -313,6 +325,7 @@ impl App {
     /// A hash of what the reference depends on: body, actuator, gait, ZMP path, the timing's
     /// duration, sample time and substeps, and the base directory (paths in the scenario are
     /// relative to it); None when these cannot be serialised (then nothing is reused).
+    #[cfg(test)]
     fn reference_key(sc: &Scenario) -> Option<u64> {
         crate::sweep::reference_key(sc)
     }
@@ -324,44 +337,11 @@ impl App {
         sc: &Scenario,
         controller: Controller,
         fork: Option<&(usize, Scenario)>,
-    ) -> crate::Result<(Simulation, Option<String>)> {
+    ) -> crate::Result<(crate::sim::Simulation, Option<String>)> {
         let (Some(model), Some(reference)) = (&self.model, &self.reference) else {
             return Err(crate::Error::input("simulation", "no model"));
         };
-        let local = |s: &Scenario| {
-            let mut s = s.clone();
-            if let Some(k) = controller.local() {
-                s.control.local = k;
-            }
-            s
-        };
-        let sc = local(sc);
-        let mut sim;
-        match fork {
-            Some((at, base)) if *at > 0 => {
-                let b = local(base);
-                sim = Simulation::with_reference(
-                    &b,
-                    (**model).clone(),
-                    reference.clone(),
-                    controller,
-                )?;
-                while !sim.done() && sim.sample() < *at {
-                    sim.step()?;
-                }
-                sim.retune(&sc)?;
-            }
-            _ => {
-                sim = Simulation::with_reference(
-                    &sc,
-                    (**model).clone(),
-                    reference.clone(),
-                    controller,
-                )?;
-            }
-        }
-        let error = sim.run().err().map(|e| e.to_string());
-        Ok((sim, error))
+        engine::run_controller(model, reference, sc, controller, fork)
     }
 
     /// The metrics of the baseline (u_ref only) and zmp_only (u_ref + Δu_ZMP) runs of the
@@ -401,108 +381,139 @@ impl App {
         self.gesture_base.is_some()
     }
 
-    fn simulate_kind(
-        &self,
-        sc: &Scenario,
-        kind: LocalKind,
-        fork: Option<&(usize, Scenario)>,
-    ) -> crate::Result<RunResult> {
-        let Some(model) = &self.model else {
-            return Err(crate::Error::input("simulation", "no model"));
-        };
-        let (mut sim, error) = self.run_controller(sc, kind.into(), fork)?;
-        let rec = std::mem::take(&mut sim.recording);
-        let perturbed = sc.perturbation.joint_indices();
-        let m = metrics::metrics(model, &rec, sc.control.zone_mm, &perturbed);
-        let zone = sc.control.zone_mm * 1e-3;
-        let left_zone = rec.zmp.iter().zip(&rec.zmp_ref).position(|(a, r)| {
-            (a[0] - r[0]).abs() > zone || (a[1] - r[1]).abs() > zone || !a[0].is_finite()
-        });
-        let lost = rec.balance.iter().position(|b| !matches!(b, Balance::Kept));
-        // Touch-down: where the swing sole reaches the ground (the run ends there, see
-        // `timing.end_at_touchdown`), as the metrics found it; planned: the reference's.
-        let double_support = m
-            .swing_touchdown_s
-            .and_then(|t| rec.t.iter().position(|&ti| ti == t));
-        let double_support_ref = Some(self.planned_touchdown).filter(|&i| i < rec.len());
-        Ok(RunResult {
-            kind,
-            model: model.clone(),
-            balance: sim.balance(),
-            rec,
-            metrics: m,
-            left_zone,
-            lost,
-            double_support,
-            double_support_ref,
-            error,
-        })
-    }
-
-    /// Re-simulates the half-step with the current scenario (both regulators), keeping the
-    /// previous run as the ghost. Returns false (with a status message) when the scenario is
+    /// Re-simulates the half-step with the current scenario (both regulators; a control edit
+    /// resumes each run where it changes, see [`super::engine`]), keeping the previous run as
+    /// the ghost, and waits for it. Returns false (with a status message) when the scenario is
     /// refused.
     pub fn resimulate(&mut self) -> bool {
-        let t0 = Instant::now();
+        if self.worker.is_some() {
+            let job = self.job();
+            let w = self.worker.as_ref().expect("a worker");
+            w.post(job);
+            match w.wait() {
+                Some(done) => self.apply_done(done),
+                None => false,
+            }
+        } else {
+            let t0 = Instant::now();
+            let result = self
+                .engine
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .simulate(&self.scenario, self.fork.as_ref());
+            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            self.apply_done(Done {
+                seq: self.posted,
+                result,
+                ms,
+            })
+        }
+    }
+
+    fn job(&mut self) -> Job {
+        self.posted += 1;
+        Job {
+            seq: self.posted,
+            sc: self.scenario.clone(),
+            fork: self.fork.clone(),
+        }
+    }
+
+    /// Asks for a re-simulation of the current scenario without waiting for it when the
+    /// background worker runs ([`App::go_live`]; else as [`App::resimulate`]). A request not
+    /// yet started is replaced by this one (only the latest value is simulated); the runs shown
+    /// stay until [`App::poll`] takes the answer. False when the scenario is refused (checked
+    /// at once).
+    pub fn request_resimulation(&mut self) -> bool {
+        if self.worker.is_none() {
+            return self.resimulate();
+        }
         if let Err(e) = self.scenario.validate() {
             self.status = Status::Error(e.to_string());
             return false;
         }
-        let key = Self::reference_key(&self.scenario);
-        if key.is_none() || key != self.ref_key || self.model.is_none() {
-            let built = self.scenario.build_model().and_then(|m| {
-                let r = gait::reference(&self.scenario, &m)?;
-                Ok((m, r))
-            });
-            match built {
-                Ok((m, r)) => {
-                    self.planned_touchdown =
-                        crate::pose::touchdown_sample(&m, &mut Data::new(&m), &r.q)
-                            .unwrap_or(r.len - 1);
-                    self.model = Some(Arc::new(m));
-                    self.reference = Some(Arc::new(r));
-                    self.ref_key = key;
-                }
-                Err(e) => {
-                    self.status = Status::Error(e.to_string());
-                    return false;
-                }
+        let job = self.job();
+        if let Some(w) = &self.worker {
+            w.post(job);
+        }
+        self.pending_since.get_or_insert_with(Instant::now);
+        true
+    }
+
+    /// Starts the background re-simulation: from now on edits return at once and their
+    /// recordings arrive through [`App::poll`]; `wake` is called when one is ready (the window
+    /// asks for a redraw).
+    pub fn go_live(&mut self, wake: Option<Box<dyn Fn() + Send>>) {
+        if self.worker.is_none() {
+            self.worker = Some(Worker::start(self.engine.clone(), wake));
+        }
+    }
+
+    /// Whether a re-simulation is asked for or running (the runs shown are older than the
+    /// scenario).
+    pub fn sim_pending(&self) -> bool {
+        self.pending_since.is_some()
+    }
+
+    /// How long the oldest edit not yet shown has waited, ms (None: the runs shown are the
+    /// scenario's).
+    pub fn pending_ms(&self) -> Option<f64> {
+        self.pending_since.map(|t| t.elapsed().as_secs_f64() * 1e3)
+    }
+
+    /// Takes a finished re-simulation, if one is there, and shows it; true when it did.
+    pub fn poll(&mut self) -> bool {
+        let Some(done) = self.worker.as_ref().and_then(Worker::take) else {
+            return false;
+        };
+        self.apply_done(done);
+        true
+    }
+
+    /// Waits for every asked re-simulation and shows the last (the tests' synchronous way to
+    /// drive a live App); true when one was shown.
+    pub fn settle(&mut self) -> bool {
+        match self.worker.as_ref().and_then(Worker::wait) {
+            Some(done) => {
+                self.apply_done(done);
+                true
+            }
+            None => {
+                self.pending_since = None;
+                false
             }
         }
-        let kind = self.scenario.control.local;
-        let other_kind = match kind {
-            LocalKind::Pid => LocalKind::Fuzzy,
-            LocalKind::Fuzzy => LocalKind::Pid,
-        };
-        let fork = self.fork.clone();
-        // The two regulators are independent: one thread each (the edit -> new recordings path
-        // is timed by `benches/workbench.rs`; on this 2-core machine this halves it).
-        let (main, other) = {
-            let (app, sc, f) = (&*self, &self.scenario, fork.as_ref());
-            std::thread::scope(|s| {
-                let h = s.spawn(move || app.simulate_kind(sc, other_kind, f));
-                let main = app.simulate_kind(sc, kind, f);
-                (main, h.join().ok().and_then(|r| r.ok()))
-            })
-        };
-        let main = match main {
-            Ok(r) => r,
+    }
+
+    /// Shows a finished re-simulation (the previous run becomes the ghost) or its error.
+    fn apply_done(&mut self, done: Done) -> bool {
+        if done.seq >= self.posted || self.worker.as_ref().is_none_or(|w| !w.pending()) {
+            self.pending_since = None;
+        } else {
+            // A newer edit is on its way: it has waited since about now.
+            self.pending_since = Some(Instant::now());
+        }
+        let sims = match done.result {
+            Ok(s) => s,
             Err(e) => {
-                self.status = Status::Error(e.to_string());
+                self.status = Status::Error(e);
                 return false;
             }
         };
+        self.model = Some(sims.model);
+        self.reference = Some(sims.reference);
+        self.resumed_at = sims.resumed_at;
         if let Some(prev) = self.run.take()
             && !(self.pin_ghost && self.ghost.is_some())
         {
             self.ghost = Some(prev);
         }
-        self.status = Status::Info(main.outcome());
-        self.run = Some(main);
-        self.other = other;
+        self.status = Status::Info(sims.main.outcome());
+        self.run = Some(sims.main);
+        self.other = sims.other;
         self.ablation = None;
         self.framing.invalidate();
-        self.last_sim_ms = t0.elapsed().as_secs_f64() * 1e3;
+        self.last_sim_ms = done.ms;
         let n = self.len();
         if self.cursor >= n {
             self.cursor = n.saturating_sub(1);
@@ -520,7 +531,7 @@ impl App {
         if self.scenario == before {
             return true;
         }
-        let ok = self.resimulate();
+        let ok = self.request_resimulation();
         if !ok {
             self.scenario = before;
             return false;
@@ -571,7 +582,7 @@ impl App {
             let cur = std::mem::replace(&mut self.scenario, s);
             self.redo.push(cur);
             self.dirty = true;
-            self.resimulate();
+            self.request_resimulation();
         }
     }
 
@@ -581,7 +592,7 @@ impl App {
             let cur = std::mem::replace(&mut self.scenario, s);
             self.undo.push(cur);
             self.dirty = true;
-            self.resimulate();
+            self.request_resimulation();
         }
     }
 
@@ -612,7 +623,7 @@ impl App {
     /// Drops the fork: edits apply from t = 0 again.
     pub fn unfork(&mut self) {
         self.fork = None;
-        self.resimulate();
+        self.request_resimulation();
     }
 
     /// Writes the recovery file (unsaved edits), when a config dir is set.

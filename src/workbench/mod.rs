@@ -4,12 +4,14 @@
 
 pub mod animate;
 pub mod app;
+pub mod engine;
 pub mod error;
 pub mod files;
 pub mod framing;
 pub mod options;
 pub mod panels;
 pub mod plot_data;
+pub mod smoke;
 pub mod state;
 pub mod ui;
 pub mod window;

@@ -30,6 +30,10 @@ pub struct Options {
     pub smoke_frames: Option<usize>,
     /// `HALFSTEP_SMOKE_TAB=plots|fuzzy|3d|cycle`: the tab the smoke mode shows.
     pub smoke_tab: Option<SmokeTab>,
+    /// `HALFSTEP_SMOKE_DRAG`: smoke mode drags a membership function of the fuzzy system every
+    /// frame instead of scrubbing (200 frames unless `HALFSTEP_SMOKE_FRAMES` says), then
+    /// reports how long the last drag step's recording took to reach the screen.
+    pub smoke_drag: bool,
     /// `HALFSTEP_SMOKE_IDLE_S=S`: after the smoke frames, stay idle S seconds and report the
     /// frames painted and the CPU time used meanwhile (should be none).
     pub smoke_idle_s: Option<f64>,
@@ -74,6 +78,7 @@ impl Options {
                 "cycle" => SmokeTab::Cycle,
                 _ => SmokeTab::View3d,
             }),
+            smoke_drag: var("HALFSTEP_SMOKE_DRAG").is_some(),
             smoke_idle_s: text("HALFSTEP_SMOKE_IDLE_S").and_then(|s| s.parse().ok()),
             no_vsync: var("HALFSTEP_NO_VSYNC").is_some(),
             msaa: text("HALFSTEP_MSAA").and_then(|s| s.parse().ok()),
@@ -111,12 +116,13 @@ mod tests {
             ("HALFSTEP_NO_VSYNC", ""),
             ("HALFSTEP_MSAA", "four"),
             ("HALFSTEP_FRAME_LOG", "1"),
+            ("HALFSTEP_SMOKE_DRAG", ""),
         ]));
         assert_eq!(o.config_dir, Some(PathBuf::from("/tmp/c")));
         assert_eq!(o.smoke_frames, Some(40));
         assert_eq!(o.smoke_tab, Some(SmokeTab::Cycle));
         assert_eq!(o.smoke_idle_s, Some(1.5));
-        assert!(o.no_vsync && o.frame_log && !o.frame_prof && !o.feather);
+        assert!(o.no_vsync && o.frame_log && o.smoke_drag && !o.frame_prof && !o.feather);
         assert_eq!(o.msaa, None, "a number that does not parse is unset");
         let x = Options::from_lookup(env(&[("XDG_CONFIG_HOME", "/x"), ("HOME", "/h")]));
         assert_eq!(x.config_dir, Some(PathBuf::from("/x/halfstep")));

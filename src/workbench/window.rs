@@ -1,9 +1,10 @@
 //! The workbench window: winit + egui-winit + egui-wgpu, the 3D view rendered with
 //! [`crate::render::Renderer`] into a texture shown by egui. Renders on demand only.
 
-use super::options::{Options, SmokeTab};
+use super::options::Options;
+use super::smoke::{Smoke, Step};
 use super::ui::{self, View3d};
-use super::{App, Error, Status, Tab};
+use super::{App, Error, Status};
 use crate::dynamics::Data;
 use crate::render::Renderer;
 use crate::scenario::Scenario;
@@ -55,31 +56,14 @@ struct Shell {
     input: SceneInput,
     scene: Scene,
     data: Option<Data>,
-    smoke: Option<usize>,
+    smoke: Smoke,
     stats: Stats,
-    idle: Option<IdleProbe>,
     /// Frames painted so far.
     paints: usize,
     /// When egui asked for its next repaint (None: only on input).
     wake_at: Option<Instant>,
     /// The frame's clear colour.
     clear: egui::Color32,
-}
-
-/// The idle measurement: after `settle`, frames and process CPU time until `end`.
-struct IdleProbe {
-    settle: Instant,
-    end: Instant,
-    start: Option<(usize, Option<f64>)>,
-}
-
-/// CPU time of this process (all threads), s, from /proc/self/stat (Linux; 100 ticks/s).
-fn process_cpu_s() -> Option<f64> {
-    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
-    let rest = &s[s.rfind(')')? + 2..];
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
-    Some(ticks / 100.0)
 }
 
 /// Opens the workbench window on the paper scenario (or the last one) and runs until closed.
@@ -91,7 +75,7 @@ pub fn run() -> Result<(), Error> {
         ));
     }
     let opts = Options::from_env();
-    let event_loop = std::panic::catch_unwind(EventLoop::new)
+    let event_loop = std::panic::catch_unwind(EventLoop::<()>::new)
         .map_err(|_| Error::NoDisplay("the windowing system could not be opened".into()))?
         .map_err(|e| Error::NoDisplay(e.to_string()))?;
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
@@ -120,15 +104,13 @@ pub fn run() -> Result<(), Error> {
             app.recovery_found = Some(rec);
         }
     }
-    let smoke = opts.smoke_frames;
-    // Smoke mode may scrub another tab (HALFSTEP_SMOKE_TAB).
-    if let Some(t) = opts.smoke_tab {
-        app.tab = match t {
-            SmokeTab::Plots => Tab::Plots,
-            SmokeTab::Fuzzy => Tab::Fuzzy,
-            SmokeTab::View3d | SmokeTab::Cycle => Tab::View3d,
-        };
-    }
+    // Smoke mode may scrub another tab (HALFSTEP_SMOKE_TAB) or drag (HALFSTEP_SMOKE_DRAG).
+    let smoke = Smoke::new(&opts, &mut app);
+    // Edits re-simulate on a background thread; a finished one wakes the loop to show it.
+    let proxy = event_loop.create_proxy();
+    app.go_live(Some(Box::new(move || {
+        let _ = proxy.send_event(());
+    })));
     let mut shell = Shell {
         app,
         instance,
@@ -144,7 +126,6 @@ pub fn run() -> Result<(), Error> {
         data: None,
         smoke,
         stats: Stats::default(),
-        idle: None,
         opts,
         paints: 0,
         wake_at: None,
@@ -294,8 +275,14 @@ impl Shell {
         let elapsed = now.duration_since(self.last).as_secs_f64().min(0.25);
         self.last = now;
         self.app.tick(elapsed);
-        if self.smoke_step(el) {
-            return;
+        let polled = self.app.poll();
+        match self.smoke.before_frame(&mut self.app, polled) {
+            Step::Paint => {}
+            Step::Skip => return,
+            Step::Exit => {
+                el.exit();
+                return;
+            }
         }
         let (Some(window), Some(state), Some(gpu)) = (&self.window, &mut self.state, &mut self.gpu)
         else {
@@ -396,82 +383,23 @@ impl Shell {
                 t_acq.elapsed().as_secs_f64() * 1e3
             );
         }
-        if self.smoke.is_some() || self.opts.frame_stats {
+        if self.smoke.active() || self.opts.frame_stats {
             self.stats.frames.push(ms);
+        }
+        if self.smoke.after_frame(&self.app) == Step::Exit {
+            el.exit();
+            return;
         }
         // On demand: the next frame only when egui or playback asks for one.
         let delay = out
             .viewport_output
             .get(&egui::ViewportId::ROOT)
             .map_or(Duration::MAX, |v| v.repaint_delay);
-        if self.app.play.playing || self.smoke.is_some() || delay.is_zero() || self.app.scene_dirty
-        {
+        if self.app.play.playing || self.smoke.active() || delay.is_zero() || self.app.scene_dirty {
             window.request_redraw();
         } else if delay < Duration::from_secs(3600) {
             self.wake_at = Some(Instant::now() + delay);
         }
-    }
-
-    /// Smoke mode (HALFSTEP_SMOKE_FRAMES): scrubs one sample per frame (and cycles the tabs with
-    /// HALFSTEP_SMOKE_TAB=cycle); after the last frame starts the idle probe or quits. True when
-    /// this frame paints nothing more.
-    fn smoke_step(&mut self, el: &ActiveEventLoop) -> bool {
-        if let Some(left) = &mut self.smoke {
-            // Smoke mode: scrub one sample per frame, then quit.
-            let n = self.app.len().max(1);
-            self.app.set_cursor((self.app.cursor + 1) % n);
-            // HALFSTEP_SMOKE_TAB=cycle: a new central tab every 20 frames (first-show costs too).
-            if self.opts.smoke_tab == Some(SmokeTab::Cycle) && *left % 20 == 0 {
-                let k = Tab::ALL
-                    .iter()
-                    .position(|t| *t == self.app.tab)
-                    .unwrap_or(0);
-                self.app.tab = Tab::ALL[(k + 1) % Tab::ALL.len()];
-            }
-            if *left == 0 {
-                self.smoke = None;
-                match self.opts.smoke_idle_s {
-                    Some(idle) => {
-                        let now = Instant::now();
-                        let settle = now + Duration::from_millis(500);
-                        self.idle = Some(IdleProbe {
-                            settle,
-                            end: settle + Duration::from_secs_f64(idle),
-                            start: None,
-                        });
-                    }
-                    None => el.exit(),
-                }
-                return true;
-            }
-            *left -= 1;
-        }
-        false
-    }
-
-    /// The idle probe's next deadline; reports and exits at its end.
-    fn probe(&mut self, el: &ActiveEventLoop) -> Option<Instant> {
-        let p = self.idle.as_mut()?;
-        let now = Instant::now();
-        if p.start.is_none() && now >= p.settle {
-            p.start = Some((self.paints, process_cpu_s()));
-        }
-        if now >= p.end {
-            let (f0, c0) = p.start.unwrap_or((self.paints, None));
-            let secs = (p.end - p.settle).as_secs_f64();
-            let cpu = match (c0, process_cpu_s()) {
-                (Some(a), Some(b)) => format!("{:.0} ms", (b - a) * 1e3),
-                _ => "unknown".into(),
-            };
-            eprintln!(
-                "halfstep: idle {secs:.1} s: {} frames painted, CPU {cpu}",
-                self.paints - f0
-            );
-            self.idle = None;
-            el.exit();
-            return None;
-        }
-        Some(if p.start.is_none() { p.settle } else { p.end })
     }
 }
 
@@ -483,6 +411,13 @@ impl ApplicationHandler for Shell {
         if let Err(e) = self.init(el) {
             self.error = Some(e);
             el.exit();
+        }
+    }
+
+    fn user_event(&mut self, _el: &ActiveEventLoop, (): ()) {
+        // The background re-simulation finished: show it.
+        if let Some(w) = &self.window {
+            w.request_redraw();
         }
     }
 
@@ -499,7 +434,10 @@ impl ApplicationHandler for Shell {
     fn about_to_wait(&mut self, el: &ActiveEventLoop) {
         // Sleep until egui's next requested repaint or the idle probe's deadline, else until
         // input arrives: nothing runs while the workbench is idle.
-        let probe = self.probe(el);
+        let (probe, step) = self.smoke.probe(self.paints);
+        if step == Step::Exit {
+            el.exit();
+        }
         let next = match (self.wake_at, probe) {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),

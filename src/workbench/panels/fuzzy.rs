@@ -37,6 +37,7 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
         app.fis_view = None;
         return;
     }
+    super::stale_note(ui, app);
     let mut edited = fis.clone();
     let mut drag = false;
     let mut note: Option<String> = None;

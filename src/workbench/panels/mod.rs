@@ -45,6 +45,23 @@ pub(crate) fn controller_name(c: Controller) -> &'static str {
 pub(crate) const RED: Color32 = Color32::from_rgb(230, 80, 70);
 pub(crate) const ORANGE: Color32 = Color32::from_rgb(240, 160, 40);
 
+/// One frame at 60 Hz, ms: a recording older than this is said to be.
+pub(crate) const FRAME_MS: f64 = 1000.0 / 60.0;
+
+/// While an edit's recording is on its way (the background re-simulation) for more than a
+/// frame, says that the plots show the previous one.
+pub(crate) fn stale_note(ui: &mut egui::Ui, app: &App) {
+    if let Some(ms) = app.pending_ms().filter(|&ms| ms > FRAME_MS) {
+        ui.colored_label(
+            ORANGE,
+            format!("showing the previous recording: the edit's is on its way ({ms:.0} ms)"),
+        );
+        // Keep the age current until the answer's wake-up.
+        ui.ctx()
+            .request_repaint_after(std::time::Duration::from_millis(50));
+    }
+}
+
 pub(crate) fn toggle_play(app: &mut App) {
     if !app.play.playing && app.cursor + 1 >= app.len() {
         app.set_cursor(0);

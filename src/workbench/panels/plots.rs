@@ -129,6 +129,7 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
         ui.label("no recording");
         return;
     }
+    super::stale_note(ui, app);
     let clicked = plots_ui(ui, app);
     if let Some(x) = clicked {
         let i = (x / (app.dt() * 1e3)).round().max(0.0) as usize;

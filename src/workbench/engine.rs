@@ -1,0 +1,409 @@
+//! The workbench's re-simulation (issue 20 items 2–3): [`Engine`] holds the model and reference
+//! (solved again only when what they depend on changed) and each regulator's last run with its
+//! checkpoints, so that a control edit resumes each run at the first sample it changes
+//! ([`Simulation::resume`]; a run the edit cannot change is kept as it is). [`Worker`] runs it
+//! on a background thread: the UI posts the latest scenario (a newer post replaces a pending
+//! one, so a drag never queues stale edits) and takes the answer when it is there.
+
+use super::state::RunResult;
+use crate::dynamics::Data;
+use crate::gait::{self, Reference};
+use crate::metrics;
+use crate::model::Model;
+use crate::scenario::{LocalKind, Scenario};
+use crate::sim::{Balance, Controller, Previous, Resume, Simulation, Snapshot};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::Instant;
+
+/// A checkpoint every this many samples (a resumed run replays at most this many samples that
+/// the edit did not change; each costs a copy of the state, ~50 per half-step).
+pub const CHECKPOINT_EVERY: usize = 10;
+
+/// One regulator's last run, to resume from.
+struct Last {
+    /// The scenario it ran (its local regulator set to the run's).
+    sc: Scenario,
+    result: RunResult,
+    checkpoints: Vec<Snapshot>,
+}
+
+/// What one re-simulation gives.
+#[derive(Clone)]
+pub struct Sims {
+    /// The model both runs used.
+    pub model: Arc<Model>,
+    /// The reference both runs used.
+    pub reference: Arc<Reference>,
+    /// Its hash key ([`crate::sweep::reference_key`]).
+    pub ref_key: Option<u64>,
+    /// The reference's start of double support.
+    pub planned_touchdown: usize,
+    /// The scenario's regulator's run.
+    pub main: RunResult,
+    /// The other regulator's run (None when it failed).
+    pub other: Option<RunResult>,
+    /// Per run (main, other): the sample it was resumed from (None: it stood unchanged).
+    pub resumed_at: [Option<usize>; 2],
+}
+
+/// The model, the reference and the two runs' caches.
+#[derive(Default)]
+pub struct Engine {
+    model: Option<Arc<Model>>,
+    reference: Option<Arc<Reference>>,
+    ref_key: Option<u64>,
+    planned_touchdown: usize,
+    /// The last PID and fuzzy runs.
+    last: [Option<Last>; 2],
+}
+
+/// `sc` with `controller`'s local regulator.
+pub(super) fn with_local(sc: &Scenario, controller: Controller) -> Scenario {
+    let mut s = sc.clone();
+    if let Some(k) = controller.local() {
+        s.control.local = k;
+    }
+    s
+}
+
+/// Runs the half-step of `sc` with `controller` from the start, or (forked) with `base` up to
+/// the fork sample and `sc`'s control from there on: the simulation at its end and the error
+/// that stopped it.
+pub(super) fn run_controller(
+    model: &Arc<Model>,
+    reference: &Arc<Reference>,
+    sc: &Scenario,
+    controller: Controller,
+    fork: Option<&(usize, Scenario)>,
+) -> crate::Result<(Simulation, Option<String>)> {
+    let sc = with_local(sc, controller);
+    let mut sim;
+    match fork {
+        Some((at, base)) if *at > 0 => {
+            let b = with_local(base, controller);
+            sim = Simulation::with_reference(&b, (**model).clone(), reference.clone(), controller)?;
+            while !sim.done() && sim.sample() < *at {
+                sim.step()?;
+            }
+            sim.retune(&sc)?;
+        }
+        _ => {
+            sim =
+                Simulation::with_reference(&sc, (**model).clone(), reference.clone(), controller)?;
+        }
+    }
+    let error = sim.run().err().map(|e| e.to_string());
+    Ok((sim, error))
+}
+
+impl Engine {
+    /// The result of a finished simulation: metrics, zone exit, loss of balance, touch-downs.
+    fn result(
+        &self,
+        sc: &Scenario,
+        kind: LocalKind,
+        rec: crate::sim::Recording,
+        balance: Balance,
+        error: Option<String>,
+    ) -> RunResult {
+        let model = self.model.clone().expect("a model");
+        let perturbed = sc.perturbation.joint_indices();
+        let m = metrics::metrics(&model, &rec, sc.control.zone_mm, &perturbed);
+        let zone = sc.control.zone_mm * 1e-3;
+        let left_zone = rec.zmp.iter().zip(&rec.zmp_ref).position(|(a, r)| {
+            (a[0] - r[0]).abs() > zone || (a[1] - r[1]).abs() > zone || !a[0].is_finite()
+        });
+        let lost = rec.balance.iter().position(|b| !matches!(b, Balance::Kept));
+        // Touch-down: where the swing sole reaches the ground (the run ends there, see
+        // `timing.end_at_touchdown`), as the metrics found it; planned: the reference's.
+        let double_support = m
+            .swing_touchdown_s
+            .and_then(|t| rec.t.iter().position(|&ti| ti == t));
+        let double_support_ref = Some(self.planned_touchdown).filter(|&i| i < rec.len());
+        RunResult {
+            kind,
+            model,
+            balance,
+            rec,
+            metrics: m,
+            left_zone,
+            lost,
+            double_support,
+            double_support_ref,
+            error,
+        }
+    }
+
+    /// One regulator's run of `sc`: resumed from its last run where that is the same model and
+    /// reference and no fork is set, else from the start. Returns the result and the sample it
+    /// started from (None: the last run stands unchanged).
+    fn simulate_kind(
+        &self,
+        sc: &Scenario,
+        kind: LocalKind,
+        fork: Option<&(usize, Scenario)>,
+        last: &mut Option<Last>,
+    ) -> crate::Result<(RunResult, Option<usize>)> {
+        let (Some(model), Some(reference)) = (&self.model, &self.reference) else {
+            return Err(crate::Error::input("simulation", "no model"));
+        };
+        let controller = Controller::from(kind);
+        if fork.is_some() {
+            *last = None;
+            let (mut sim, error) = run_controller(model, reference, sc, controller, fork)?;
+            let rec = std::mem::take(&mut sim.recording);
+            return Ok((self.result(sc, kind, rec, sim.balance(), error), Some(0)));
+        }
+        let sck = with_local(sc, controller);
+        let (mut sim, kept) = match last.take() {
+            Some(l) => {
+                let prev = Previous {
+                    scenario: &l.sc,
+                    recording: &l.result.rec,
+                    complete: l.result.error.is_none(),
+                    checkpoints: &l.checkpoints,
+                };
+                match Simulation::resume(
+                    &sck,
+                    (**model).clone(),
+                    reference.clone(),
+                    controller,
+                    prev,
+                )? {
+                    Resume::Unchanged => {
+                        let mut l = l;
+                        if l.sc.control.zone_mm != sck.control.zone_mm {
+                            let r = &mut l.result;
+                            let rec = std::mem::take(&mut r.rec);
+                            let error = r.error.take();
+                            *r = self.result(sc, kind, rec, r.balance, error);
+                        }
+                        l.sc = sck;
+                        let result = l.result.clone();
+                        *last = Some(l);
+                        return Ok((result, None));
+                    }
+                    Resume::From { sim, .. } => {
+                        let at = sim.sample();
+                        let mut kept = l.checkpoints;
+                        kept.retain(|c| c.sample() < at);
+                        (*sim, kept)
+                    }
+                }
+            }
+            None => (
+                Simulation::with_reference(&sck, (**model).clone(), reference.clone(), controller)?,
+                Vec::new(),
+            ),
+        };
+        let at = sim.sample();
+        sim.keep_checkpoints(CHECKPOINT_EVERY);
+        let error = sim.run().err().map(|e| e.to_string());
+        let mut checkpoints = kept;
+        checkpoints.extend(sim.take_checkpoints());
+        let rec = std::mem::take(&mut sim.recording);
+        let result = self.result(sc, kind, rec, sim.balance(), error);
+        *last = Some(Last {
+            sc: sck,
+            result: result.clone(),
+            checkpoints,
+        });
+        Ok((result, Some(at)))
+    }
+
+    /// Re-simulates `sc` (both regulators, one thread each), forked when `fork` is set. The
+    /// error is the status line's text.
+    pub fn simulate(
+        &mut self,
+        sc: &Scenario,
+        fork: Option<&(usize, Scenario)>,
+    ) -> Result<Sims, String> {
+        sc.validate().map_err(|e| e.to_string())?;
+        let key = crate::sweep::reference_key(sc);
+        if key.is_none() || key != self.ref_key || self.model.is_none() {
+            let m = sc.build_model().map_err(|e| e.to_string())?;
+            let r = gait::reference(sc, &m).map_err(|e| e.to_string())?;
+            self.planned_touchdown =
+                crate::pose::touchdown_sample(&m, &mut Data::new(&m), &r.q).unwrap_or(r.len - 1);
+            self.model = Some(Arc::new(m));
+            self.reference = Some(Arc::new(r));
+            self.ref_key = key;
+            self.last = [None, None];
+        }
+        let kind = sc.control.local;
+        let other_kind = match kind {
+            LocalKind::Pid => LocalKind::Fuzzy,
+            LocalKind::Fuzzy => LocalKind::Pid,
+        };
+        let mut last = std::mem::take(&mut self.last);
+        let [pid, fuzzy] = &mut last;
+        let (lm, lo) = match kind {
+            LocalKind::Pid => (pid, fuzzy),
+            LocalKind::Fuzzy => (fuzzy, pid),
+        };
+        // The two regulators are independent: one thread each (on this 2-core machine this
+        // halves a full re-simulation).
+        let (main, other) = {
+            let me = &*self;
+            std::thread::scope(|s| {
+                let h = s.spawn(move || me.simulate_kind(sc, other_kind, fork, lo));
+                let main = me.simulate_kind(sc, kind, fork, lm);
+                (main, h.join().ok().and_then(|r| r.ok()))
+            })
+        };
+        self.last = last;
+        let (main, at_main) = main.map_err(|e| e.to_string())?;
+        let (other, at_other) = match other {
+            Some((r, at)) => (Some(r), at),
+            None => (None, Some(0)),
+        };
+        Ok(Sims {
+            model: self.model.clone().expect("a model"),
+            reference: self.reference.clone().expect("a reference"),
+            ref_key: self.ref_key,
+            planned_touchdown: self.planned_touchdown,
+            main,
+            other,
+            resumed_at: [at_main, at_other],
+        })
+    }
+}
+
+/// A re-simulation asked of the worker.
+pub(super) struct Job {
+    /// Its number (later posts have larger ones).
+    pub seq: u64,
+    /// The scenario to simulate.
+    pub sc: Scenario,
+    /// The fork, if any.
+    pub fork: Option<(usize, Scenario)>,
+}
+
+/// A finished re-simulation.
+pub(super) struct Done {
+    /// The job's number.
+    pub seq: u64,
+    /// The runs, or the status line's error.
+    pub result: Result<Sims, String>,
+    /// Its time, ms (both regulators).
+    pub ms: f64,
+}
+
+#[derive(Default)]
+struct Slot {
+    job: Option<Job>,
+    busy: bool,
+    done: Option<Done>,
+    quit: bool,
+}
+
+struct Shared {
+    slot: Mutex<Slot>,
+    cv: Condvar,
+}
+
+/// The background re-simulation thread (see the module's header).
+pub struct Worker {
+    shared: Arc<Shared>,
+    handle: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Worker {
+    /// Starts the thread on `engine`; `wake` is called after each finished job (the window's
+    /// redraw request).
+    pub(super) fn start(engine: Arc<Mutex<Engine>>, wake: Option<Box<dyn Fn() + Send>>) -> Worker {
+        let shared = Arc::new(Shared {
+            slot: Mutex::new(Slot::default()),
+            cv: Condvar::new(),
+        });
+        let sh = shared.clone();
+        let handle = std::thread::Builder::new()
+            .name("halfstep-resim".into())
+            .spawn(move || {
+                loop {
+                    let job = {
+                        let mut s = sh.slot.lock().unwrap_or_else(|e| e.into_inner());
+                        while s.job.is_none() && !s.quit {
+                            s = sh.cv.wait(s).unwrap_or_else(|e| e.into_inner());
+                        }
+                        if s.quit {
+                            return;
+                        }
+                        s.busy = true;
+                        s.job.take().expect("a job")
+                    };
+                    let t0 = Instant::now();
+                    let result = engine
+                        .lock()
+                        .unwrap_or_else(|e| e.into_inner())
+                        .simulate(&job.sc, job.fork.as_ref());
+                    let done = Done {
+                        seq: job.seq,
+                        result,
+                        ms: t0.elapsed().as_secs_f64() * 1e3,
+                    };
+                    {
+                        let mut s = sh.slot.lock().unwrap_or_else(|e| e.into_inner());
+                        s.done = Some(done);
+                        s.busy = false;
+                    }
+                    sh.cv.notify_all();
+                    if let Some(w) = &wake {
+                        w();
+                    }
+                }
+            })
+            .expect("a thread");
+        Worker {
+            shared,
+            handle: Some(handle),
+        }
+    }
+
+    /// Asks for a re-simulation; a job not yet started is replaced (only the latest runs).
+    pub(super) fn post(&self, job: Job) {
+        let mut s = self.shared.slot.lock().unwrap_or_else(|e| e.into_inner());
+        s.job = Some(job);
+        drop(s);
+        self.shared.cv.notify_all();
+    }
+
+    /// The latest finished job, if one finished since the last call.
+    pub(super) fn take(&self) -> Option<Done> {
+        self.shared
+            .slot
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .done
+            .take()
+    }
+
+    /// A job is waiting or running.
+    pub(super) fn pending(&self) -> bool {
+        let s = self.shared.slot.lock().unwrap_or_else(|e| e.into_inner());
+        s.job.is_some() || s.busy
+    }
+
+    /// Waits until no job is waiting or running; then the latest finished one.
+    pub(super) fn wait(&self) -> Option<Done> {
+        let mut s = self.shared.slot.lock().unwrap_or_else(|e| e.into_inner());
+        while s.job.is_some() || s.busy {
+            s = self.shared.cv.wait(s).unwrap_or_else(|e| e.into_inner());
+        }
+        s.done.take()
+    }
+}
+
+impl Drop for Worker {
+    fn drop(&mut self) {
+        self.shared
+            .slot
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .quit = true;
+        self.shared.cv.notify_all();
+        if let Some(h) = self.handle.take() {
+            let _ = h.join();
+        }
+    }
+}
