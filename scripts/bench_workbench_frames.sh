@@ -1,21 +1,35 @@
 #!/usr/bin/env bash
 # Frame times of the real workbench window under Xvfb at 1280x800 while scrubbing (one sample
-# per frame), for each central tab, and cycling through them (a new tab every 20 frames).
+# per frame), for each central tab, and cycling through them (a new tab every 20 frames); then
+# while dragging a membership function of the fuzzy system every frame (issue 20 item 3:
+# HALFSTEP_SMOKE_DRAG), with the latency from the last drag step to its recording on screen.
 # Needs xvfb-run and a Vulkan/GL driver (lavapipe in CI).
-# The issue's target on the software adapter: no frame over 50 ms while scrubbing.
-#   scripts/bench_workbench_frames.sh [frames]   (default 120)
+# Targets on the software adapter: no frame over 50 ms while scrubbing; while dragging p95
+# <= 33 ms and the last drag step's recording on screen within 2x its re-simulation time.
+#   scripts/bench_workbench_frames.sh [frames] [tabs]   (default 120; tabs default
+#   "3d plots fuzzy cycle drag"; "drag" alone runs only the drag, 200 frames unless given)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 frames="${1:-120}"
+tabs="${2:-3d plots fuzzy cycle drag}"
 cargo build --release --quiet
-bin=target/release/halfstep
+bin="${CARGO_TARGET_DIR:-target}/release/halfstep"
 XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 chmod 700 "$XDG_RUNTIME_DIR"
 export XDG_RUNTIME_DIR
-for tab in 3d plots fuzzy cycle; do
+echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
+for tab in $tabs; do
   cfg="$(mktemp -d)"
-  line=$(HALFSTEP_CONFIG_DIR="$cfg" HALFSTEP_SMOKE_FRAMES="$frames" HALFSTEP_SMOKE_TAB="$tab" \
-    xvfb-run -a -s "-screen 0 1280x800x24" "$bin" 2>&1 | grep "frames, median" || true)
-  echo "$tab: ${line:-no result}"
+  if [ "$tab" = drag ]; then
+    n="${1:-200}"
+    out=$(HALFSTEP_CONFIG_DIR="$cfg" HALFSTEP_SMOKE_FRAMES="$n" HALFSTEP_SMOKE_DRAG=1 \
+      HALFSTEP_SMOKE_TAB=fuzzy xvfb-run -a -s "-screen 0 1280x800x24" "$bin" 2>&1 || true)
+    echo "drag: $(echo "$out" | grep "frames, median" || echo "no result")"
+    echo "drag: $(echo "$out" | grep "halfstep: drag:" || echo "no latency line")"
+  else
+    line=$(HALFSTEP_CONFIG_DIR="$cfg" HALFSTEP_SMOKE_FRAMES="$frames" HALFSTEP_SMOKE_TAB="$tab" \
+      xvfb-run -a -s "-screen 0 1280x800x24" "$bin" 2>&1 | grep "frames, median" || true)
+    echo "$tab: ${line:-no result}"
+  fi
   rm -rf "$cfg"
 done

@@ -700,3 +700,83 @@ fn half_steps_walk_on_and_the_timeline_marks_the_heel_strikes() {
         }
     }
 }
+
+/// Every recorded ZMP's bits (a bit-for-bit comparison of two runs' recordings).
+fn zmp_bits(r: &halfstep::workbench::RunResult) -> Vec<u64> {
+    r.rec
+        .zmp
+        .iter()
+        .flat_map(|z| [z[0].to_bits(), z[1].to_bits()])
+        .collect()
+}
+
+#[test]
+fn a_live_app_answers_edits_in_the_background_and_settles_on_the_latest() {
+    let mut live = App::paper();
+    live.go_live(None);
+    let mut h = harness(live);
+    // A drag: many values in a row, each returning at once; only the latest must be simulated.
+    let fis = h.state().fis().unwrap();
+    let mut last = fis.clone();
+    for k in 1..=12 {
+        let mut f = fis.clone();
+        f.inputs[0].mfs[1].params[0] += 0.001 * k as f64;
+        assert!(
+            h.state_mut().set_fis(&f, true),
+            "an edit is accepted at once"
+        );
+        last = f;
+    }
+    h.state_mut().end_gesture();
+    h.run();
+    h.state_mut().settle();
+    let app = h.state();
+    assert!(!app.sim_pending() && app.pending_ms().is_none(), "settled");
+    assert_eq!(app.fis().unwrap(), last, "the scenario has the last value");
+    assert!(app.can_undo(), "the drag is one undo step");
+    // The runs shown are those of the last value, bit for bit as a synchronous App finds them.
+    let sync = App::new(app.scenario.clone());
+    let (a, b) = (app.run.as_ref().unwrap(), sync.run.as_ref().unwrap());
+    assert_eq!(a.kind, b.kind);
+    assert!(
+        zmp_bits(a) == zmp_bits(b),
+        "the main run is the latest value's"
+    );
+    let (a, b) = (app.other.as_ref().unwrap(), sync.other.as_ref().unwrap());
+    assert!(
+        zmp_bits(a) == zmp_bits(b),
+        "the other run is the latest value's"
+    );
+}
+
+#[test]
+fn a_live_edit_keeps_the_previous_recording_until_its_own_is_taken() {
+    let mut app = App::paper();
+    app.go_live(None);
+    let before = zmp_bits(app.run.as_ref().unwrap());
+    let old = app.scenario.clone();
+    app.scenario.control.zone_mm += 1.0;
+    assert!(app.apply_edit(old, false));
+    // Until poll/settle takes the answer the previous runs stay, and the App says it waits.
+    assert!(app.sim_pending());
+    assert!(
+        zmp_bits(app.run.as_ref().unwrap()) == before,
+        "still the previous run"
+    );
+    assert!(app.settle());
+    assert!(!app.sim_pending());
+    assert!(
+        zmp_bits(app.run.as_ref().unwrap()) != before,
+        "the zone edit's run"
+    );
+    // A refused value is refused at once, the scenario unchanged, nothing pending.
+    let old = app.scenario.clone();
+    app.scenario.control.zone_mm = -1.0;
+    assert!(!app.apply_edit(old.clone(), false));
+    assert_eq!(app.scenario, old);
+    assert!(app.status.is_error() && !app.sim_pending());
+    // The synchronous path still waits for its answer.
+    app.scenario.control.zone_mm += 0.5;
+    assert!(app.resimulate());
+    assert!(!app.sim_pending());
+}

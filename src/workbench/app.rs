@@ -7,14 +7,19 @@ use super::files;
 pub use super::state::{Layout, Playback, RunResult, SPEEDS, Status, Tab};
 use crate::dynamics::Data;
 use crate::gait::Reference;
-use crate::metrics::{self, Metrics};
+use crate::metrics::Metrics;
 use crate::model::Model;
 use crate::scenario::Scenario;
 use crate::scene::{BodyStyle, Camera, SceneInput, View};
-use crate::sim::Controller;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
+
+/// The metrics of the ablation's baseline and zmp_only runs, or their errors.
+pub type Ablation = [std::result::Result<Metrics, String>; 2];
+
+/// What the background work calls when an answer is there (the window asks for a frame).
+pub type Waker = Arc<dyn Fn() + Send + Sync>;
 
 /// The whole workbench state, independent of any window.
 pub struct App {
@@ -49,7 +54,11 @@ pub struct App {
     /// The metrics of the ablation's two other controllers (baseline, zmp_only) on the current
     /// scenario, computed lazily by [`App::ablation`] (only when the metrics panel asks) and
     /// dropped by every re-simulation; each is an error message when its run failed.
-    ablation: Option<[std::result::Result<Metrics, String>; 2]>,
+    ablation: Option<Ablation>,
+    /// The ablation's runs on their thread (live), started when the edit numbered so was shown.
+    ablation_job: Option<(u64, std::thread::JoinHandle<Ablation>)>,
+    /// Asks the window for a frame (a background answer is there).
+    wake: Option<Waker>,
     /// The previous run (A/B ghost).
     pub ghost: Option<RunResult>,
     /// Show the ghost in the plots and the 3D view.
@@ -128,6 +137,8 @@ impl App {
             run: None,
             other: None,
             ablation: None,
+            ablation_job: None,
+            wake: None,
             ghost: None,
             show_ghost: true,
             ghost_style: BodyStyle::Stick,
@@ -330,43 +341,31 @@ impl App {
         crate::sweep::reference_key(sc)
     }
 
-    /// Runs the half-step of `sc` with `controller` (from the fork point on, when forked) on the
-    /// cached model and reference: the simulation at its end and the error that stopped it.
-    fn run_controller(
-        &self,
-        sc: &Scenario,
-        controller: Controller,
-        fork: Option<&(usize, Scenario)>,
-    ) -> crate::Result<(crate::sim::Simulation, Option<String>)> {
-        let (Some(model), Some(reference)) = (&self.model, &self.reference) else {
-            return Err(crate::Error::input("simulation", "no model"));
-        };
-        engine::run_controller(model, reference, sc, controller, fork)
-    }
-
     /// The metrics of the baseline (u_ref only) and zmp_only (u_ref + Δu_ZMP) runs of the
     /// current scenario (from the fork point on, like the two regulators' runs), or for each
     /// the message of the error that refused it. Simulated on the first call after a
     /// re-simulation and cached until the next one, so an edit's re-simulation does not pay for
     /// them; None when there is no model yet.
-    pub fn ablation(&mut self) -> Option<&[std::result::Result<Metrics, String>; 2]> {
+    /// With the background worker ([`App::go_live`]) they run on a thread of their own: None
+    /// until [`App::poll`] takes them (and not while an edit's recording is on its way).
+    pub fn ablation(&mut self) -> Option<&Ablation> {
         if self.ablation.is_none() {
-            let model = self.model.clone()?;
-            let fork = self.fork.clone();
-            let perturbed = self.scenario.perturbation.joint_indices();
-            let one = |c: Controller| {
-                self.run_controller(&self.scenario, c, fork.as_ref())
-                    .map(|(sim, _)| {
-                        metrics::metrics(
-                            &model,
-                            &sim.recording,
-                            self.scenario.control.zone_mm,
-                            &perturbed,
-                        )
-                    })
-                    .map_err(|e| e.to_string())
-            };
-            self.ablation = Some([one(Controller::Baseline), one(Controller::ZmpOnly)]);
+            let (model, reference) = (self.model.clone()?, self.reference.clone()?);
+            let (sc, fork) = (self.scenario.clone(), self.fork.clone());
+            let job = move || engine::ablation_of(&model, &reference, &sc, fork.as_ref());
+            if self.worker.is_none() {
+                self.ablation = Some(job());
+            } else if self.ablation_job.is_none() && !self.sim_pending() {
+                let wake = self.wake.clone();
+                let h = std::thread::spawn(move || {
+                    let r = job();
+                    if let Some(w) = wake {
+                        w();
+                    }
+                    r
+                });
+                self.ablation_job = Some((self.posted, h));
+            }
         }
         self.ablation.as_ref()
     }
@@ -400,7 +399,8 @@ impl App {
                 .engine
                 .lock()
                 .unwrap_or_else(|e| e.into_inner())
-                .simulate(&self.scenario, self.fork.as_ref());
+                .simulate(&self.scenario, self.fork.as_ref(), &|| false)
+                .and_then(|s| s.ok_or_else(|| "cancelled".to_string()));
             let ms = t0.elapsed().as_secs_f64() * 1e3;
             self.apply_done(Done {
                 seq: self.posted,
@@ -443,9 +443,10 @@ impl App {
     /// Starts the background re-simulation: from now on edits return at once and their
     /// recordings arrive through [`App::poll`]; `wake` is called when one is ready (the window
     /// asks for a redraw).
-    pub fn go_live(&mut self, wake: Option<Box<dyn Fn() + Send>>) {
+    pub fn go_live(&mut self, wake: Option<Waker>) {
         if self.worker.is_none() {
-            self.worker = Some(Worker::start(self.engine.clone(), wake));
+            self.worker = Some(Worker::start(self.engine.clone(), wake.clone()));
+            self.wake = wake;
         }
     }
 
@@ -463,6 +464,17 @@ impl App {
 
     /// Takes a finished re-simulation, if one is there, and shows it; true when it did.
     pub fn poll(&mut self) -> bool {
+        if self
+            .ablation_job
+            .as_ref()
+            .is_some_and(|(_, h)| h.is_finished())
+            && let Some((seq, h)) = self.ablation_job.take()
+            && let Ok(a) = h.join()
+            && seq == self.posted
+            && !self.sim_pending()
+        {
+            self.ablation = Some(a);
+        }
         let Some(done) = self.worker.as_ref().and_then(Worker::take) else {
             return false;
         };
@@ -545,16 +557,25 @@ impl App {
             self.push_undo(base);
         }
         self.dirty = true;
-        self.write_recovery();
+        // A drag writes the recovery file once, when it ends (not on every step).
+        if !gesture {
+            self.write_recovery();
+        }
         true
     }
 
     /// Ends an edit gesture (pointer released): one undo step for it.
     pub fn end_gesture(&mut self) {
+        // The drag's last value is waiting: the older value being simulated is not worth
+        // finishing.
+        if let Some(w) = &self.worker {
+            w.supersede();
+        }
         if let Some(base) = self.gesture_base.take()
             && base != self.scenario
         {
             self.push_undo(base);
+            self.write_recovery();
         }
     }
 

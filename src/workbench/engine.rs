@@ -12,6 +12,7 @@ use crate::metrics;
 use crate::model::Model;
 use crate::scenario::{LocalKind, Scenario};
 use crate::sim::{Balance, Controller, Previous, Resume, Simulation, Snapshot};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::Instant;
 
@@ -96,6 +97,23 @@ pub(super) fn run_controller(
     Ok((sim, error))
 }
 
+/// The metrics of the baseline and zmp_only runs of `sc` (forked like the regulators' runs),
+/// or for each the message of the error that refused it.
+pub(super) fn ablation_of(
+    model: &Arc<Model>,
+    reference: &Arc<Reference>,
+    sc: &Scenario,
+    fork: Option<&(usize, Scenario)>,
+) -> super::app::Ablation {
+    let perturbed = sc.perturbation.joint_indices();
+    let one = |c: Controller| {
+        run_controller(model, reference, sc, c, fork)
+            .map(|(sim, _)| metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed))
+            .map_err(|e| e.to_string())
+    };
+    [one(Controller::Baseline), one(Controller::ZmpOnly)]
+}
+
 impl Engine {
     /// The result of a finished simulation: metrics, zone exit, loss of balance, touch-downs.
     fn result(
@@ -136,14 +154,16 @@ impl Engine {
 
     /// One regulator's run of `sc`: resumed from its last run where that is the same model and
     /// reference and no fork is set, else from the start. Returns the result and the sample it
-    /// started from (None: the last run stands unchanged).
+    /// started from (None: the last run stands unchanged); None when `cancel` said so (checked
+    /// every 32 samples; the last run is kept then).
     fn simulate_kind(
         &self,
         sc: &Scenario,
         kind: LocalKind,
         fork: Option<&(usize, Scenario)>,
         last: &mut Option<Last>,
-    ) -> crate::Result<(RunResult, Option<usize>)> {
+        cancel: &(dyn Fn() -> bool + Sync),
+    ) -> crate::Result<Option<(RunResult, Option<usize>)>> {
         let (Some(model), Some(reference)) = (&self.model, &self.reference) else {
             return Err(crate::Error::input("simulation", "no model"));
         };
@@ -152,10 +172,13 @@ impl Engine {
             *last = None;
             let (mut sim, error) = run_controller(model, reference, sc, controller, fork)?;
             let rec = std::mem::take(&mut sim.recording);
-            return Ok((self.result(sc, kind, rec, sim.balance(), error), Some(0)));
+            return Ok(Some((
+                self.result(sc, kind, rec, sim.balance(), error),
+                Some(0),
+            )));
         }
         let sck = with_local(sc, controller);
-        let (mut sim, kept) = match last.take() {
+        let (mut sim, kept, before) = match last.take() {
             Some(l) => {
                 let prev = Previous {
                     scenario: &l.sc,
@@ -181,24 +204,37 @@ impl Engine {
                         l.sc = sck;
                         let result = l.result.clone();
                         *last = Some(l);
-                        return Ok((result, None));
+                        return Ok(Some((result, None)));
                     }
                     Resume::From { sim, .. } => {
                         let at = sim.sample();
-                        let mut kept = l.checkpoints;
-                        kept.retain(|c| c.sample() < at);
-                        (*sim, kept)
+                        let kept = l.checkpoints.iter().filter(|c| c.sample() < at);
+                        let kept = kept.cloned().collect();
+                        (*sim, kept, Some(l))
                     }
                 }
             }
             None => (
                 Simulation::with_reference(&sck, (**model).clone(), reference.clone(), controller)?,
                 Vec::new(),
+                None,
             ),
         };
         let at = sim.sample();
         sim.keep_checkpoints(CHECKPOINT_EVERY);
-        let error = sim.run().err().map(|e| e.to_string());
+        // `Simulation::run`, with a look at `cancel` now and then.
+        let error = loop {
+            if sim.done() {
+                break None;
+            }
+            if sim.sample().is_multiple_of(32) && cancel() {
+                *last = before;
+                return Ok(None);
+            }
+            if let Err(e) = sim.step() {
+                break Some(e.to_string());
+            }
+        };
         let mut checkpoints = kept;
         checkpoints.extend(sim.take_checkpoints());
         let rec = std::mem::take(&mut sim.recording);
@@ -208,16 +244,18 @@ impl Engine {
             result: result.clone(),
             checkpoints,
         });
-        Ok((result, Some(at)))
+        Ok(Some((result, Some(at))))
     }
 
     /// Re-simulates `sc` (both regulators, one thread each), forked when `fork` is set. The
-    /// error is the status line's text.
+    /// error is the status line's text; None when `cancel` stopped it (a newer edit
+    /// superseded it).
     pub fn simulate(
         &mut self,
         sc: &Scenario,
         fork: Option<&(usize, Scenario)>,
-    ) -> Result<Sims, String> {
+        cancel: &(dyn Fn() -> bool + Sync),
+    ) -> Result<Option<Sims>, String> {
         sc.validate().map_err(|e| e.to_string())?;
         let key = crate::sweep::reference_key(sc);
         if key.is_none() || key != self.ref_key || self.model.is_none() {
@@ -246,18 +284,21 @@ impl Engine {
         let (main, other) = {
             let me = &*self;
             std::thread::scope(|s| {
-                let h = s.spawn(move || me.simulate_kind(sc, other_kind, fork, lo));
-                let main = me.simulate_kind(sc, kind, fork, lm);
+                let h = s.spawn(move || me.simulate_kind(sc, other_kind, fork, lo, cancel));
+                let main = me.simulate_kind(sc, kind, fork, lm, cancel);
                 (main, h.join().ok().and_then(|r| r.ok()))
             })
         };
         self.last = last;
-        let (main, at_main) = main.map_err(|e| e.to_string())?;
+        let Some((main, at_main)) = main.map_err(|e| e.to_string())? else {
+            return Ok(None);
+        };
         let (other, at_other) = match other {
-            Some((r, at)) => (Some(r), at),
+            Some(Some((r, at))) => (Some(r), at),
+            Some(None) => return Ok(None),
             None => (None, Some(0)),
         };
-        Ok(Sims {
+        Ok(Some(Sims {
             model: self.model.clone().expect("a model"),
             reference: self.reference.clone().expect("a reference"),
             ref_key: self.ref_key,
@@ -265,7 +306,7 @@ impl Engine {
             main,
             other,
             resumed_at: [at_main, at_other],
-        })
+        }))
     }
 }
 
@@ -300,6 +341,8 @@ struct Slot {
 struct Shared {
     slot: Mutex<Slot>,
     cv: Condvar,
+    /// A running job numbered below this stops (see [`Worker::supersede`]).
+    stop_below: AtomicU64,
 }
 
 /// The background re-simulation thread (see the module's header).
@@ -311,10 +354,11 @@ pub struct Worker {
 impl Worker {
     /// Starts the thread on `engine`; `wake` is called after each finished job (the window's
     /// redraw request).
-    pub(super) fn start(engine: Arc<Mutex<Engine>>, wake: Option<Box<dyn Fn() + Send>>) -> Worker {
+    pub(super) fn start(engine: Arc<Mutex<Engine>>, wake: Option<super::app::Waker>) -> Worker {
         let shared = Arc::new(Shared {
             slot: Mutex::new(Slot::default()),
             cv: Condvar::new(),
+            stop_below: AtomicU64::new(0),
         });
         let sh = shared.clone();
         let handle = std::thread::Builder::new()
@@ -333,10 +377,22 @@ impl Worker {
                         s.job.take().expect("a job")
                     };
                     let t0 = Instant::now();
-                    let result = engine
-                        .lock()
-                        .unwrap_or_else(|e| e.into_inner())
-                        .simulate(&job.sc, job.fork.as_ref());
+                    let stop = || sh.stop_below.load(Ordering::Relaxed) > job.seq;
+                    let result = engine.lock().unwrap_or_else(|e| e.into_inner()).simulate(
+                        &job.sc,
+                        job.fork.as_ref(),
+                        &stop,
+                    );
+                    let result = match result {
+                        Ok(Some(s)) => Ok(s),
+                        Err(e) => Err(e),
+                        Ok(None) => {
+                            // Superseded: the newer job is waiting in the slot.
+                            sh.slot.lock().unwrap_or_else(|e| e.into_inner()).busy = false;
+                            sh.cv.notify_all();
+                            continue;
+                        }
+                    };
                     let done = Done {
                         seq: job.seq,
                         result,
@@ -366,6 +422,15 @@ impl Worker {
         s.job = Some(job);
         drop(s);
         self.shared.cv.notify_all();
+    }
+
+    /// Stops the running job if it is older than the one waiting (a drag ended: its last value
+    /// is the one to show, and the value being simulated is stale).
+    pub(super) fn supersede(&self) {
+        let s = self.shared.slot.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(j) = &s.job {
+            self.shared.stop_below.fetch_max(j.seq, Ordering::Relaxed);
+        }
     }
 
     /// The latest finished job, if one finished since the last call.

@@ -4,7 +4,7 @@
 use super::options::Options;
 use super::smoke::{Smoke, Step};
 use super::ui::{self, View3d};
-use super::{App, Error, Status};
+use super::{App, Error, Status, Tab};
 use crate::dynamics::Data;
 use crate::render::Renderer;
 use crate::scenario::Scenario;
@@ -107,9 +107,11 @@ pub fn run() -> Result<(), Error> {
     // Smoke mode may scrub another tab (HALFSTEP_SMOKE_TAB) or drag (HALFSTEP_SMOKE_DRAG).
     let smoke = Smoke::new(&opts, &mut app);
     // Edits re-simulate on a background thread; a finished one wakes the loop to show it.
-    let proxy = event_loop.create_proxy();
-    app.go_live(Some(Box::new(move || {
-        let _ = proxy.send_event(());
+    let proxy = std::sync::Mutex::new(event_loop.create_proxy());
+    app.go_live(Some(Arc::new(move || {
+        if let Ok(p) = proxy.lock() {
+            let _ = p.send_event(());
+        }
     })));
     let mut shell = Shell {
         app,
@@ -318,7 +320,11 @@ impl Shell {
             });
         // The 3D view, when something it shows changed.
         let want = self.view.want_px;
-        if want[0] > 0 && (self.app.scene_dirty || gpu.tex.as_ref().is_none_or(|t| t.size != want))
+        // Only while the 3D tab is shown: a hidden view waits (dirty) until it is.
+        let shown = self.app.tab == Tab::View3d;
+        if want[0] > 0
+            && shown
+            && (self.app.scene_dirty || gpu.tex.as_ref().is_none_or(|t| t.size != want))
         {
             let t3 = Instant::now();
             if ensure_view_texture(gpu, want) {
@@ -395,7 +401,8 @@ impl Shell {
             .viewport_output
             .get(&egui::ViewportId::ROOT)
             .map_or(Duration::MAX, |v| v.repaint_delay);
-        if self.app.play.playing || self.smoke.active() || delay.is_zero() || self.app.scene_dirty {
+        let dirty_view = self.app.scene_dirty && self.app.tab == Tab::View3d;
+        if self.app.play.playing || self.smoke.active() || delay.is_zero() || dirty_view {
             window.request_redraw();
         } else if delay < Duration::from_secs(3600) {
             self.wake_at = Some(Instant::now() + delay);
