@@ -163,3 +163,61 @@ fn the_fuzzy_transfer_surface_is_shown_whole_at_1280x800_and_side_by_side() {
         }
     }
 }
+
+/// Issue 22: at 1280×800 the metrics panel's four-controller table shows all four columns and
+/// whole outcome cells without scrolling sideways: every column heading and every outcome cell
+/// lies inside the panel (right of its left edge, left of the window's).
+#[test]
+fn the_four_controllers_table_shows_every_column_whole_at_1280x800() {
+    let (w, hh) = (1280.0, 800.0);
+    let mut h = harness_sized(App::paper(), halfstep::workbench::Tab::View3d, w, hh);
+    h.run();
+    let panel_left = h.get_by_label("Outcome").rect().min.x;
+    let table_top = h.get_by_label("Four controllers").rect().max.y;
+    let inside =
+        |r: egui::Rect| r.min.x >= panel_left - 1.0 && r.max.x <= w + 0.5 && r.min.y > table_top;
+    for name in ["baseline", "ZMP only", "PID", "fuzzy"] {
+        let found: Vec<egui::Rect> = h
+            .query_all_by_label(name)
+            .map(|n| n.rect())
+            .filter(|r| r.min.y > table_top)
+            .collect();
+        assert!(!found.is_empty(), "no column heading {name:?}");
+        assert!(
+            found.iter().all(|r| inside(*r)),
+            "{name:?} cut off: {found:?} (panel from x = {panel_left})"
+        );
+    }
+    // The outcome row: each controller's first clause, whole.
+    let outcomes: Vec<String> = {
+        let app = h.state_mut();
+        let mut v: Vec<String> = match app.ablation().cloned() {
+            Some(a) => a
+                .iter()
+                .map(|m| m.as_ref().map(|m| m.outcome.clone()).unwrap())
+                .collect(),
+            None => panic!("the ablation ran"),
+        };
+        v.push(app.run.as_ref().unwrap().outcome());
+        v.push(app.other.as_ref().unwrap().outcome());
+        v
+    };
+    let row = h.get_by_label("outcome").rect();
+    for o in &outcomes {
+        let short = o.split(';').next().unwrap().trim();
+        let cells: Vec<egui::Rect> = h
+            .query_all_by_label(short)
+            .map(|n| n.rect())
+            .filter(|r| r.min.y >= row.min.y - 1.0 && r.min.y <= row.max.y + 1.0)
+            .collect();
+        assert!(
+            !cells.is_empty(),
+            "no outcome cell {short:?} in the row at y = {}",
+            row.min.y
+        );
+        assert!(
+            cells.iter().all(|r| inside(*r)),
+            "{short:?} cut off: {cells:?}"
+        );
+    }
+}

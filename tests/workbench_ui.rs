@@ -780,3 +780,37 @@ fn a_live_edit_keeps_the_previous_recording_until_its_own_is_taken() {
     assert!(app.resimulate());
     assert!(!app.sim_pending());
 }
+
+/// Issue 22: the Help menu lists the keys and gestures (the same table as the guide's workbench
+/// page) and offers the guide's page, whose file exists.
+#[test]
+fn the_help_menu_lists_the_keys_and_the_guide_has_the_same_table() {
+    let mut h = harness(App::paper());
+    h.run();
+    h.get_by_label("Help").click();
+    h.run();
+    h.get_by_label("Keys and gestures");
+    h.get_by_label("Open the guide's workbench page");
+    for (key, _, what) in halfstep::workbench::ui::KEYS {
+        assert!(
+            h.query_all_by_label(key).next().is_some(),
+            "{key} not listed"
+        );
+        assert!(
+            h.query_all_by_label(what).next().is_some(),
+            "{what} not listed"
+        );
+    }
+    let page = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/guide/workbench.md"
+    ))
+    .unwrap();
+    for (key, place, what) in halfstep::workbench::ui::KEYS {
+        let row = format!("| {key} | {place} | {what} |");
+        assert!(
+            page.contains(&row),
+            "the guide's workbench page lacks the row {row}"
+        );
+    }
+}

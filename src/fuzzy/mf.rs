@@ -136,6 +136,44 @@ impl MfKind {
         }
     }
 
+    /// The name of parameter `i` of a set of this kind that has `n` parameters, as the kind's
+    /// own documentation names them (σ and c for `gaussmf`, a b c d for `trapmf`; `linear`: a1 …
+    /// an then k; `discrete`: x1 y1 x2 y2 …). Every parameter is in the variable's units but the
+    /// slopes (`gbellmf`'s b, the sigmoids' a: 1 / unit) and the exponents.
+    pub fn param_name(self, i: usize, n: usize) -> String {
+        let fixed: &[&str] = match self {
+            MfKind::Gaussmf => &["σ", "c"],
+            MfKind::Gauss2mf => &["σ1", "c1", "σ2", "c2"],
+            MfKind::Trimf => &["a", "b", "c"],
+            MfKind::Trapmf | MfKind::Pimf => &["a", "b", "c", "d"],
+            MfKind::Gbellmf => &["a (width)", "b (slope)", "c (centre)"],
+            MfKind::Sigmf => &["a (slope)", "c (inflection)"],
+            MfKind::Dsigmf | MfKind::Psigmf => &["a1", "c1", "a2", "c2"],
+            MfKind::Constant => &["k"],
+            MfKind::Smf | MfKind::Zmf | MfKind::Linsmf | MfKind::Linzmf => &["a", "b"],
+            MfKind::Ramp | MfKind::Rectangle | MfKind::Arc | MfKind::Semiellipse => {
+                &["start", "end"]
+            }
+            MfKind::Concave => &["inflection", "end"],
+            MfKind::Cosine | MfKind::Spike => &["centre", "width"],
+            MfKind::Binary => &["start", "direction"],
+            MfKind::Linear => {
+                return if i + 1 == n {
+                    "k".into()
+                } else {
+                    format!("a{}", i + 1)
+                };
+            }
+            MfKind::Discrete => {
+                return format!("{}{}", if i % 2 == 0 { "x" } else { "y" }, i / 2 + 1);
+            }
+            MfKind::Function => &[],
+        };
+        fixed
+            .get(i)
+            .map_or_else(|| format!("p{}", i + 1), |s| (*s).to_string())
+    }
+
     /// The kind with MATLAB name `s`, if any.
     pub fn from_name(s: &str) -> Option<Self> {
         ALL_KINDS.into_iter().find(|k| k.name() == s)
@@ -582,6 +620,23 @@ mod tests {
     }
     fn close(a: f64, b: f64) {
         assert!((a - b).abs() < 1e-12, "{a} != {b}");
+    }
+
+    /// Every parameter of every kind has a name, distinct within the set, and the named ones
+    /// are the kinds' documented ones.
+    #[test]
+    fn every_parameter_has_a_distinct_name() {
+        for kind in ALL_KINDS {
+            let n = kind.n_params().unwrap_or(6);
+            let names: Vec<String> = (0..n).map(|i| kind.param_name(i, n)).collect();
+            for (i, a) in names.iter().enumerate() {
+                assert!(!a.starts_with('p'), "{kind:?} {i}: {a}");
+                assert!(!names[..i].contains(a), "{kind:?}: {a} twice");
+            }
+        }
+        assert_eq!(MfKind::Gaussmf.param_name(0, 2), "σ");
+        assert_eq!(MfKind::Linear.param_name(2, 3), "k");
+        assert_eq!(MfKind::Discrete.param_name(3, 4), "y2");
     }
 
     #[test]

@@ -79,6 +79,9 @@ pub struct App {
     pub status: Status,
     /// Time of the last re-simulation, ms (both regulators).
     pub last_sim_ms: f64,
+    /// The part of `last_sim_ms` that solved a new reference (the first re-simulation, a body
+    /// or gait edit), ms; None when the reference was reused.
+    pub last_reference_ms: Option<f64>,
     /// 3D camera.
     pub camera: Camera,
     /// How the camera is chosen: the default framing on the whole run, or the user's
@@ -155,6 +158,7 @@ impl App {
             },
             status: Status::default(),
             last_sim_ms: 0.0,
+            last_reference_ms: None,
             camera: Camera::preset(View::Perspective),
             framing: Default::default(),
             scene_dirty: true,
@@ -526,6 +530,7 @@ impl App {
         self.ablation = None;
         self.framing.invalidate();
         self.last_sim_ms = done.ms;
+        self.last_reference_ms = sims.reference_ms;
         let n = self.len();
         if self.cursor >= n {
             self.cursor = n.saturating_sub(1);

@@ -45,6 +45,9 @@ pub struct Sims {
     pub other: Option<RunResult>,
     /// Per run (main, other): the sample it was resumed from (None: it stood unchanged).
     pub resumed_at: [Option<usize>; 2],
+    /// Time spent on the model and the reference solve when this re-simulation needed a new
+    /// one (the first, a body or gait edit), ms; None when it reused them.
+    pub reference_ms: Option<f64>,
 }
 
 /// The model, the reference and the two runs' caches.
@@ -258,7 +261,9 @@ impl Engine {
     ) -> Result<Option<Sims>, String> {
         sc.validate().map_err(|e| e.to_string())?;
         let key = crate::sweep::reference_key(sc);
+        let mut reference_ms = None;
         if key.is_none() || key != self.ref_key || self.model.is_none() {
+            let t0 = std::time::Instant::now();
             let m = sc.build_model().map_err(|e| e.to_string())?;
             let r = gait::reference(sc, &m).map_err(|e| e.to_string())?;
             self.planned_touchdown =
@@ -267,6 +272,7 @@ impl Engine {
             self.reference = Some(Arc::new(r));
             self.ref_key = key;
             self.last = [None, None];
+            reference_ms = Some(t0.elapsed().as_secs_f64() * 1e3);
         }
         let kind = sc.control.local;
         let other_kind = match kind {
@@ -306,6 +312,7 @@ impl Engine {
             main,
             other,
             resumed_at: [at_main, at_other],
+            reference_ms,
         }))
     }
 }

@@ -20,6 +20,52 @@ pub struct View3d {
     pub frame_ms: f64,
 }
 
+/// The keys and gestures of the workbench (key or gesture, where, what): the Help menu lists
+/// them and the guide's workbench page has the same table (tested).
+pub const KEYS: [(&str, &str, &str); 13] = [
+    (
+        "← / →",
+        "anywhere but a text field",
+        "one sample back / forward (stops playback)",
+    ),
+    (
+        "Home / End",
+        "anywhere but a text field",
+        "first / last sample",
+    ),
+    ("Space", "anywhere but a text field", "play / pause"),
+    ("Ctrl+Z / Ctrl+Shift+Z", "anywhere", "undo / redo an edit"),
+    ("drag", "3D view", "orbit"),
+    ("right-drag", "3D view", "pan"),
+    ("scroll", "3D view", "zoom"),
+    (
+        "drag",
+        "a time plot",
+        "pan the time axis (all plots follow)",
+    ),
+    (
+        "Ctrl+scroll, or a box dragged with the right button",
+        "a time plot",
+        "zoom the time axis",
+    ),
+    (
+        "double click",
+        "a time plot",
+        "reset to the whole half-step",
+    ),
+    ("click", "a time plot", "move the cursor"),
+    (
+        "drag a set",
+        "Fuzzy tab, a membership-function plot",
+        "move the set",
+    ),
+    (
+        "Shift-drag or right-drag a set",
+        "Fuzzy tab",
+        "widen or narrow it",
+    ),
+];
+
 /// Draws the whole workbench into `ui` (the root ui of a pass).
 pub fn workbench(ui: &mut Ui, app: &mut App, view: &mut View3d) {
     shortcuts(ui, app);

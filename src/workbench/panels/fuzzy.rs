@@ -241,6 +241,8 @@ fn mf_column(
     }
     ui.small("drag a curve: move it · Shift+drag or right-drag: widen/narrow");
     ui.label(RichText::new("Membership functions (drag or type the parameters)").strong());
+    let n_in = edited.inputs.len();
+    ui.small(variable_units(k, n_in));
     let vm = var_mut(edited, k);
     let mut remove: Option<usize> = None;
     let n_sets = vm.mfs.len();
@@ -262,7 +264,9 @@ fn mf_column(
             ui.label(format!("{} ({})", mf.name, mf.kind.name()));
             let span = (vm.range[1] - vm.range[0]).abs().max(1e-9);
             let vname = vm.name.clone();
+            let (kind, np) = (mf.kind, mf.params.len());
             for (pi, p) in mf.params.iter_mut().enumerate() {
+                ui.label(kind.param_name(pi, np));
                 let r = ui.add(egui::DragValue::new(p).speed(span * 0.005).max_decimals(4));
                 let (val, mname) = (*p, &mf.name);
                 r.widget_info(|| {
@@ -399,6 +403,25 @@ fn var(f: &Fis, k: usize) -> &crate::fuzzy::Variable {
         &f.outputs[k - f.inputs.len()]
     }
 }
+/// The units of variable `k` (inputs first, `n_inputs` of them) of the local regulator's
+/// fuzzy system, in which its sets' parameters are given (Eqs. 5–6 and the scenario's scales).
+fn variable_units(k: usize, n_inputs: usize) -> &'static str {
+    match (k, n_inputs) {
+        (0, 2) => {
+            "parameters in the input's units: error_scale · e, dimensionless (e: the joint error, rad)"
+        }
+        (1, 2) => {
+            "parameters in the input's units: error_change_scale · Δe, dimensionless (Δe: the \
+             error's change over one sample, rad)"
+        }
+        (2, 2) => {
+            "parameters in the output's units: dimensionless (Δu_local = k_fuzzy · output_scale \
+             · output, V)"
+        }
+        _ => "parameters in the variable's own units (its range above)",
+    }
+}
+
 fn var_mut(f: &mut Fis, k: usize) -> &mut crate::fuzzy::Variable {
     let n = f.inputs.len();
     if k < n {

@@ -19,6 +19,18 @@ fn metric_rows(m: &crate::metrics::Metrics) -> Vec<String> {
         .collect()
 }
 
+/// The status of the last re-simulation: its time, and what part of it solved a new reference
+/// (the first one, and every body or gait edit, includes the semi-inverse solve).
+pub fn sim_time_text(sim_ms: f64, reference_ms: Option<f64>) -> String {
+    match reference_ms {
+        Some(r) => format!(
+            "re-simulation: {sim_ms:.0} ms (new reference {r:.0} ms + both regulators; later \
+             control edits reuse the reference)"
+        ),
+        None => format!("re-simulation: {sim_ms:.0} ms (both regulators; reference reused)"),
+    }
+}
+
 /// The metrics panel (right).
 pub fn ui(ui: &mut Ui, app: &mut App, view: &View3d) {
     ui.heading("Outcome");
@@ -30,10 +42,7 @@ pub fn ui(ui: &mut Ui, app: &mut App, view: &View3d) {
         };
         ui.colored_label(c, format!("{}: {}", regulator_name(r.kind), r.outcome()));
     }
-    ui.label(format!(
-        "re-simulation: {:.0} ms (both regulators)",
-        app.last_sim_ms
-    ));
+    ui.label(sim_time_text(app.last_sim_ms, app.last_reference_ms));
     ui.label(format!(
         "frame: {:.1} ms, 3D: {:.1} ms",
         view.frame_ms, view.render_ms
@@ -86,36 +95,64 @@ fn four_controllers(ui: &mut Ui, app: &mut App) {
         (controller_name(Controller::Fuzzy), rows_f.map(Ok)),
     ];
     let labels: Vec<String> = crate::metrics::rows().iter().map(|r| r.heading()).collect();
-    egui::ScrollArea::horizontal()
-        .id_salt("metrics scroll")
-        .auto_shrink([false, true])
-        .max_width(ui.available_width())
-        .show(ui, |ui| {
-            egui::Grid::new("metrics").striped(true).show(ui, |ui| {
-                ui.label("");
-                for (name, _) in &cols {
-                    ui.label(RichText::new(*name).strong());
-                }
-                ui.end_row();
-                for (k, label) in labels.iter().enumerate() {
-                    ui.label(label);
-                    for (_, c) in &cols {
-                        ui.label(match c {
-                            Some(Ok(r)) => r.get(k).map_or("-".into(), Clone::clone),
-                            Some(Err(_)) => "error".into(),
-                            None => "...".into(),
-                        });
-                    }
-                    ui.end_row();
-                }
-                ui.label("outcome");
-                for text in &outcomes {
-                    ui.label(text);
-                }
-                ui.end_row();
-            });
+    // All four columns fit the panel's width (360 px by default at 1280×800): fixed column
+    // widths (the headings a third of it), every cell wrapped inside its column; the outcome row
+    // holds the outcome's first clause and the whole outcomes follow the table.
+    let gap = ui.spacing().item_spacing.x;
+    let width = ui.available_width();
+    let head_w = (0.34 * width).max(80.0);
+    let val_w = ((width - head_w - 4.0 * gap) / 4.0).max(30.0);
+    let row = |ui: &mut Ui, cells: &[(String, bool)]| {
+        ui.horizontal_top(|ui| {
+            for (k, (text, strong)) in cells.iter().enumerate() {
+                let w = if k == 0 { head_w } else { val_w };
+                ui.allocate_ui_with_layout(
+                    egui::vec2(w, 0.0),
+                    egui::Layout::top_down(egui::Align::LEFT),
+                    |ui| {
+                        ui.set_width(w);
+                        let t = if *strong {
+                            RichText::new(text).strong()
+                        } else {
+                            RichText::new(text)
+                        };
+                        ui.add(egui::Label::new(t).wrap());
+                    },
+                );
+            }
         });
+    };
+    let mut head = vec![(String::new(), false)];
+    head.extend(cols.iter().map(|(name, _)| (name.to_string(), true)));
+    row(ui, &head);
+    for (k, label) in labels.iter().enumerate() {
+        let mut cells = vec![(label.clone(), false)];
+        cells.extend(cols.iter().map(|(_, c)| {
+            let v = match c {
+                Some(Ok(r)) => r.get(k).map_or("-".into(), Clone::clone),
+                Some(Err(_)) => "error".into(),
+                None => "...".into(),
+            };
+            (v, false)
+        }));
+        row(ui, &cells);
+    }
+    let mut cells = vec![("outcome".to_string(), false)];
+    cells.extend(
+        outcomes
+            .iter()
+            .map(|o| (short_outcome(o).to_string(), false)),
+    );
+    row(ui, &cells);
+    for ((name, _), text) in cols.iter().zip(&outcomes) {
+        ui.add(egui::Label::new(format!("{name}: {text}")).wrap());
+    }
     ui.small("baseline: u_ref only; ZMP only: u_ref + Δu_ZMP; PID, fuzzy: + the local regulator");
+}
+
+/// The first clause of an outcome ("balance kept", "balance lost at t = 0.31 s"), for a table cell.
+pub fn short_outcome(outcome: &str) -> &str {
+    outcome.split(';').next().unwrap_or(outcome).trim()
 }
 
 /// The fork point and the A/B choices (show, pin, style of the previous run).

@@ -3,7 +3,7 @@
 
 use super::{ORANGE, RED};
 use crate::workbench::{App, Status};
-use egui::Ui;
+use egui::{RichText, Ui};
 
 /// Whether a path is typed in the path field; else ask rfd (None when no dialog is available).
 fn pick(app: &mut App, save: bool, what: &str, exts: &[&str]) -> Option<std::path::PathBuf> {
@@ -138,6 +138,7 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
                 app.redo();
             }
         });
+        ui.menu_button("Help", help_menu);
         ui.label("path:");
         ui.add(
             egui::TextEdit::singleline(&mut app.typed_path)
@@ -205,4 +206,31 @@ pub fn quit_dialog(ui: &mut Ui, app: &mut App) {
                 }
             });
         });
+}
+
+/// The guide's workbench page in this source tree (the tour, every panel).
+fn guide_page() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/guide/workbench.md")
+}
+
+/// The Help menu: the keys and gestures, and the guide's workbench page (its 5-minute tour).
+fn help_menu(ui: &mut Ui) {
+    ui.label(RichText::new("Keys and gestures").strong());
+    egui::Grid::new("help keys").striped(true).show(ui, |ui| {
+        for (key, place, what) in crate::workbench::ui::KEYS {
+            ui.label(key);
+            ui.label(place);
+            ui.label(what);
+            ui.end_row();
+        }
+    });
+    ui.separator();
+    let page = guide_page();
+    ui.label("The 5-minute tour and every panel: the guide's workbench page");
+    if ui.button("Open the guide's workbench page").clicked() {
+        ui.ctx()
+            .open_url(egui::OpenUrl::new_tab(format!("file://{}", page.display())));
+    }
+    ui.small(page.display().to_string());
+    ui.small("Headless: `halfstep screenshot` and `halfstep figures` render without a window.");
 }
