@@ -41,24 +41,42 @@ pub enum Error {
 }
 
 impl Error {
-    /// Shorthand for [`Error::Input`].
+    /// Shorthand for [`Error::Input`] (control characters escaped, see [`printable`]).
     pub fn input(what: impl Into<String>, msg: impl Into<String>) -> Self {
         Error::Input {
-            what: what.into(),
-            msg: msg.into(),
+            what: printable(what.into()),
+            msg: printable(msg.into()),
         }
     }
 }
 
 impl Error {
-    /// Shorthand for [`Error::Parse`].
+    /// Shorthand for [`Error::Parse`] (control characters escaped, see [`printable`]).
     pub fn parse(file: impl Into<String>, line: usize, msg: impl Into<String>) -> Self {
         Error::Parse {
-            file: file.into(),
+            file: printable(file.into()),
             line,
-            msg: msg.into(),
+            msg: printable(msg.into()),
         }
     }
+}
+
+/// `s` with its control characters but tab escaped (`\r`, `\0`, `\u{1b}`): messages quote the
+/// user's text, and an error must stay one printable line on a terminal (found by the fuzz
+/// targets). Text without control characters is returned unchanged.
+pub fn printable(s: String) -> String {
+    if !s.chars().any(|c| c.is_control() && c != '\t') {
+        return s;
+    }
+    s.chars()
+        .map(|c| {
+            if c.is_control() && c != '\t' {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 /// The library's result type.
@@ -78,7 +96,9 @@ pub fn toml_error(file: &str, text: &str, e: toml::de::Error) -> Error {
                 .nth(l - 1)
                 .and_then(|t| t.split_once('='))
                 .map(|(k, _)| k.trim().trim_matches('"'))
-                .filter(|k| !k.is_empty() && !k.starts_with('#'));
+                // Not a key that holds control characters (`\r`, NUL): the message stays one
+                // printable line (found by the fuzz target `body`).
+                .filter(|k| !k.is_empty() && !k.starts_with('#') && !k.chars().any(char::is_control));
             match key {
                 Some(k) => Error::input(format!("{file}:{l}: {k}"), msg),
                 None => Error::input(format!("{file}:{l}"), msg),

@@ -77,7 +77,11 @@ pub fn dynamics_cmd() -> CliResult {
     if let Some(obj) = v.as_object() {
         for k in obj.keys() {
             if !["q", "v", "a", "tau", "impact"].contains(&k.as_str()) {
-                bail!("field `{k}`: unknown (expected q, v, a or tau, and optionally impact)");
+                // Escaped: a key may hold control characters (found by the fuzz target `dynamics`).
+                bail!(
+                    "field `{}`: unknown (expected q, v, a or tau, and optionally impact)",
+                    k.escape_debug()
+                );
             }
         }
     }
@@ -154,7 +158,10 @@ fn read_impact(
     };
     for k in obj.keys() {
         if !["link", "point", "kind", "base_vel"].contains(&k.as_str()) {
-            bail!("field `impact.{k}`: unknown (expected link, point, kind, base_vel)");
+            bail!(
+                "field `impact.{}`: unknown (expected link, point, kind, base_vel)",
+                k.escape_debug()
+            );
         }
     }
     let link = spec

@@ -161,7 +161,11 @@ pub fn resume(text: &str, name: &str, plan: &Plan) -> Result<Resume> {
         let whole = raw.ends_with('\n');
         let l = raw.trim();
         if l.is_empty() {
-            keep_bytes = offset;
+            // A blank last line without its `\n` is not a whole line (found by the fuzz
+            // target `resume`): not kept, like any other cut-off last line.
+            if whole {
+                keep_bytes = offset;
+            }
             continue;
         }
         let v: Value = match serde_json::from_str(l) {

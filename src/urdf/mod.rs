@@ -88,7 +88,11 @@ pub fn to_urdf(model: &Model, robot_name: &str) -> String {
         let p = j.placement.p;
         let r = rpy(&j.placement.r);
         let a = j.axis.unit();
-        let _ = writeln!(s, "  <joint name=\"{}\" type=\"revolute\">", j.name);
+        // Unbounded both ways (an imported continuous joint): `continuous`, which URDF readers
+        // take as unbounded (a revolute joint's limits must be finite numbers).
+        let continuous = j.limits_rad == (f64::NEG_INFINITY, f64::INFINITY);
+        let ty = if continuous { "continuous" } else { "revolute" };
+        let _ = writeln!(s, "  <joint name=\"{}\" type=\"{ty}\">", j.name);
         let _ = writeln!(s, "    <parent link=\"{parent}\"/>");
         let _ = writeln!(s, "    <child link=\"{}\"/>", link_name(model, i));
         let _ = writeln!(
@@ -97,11 +101,15 @@ pub fn to_urdf(model: &Model, robot_name: &str) -> String {
             p.x, p.y, p.z, r[0], r[1], r[2]
         );
         let _ = writeln!(s, "    <axis xyz=\"{} {} {}\"/>", a.x, a.y, a.z);
-        let _ = writeln!(
-            s,
-            "    <limit lower=\"{:e}\" upper=\"{:e}\" effort=\"1000\" velocity=\"20\"/>",
-            j.limits_rad.0, j.limits_rad.1
-        );
+        if continuous {
+            let _ = writeln!(s, "    <limit effort=\"1000\" velocity=\"20\"/>");
+        } else {
+            let _ = writeln!(
+                s,
+                "    <limit lower=\"{:e}\" upper=\"{:e}\" effort=\"1000\" velocity=\"20\"/>",
+                j.limits_rad.0, j.limits_rad.1
+            );
+        }
         let _ = writeln!(s, "  </joint>");
     }
     let _ = writeln!(s, "</robot>");

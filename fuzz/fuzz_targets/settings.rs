@@ -1,0 +1,5 @@
+//! libFuzzer target `settings`: the checks of [`halfstep_fuzz::checks::settings`] (shared with
+//! `tests/fuzz_corpus.rs`); a failed check panics, which libFuzzer reports as a crash.
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| halfstep_fuzz::checks::settings::check(data));
