@@ -98,7 +98,9 @@ pub fn toml_error(file: &str, text: &str, e: toml::de::Error) -> Error {
                 .map(|(k, _)| k.trim().trim_matches('"'))
                 // Not a key that holds control characters (`\r`, NUL): the message stays one
                 // printable line (found by the fuzz target `body`).
-                .filter(|k| !k.is_empty() && !k.starts_with('#') && !k.chars().any(char::is_control));
+                .filter(|k| {
+                    !k.is_empty() && !k.starts_with('#') && !k.chars().any(char::is_control)
+                });
             match key {
                 Some(k) => Error::input(format!("{file}:{l}: {k}"), msg),
                 None => Error::input(format!("{file}:{l}"), msg),

@@ -41,7 +41,13 @@ fn replay(target: &str, check: impl Fn(&[u8])) {
             failed.push(format!("{}: {msg}", f.display()));
         }
     }
-    assert!(failed.is_empty(), "{} of {} inputs failed:\n{}", failed.len(), files.len(), failed.join("\n"));
+    assert!(
+        failed.is_empty(),
+        "{} of {} inputs failed:\n{}",
+        failed.len(),
+        files.len(),
+        failed.join("\n")
+    );
 }
 
 #[test]
@@ -116,7 +122,9 @@ fn dynamics_binary(input: &[u8]) -> Result<String, String> {
 
 #[test]
 fn dynamics_corpus() {
-    replay("dynamics", |d| checks::dynamics::judge(d, dynamics_binary(d)));
+    replay("dynamics", |d| {
+        checks::dynamics::judge(d, dynamics_binary(d))
+    });
 }
 
 /// The settings parse compiled into the fuzz target (against its copy of `Tab`) answers as the
@@ -125,12 +133,18 @@ fn dynamics_corpus() {
 #[test]
 fn settings_copy_agrees_with_the_workbench() {
     use halfstep::workbench::{Tab, files};
-    let real: Vec<String> = Tab::ALL.iter().map(|t| serde_json::to_string(t).unwrap()).collect();
+    let real: Vec<String> = Tab::ALL
+        .iter()
+        .map(|t| serde_json::to_string(t).unwrap())
+        .collect();
     let copy: Vec<String> = checks::settings::ALL
         .iter()
         .map(|t| serde_json::to_string(t).unwrap())
         .collect();
-    assert_eq!(real, copy, "fuzz/src/checks/settings.rs's Tab differs from the workbench's");
+    assert_eq!(
+        real, copy,
+        "fuzz/src/checks/settings.rs's Tab differs from the workbench's"
+    );
     for f in inputs("settings") {
         let text = std::fs::read_to_string(&f).unwrap_or_default();
         let (a, wa) = files::parse_settings(&text);
@@ -150,10 +164,30 @@ fn settings_copy_agrees_with_the_workbench() {
 fn checks_catch_what_they_promise() {
     let fails = |f: &dyn Fn()| catch_unwind(AssertUnwindSafe(f)).is_err();
     // An error on two lines, one that does not name the file, a line past the end.
-    assert!(fails(&|| checks::names_file("x.toml:1: a\nb", "x.toml", "a", false)));
-    assert!(fails(&|| checks::names_file("y.toml:1: a", "x.toml", "a", false)));
-    assert!(fails(&|| checks::names_file("x.toml:3: a", "x.toml", "a\nb", false)));
-    assert!(fails(&|| checks::names_file("x.toml: a", "x.toml", "a", true)));
+    assert!(fails(&|| checks::names_file(
+        "x.toml:1: a\nb",
+        "x.toml",
+        "a",
+        false
+    )));
+    assert!(fails(&|| checks::names_file(
+        "y.toml:1: a",
+        "x.toml",
+        "a",
+        false
+    )));
+    assert!(fails(&|| checks::names_file(
+        "x.toml:3: a",
+        "x.toml",
+        "a\nb",
+        false
+    )));
+    assert!(fails(&|| checks::names_file(
+        "x.toml: a",
+        "x.toml",
+        "a",
+        true
+    )));
     checks::names_file("x.toml:2: a", "x.toml", "a\nb", true);
     // A scenario with a NaN that validation would have let through is refused by the check.
     let mut sc = halfstep::scenario::Scenario::paper();
@@ -168,7 +202,10 @@ fn checks_catch_what_they_promise() {
         vec!["0"; 54].join(",")
     );
     assert!(fails(&|| checks::dynamics::judge(state, Ok(out.clone()))));
-    assert!(fails(&|| checks::dynamics::judge(state, Err("field `q`:\nx".into()))));
+    assert!(fails(&|| checks::dynamics::judge(
+        state,
+        Err("field `q`:\nx".into())
+    )));
     // A resume error that names a line the file does not have.
     assert!(fails(&|| checks::one_line("")));
     let _ = Path::new(".");

@@ -182,10 +182,16 @@ pub fn to_fll_string(fis: &Fis) -> Result<String> {
             }
         }
     }
-    if fis.name.is_empty() || fis.name.contains(char::is_whitespace) {
+    // The reader takes the rest of the `Engine:` line, trimmed, up to a `#` (fuzzylite's engine
+    // names may hold spaces): refused only what would not read back (was: one word, which
+    // refused to write systems the reader had read; found by the fuzz target `fll`).
+    if fis.name.trim() != fis.name || fis.name.contains(['#', '\n', '\r']) {
         return Err(Error::input(
             &what,
-            format!("engine name '{}' must be one word", fis.name),
+            format!(
+                "engine name '{}' would not read back (leading or trailing space, '#', or a line break)",
+                fis.name
+            ),
         ));
     }
     let matlab = fis.dialect.is_matlab();

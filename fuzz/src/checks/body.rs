@@ -25,7 +25,10 @@ pub fn check(data: &[u8]) {
             bad.push(format!("joint_limits_deg.{k}"));
         }
     }
-    assert!(bad.is_empty(), "validated body file has non-finite numbers: {bad:?}");
+    assert!(
+        bad.is_empty(),
+        "validated body file has non-finite numbers: {bad:?}"
+    );
     let written = toml::to_string_pretty(&t).expect("a body table writes");
     let back = BodyTable::from_toml(&written, "round-trip.toml")
         .unwrap_or_else(|e| panic!("the written body file does not read back: {e}\n{written}"));

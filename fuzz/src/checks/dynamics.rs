@@ -56,7 +56,10 @@ pub fn judge(input: &[u8], outcome: Result<String, String>) {
                 for k in ["tau", "a", "com", "root_wrench", "impact"] {
                     let Some(o) = v.get(k) else { continue };
                     let s = o.to_string();
-                    assert!(!s.contains("null"), "`{k}` has a non-finite number: {s}\ninput: {text}");
+                    assert!(
+                        !s.contains("null"),
+                        "`{k}` has a non-finite number: {s}\ninput: {text}"
+                    );
                 }
             }
         }

@@ -36,7 +36,10 @@ pub fn check(data: &[u8]) {
 /// NaN: a fuzzylite `default` may be NaN).
 pub fn same(a: &Fis, b: &Fis, written: &str) {
     let (da, db) = (format!("{a:?}"), format!("{b:?}"));
-    assert!(da == db, "round trip changed the system:\n{da}\n!=\n{db}\nwritten:\n{written}");
+    assert!(
+        da == db,
+        "round trip changed the system:\n{da}\n!=\n{db}\nwritten:\n{written}"
+    );
 }
 
 /// Output grid cells of a system (see [`MAX_CELLS`]).

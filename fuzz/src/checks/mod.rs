@@ -79,7 +79,9 @@ pub fn non_finite(v: &toml::Value, prefix: &str, skip: &[&str], out: &mut Vec<St
     };
     match v {
         toml::Value::Float(x) if !x.is_finite() => out.push(format!("{prefix} = {x}")),
-        toml::Value::Table(t) => t.iter().for_each(|(k, c)| non_finite(c, &join(k), skip, out)),
+        toml::Value::Table(t) => t
+            .iter()
+            .for_each(|(k, c)| non_finite(c, &join(k), skip, out)),
         toml::Value::Array(a) => a
             .iter()
             .enumerate()

@@ -7,8 +7,14 @@ use halfstep::sweep::{Param, ParamValue};
 use std::sync::OnceLock;
 
 const BASES: [(&str, &str); 3] = [
-    ("paper-pid", include_str!("../../../scenarios/paper-pid.toml")),
-    ("paper-fuzzy", include_str!("../../../scenarios/paper-fuzzy.toml")),
+    (
+        "paper-pid",
+        include_str!("../../../scenarios/paper-pid.toml"),
+    ),
+    (
+        "paper-fuzzy",
+        include_str!("../../../scenarios/paper-fuzzy.toml"),
+    ),
     ("walk-pid", include_str!("../../../scenarios/walk-pid.toml")),
 ];
 
@@ -56,7 +62,7 @@ pub fn check(data: &[u8]) {
                 continue;
             }
         };
-        assert!(p.len() >= 1, "a parsed --param has no value");
+        assert!(!p.is_empty(), "a parsed --param has no value");
         let n = p.len();
         let ks = if n > 1 { vec![0, n - 1] } else { vec![0] };
         for k in ks {
@@ -80,7 +86,10 @@ fn set_one(base: &Scenario, path: &str, v: &ParamValue) {
             let m = e.to_string();
             one_line(&m);
             let named = halfstep::error::printable(path.to_string());
-            assert!(m.starts_with(&named), "error does not name the path `{named}`: {m}");
+            assert!(
+                m.starts_with(&named),
+                "error does not name the path `{named}`: {m}"
+            );
             assert_eq!(&sc, base, "a failed set_path changed the scenario");
         }
         Ok(()) => {
@@ -101,7 +110,11 @@ fn set_one(base: &Scenario, path: &str, v: &ParamValue) {
             let back = param_of(&old).expect("a leaf");
             sc.set_path(path, &back)
                 .unwrap_or_else(|e| panic!("setting `{path}` back to {old} fails: {e}"));
-            assert_eq!(sc.hash(), base.hash(), "setting `{path}` back changed the hash");
+            assert_eq!(
+                sc.hash(),
+                base.hash(),
+                "setting `{path}` back changed the hash"
+            );
         }
     }
 }

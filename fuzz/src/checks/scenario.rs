@@ -31,7 +31,10 @@ pub fn valid_text(sc: &Scenario) {
     let tree = toml::Value::try_from(sc).expect("a validated scenario serialises");
     let mut bad = Vec::new();
     non_finite(&tree, "", &["control.fuzzy.inline", "body"], &mut bad);
-    assert!(bad.is_empty(), "validated scenario has non-finite numbers: {bad:?}");
+    assert!(
+        bad.is_empty(),
+        "validated scenario has non-finite numbers: {bad:?}"
+    );
     let written = sc.to_toml();
     assert!(!written.is_empty(), "to_toml wrote nothing");
     let again = Scenario::from_toml(&written, "round-trip.toml")
@@ -39,7 +42,11 @@ pub fn valid_text(sc: &Scenario) {
     assert_eq!(&again, sc, "round trip changed the scenario");
     assert_eq!(again.hash(), sc.hash(), "round trip changed the hash");
     assert_eq!(again.to_toml(), written, "round trip changed the text");
-    assert!(sc.samples() >= 10, "validated scenario has {} samples", sc.samples());
+    assert!(
+        sc.samples() >= 10,
+        "validated scenario has {} samples",
+        sc.samples()
+    );
 }
 
 /// The built-in body (when no body file is named) builds into a finite model, or refuses with

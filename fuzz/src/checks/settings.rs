@@ -40,6 +40,9 @@ pub fn check(data: &[u8]) {
     }
     let w1 = written(&s);
     let (back, again) = parse::parse_settings(&w1);
-    assert!(again.is_empty(), "the written settings warn {again:?}:\n{w1}");
+    assert!(
+        again.is_empty(),
+        "the written settings warn {again:?}:\n{w1}"
+    );
     assert_eq!(written(&back), w1, "round trip changed the settings");
 }

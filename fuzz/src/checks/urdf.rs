@@ -22,7 +22,11 @@ pub fn check(data: &[u8]) {
     let p = model_problems(&im.model);
     assert!(p.is_empty(), "imported model: {p:?}");
     let r = &im.root_inertia;
-    assert!(r.mass_kg.is_finite() && r.mass_kg >= 0.0, "root mass {}", r.mass_kg);
+    assert!(
+        r.mass_kg.is_finite() && r.mass_kg >= 0.0,
+        "root mass {}",
+        r.mass_kg
+    );
     assert!(im.total_mass_kg().is_finite(), "total mass");
     assert_eq!(im.joints.len(), im.model.nv());
     assert_eq!(im.geometry.len(), im.model.nv());
@@ -33,9 +37,17 @@ pub fn check(data: &[u8]) {
         "urdf_order is not a permutation of the joints"
     );
     for j in &im.joints {
-        assert!(j.sign == 1.0 || j.sign == -1.0, "joint `{}` sign {}", j.name, j.sign);
+        assert!(
+            j.sign == 1.0 || j.sign == -1.0,
+            "joint `{}` sign {}",
+            j.name,
+            j.sign
+        );
     }
-    assert!(im.link_frames.contains_key(&im.root_link), "root link has no frame");
+    assert!(
+        im.link_frames.contains_key(&im.root_link),
+        "root link has no frame"
+    );
     let again = urdf::import(&text, FILE, &opts).expect("importing twice");
     let (a, b) = (format!("{:?}", im.model), format!("{:?}", again.model));
     assert!(a == b, "import is not deterministic");
@@ -43,7 +55,11 @@ pub fn check(data: &[u8]) {
     let back = urdf::import(&written, "round-trip.urdf", &opts)
         .unwrap_or_else(|e| panic!("to_urdf's text does not import: {e}\n{written}"));
     let n = im.model.nv();
-    assert_eq!(back.model.nv(), n, "round trip changed the number of joints");
+    assert_eq!(
+        back.model.nv(),
+        n,
+        "round trip changed the number of joints"
+    );
     let state = |k: f64| -> Vec<f64> { (0..n).map(|i| 0.3 * (k + i as f64).sin()).collect() };
     let (q, v, a) = (state(1.0), state(2.0), state(3.0));
     let tau = |m: &halfstep::model::Model| {

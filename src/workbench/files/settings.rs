@@ -94,7 +94,9 @@ pub fn parse_settings(text: &str) -> (Settings, Vec<String>) {
     }
     // A panel width past f32's range reads as infinity, which would be written back as
     // `null` (found by the fuzz target `settings`): refused here, as an unparsable field is.
-    if s.panels.is_some_and(|(l, r)| !(l.is_finite() && r.is_finite())) {
+    if s.panels
+        .is_some_and(|(l, r)| !(l.is_finite() && r.is_finite()))
+    {
         s.panels = None;
         warnings.push("setting `panels` ignored: not a finite width".into());
     }
