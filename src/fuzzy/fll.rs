@@ -184,6 +184,9 @@ pub(crate) fn parse_term(val: &str) -> std::result::Result<Mf, String> {
     let (Some(name), Some(ty)) = (t.next(), t.next()) else {
         return Err(format!("expected 'term: name Type params...', got '{val}'"));
     };
+    if !super::fll_write::ident_ok(name) {
+        return Err(format!("'{name}' is not a valid fuzzylite name"));
+    }
     let rest: Vec<&str> = t.collect();
     if ty == "Function" {
         let mut mf = Mf::new(name, MfKind::Function, vec![]);
@@ -283,6 +286,9 @@ pub fn from_fll_str(text: &str, file: &str) -> Result<Fis> {
         let one_word = || -> Result<String> {
             if val.is_empty() || val.contains(char::is_whitespace) {
                 Err(perr(ln, format!("a name must be one word, got '{val}'")))
+            } else if !super::fll_write::ident_ok(val) {
+                // What the writer could not write back (found by the fuzz target `fll`).
+                Err(perr(ln, format!("'{val}' is not a valid fuzzylite name")))
             } else {
                 Ok(val.to_string())
             }

@@ -49,7 +49,8 @@ fn term_text(mf: &Mf) -> String {
     format!("{} {ty} {}", mf.name, nums.join(" "))
 }
 
-fn ident_ok(s: &str) -> bool {
+/// A fuzzylite identifier (what the writer can write and the reader takes as a name).
+pub(super) fn ident_ok(s: &str) -> bool {
     !s.is_empty()
         && s.chars()
             .all(|c| c.is_alphanumeric() || c == '_' || c == '.')
