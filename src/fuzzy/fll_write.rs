@@ -186,11 +186,11 @@ pub fn to_fll_string(fis: &Fis) -> Result<String> {
     // The reader takes the rest of the `Engine:` line, trimmed, up to a `#` (fuzzylite's engine
     // names may hold spaces): refused only what would not read back (was: one word, which
     // refused to write systems the reader had read; found by the fuzz target `fll`).
-    if fis.name.trim() != fis.name || fis.name.contains(['#', '\n', '\r']) {
+    if fis.name.trim() != fis.name || fis.name.contains(['#', '\n']) {
         return Err(Error::input(
             &what,
             format!(
-                "engine name '{}' would not read back (leading or trailing space, '#', or a line break)",
+                "engine name '{}' would not read back (leading or trailing space, '#', or a newline)",
                 fis.name
             ),
         ));
