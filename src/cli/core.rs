@@ -21,7 +21,7 @@ pub fn plain_model_of(scenario: Option<&Path>) -> CliResult<Model> {
     let Some(path) = scenario else {
         return Ok(plain_model());
     };
-    let sc = super::experiment::load_scenario(Some(path))?;
+    let sc = halfstep::scenario::Scenario::load(path)?;
     let m = sc
         .build_model()
         .with_context(|| format!("{}: the body", path.display()))?;
@@ -91,7 +91,11 @@ pub fn dynamics_cmd() -> CliResult {
     if let Some(obj) = v.as_object() {
         for k in obj.keys() {
             if !["q", "v", "a", "tau", "impact"].contains(&k.as_str()) {
-                bail!("field `{k}`: unknown (expected q, v, a or tau, and optionally impact)");
+                // Escaped: a key may hold control characters (found by the fuzz target `dynamics`).
+                bail!(
+                    "field `{}`: unknown (expected q, v, a or tau, and optionally impact)",
+                    k.escape_debug()
+                );
             }
         }
     }
@@ -168,7 +172,10 @@ fn read_impact(
     };
     for k in obj.keys() {
         if !["link", "point", "kind", "base_vel"].contains(&k.as_str()) {
-            bail!("field `impact.{k}`: unknown (expected link, point, kind, base_vel)");
+            bail!(
+                "field `impact.{}`: unknown (expected link, point, kind, base_vel)",
+                k.escape_debug()
+            );
         }
     }
     let link = spec

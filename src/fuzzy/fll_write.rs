@@ -49,7 +49,8 @@ fn term_text(mf: &Mf) -> String {
     format!("{} {ty} {}", mf.name, nums.join(" "))
 }
 
-fn ident_ok(s: &str) -> bool {
+/// A fuzzylite identifier (what the writer can write and the reader takes as a name).
+pub(super) fn ident_ok(s: &str) -> bool {
     !s.is_empty()
         && s.chars()
             .all(|c| c.is_alphanumeric() || c == '_' || c == '.')
@@ -182,10 +183,16 @@ pub fn to_fll_string(fis: &Fis) -> Result<String> {
             }
         }
     }
-    if fis.name.is_empty() || fis.name.contains(char::is_whitespace) {
+    // The reader takes the rest of the `Engine:` line, trimmed, up to a `#` (fuzzylite's engine
+    // names may hold spaces): refused only what would not read back (was: one word, which
+    // refused to write systems the reader had read; found by the fuzz target `fll`).
+    if fis.name.trim() != fis.name || fis.name.contains(['#', '\n']) {
         return Err(Error::input(
             &what,
-            format!("engine name '{}' must be one word", fis.name),
+            format!(
+                "engine name '{}' would not read back (leading or trailing space, '#', or a newline)",
+                fis.name
+            ),
         ));
     }
     let matlab = fis.dialect.is_matlab();
