@@ -3,8 +3,9 @@
 //!
 //! The strings are the string literals of the source files that produce drawn text: the figure
 //! code and the animation captions (drawn with egui's Ubuntu Light alone, `render::font`), and
-//! the workbench's panels and the metrics table (drawn by egui's default fonts as this build
-//! configures them: Ubuntu Light, Hack, egui's icon subset; its emoji fonts are not enabled). The dynamic parts of those strings are numbers and
+//! the workbench's panels and the metrics table (drawn by egui's proportional fonts as this
+//! build configures them: Ubuntu Light and egui's icon subset; its emoji fonts are not enabled,
+//! and Hack serves monospace text only, so it is not counted). The dynamic parts of those strings are numbers and
 //! names (ASCII), so the literals hold every character that can be drawn.
 #![cfg(feature = "gui")]
 
@@ -172,7 +173,6 @@ fn every_workbench_string_has_a_glyph_in_eguis_fonts() {
         &["src/workbench", "src/metrics.rs"],
         &[
             epaint_default_fonts::UBUNTU_LIGHT,
-            epaint_default_fonts::HACK_REGULAR,
             epaint_default_fonts::EGUI_ICONS,
         ],
     );

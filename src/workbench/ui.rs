@@ -24,7 +24,7 @@ pub struct View3d {
 /// them and the guide's workbench page has the same table (tested).
 pub const KEYS: [(&str, &str, &str); 13] = [
     (
-        "← / →",
+        "Left / Right arrow",
         "anywhere but a text field",
         "one sample back / forward (stops playback)",
     ),

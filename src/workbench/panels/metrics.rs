@@ -145,7 +145,7 @@ fn four_controllers(ui: &mut Ui, app: &mut App) {
     );
     row(ui, &cells);
     for ((name, _), text) in cols.iter().zip(&outcomes) {
-        ui.add(egui::Label::new(format!("{name}: {text}")).wrap());
+        ui.add(egui::Label::new(format!("{name} run: {text}")).wrap());
     }
     ui.small("baseline: u_ref only; ZMP only: u_ref + Δu_ZMP; PID, fuzzy: + the local regulator");
 }
