@@ -165,7 +165,11 @@ impl MfKind {
                 };
             }
             MfKind::Discrete => {
-                return format!("{}{}", if i % 2 == 0 { "x" } else { "y" }, i / 2 + 1);
+                return format!(
+                    "{}{}",
+                    if i.is_multiple_of(2) { "x" } else { "y" },
+                    i / 2 + 1
+                );
             }
             MfKind::Function => &[],
         };
