@@ -387,7 +387,7 @@ fn main() -> ExitCode {
     }
 }
 
-const HEADLESS: &str = "headless commands still work: run, compare, boundary, reference, screenshot, figures, animate, sweep, fis, dynamics, model, export-urdf, import-urdf, bench";
+const HEADLESS: &str = "to get a display on a machine without one, run `xvfb-run -a halfstep` (apt install xvfb); without a window, `halfstep screenshot` and `halfstep figures` render the 3D view and the figures offscreen; headless commands still work: run, compare, boundary, reference, screenshot, figures, animate, sweep, fis, dynamics, model, export-urdf, import-urdf, bench";
 
 #[cfg(feature = "gui")]
 fn workbench() -> ExitCode {

@@ -24,7 +24,10 @@ fn without_a_display_it_says_so_and_exits_2() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(
-        err.contains("no display") && err.contains("headless commands"),
+        err.contains("no display")
+            && err.contains("headless commands")
+            && err.contains("xvfb-run")
+            && err.contains("halfstep figures"),
         "{err}"
     );
 }
