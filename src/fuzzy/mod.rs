@@ -206,6 +206,10 @@ impl Rule {
 /// MATLAB's default number of output sample points.
 pub const DEFAULT_RESOLUTION: usize = 101;
 
+/// The most sample points a Mamdani output may ask for (the evaluator allocates them once:
+/// 8 MB; a file asking for 10⁹ would run the machine out of memory).
+pub const MAX_RESOLUTION: usize = 1_000_000;
+
 fn default_resolution() -> usize {
     DEFAULT_RESOLUTION
 }
@@ -392,13 +396,11 @@ impl Fis {
         }
         let matlab = self.dialect.is_matlab();
         for o in 0..self.outputs.len() {
-            if !self.output_defuzz(o).is_sugeno() && self.output_resolution(o) < 2 {
+            let n = self.output_resolution(o);
+            if !self.output_defuzz(o).is_sugeno() && !(2..=MAX_RESOLUTION).contains(&n) {
                 return bad(
                     self.name.clone(),
-                    format!(
-                        "resolution must be at least 2, got {}",
-                        self.output_resolution(o)
-                    ),
+                    format!("resolution must be from 2 to {MAX_RESOLUTION}, got {n}"),
                 );
             }
         }
@@ -596,7 +598,8 @@ impl Fis {
         Ok(fis)
     }
 
-    /// Writes the system in the format its extension names (see [`Fis::load`]).
+    /// Writes the system in the format its extension names (see [`Fis::load`]), atomically
+    /// ([`crate::io::write_atomic`]).
     pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
         let path = path.as_ref();
         let p = path.display().to_string();
@@ -610,7 +613,8 @@ impl Fis {
             }
             other => return Err(unknown_ext(&p, other)),
         };
-        std::fs::write(path, text).map_err(|source| Error::Io { path: p, source })
+        crate::io::write_atomic(path, text.as_bytes())
+            .map_err(|source| Error::Io { path: p, source })
     }
 }
 

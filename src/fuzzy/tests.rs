@@ -385,3 +385,18 @@ fn added_sets_get_free_names_and_a_valid_shape() {
     f.validate().unwrap();
     assert_eq!(f.add_mf(3), None);
 }
+
+/// A Mamdani output asking for more sample points than the evaluator may allocate is refused
+/// with one line (the fuzz targets found files asking for 10⁹), and the bound itself is allowed.
+#[test]
+fn an_output_resolution_beyond_the_bound_is_refused() {
+    let mut f = Fis::paper_default();
+    f.resolution = 1_000_000_000;
+    let e = f.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("resolution must be from 2 to 1000000") && !e.contains('\n'),
+        "{e}"
+    );
+    f.resolution = super::MAX_RESOLUTION;
+    f.validate().unwrap();
+}

@@ -247,8 +247,9 @@ impl Offscreen {
         Ok(out)
     }
 
-    /// Renders and writes a PNG to `path`. The path is opened for writing first, so an
-    /// unwritable path fails fast with [`Error::Io`] before any rendering.
+    /// Renders and writes a PNG to `path`, atomically ([`crate::io::write_atomic`]: a
+    /// temporary file renamed at the end, removed on failure), so an interrupted or failed
+    /// write leaves no partial PNG; an unwritable path is [`Error::Io`].
     pub fn render_png(
         &mut self,
         scene: &Scene,
@@ -258,14 +259,8 @@ impl Offscreen {
         path: &Path,
     ) -> Result<()> {
         self.check_size(width, height)?;
-        let file = std::fs::File::create(path).map_err(|e| io_err(path, e))?;
-        let result = self
-            .render_rgba(scene, camera, width, height)
-            .and_then(|rgba| write_png_to(file, path, width, height, &rgba));
-        if result.is_err() {
-            let _ = std::fs::remove_file(path);
-        }
-        result
+        let rgba = self.render_rgba(scene, camera, width, height)?;
+        write_png(path, width, height, &rgba)
     }
 }
 
@@ -274,11 +269,6 @@ fn io_err(path: &Path, source: std::io::Error) -> Error {
         path: path.display().to_string(),
         source,
     }
-}
-
-fn write_png_to(mut file: std::fs::File, path: &Path, w: u32, h: u32, rgba: &[u8]) -> Result<()> {
-    let png = encode_png(w, h, rgba)?;
-    std::io::Write::write_all(&mut file, &png).map_err(|e| io_err(path, e))
 }
 
 /// Encodes tightly packed RGBA8 rows (`w · h · 4` bytes) as PNG bytes (the one PNG encoder:
@@ -298,8 +288,8 @@ pub fn encode_png(w: u32, h: u32, rgba: &[u8]) -> Result<Vec<u8>> {
     Ok(out)
 }
 
-/// Writes tightly packed RGBA8 rows (`w · h · 4` bytes) as a PNG file.
+/// Writes tightly packed RGBA8 rows (`w · h · 4` bytes) as a PNG file, atomically.
 pub fn write_png(path: &Path, w: u32, h: u32, rgba: &[u8]) -> Result<()> {
     let png = encode_png(w, h, rgba)?;
-    std::fs::write(path, png).map_err(|e| io_err(path, e))
+    crate::io::write_atomic(path, &png).map_err(|e| io_err(path, e))
 }
