@@ -15,7 +15,7 @@
 //! Not resumed (run from sample 0): an edit outside `control`, a change of the gain layout
 //! (joint lists), and the `capture_step` controller (its swing-leg term is not replayed).
 
-use super::step::push_gains;
+use super::step::{push_gains, regulate};
 use super::*;
 
 /// The local regulator that `controller` runs, fresh (a step's start).
@@ -102,7 +102,6 @@ fn first_changed(
     let mut gains = Vec::with_capacity(ng);
     let mut saved = None;
     let mut k = 0;
-    let mut err = [0.0; NJ];
     for i in 0..len {
         if i > 0 && rec.step_of[i] != rec.step_of[i - 1] {
             // The support exchange starts fresh regulators.
@@ -114,30 +113,21 @@ fn first_changed(
             }
             k += 1;
         }
-        let (zs, zr) = (rec.zmp_sensed[i], rec.zmp_ref[i]);
-        let dev_mm = [(zr[0] - zs[0]) * 1e3, (zr[1] - zs[1]) * 1e3];
-        let outside = regs.zone.update(dev_mm);
-        let inside = regs.zone.inside();
-        let (q_ref, q) = (Recording::row(&rec.q_ref, i), Recording::row(&rec.q, i));
-        for j in 0..NJ {
-            err[j] = q_ref[j] - q[j];
-        }
         let mut du_zmp = [0.0; NJ];
         let mut du_loc = [0.0; NJ];
-        if zmp_on {
-            regs.zmp.update(dev_mm, outside, &mut du_zmp);
+        if regulate(
+            (&mut regs.zone, &mut regs.zmp, &mut regs.local),
+            zmp_on,
+            &sc.control.twins,
+            (rec.zmp_ref[i], rec.zmp_sensed[i]),
+            (Recording::row(&rec.q_ref, i), Recording::row(&rec.q, i)),
+            (&mut du_zmp, &mut du_loc),
+        )
+        .is_err()
+        {
+            // The fuzzy regulator failed here: the edited run stops at this sample.
+            return Ok((i, saved));
         }
-        match &mut regs.local {
-            LocalRegulator::Off => {}
-            LocalRegulator::Pid(p) => p.update(&err, inside, &mut du_loc),
-            LocalRegulator::Fuzzy(f) => {
-                if f.update(&err, inside, &mut du_loc).is_err() {
-                    return Ok((i, saved));
-                }
-            }
-        }
-        apply_twins(&sc.control.twins, &mut du_zmp);
-        apply_twins(&sc.control.twins, &mut du_loc);
         for d in du_loc.iter_mut() {
             // As the run adds the (here zero) swing term: −0.0 + 0.0 is +0.0.
             *d += 0.0;

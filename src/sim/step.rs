@@ -97,26 +97,17 @@ impl Simulation {
         }
         let q_ref = &q_ref_buf[..];
         // The regulators read the sensed ZMP (scenario `[sensing]`; ideal: the true one).
-        let zs = self.st.zmp_sensed;
-        let dev_mm = [(zr[0] - zs[0]) * 1e3, (zr[1] - zs[1]) * 1e3];
-        let outside = self.st.zone.update(dev_mm);
-        let inside = self.st.zone.inside();
         let mut du_zmp = [0.0; NJ];
         let mut du_loc = [0.0; NJ];
-        let mut err = [0.0; NJ];
-        for j in 0..NJ {
-            err[j] = q_ref[j] - self.st.q[j];
-        }
-        if self.st.zmp_on {
-            self.st.zmp_reg.update(dev_mm, outside, &mut du_zmp);
-        }
-        match &mut self.st.local {
-            LocalRegulator::Off => {}
-            LocalRegulator::Pid(p) => p.update(&err, inside, &mut du_loc),
-            LocalRegulator::Fuzzy(f) => f.update(&err, inside, &mut du_loc)?,
-        }
-        apply_twins(&self.scenario.control.twins, &mut du_zmp);
-        apply_twins(&self.scenario.control.twins, &mut du_loc);
+        let st = &mut self.st;
+        regulate(
+            (&mut st.zone, &mut st.zmp_reg, &mut st.local),
+            st.zmp_on,
+            &self.scenario.control.twins,
+            (zr, st.zmp_sensed),
+            (q_ref, &st.q),
+            (&mut du_zmp, &mut du_loc),
+        )?;
         for j in 0..NJ {
             du_loc[j] += du_swing[j];
         }
@@ -386,6 +377,38 @@ fn nearest_edge(poly: &Polygon, p: [f64; 2]) -> ([f64; 2], usize) {
         }
         None => (p, 0),
     }
+}
+
+/// One sample of the regulators (Eq. 1's corrections): the zone test on the deviation of the
+/// sensed ZMP `zs` from its reference `zr`, Δu_ZMP (when `zmp_on`), Δu_local on the joint errors
+/// q_ref − q, the twins applied to both. The simulation's sample and a resumed run's replay
+/// ([`super::resume`]) both call it, so the replay is the run's own arithmetic.
+pub(super) fn regulate(
+    (zone, zmp, local): (&mut ZoneTest, &mut ZmpRegulator, &mut LocalRegulator),
+    zmp_on: bool,
+    twins: &[crate::scenario::Twin],
+    (zr, zs): ([f64; 2], [f64; 2]),
+    (q_ref, q): (&[f64], &[f64]),
+    (du_zmp, du_loc): (&mut [f64; NJ], &mut [f64; NJ]),
+) -> Result<()> {
+    let dev_mm = [(zr[0] - zs[0]) * 1e3, (zr[1] - zs[1]) * 1e3];
+    let outside = zone.update(dev_mm);
+    let inside = zone.inside();
+    let mut err = [0.0; NJ];
+    for j in 0..NJ {
+        err[j] = q_ref[j] - q[j];
+    }
+    if zmp_on {
+        zmp.update(dev_mm, outside, du_zmp);
+    }
+    match local {
+        LocalRegulator::Off => {}
+        LocalRegulator::Pid(p) => p.update(&err, inside, du_loc),
+        LocalRegulator::Fuzzy(f) => f.update(&err, inside, du_loc)?,
+    }
+    apply_twins(twins, du_zmp);
+    apply_twins(twins, du_loc);
+    Ok(())
 }
 
 /// Appends one sample's scheduled gains (the order of [`gain_names`]; NaN where a gain does
