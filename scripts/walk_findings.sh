@@ -5,6 +5,8 @@
 # Usage: scripts/walk_findings.sh [path/to/halfstep] [OUT.jsonl]
 #   KXI=0 scripts/walk_findings.sh ...   the same with capture_step's ξ feedback on the ZMP off
 #                                        (walk.capture_step.k_xi = 0: step adjustment only)
+#   PARAMS="walk.capture_step.zmp_offset=false ..." scripts/walk_findings.sh ...
+#                                        any other scenario paths set for every run
 set -euo pipefail
 BIN="${1:-target/release/halfstep}"
 OUT="${2:-$(mktemp -d)/walk_findings.jsonl}"
@@ -16,6 +18,7 @@ for amp in 0 3 5; do
     part="$(mktemp -u).jsonl"
     extra=()
     if [ -n "${KXI:-}" ]; then extra=(--param "walk.capture_step.k_xi=$KXI"); fi
+    for p in ${PARAMS:-}; do extra+=(--param "$p"); done
     "$BIN" sweep scenarios/walk-pid.toml -o "$part" "${extra[@]}" \
       --controllers baseline,zmp_only,pid,fuzzy,capture_step \
       --param "perturbation.offsets_deg.9=$(python3 -c "print($a*$amp)")" \

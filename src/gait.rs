@@ -94,6 +94,43 @@ pub struct Prescription {
     same_subtree: bool,
     /// A start blend (steps after the first): from the actual state into the nominal motion.
     blend: Option<Blend>,
+    /// A constant offset of the ZMP path ramped in at the start (`capture_step`'s re-plan).
+    zmp_offset: ZmpOffset,
+}
+
+/// A constant offset P of a later step's ZMP path, ramped in by a quintic smoothstep over
+/// `ramp_s` from the step's start and held to its end (issue 19, `capture_step`'s re-plan,
+/// `walk::replan_legs`): the linear inverted pendulum's capture-point error e = δ + δ̇/ω obeys
+/// ė = ω (e − P r(t)), so an offset inside the sole brings ξ back toward the plan within the
+/// step (the ankle strategy, planned) instead of leaving all of it to the next landing.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ZmpOffset {
+    /// P (x, y in the step frame), m.
+    pub p_m: [f64; 2],
+    /// The ramp's duration, s (0: P from the start).
+    pub ramp_s: f64,
+}
+
+impl ZmpOffset {
+    /// The ramp r(t) in [0, 1].
+    pub fn ramp(&self, t: f64) -> f64 {
+        if self.ramp_s <= 0.0 {
+            return 1.0;
+        }
+        let s = (t / self.ramp_s).clamp(0.0, 1.0);
+        s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+    }
+
+    /// The offset at t (x, y), m.
+    pub fn eval(&self, t: f64) -> [f64; 2] {
+        let r = self.ramp(t);
+        [self.p_m[0] * r, self.p_m[1] * r]
+    }
+
+    /// True when there is no offset.
+    pub fn is_zero(&self) -> bool {
+        self.p_m == [0.0; 2]
+    }
 }
 
 /// The start of a later step's reference (issue 19): every joint but the held and the
@@ -181,7 +218,19 @@ impl Prescription {
             subtree,
             same_subtree,
             blend: None,
+            zmp_offset: ZmpOffset::default(),
         }
+    }
+
+    /// The same prescription with its ZMP path offset by `off` (see [`ZmpOffset`]).
+    pub fn with_zmp_offset(mut self, off: ZmpOffset) -> Prescription {
+        self.zmp_offset = off;
+        self
+    }
+
+    /// The ZMP path's offset (zero but for a `capture_step` re-plan).
+    pub fn zmp_offset(&self) -> ZmpOffset {
+        self.zmp_offset
     }
 
     fn check(&self, sc: &Scenario, model: &Model) -> Result<()> {
@@ -270,7 +319,12 @@ impl Prescription {
 
     /// The ZMP reference at `t`, m.
     pub fn zmp_ref(&self, t: f64) -> [f64; 2] {
-        [self.zmp[0].eval(t).0, self.zmp[1].eval(t).0]
+        let z = [self.zmp[0].eval(t).0, self.zmp[1].eval(t).0];
+        if self.zmp_offset.is_zero() {
+            return z;
+        }
+        let d = self.zmp_offset.eval(t);
+        [z[0] + d[0], z[1] + d[1]]
     }
 }
 
@@ -346,6 +400,9 @@ pub struct Reference {
     /// What a steered solve leaves for the next step's (its full coefficients and Jacobian);
     /// `None` for an unsteered reference.
     pub steer_warm: Option<SteerWarm>,
+    /// The constant offset of the ZMP path (a `capture_step` re-plan; zero otherwise).
+    /// `zmp_ref` includes it.
+    pub zmp_offset: ZmpOffset,
 }
 
 impl Reference {
@@ -1033,6 +1090,7 @@ fn record(s: &mut Solver, n: usize, dt: f64, trunk: Trunk, iterations: usize) ->
         valid_to_s: None,
         zmp_shift: s.shift,
         steer_warm: None,
+        zmp_offset: p.zmp_offset,
     };
     let mut d = Data::new(model);
     let held = JointSet::first(6);

@@ -120,6 +120,9 @@ pub struct WalkMetrics {
     /// Per step begun: the fraction of the full steering shift the sole allowed (1: the trunk
     /// ends the step in the periodic state; null: not steered).
     pub trunk_steer_fraction: Vec<Option<f64>>,
+    /// Per step begun: `capture_step`'s re-planned offset of the ZMP path (x, y in the step
+    /// frame, `gait::ZmpOffset`), mm (null: none, e.g. the first step or another controller).
+    pub zmp_offset_mm: Vec<Option<[f64; 2]>>,
 }
 
 /// The walk metrics of a recording (None for a single half-step).
@@ -188,6 +191,7 @@ pub fn walk_metrics(rec: &Recording, recovered_mm: f64) -> Option<WalkMetrics> {
             .collect(),
         trunk_steer_mm: rec.steps.iter().map(|s| s.trunk_steer_mm).collect(),
         trunk_steer_fraction: rec.steps.iter().map(|s| s.trunk_steer_fraction).collect(),
+        zmp_offset_mm: rec.steps.iter().map(|s| s.zmp_offset_mm).collect(),
     })
 }
 

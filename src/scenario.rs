@@ -284,6 +284,8 @@ impl Walk {
             (c.replan_until_s, "replan_until_s"),
             (c.swing_kp, "swing_kp"),
             (c.swing_kd, "swing_kd"),
+            (c.zmp_offset_ramp_s, "zmp_offset_ramp_s"),
+            (c.swing_max_v, "swing_max_v"),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(Error::input(
@@ -337,7 +339,8 @@ impl Walk {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CaptureStep {
-    /// k_xi of the ξ feedback (> 1); Atlas 1.5–2.5. 0 turns (a) off.
+    /// k_xi of the ξ feedback (> 1; Atlas 1.5–2.5), or 0: (a) off, the default (measured, issue
+    /// 19: with k_xi = 2 the trunk takes the ZMP correction, leans, and every perturbed walk falls).
     pub k_xi: f64,
     /// The feedback's ZMP target stays this far inside the sole, m.
     pub zmp_margin_m: f64,
@@ -363,12 +366,23 @@ pub struct CaptureStep {
     pub swing_kp: f64,
     /// Swing-leg joint PD: V·s/rad.
     pub swing_kd: f64,
+    /// The swing-leg PD's output per joint is clamped to ±this, V (the motor's voltage range:
+    /// a stiff PD on a perturbed joint would otherwise ask for tens of volts at once).
+    pub swing_max_v: f64,
+    /// A later step's re-plan offsets its ZMP path by a constant P (ramped in over
+    /// `zmp_offset_ramp_s`, within the sole less `zmp_margin_m`) chosen so that the linear
+    /// inverted pendulum brings ξ back to the plan by the step's end, and moves the CoM path
+    /// with it (`gait::ZmpOffset`); what P cannot absorb the landing takes. Off: the re-plan's
+    /// ZMP path is the nominal one.
+    pub zmp_offset: bool,
+    /// The ramp of that offset, s.
+    pub zmp_offset_ramp_s: f64,
 }
 
 impl Default for CaptureStep {
     fn default() -> Self {
         CaptureStep {
-            k_xi: 2.0,
+            k_xi: 0.0,
             zmp_margin_m: 0.02,
             step_adjust: true,
             offset_b_m: [0.0, 0.0],
@@ -378,8 +392,11 @@ impl Default for CaptureStep {
             replan_from_s: 0.02,
             replan_every_s: 0.02,
             replan_until_s: 0.08,
-            swing_kp: 100.0,
-            swing_kd: 4.0,
+            swing_kp: 1500.0,
+            swing_kd: 30.0,
+            swing_max_v: 12.0,
+            zmp_offset: true,
+            zmp_offset_ramp_s: 0.1,
         }
     }
 }

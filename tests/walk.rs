@@ -161,6 +161,11 @@ fn bad_walk_input_names_the_field() {
             ParamValue::Float(-0.01),
             "walk.capture_step.zmp_margin_m",
         ),
+        (
+            "walk.capture_step.swing_max_v",
+            ParamValue::Float(-1.0),
+            "walk.capture_step.swing_max_v",
+        ),
         ("walk.friction", ParamValue::Float(-1.0), "walk.friction"),
     ] {
         let e = sc.with_values(&[(path, &value)]).unwrap_err().to_string();
@@ -316,5 +321,41 @@ fn a_steered_trunk_ends_where_it_was_sent() {
     assert_ne!(
         hot.zmp_shift, r.zmp_shift,
         "the warm start is not the answer"
+    );
+}
+
+/// Issue 19's target on the outward patterns: pushed toward the swing side (− + − + at 3°),
+/// `capture_step` lands its first step outward, catches ξ at the second landing (< 20 mm,
+/// `recovered_at_step` ≤ 2) and completes the 4-step walk; with its re-plan's ZMP offset off
+/// (`walk.capture_step.zmp_offset = false`) it does not recover (the ablation of that part).
+#[test]
+fn capture_step_recovers_within_two_steps_when_pushed_outward() {
+    let mut sc = walk();
+    for (k, s) in [("9", -3.0), ("15", 3.0), ("16", -3.0), ("22", 3.0)] {
+        sc.perturbation.offsets_deg.insert(k.to_string(), s);
+    }
+    let model = sc.build_model().unwrap();
+    let r = experiment::reference(&sc, &model).unwrap();
+    let (_, m) = experiment::run_one(&sc, &model, r, Controller::CaptureStep).unwrap();
+    let w = m.walk.unwrap();
+    assert_eq!(w.steps_completed, 4, "{}", m.outcome);
+    assert!(!w.fell, "{}", m.outcome);
+    let at = w.recovered_at_step.expect("recovered");
+    assert!(at <= 2, "recovered at step {at}");
+    // Every later step's re-plan used a ZMP offset; the first step's reference is the nominal.
+    assert!(w.zmp_offset_mm[0].is_none());
+    assert!(w.zmp_offset_mm[1..].iter().all(|o| o.is_some()));
+    let off = sc
+        .with_values(&[("walk.capture_step.zmp_offset", &ParamValue::Bool(false))])
+        .unwrap();
+    let model = off.build_model().unwrap();
+    let r = experiment::reference(&off, &model).unwrap();
+    let (_, m) = experiment::run_one(&off, &model, r, Controller::CaptureStep).unwrap();
+    let w = m.walk.unwrap();
+    assert!(
+        w.recovered_at_step.is_none_or(|s| s > 2),
+        "without the offset: {} (recovered at {:?})",
+        m.outcome,
+        w.recovered_at_step
     );
 }

@@ -105,6 +105,9 @@ pub struct StepInfo {
     /// The fraction of the full steering shift used (1: the trunk ends in the periodic state;
     /// less where the sole cuts it short); None where not steered.
     pub trunk_steer_fraction: Option<f64>,
+    /// A `capture_step` re-plan's constant offset of the ZMP path (x, y in the step frame;
+    /// `gait::ZmpOffset`), mm; None where there is none.
+    pub zmp_offset_mm: Option<[f64; 2]>,
 }
 
 impl StepInfo {
@@ -129,6 +132,7 @@ impl StepInfo {
             reference_note: None,
             trunk_steer_mm: None,
             trunk_steer_fraction: None,
+            zmp_offset_mm: (!r.zmp_offset.is_zero()).then(|| r.zmp_offset.p_m.map(|x| 1e3 * x)),
         }
     }
 }

@@ -197,9 +197,11 @@ impl Simulation {
                 }
             }
         }
+        let lim = cfg.swing_max_v;
         for &j in &SWING {
-            du_swing[j] =
-                cfg.swing_kp * (q1[j] - self.st.q[j]) + cfg.swing_kd * (v1[j] - self.st.v[j]);
+            du_swing[j] = (cfg.swing_kp * (q1[j] - self.st.q[j])
+                + cfg.swing_kd * (v1[j] - self.st.v[j]))
+                .clamp(-lim, lim);
         }
     }
 
@@ -365,6 +367,9 @@ impl Simulation {
                 max_dx_m: cs.max_adjust_x_m,
                 min_y_m: cs.min_width_m,
                 max_y_m: cs.max_width_m,
+                zmp_offset: cs
+                    .zmp_offset
+                    .then_some((cs.zmp_margin_m, cs.zmp_offset_ramp_s)),
             }
         } else {
             walk::Landing::Nominal
