@@ -3,8 +3,8 @@
 # lateral/medial sign patterns of joints (9, 15, 16, 22) at 0, 3 and 5 deg, for the five
 # controllers. Writes one JSON line per run (halfstep sweep) and prints the table of the README.
 # Usage: scripts/walk_findings.sh [path/to/halfstep] [OUT.jsonl]
-#   KXI=0 scripts/walk_findings.sh ...   the same with capture_step's ξ feedback on the ZMP off
-#                                        (walk.capture_step.k_xi = 0: step adjustment only)
+#   KXI=2 scripts/walk_findings.sh ...   the same with capture_step's ξ feedback on the ZMP at k_xi = 2
+#                                        (walk.capture_step.k_xi; the default 0 is off)
 #   PARAMS="walk.capture_step.zmp_offset=false ..." scripts/walk_findings.sh ...
 #                                        any other scenario paths set for every run
 set -euo pipefail

@@ -179,7 +179,7 @@ enum ControllerArg {
     /// + the fuzzy local regulator.
     #[value(name = "fuzzy")]
     Fuzzy,
-    /// pid + capture-point feedback, step adjustment, swing tracking (issue 19).
+    /// pid + step adjustment with a re-planned ZMP offset, swing tracking (issue 19).
     #[value(name = "capture_step")]
     CaptureStep,
 }
