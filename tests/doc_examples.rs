@@ -6,11 +6,19 @@
 //! `halfstep` line is run with `--help` appended. The conventions are in
 //! docs/guide/introduction.md ("Conventions of this guide").
 //!
+//! The ```` ```sh ```` blocks and the backticked commands of the prose (cargo, scripts, fuzz
+//! targets) are checked without being run: tests/doc_examples/sh.rs.
+//!
 //! Also here: the scenario reference of docs/guide/formats.md against the scenario's own types
 //! (`Scenario::leaf_paths`), both ways.
 //!
 //! Only with the `gui` feature: the examples include `screenshot`, `figures` and `animate`.
 #![cfg(feature = "gui")]
+
+#[path = "doc_examples/sh.rs"]
+mod sh;
+#[path = "doc_examples/sh_words.rs"]
+mod sh_words;
 
 use halfstep::scenario::Scenario;
 use std::collections::BTreeSet;
@@ -332,6 +340,147 @@ fn readme_and_guide_examples_run() {
         failures.len(),
         failures.join("\n\n")
     );
+}
+
+/// Every sh-block line and prose command of README.md and the guide (tests/doc_examples/sh.rs):
+/// `halfstep` lines parse-checked in a scratch folder, the rest checked without running.
+#[test]
+fn sh_blocks_and_prose_commands_check() {
+    let start = Instant::now();
+    let checker = sh::Checker::new(&root(), Path::new(env!("CARGO_BIN_EXE_halfstep")));
+    let mut lines = Vec::new();
+    let mut failures = Vec::new();
+    for f in doc_files() {
+        let text = std::fs::read_to_string(&f).unwrap();
+        let name = f.strip_prefix(root()).unwrap().display().to_string();
+        let (block_lines, fence_errors) = sh::sh_lines_of(&text, &name);
+        lines.extend(block_lines);
+        failures.extend(fence_errors);
+        lines.extend(sh::prose_spans(&text, &name));
+    }
+    let n_sh = lines.iter().filter(|l| !l.prose).count();
+    let n_prose = lines.len() - n_sh;
+    // The quick start, the benchmarks, the fuzz runs: an extraction that finds few is broken.
+    assert!(n_sh >= 15, "only {n_sh} sh-block lines found");
+    assert!(n_prose >= 50, "only {n_prose} prose commands found");
+    let report = checker.check_all(&lines);
+    for n in &report.notes {
+        eprintln!("doc sh commands: {n}");
+    }
+    failures.extend(report.failures);
+    let dir = Scratch::new(usize::MAX);
+    for (here, command) in &report.parse_checks {
+        let (ok, output) = shell(command, &dir.0);
+        if !ok {
+            failures.push(format!("{here}: `{command}` does not parse:\n{output}"));
+        }
+    }
+    eprintln!(
+        "doc sh commands: {n_sh} sh-block lines, {n_prose} prose commands checked \
+         ({} halfstep lines parse-checked), in {:.1} s",
+        report.parse_checks.len(),
+        start.elapsed().as_secs_f64()
+    );
+    assert!(
+        failures.is_empty(),
+        "{} documented command(s) failed the check:\n\n{}",
+        failures.len(),
+        failures.join("\n\n")
+    );
+}
+
+/// The sh checker accepts what the conventions allow and refuses the rest (a wrong target, a
+/// missing script, an unknown command), with the file and line.
+#[test]
+fn sh_checker_refuses_what_it_should() {
+    let checker = sh::Checker::new(&root(), Path::new(env!("CARGO_BIN_EXE_halfstep")));
+    let md = "```sh\ncargo bench --no-default-features --bench walk -- filter  # a comment\n\
+              KXI=0 scripts/walk_findings.sh target/release/halfstep\nexport A=1\n\
+              cd fuzz\ncargo +nightly fuzz run fis corpus/fis -- -dict=dict/fis.dict\n\
+              halfstep sweep --param a=1 \\\n  -o x.jsonl && halfstep run 2>&1 > log\n```\n\
+              ```\nuntyped\n```\nSee `cargo test --release --test doc_examples` and \
+              `halfstep fis\neval`, not `halfstep:`.\n";
+    let (lines, errors) = sh::sh_lines_of(md, "x.md");
+    assert_eq!(
+        errors,
+        vec!["x.md:10: a fence without a language (mark it sh, console, text, …)"]
+    );
+    assert_eq!(lines.len(), 6, "{lines:?}");
+    assert_eq!(
+        (lines[5].line, lines[5].text.as_str()),
+        (
+            7,
+            "halfstep sweep --param a=1    -o x.jsonl && halfstep run 2>&1 > log"
+        )
+    );
+    let spans = sh::prose_spans(md, "x.md");
+    let texts: Vec<_> = spans.iter().map(|s| (s.line, s.text.as_str())).collect();
+    assert_eq!(
+        texts,
+        vec![
+            (13, "cargo test --release --test doc_examples"),
+            (13, "halfstep fis eval")
+        ]
+    );
+    assert_eq!(
+        sh::commands_of("A=\"x y\" b 'c d' e\\ f # g; h").unwrap(),
+        vec![vec!["A=x y", "b", "c d", "e f"]]
+    );
+    let mut all = lines.clone();
+    all.extend(spans);
+    let report = checker.check_all(&all);
+    assert!(report.failures.is_empty(), "{:?}", report.failures);
+    assert_eq!(
+        report
+            .parse_checks
+            .iter()
+            .map(|c| c.1.as_str())
+            .collect::<Vec<_>>(),
+        vec![
+            "halfstep 'sweep' '--param' 'a=1' '-o' 'x.jsonl' --help",
+            "halfstep 'run' --help"
+        ]
+    );
+    for bad in [
+        "cargo bench --bench nope",
+        "cargo bench --no-default-features --bench render",
+        "cargo test --test nope",
+        "cargo run --example nope",
+        "cargo test --relase",
+        "cargo +nightly fuzz run nope",
+        "cargo fuzz run",
+        "scripts/nope.sh",
+        "python3 examples/ray_sweep.py --no-such-flag",
+        "python3 scripts/design_gait.py scenarios/nope.toml",
+        "scripts/design_gait.py",
+        "make all",
+        "cd nowhere",
+        "halfstep $(echo run)",
+    ] {
+        let l = sh::ShLine {
+            file: "y.md".into(),
+            line: 3,
+            block: 1,
+            text: bad.into(),
+            prose: false,
+        };
+        let r = checker.check_all(&[l]);
+        assert!(
+            r.failures.len() == 1 && r.failures[0].starts_with("y.md:3: "),
+            "{bad}: {:?}",
+            r.failures
+        );
+    }
+    for (bad, prose) in [("halfstep nope", true), ("halfstep run --nope", true)] {
+        let l = sh::ShLine {
+            file: "y.md".into(),
+            line: 3,
+            block: 0,
+            text: bad.into(),
+            prose,
+        };
+        assert_eq!(checker.check_all(&[l]).failures.len(), 1, "{bad}");
+    }
 }
 
 /// A path with its numeric segments (array indices, joint numbers) written `N`.
