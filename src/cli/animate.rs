@@ -48,7 +48,7 @@ pub fn controller_label(c: halfstep::sim::Controller) -> &'static str {
         Controller::ZmpOnly => "ZMP regulator only",
         Controller::Pid => "PID",
         Controller::Fuzzy => "fuzzy",
-        Controller::CaptureStep => "capture_step (ξ feedback + step adjustment)",
+        Controller::CaptureStep => "capture_step (step adjustment)",
     }
 }
 
