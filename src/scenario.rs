@@ -510,6 +510,9 @@ pub struct Control {
     pub twins: Vec<Twin>,
 }
 
+/// The first line's prefix of a recovery file ([`Scenario::to_recovery_toml`]).
+const RECOVERY_HEAD: &str = "# halfstep recovery; base_dir = ";
+
 impl Scenario {
     /// Parses a scenario; `name` (a file name) appears in error messages with the line.
     pub fn from_toml(text: &str, name: &str) -> Result<Scenario> {
@@ -548,6 +551,42 @@ impl Scenario {
     /// As TOML text.
     pub fn to_toml(&self) -> String {
         toml::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The workbench's recovery file: [`Scenario::to_toml`] after a first comment line that
+    /// keeps the folder the scenario's relative paths (`body.file`, `control.fuzzy.file`)
+    /// resolve against, `# halfstep recovery; base_dir = "…"` (a TOML string; a non-UTF-8 path
+    /// is kept lossily). Read back with [`Scenario::load_recovery`].
+    pub fn to_recovery_toml(&self) -> String {
+        let head = match &self.base_dir {
+            Some(d) => format!(
+                "{RECOVERY_HEAD}{}\n",
+                toml::Value::String(d.to_string_lossy().into_owned())
+            ),
+            None => String::new(),
+        };
+        head + &self.to_toml()
+    }
+
+    /// Reads a recovery file written by [`Scenario::to_recovery_toml`]: the scenario, with its
+    /// `base_dir` the one recorded in the first line (without that line, the file's folder, as
+    /// [`Scenario::load`]), so that relative paths resolve as they did before the crash.
+    pub fn load_recovery(path: &Path) -> Result<Scenario> {
+        let mut s = Scenario::load(path)?;
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            source: e,
+        })?;
+        if let Some(rest) = text
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix(RECOVERY_HEAD))
+            && let Ok(t) = toml::from_str::<toml::Table>(&format!("d = {rest}"))
+            && let Some(toml::Value::String(d)) = t.get("d")
+        {
+            s.base_dir = Some(PathBuf::from(d));
+        }
+        Ok(s)
     }
 
     /// A stable 64-bit FNV-1a hash of the scenario's canonical TOML, as 16 hex digits.
@@ -878,6 +917,24 @@ fn schedule_ok(r: &Schedule, what: &str) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_recovery_file_keeps_the_scenarios_folder() {
+        let dir = std::env::temp_dir().join(format!("halfstep-recovery-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut sc = Scenario::paper();
+        sc.body.file = Some("my-body.toml".into());
+        let from = PathBuf::from("/data/robots/\"mine\" é");
+        sc.base_dir = Some(from.clone());
+        let path = dir.join("recovery.toml");
+        crate::io::write_atomic(&path, sc.to_recovery_toml().as_bytes()).unwrap();
+        let back = Scenario::load_recovery(&path).unwrap();
+        assert_eq!(back, sc);
+        assert_eq!(back.resolve("my-body.toml"), from.join("my-body.toml"));
+        // A plain scenario file read as a recovery file: its own folder, as `load`.
+        std::fs::write(&path, Scenario::paper().to_toml()).unwrap();
+        assert_eq!(Scenario::load_recovery(&path).unwrap().base_dir, Some(dir));
+    }
 
     #[test]
     fn builtin_scenarios_parse_and_round_trip() {

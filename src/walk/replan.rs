@@ -8,9 +8,12 @@
 //! step) and grows otherwise. The support hip follows its nominal path shifted by δ(t) (pelvis
 //! orientation nominal), and the swing ankle goes from where it is to the nominal landing
 //! (a quintic smoothstep on the nominal swing path's offset); both by inverse kinematics of the
-//! five main joints of each leg at the scenario's keyframe times, splined (C2). The trunk is then
-//! solved by the semi-inverse method as for any step, and the start blend removes what remains of
-//! the (q, v) mismatch at t = 0.
+//! five main joints of each leg at the scenario's keyframe times, splined (C2). For
+//! `capture_step` ([`Landing::FollowCapturePoint`] with `zmp_offset`) the step's ZMP path is offset
+//! by a constant P chosen to bring ξ's error to zero by the step's end ([`offset_plan`]), δ(t) is
+//! that of the offset path ([`lip_error`]), and the landing moves by the error left. The trunk
+//! is then solved by the semi-inverse method as for any step, and the start blend removes what
+//! remains of the (q, v) mismatch at t = 0.
 
 use crate::dynamics::{self, Data};
 use crate::error::{Error, Result};

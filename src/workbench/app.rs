@@ -655,8 +655,8 @@ impl App {
     /// Writes the recovery file (unsaved edits), when a config dir is set.
     pub fn write_recovery(&self) {
         if let Some(d) = &self.config_dir {
-            let _ =
-                files::write_atomic(&d.join("recovery.toml"), self.scenario.to_toml().as_bytes());
+            let text = self.scenario.to_recovery_toml();
+            let _ = files::write_atomic(&d.join("recovery.toml"), text.as_bytes());
         }
     }
 

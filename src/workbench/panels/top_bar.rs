@@ -155,7 +155,7 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
         ui.horizontal(|ui| {
             ui.colored_label(ORANGE, "Unsaved edits from a previous session were found.");
             if ui.button("Restore them").clicked() {
-                if let Ok(sc) = crate::scenario::Scenario::load(&p)
+                if let Ok(sc) = crate::scenario::Scenario::load_recovery(&p)
                     && app.replace_scenario(sc, None)
                 {
                     app.dirty = true;
