@@ -5,7 +5,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use halfstep::dynamics::{self, Data, JointSet};
 use halfstep::gait;
-use halfstep::model::{self, Actuator, NJ};
+use halfstep::model::{self, Actuator, PAPER_NJ};
 use halfstep::scenario::{LocalKind, Scenario};
 use halfstep::sim::Simulation;
 use std::hint::black_box;
@@ -13,7 +13,7 @@ use std::sync::Arc;
 
 fn state(seed: u64) -> Vec<f64> {
     let mut s = seed;
-    (0..NJ)
+    (0..PAPER_NJ)
         .map(|_| {
             s ^= s << 13;
             s ^= s >> 7;

@@ -6,7 +6,6 @@
 //! deviation (both components inside) for the local gains and k_fuzzy.
 
 use crate::error::{Error, Result};
-use crate::model::NJ;
 use crate::scenario::{Control, Schedule, ScheduledPid, Twin};
 
 /// A gain that grows by `inc` per sample up to `max`, or shrinks by `dec` down to `min`
@@ -158,7 +157,7 @@ impl ZmpRegulator {
     /// One sample: `dev_mm` = ZMP reference − sensed (x, y), mm; `outside` = that direction is
     /// outside the zone (see [`ZoneTest`]); adds Δu_ZMP into `du`. Table 1's gains are per mm of
     /// deviation (V/mm), as the paper measures the zone.
-    pub fn update(&mut self, dev_mm: [f64; 2], outside: [bool; 2], du: &mut [f64; NJ]) {
+    pub fn update(&mut self, dev_mm: [f64; 2], outside: [bool; 2], du: &mut [f64]) {
         for z in self.joints.iter_mut() {
             let (e, outside) = match z.dir {
                 Dir::X => (dev_mm[0], outside[0]),
@@ -237,7 +236,7 @@ impl LocalPid {
         Ok(LocalPid { joints })
     }
     /// One sample: `err[j]` = q_ref − q (rad); `inside` = ZMP inside the zone; adds into `du`.
-    pub fn update(&mut self, err: &[f64], inside: bool, du: &mut [f64; NJ]) {
+    pub fn update(&mut self, err: &[f64], inside: bool, du: &mut [f64]) {
         for (j, g, s) in self.joints.iter_mut() {
             g.kp.step(inside);
             g.ki.step(inside);
@@ -248,14 +247,16 @@ impl LocalPid {
 }
 
 /// Adds each twin's share of the support joint's correction: `du[to] += sign · du[from]`
-/// (the source values are read before any twin is written; any number of twins).
-pub fn apply_twins(twins: &[Twin], du: &mut [f64; NJ]) {
-    let mut add = [0.0; NJ];
+/// (the source values are read before any twin is written; any number of twins). `add` is a
+/// work buffer of `du`'s length (overwritten), so that the per-sample path does not allocate.
+pub fn apply_twins(twins: &[Twin], du: &mut [f64], add: &mut [f64]) {
+    debug_assert_eq!(du.len(), add.len());
+    add.fill(0.0);
     for t in twins {
         add[t.to - 1] += t.sign * du[t.from - 1];
     }
-    for (d, a) in du.iter_mut().zip(add) {
-        *d += a;
+    for (d, a) in du.iter_mut().zip(add.iter()) {
+        *d += *a;
     }
 }
 

@@ -15,7 +15,7 @@
 
 use crate::dynamics::{self, Data, JointSet, Polygon};
 use crate::error::{Error, Result};
-use crate::model::{Model, NJ};
+use crate::model::Model;
 use crate::scenario::Scenario;
 use crate::spatial::{Force, M3, Motion, Se3, V3};
 
@@ -361,7 +361,9 @@ pub struct Reference {
     pub dt: f64,
     /// Number of samples + 1 (t = 0 … T).
     pub len: usize,
-    /// Joint angles, rad, `len × 54` row-major.
+    /// Joints per row of the per-joint arrays (the model's `nv()`).
+    pub nv: usize,
+    /// Joint angles, rad, `len × nv` row-major.
     pub q: Vec<f64>,
     /// Joint velocities, rad/s.
     pub v: Vec<f64>,
@@ -406,9 +408,10 @@ pub struct Reference {
 }
 
 impl Reference {
-    /// Row `i` of a `len × 54` array.
-    pub fn row(x: &[f64], i: usize) -> &[f64] {
-        &x[i * NJ..(i + 1) * NJ]
+    /// Row `i` of one of this reference's `len × nv` arrays (`q`, `v`, `a`, `tau`, `u`).
+    pub fn row<'a>(&self, x: &'a [f64], i: usize) -> &'a [f64] {
+        debug_assert_eq!(x.len(), self.len * self.nv);
+        &x[i * self.nv..(i + 1) * self.nv]
     }
     /// Time of sample `i`, s.
     pub fn time(&self, i: usize) -> f64 {
@@ -425,7 +428,7 @@ impl Reference {
     /// Range (min, max) of joint `j`'s angle over the half-step, rad.
     pub fn range(&self, j: usize) -> (f64, f64) {
         (0..self.len)
-            .map(|i| self.q[i * NJ + j])
+            .map(|i| self.q[i * self.nv + j])
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
                 (lo.min(x), hi.max(x))
             })
@@ -567,9 +570,9 @@ impl<'a> Solver<'a> {
             model,
             p,
             data: Data::new(model),
-            q: vec![0.0; NJ],
-            v: vec![0.0; NJ],
-            a: vec![0.0; NJ],
+            q: vec![0.0; model.nv()],
+            v: vec![0.0; model.nv()],
+            a: vec![0.0; model.nv()],
             half_dt: dt / 2.0,
             lower: Vec::with_capacity(2 * n + 1),
             upper,
@@ -1051,13 +1054,14 @@ enum Trunk<'t> {
 fn record(s: &mut Solver, n: usize, dt: f64, trunk: Trunk, iterations: usize) -> Result<Reference> {
     let (model, p) = (s.model, s.p);
     let len = n + 1;
-    let mut qs = vec![0.0; len * NJ];
-    let mut vs = vec![0.0; len * NJ];
+    let nv = model.nv();
+    let mut qs = vec![0.0; len * nv];
+    let mut vs = vec![0.0; len * nv];
     let comp = p.comp;
     let mut put = |i: usize, qc: [f64; 2], vc: [f64; 2]| {
         for k in 0..2 {
-            qs[i * NJ + comp[k]] = qc[k];
-            vs[i * NJ + comp[k]] = vc[k];
+            qs[i * nv + comp[k]] = qc[k];
+            vs[i * nv + comp[k]] = vc[k];
         }
     };
     match trunk {
@@ -1073,11 +1077,12 @@ fn record(s: &mut Solver, n: usize, dt: f64, trunk: Trunk, iterations: usize) ->
     let mut out = Reference {
         dt,
         len,
+        nv,
         q: qs,
         v: vs,
-        a: vec![0.0; len * NJ],
-        tau: vec![0.0; len * NJ],
-        u: vec![0.0; len * NJ],
+        a: vec![0.0; len * nv],
+        tau: vec![0.0; len * nv],
+        u: vec![0.0; len * nv],
         zmp_ref: Vec::with_capacity(len),
         zmp: Vec::with_capacity(len),
         com: Vec::with_capacity(len),
@@ -1094,22 +1099,22 @@ fn record(s: &mut Solver, n: usize, dt: f64, trunk: Trunk, iterations: usize) ->
     };
     let mut d = Data::new(model);
     let held = JointSet::first(6);
-    let (mut q, mut v, mut a) = ([0.0; NJ], [0.0; NJ], [0.0; NJ]);
+    let (mut q, mut v, mut a) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
     for i in 0..len {
         let t = i as f64 * dt;
-        let row = i * NJ..(i + 1) * NJ;
+        let row = i * nv..(i + 1) * nv;
         p.fill(t, &mut q, &mut v, &mut a);
         for k in 0..2 {
-            q[comp[k]] = out.q[i * NJ + comp[k]];
-            v[comp[k]] = out.v[i * NJ + comp[k]];
+            q[comp[k]] = out.q[i * nv + comp[k]];
+            v[comp[k]] = out.v[i * nv + comp[k]];
         }
         let ac = s.accel(t, [q[comp[0]], q[comp[1]]], [v[comp[0]], v[comp[1]]])?;
         a[comp[0]] = ac[0];
         a[comp[1]] = ac[1];
         // One RNEA gives both the torques and the ground reaction (hence the ZMP).
         let tau = dynamics::rnea(model, &mut d, &q, &v, &a);
-        for j in 0..NJ {
-            out.u[i * NJ + j] = if held.contains(j) || model.gain[j] == 0.0 {
+        for j in 0..nv {
+            out.u[i * nv + j] = if held.contains(j) || model.gain[j] == 0.0 {
                 0.0
             } else {
                 (tau[j] + model.damping_nms[j] * v[j]) / model.gain[j]
@@ -1122,12 +1127,12 @@ fn record(s: &mut Solver, n: usize, dt: f64, trunk: Trunk, iterations: usize) ->
             None if s.tail_ok && i > 0 && i * 10 >= 9 * (len - 1) => {
                 out.valid_to_s = Some((i - 1) as f64 * dt);
                 for k in i..len {
-                    let (prev, cur) = ((k - 1) * NJ, k * NJ);
-                    out.q.copy_within(prev..prev + NJ, cur);
-                    out.u.copy_within(prev..prev + NJ, cur);
-                    out.tau.copy_within(prev..prev + NJ, cur);
-                    out.v[cur..cur + NJ].fill(0.0);
-                    out.a[cur..cur + NJ].fill(0.0);
+                    let (prev, cur) = ((k - 1) * nv, k * nv);
+                    out.q.copy_within(prev..prev + nv, cur);
+                    out.u.copy_within(prev..prev + nv, cur);
+                    out.tau.copy_within(prev..prev + nv, cur);
+                    out.v[cur..cur + nv].fill(0.0);
+                    out.a[cur..cur + nv].fill(0.0);
                     out.zmp_ref.push(s.zmp_ref(k as f64 * dt));
                     out.zmp.push(*out.zmp.last().expect("a sample"));
                     out.com.push(*out.com.last().expect("a sample"));
@@ -1157,9 +1162,9 @@ fn record(s: &mut Solver, n: usize, dt: f64, trunk: Trunk, iterations: usize) ->
         out.capture_point
             .push(crate::capture::capture_point(*c, *cd, out.omega));
     }
-    out.reach_region =
-        crate::capture::reach_region(model, &[0.0; NJ], Reference::row(&out.q, len - 1));
-    out.landing_center_m = swing_sole_center(model, &mut d, Reference::row(&out.q, len - 1));
+    let q_end = out.row(&out.q, len - 1);
+    out.reach_region = crate::capture::reach_region(model, &vec![0.0; nv], q_end);
+    out.landing_center_m = swing_sole_center(model, &mut d, q_end);
     Ok(out)
 }
 

@@ -2,7 +2,7 @@
 //! corrective effort and the ZMP's calmness.
 
 use crate::dynamics::{self, Data};
-use crate::model::{Model, NJ};
+use crate::model::Model;
 use crate::sim::{Balance, Recording, outcome_text};
 use serde::Serialize;
 
@@ -227,15 +227,15 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
             tv += step;
             vel2 += (step / dt).powi(2);
         }
-        for j in 0..NJ {
-            let du = rec.du_zmp[i * NJ + j] + rec.du_local[i * NJ + j];
+        for j in 0..rec.nv {
+            let du = rec.du_zmp[i * rec.nv + j] + rec.du_local[i * rec.nv + j];
             effort += du * du * dt;
         }
     }
     let last = n.saturating_sub(1);
-    let q = Recording::row(&rec.q, last);
-    let qr = Recording::row(&rec.q_ref, last);
-    let err_all = (0..NJ)
+    let q = rec.row(&rec.q, last);
+    let qr = rec.row(&rec.q_ref, last);
+    let err_all = (0..rec.nv)
         .map(|j| (q[j] - qr[j]).powi(2))
         .sum::<f64>()
         .sqrt()
@@ -337,7 +337,7 @@ fn swing_foot(model: &Model, d: &mut Data, rec: &Recording) -> (Option<usize>, f
 fn perturbed_errors(rec: &Recording, perturbed: &[usize]) -> (f64, f64, f64) {
     let n = rec.len();
     let norm = |i: usize| {
-        let (q, qr) = (Recording::row(&rec.q, i), Recording::row(&rec.q_ref, i));
+        let (q, qr) = (rec.row(&rec.q, i), rec.row(&rec.q_ref, i));
         perturbed
             .iter()
             .map(|&j| (q[j] - qr[j]).powi(2))

@@ -223,22 +223,23 @@ pub fn recorded_swing_sole_height_m(
     rec: &Recording,
     i: usize,
 ) -> f64 {
-    let q = Recording::row(&rec.q, i);
+    let q = rec.row(&rec.q, i);
     if !q.iter().all(|v| v.is_finite()) {
         return f64::NAN;
     }
     with_sample_model(model, data, rec, i, |m, d| swing_sole_height_m(m, d, q))
 }
 
-/// The first sample of the configurations `q` (rows of 54, as in [`Recording::q`]) at which
+/// The first sample of the configurations `q` (rows of `model.nv()`, as in [`Recording::q`]) at which
 /// the swing foot reaches the ground (lowest sole point at z ≤ 0: touch-down, the start of
 /// double support, as the simulation detects it), from
 /// [`touchdown_search_start`](crate::sim::touchdown_search_start) on so the toe-off does not
 /// count. For a reference motion (the plain model) of `samples + 1` rows.
 pub fn touchdown_sample(model: &Model, data: &mut Data, q: &[f64]) -> Option<usize> {
-    let n = q.len() / crate::model::NJ;
+    let nv = model.nv();
+    let n = q.len() / nv;
     (crate::sim::touchdown_search_start(n.saturating_sub(1))..n).find(|&i| {
-        let q = Recording::row(q, i);
+        let q = &q[i * nv..(i + 1) * nv];
         q.iter().all(|v| v.is_finite()) && swing_sole_height_m(model, data, q) <= 0.0
     })
 }
@@ -278,7 +279,7 @@ pub fn previous_into(
     let i = i.min(prev.len() - 1);
     let pose = &mut input.previous;
     with_sample_model(model, data, prev, i, |mm, dd| {
-        body_pose_into(mm, dd, Recording::row(&prev.q, i), pose)
+        body_pose_into(mm, dd, prev.row(&prev.q, i), pose)
     });
     if let Some(f) = sample_frame(prev, i) {
         pose_to_world(pose, &f);
@@ -305,15 +306,10 @@ pub fn scene_input_into(
 ) {
     let i = i.min(rec.len().saturating_sub(1));
     let frame = sample_frame(rec, i);
-    body_pose_into(
-        model,
-        data,
-        Recording::row(&rec.q_ref, i),
-        &mut input.reference,
-    );
+    body_pose_into(model, data, rec.row(&rec.q_ref, i), &mut input.reference);
     let (actual, soles) = (&mut input.actual, &mut input.soles);
     with_sample_model(model, data, rec, i, |mm, dd| {
-        body_pose_into(mm, dd, Recording::row(&rec.q, i), actual);
+        body_pose_into(mm, dd, rec.row(&rec.q, i), actual);
         // Only soles on (or within 5 mm of) the ground are drawn as footprints; the polygon buffers
         // of the previous call are reused.
         let mut k = 0;
@@ -371,7 +367,7 @@ pub fn scene_input_into(
         .reach_region
         .extend(rec.reach_region.points().iter().map(here));
     input.zone_radius_m = zone_mm * 1e-3;
-    let com_ref = dynamics::center_of_mass(model, data, Recording::row(&rec.q_ref, i)).to_array();
+    let com_ref = dynamics::center_of_mass(model, data, rec.row(&rec.q_ref, i)).to_array();
     let (com, com_ref) = match &frame {
         Some(f) => (
             frame_point(f, rec.com[i].to_array()),
@@ -397,7 +393,6 @@ pub fn scene_input_into(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::NJ;
     use crate::scenario::Scenario;
     use crate::sim::touchdown_search_start;
 
@@ -483,7 +478,7 @@ mod tests {
         // re-rooting may move: the pelvis's is on the support hip), in each sample's frame.
         for (name, l) in [("head", model.head), ("pelvis", model.pelvis)] {
             let at = |i: usize, d: &mut Data| {
-                dynamics::forward_kinematics(model, d, Recording::row(&rec.q, i));
+                dynamics::forward_kinematics(model, d, rec.row(&rec.q, i));
                 let p = d.o_m_i[l].point(model.links[l].inertia.com_m);
                 sample_frame(rec, i).map_or(p, |f| f.point(p))
             };
@@ -631,7 +626,7 @@ mod tests {
         let r = crate::gait::reference(&sc, &model).unwrap();
         let mut d = Data::new(&model);
         // A late reference posture: swing foot ahead, a few mm above the ground.
-        let late = Recording::row(&r.q, r.len * 9 / 10).to_vec();
+        let late = r.row(&r.q, r.len * 9 / 10).to_vec();
         let mut h = |q: &[f64]| swing_sole_height_m(&model, &mut d, q);
         assert!(h(&late) > 0.0);
         // The same posture tipped about the ground pitch joint until the swing foot is down.
@@ -659,9 +654,10 @@ mod tests {
         }
         let mut d = Data::new(&model);
         assert_eq!(touchdown_sample(&model, &mut d, &q), Some(7));
-        q[7 * NJ] = f64::NAN;
+        let nv = model.nv();
+        q[7 * nv] = f64::NAN;
         assert_eq!(touchdown_sample(&model, &mut d, &q), Some(9));
-        q[9 * NJ] = f64::NAN;
+        q[9 * nv] = f64::NAN;
         assert_eq!(touchdown_sample(&model, &mut d, &q), None);
     }
 }

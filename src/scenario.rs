@@ -5,7 +5,7 @@
 //! binary ([`Scenario::paper`]), so `halfstep` runs with no file.
 
 use crate::error::{Error, Result};
-use crate::model::{self, Actuator, BodyTable, Model, NJ};
+use crate::model::{self, Actuator, BodyTable, Model, PAPER_NJ};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -159,7 +159,7 @@ impl Perturbation {
         self.offsets_deg
             .keys()
             .filter_map(|k| k.parse::<usize>().ok())
-            .filter(|j| (1..=crate::model::NJ).contains(j))
+            .filter(|j| (1..=crate::model::PAPER_NJ).contains(j))
             .map(|j| j - 1)
             .collect()
     }
@@ -631,7 +631,7 @@ impl Scenario {
         self.walk.validate()?;
         self.actuator.validate("actuator")?;
         let joint = |j: usize, what: &str| -> Result<()> {
-            if (1..=NJ).contains(&j) {
+            if (1..=PAPER_NJ).contains(&j) {
                 Ok(())
             } else {
                 Err(Error::input(
@@ -865,7 +865,7 @@ fn schedule_ok(r: &Schedule, what: &str) -> Result<()> {
         ));
     }
     for &j in &r.joints {
-        if !(1..=NJ).contains(&j) {
+        if !(1..=PAPER_NJ).contains(&j) {
             return Err(Error::input(
                 format!("{what}.joints"),
                 format!("joint number {j} is not in 1..=54"),

@@ -157,8 +157,8 @@ fn recorded_capture_point_is_c_plus_cdot_over_omega() {
         let (c, cd) = dynamics::center_of_mass_velocity(
             &s.model,
             &mut d,
-            Recording::row(&rec.q, i),
-            Recording::row(&rec.v, i),
+            rec.row(&rec.q, i),
+            rec.row(&rec.v, i),
         );
         let xi = capture::capture_point(c, cd, rec.omega);
         let r = rec.capture_point[i];

@@ -1,7 +1,7 @@
 //! End-to-end checks of the rigid-body core on the paper's 54-DOF humanoid.
 
 use halfstep::dynamics::{self, Data, JointSet};
-use halfstep::model::{self, Actuator, Model, NJ};
+use halfstep::model::{self, Actuator, Model, PAPER_NJ};
 use halfstep::spatial::V3;
 
 /// A small deterministic generator (xorshift64*), so failures reproduce.
@@ -41,7 +41,11 @@ fn random_state(rng: &mut Rng, m: &Model) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         .map(|j| rng.range(j.limits_rad.0.max(-0.6), j.limits_rad.1.min(0.6)))
         .collect();
     // v, a uniform in [-1, 1] as in Pinocchio's own benchmark and checks.
-    (q, rng.vec(NJ, -1.0, 1.0), rng.vec(NJ, -1.0, 1.0))
+    (
+        q,
+        rng.vec(PAPER_NJ, -1.0, 1.0),
+        rng.vec(PAPER_NJ, -1.0, 1.0),
+    )
 }
 
 #[test]
@@ -73,21 +77,21 @@ fn crba_matches_rnea_columns() {
     for m in [model::paper_humanoid(), motor_model()] {
         let mut d = Data::new(&m);
         let (q, _, _) = random_state(&mut rng, &m);
-        let zero = vec![0.0; NJ];
+        let zero = vec![0.0; PAPER_NJ];
         let g = dynamics::rnea(&m, &mut d, &q, &zero, &zero).to_vec();
         let mm = dynamics::crba(&m, &mut d, &q).to_vec();
         let mut worst = 0.0f64;
-        for j in 0..NJ {
+        for j in 0..PAPER_NJ {
             let mut e = zero.clone();
             e[j] = 1.0;
             let t = dynamics::rnea(&m, &mut d, &q, &zero, &e);
-            for i in 0..NJ {
-                worst = worst.max((t[i] - g[i] - mm[i * NJ + j]).abs());
+            for i in 0..PAPER_NJ {
+                worst = worst.max((t[i] - g[i] - mm[i * PAPER_NJ + j]).abs());
             }
         }
         assert!(worst < 1e-10, "CRBA vs RNEA columns: {worst:e}");
-        for i in 0..NJ {
-            assert!(mm[i * NJ + i] > 0.0);
+        for i in 0..PAPER_NJ {
+            assert!(mm[i * PAPER_NJ + i] > 0.0);
         }
     }
 }
@@ -97,7 +101,7 @@ fn static_zmp_is_com_projection_and_reaction_is_weight() {
     let mut rng = Rng(7);
     let m = model::paper_humanoid();
     let mut d = Data::new(&m);
-    let zero = vec![0.0; NJ];
+    let zero = vec![0.0; PAPER_NJ];
     for _ in 0..10 {
         let (q, _, _) = random_state(&mut rng, &m);
         dynamics::rnea(&m, &mut d, &q, &zero, &zero);
@@ -137,7 +141,7 @@ fn zmp_function_matches_rnea_root_wrench() {
         // c̈ by a central difference of c along the path q + v t + a t²/2.
         let h = 1e-4;
         let path = |t: f64| -> Vec<f64> {
-            (0..NJ)
+            (0..PAPER_NJ)
                 .map(|j| q[j] + v[j] * t + 0.5 * a[j] * t * t)
                 .collect()
         };
@@ -166,15 +170,19 @@ fn held_joints_match_the_reduced_system() {
     for x in v.iter_mut().take(6) {
         *x = 0.0;
     }
-    let tau = rng.vec(NJ, -5.0, 5.0);
+    let tau = rng.vec(PAPER_NJ, -5.0, 5.0);
     let a = dynamics::aba(&m, &mut d, &q, &v, &tau, held).to_vec();
     assert!(a[..6].iter().all(|&x| x == 0.0));
-    let h = dynamics::rnea(&m, &mut d, &q, &v, &vec![0.0; NJ]).to_vec();
+    let h = dynamics::rnea(&m, &mut d, &q, &v, &vec![0.0; PAPER_NJ]).to_vec();
     let mm = dynamics::crba(&m, &mut d, &q).to_vec();
     // residual of the free rows: M_f,: a + h_f − τ_f
     let mut worst = 0.0f64;
-    for i in 6..NJ {
-        let r: f64 = (0..NJ).map(|j| mm[i * NJ + j] * a[j]).sum::<f64>() + h[i] - tau[i];
+    for i in 6..PAPER_NJ {
+        let r: f64 = (0..PAPER_NJ)
+            .map(|j| mm[i * PAPER_NJ + j] * a[j])
+            .sum::<f64>()
+            + h[i]
+            - tau[i];
         worst = worst.max(r.abs());
     }
     assert!(worst < 1e-8, "held-joint residual {worst:e}");
@@ -195,13 +203,13 @@ fn velocities_match_finite_differences() {
     let fd = (cp - cm) * (0.5 / h);
     assert!((fd - vc).norm() < 1e-7, "CoM velocity {vc:?} vs FD {fd:?}");
     // Link twists: world velocity of each link's origin and angular velocity vs FD of its pose.
-    dynamics::forward_kinematics_va(&m, &mut d, &q, &v, &vec![0.0; NJ]);
+    dynamics::forward_kinematics_va(&m, &mut d, &q, &v, &vec![0.0; PAPER_NJ]);
     let (o0, v0) = (d.o_m_i.clone(), d.v.clone());
     dynamics::forward_kinematics(&m, &mut d, &qp);
     let op = d.o_m_i.clone();
     dynamics::forward_kinematics(&m, &mut d, &qm);
     let om = d.o_m_i.clone();
-    for i in 0..NJ {
+    for i in 0..PAPER_NJ {
         let lin_w = o0[i].r.mul_v(v0[i].lin);
         let fd_lin = (op[i].p - om[i].p) * (0.5 / h);
         assert!(
@@ -258,10 +266,10 @@ fn energy_is_conserved_and_drift_shrinks_with_the_step() {
     let held = JointSet::first(6);
     let mut d = Data::new(&m);
     let mut rng = Rng(2024);
-    let q0: Vec<f64> = (0..NJ)
+    let q0: Vec<f64> = (0..PAPER_NJ)
         .map(|i| if i < 6 { 0.0 } else { rng.range(-0.05, 0.05) })
         .collect();
-    let v0: Vec<f64> = (0..NJ)
+    let v0: Vec<f64> = (0..PAPER_NJ)
         .map(|i| if i < 6 { 0.0 } else { rng.range(-0.2, 0.2) })
         .collect();
     let e0 = dynamics::energy(&m, &mut d, &q0, &v0);
@@ -299,7 +307,7 @@ fn crba_cholesky_agrees_with_aba() {
             let tau = dynamics::rnea(&m, &mut d, &q, &v, &a).to_vec();
             let a1 = dynamics::aba(&m, &mut d, &q, &v, &tau, JointSet::EMPTY).to_vec();
             let a2 = dynamics::forward_dynamics_crba(&m, &mut d, &q, &v, &tau).to_vec();
-            for i in 0..NJ {
+            for i in 0..PAPER_NJ {
                 worst_aba = worst_aba.max((a1[i] - a[i]).abs());
                 worst_chol = worst_chol.max((a2[i] - a[i]).abs());
             }

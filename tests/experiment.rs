@@ -204,11 +204,7 @@ fn a_tipping_foot_never_goes_into_the_ground() {
     for i in 0..rec.len() {
         let mi = halfstep::sim::model_for_sample(&model, rec, i);
         let mut di = halfstep::dynamics::Data::new(&mi);
-        halfstep::dynamics::forward_kinematics(
-            &mi,
-            &mut di,
-            halfstep::sim::Recording::row(&rec.q, i),
-        );
+        halfstep::dynamics::forward_kinematics(&mi, &mut di, rec.row(&rec.q, i));
         for &l in &mi.support_foot {
             for p in &mi.links[l].sole_m {
                 let z = di.o_m_i[l].point(*p).z;

@@ -2,7 +2,7 @@
 
 use halfstep::dynamics::{self, Data};
 use halfstep::gait;
-use halfstep::model::{NJ, Shape};
+use halfstep::model::Shape;
 use halfstep::scenario::Scenario;
 
 fn load(name: &str) -> Scenario {
@@ -23,14 +23,7 @@ fn zmp_follows_the_prescription_and_trunk_stays_upright() {
     // Recompute the ZMP with the core's own function from (q, v, a) at every sample.
     let mut d = Data::new(&m);
     for i in 0..r.len {
-        let z = dynamics::zmp(
-            &m,
-            &mut d,
-            gait::Reference::row(&r.q, i),
-            gait::Reference::row(&r.v, i),
-            gait::Reference::row(&r.a, i),
-        )
-        .unwrap();
+        let z = dynamics::zmp(&m, &mut d, r.row(&r.q, i), r.row(&r.v, i), r.row(&r.a, i)).unwrap();
         let e = ((z[0] - r.zmp_ref[i][0]).powi(2) + (z[1] - r.zmp_ref[i][1]).powi(2)).sqrt();
         assert!(e < 1e-4, "sample {i}: ZMP mismatch {:.4} mm", e * 1e3);
     }
@@ -45,8 +38,8 @@ fn zmp_follows_the_prescription_and_trunk_stays_upright() {
     }
     // Periodic for the mirrored next half-step: lumbar pitch returns, roll mirrors.
     let last = r.len - 1;
-    assert!((r.q[27] - r.q[last * NJ + 27]).abs() < 1e-8);
-    assert!((r.q[29] + r.q[last * NJ + 29]).abs() < 1e-8);
+    assert!((r.q[27] - r.q[last * r.nv + 27]).abs() < 1e-8);
+    assert!((r.q[29] + r.q[last * r.nv + 29]).abs() < 1e-8);
 }
 
 #[test]
@@ -58,7 +51,7 @@ fn swing_foot_clears_the_ground_and_lands_ahead() {
     let mut lowest_mid = f64::INFINITY;
     let mut lowest = f64::INFINITY;
     for i in 0..r.len {
-        dynamics::forward_kinematics(&m, &mut d, gait::Reference::row(&r.q, i));
+        dynamics::forward_kinematics(&m, &mut d, r.row(&r.q, i));
         for &l in &m.swing_foot {
             let o = d.o_m_i[l];
             let mut pts: Vec<_> = m.links[l].sole_m.iter().map(|p| o.point(*p)).collect();
@@ -100,9 +93,9 @@ fn swing_foot_clears_the_ground_and_lands_ahead() {
         "mid-swing clearance only {:.1} mm",
         lowest_mid * 1e3
     );
-    dynamics::forward_kinematics(&m, &mut d, gait::Reference::row(&r.q, 0));
+    dynamics::forward_kinematics(&m, &mut d, r.row(&r.q, 0));
     let start = d.o_m_i[m.swing_foot[0]].p;
-    dynamics::forward_kinematics(&m, &mut d, gait::Reference::row(&r.q, r.len - 1));
+    dynamics::forward_kinematics(&m, &mut d, r.row(&r.q, r.len - 1));
     let end = d.o_m_i[m.swing_foot[0]].p;
     assert!(
         start.x < -0.15 && end.x > 0.2,
@@ -160,8 +153,8 @@ fn u_ref_through_forward_dynamics_reproduces_the_reference() {
     let mut worst_q = 0.0f64;
     let mut worst_zmp = 0.0f64;
     for i in 0..rec.len() {
-        for j in 0..NJ {
-            worst_q = worst_q.max((rec.q[i * NJ + j] - rec.q_ref[i * NJ + j]).abs());
+        for j in 0..rec.nv {
+            worst_q = worst_q.max((rec.q[i * rec.nv + j] - rec.q_ref[i * rec.nv + j]).abs());
         }
         worst_zmp = worst_zmp
             .max((rec.zmp[i][0] - rec.zmp_ref[i][0]).hypot(rec.zmp[i][1] - rec.zmp_ref[i][1]));

@@ -573,11 +573,8 @@ fn the_head_is_inside_the_default_3d_frame_at_the_start_and_the_end() {
                     std::fs::write(std::path::Path::new(&dir).join(name), png).unwrap();
                 }
                 for (body, q) in [
-                    ("actual", halfstep::sim::Recording::row(&run.rec.q, i)),
-                    (
-                        "reference",
-                        halfstep::sim::Recording::row(&run.rec.q_ref, i),
-                    ),
+                    ("actual", run.rec.row(&run.rec.q, i)),
+                    ("reference", run.rec.row(&run.rec.q_ref, i)),
                 ] {
                     let (c, top) = head_of(&run.model, q);
                     let margin = 0.02 * f64::from(h);

@@ -3,7 +3,7 @@
 use crate::fis::{float_array, shaped};
 use crate::{PyScenario, verr, vmsg};
 use halfstep::dynamics::{self, Data, JointSet};
-use halfstep::model::{self, Actuator, Model, NJ};
+use halfstep::model::{self, Actuator, Model, PAPER_NJ};
 use pyo3::prelude::*;
 use std::sync::OnceLock;
 
@@ -38,18 +38,18 @@ fn joint_arrays(
     let mut out = Vec::new();
     for (name, a) in args {
         let (shape, x) = float_array(a)?;
-        let ok = matches!(shape.as_slice(), [k] if *k == NJ)
-            || matches!(shape.as_slice(), [_, k] if *k == NJ);
+        let ok = matches!(shape.as_slice(), [k] if *k == PAPER_NJ)
+            || matches!(shape.as_slice(), [_, k] if *k == PAPER_NJ);
         if !ok {
             return Err(vmsg(format!(
-                "field `{name}`: expected {NJ} numbers (paper joint order 1..{NJ}) or an (n, {NJ}) array, got shape {shape:?}"
+                "field `{name}`: expected {PAPER_NJ} numbers (paper joint order 1..{PAPER_NJ}) or an (n, {PAPER_NJ}) array, got shape {shape:?}"
             )));
         }
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             return Err(vmsg(format!(
                 "field `{name}`[{}] (joint {}): expected a finite number, got {}",
                 i,
-                i % NJ + 1,
+                i % PAPER_NJ + 1,
                 x[i]
             )));
         }
@@ -100,7 +100,10 @@ fn per_row<'py>(
         let mut d = Data::new(&m);
         let mut y = Vec::with_capacity(n * cols.iter().product::<usize>());
         for i in 0..n {
-            let rows: Vec<&[f64]> = x.iter().map(|a| &a[i * NJ..(i + 1) * NJ]).collect();
+            let rows: Vec<&[f64]> = x
+                .iter()
+                .map(|a| &a[i * PAPER_NJ..(i + 1) * PAPER_NJ])
+                .collect();
             f(&m, &mut d, &rows, &mut y);
         }
         y
@@ -126,7 +129,7 @@ pub(crate) fn rnea<'py>(
         py,
         &[("q", q), ("v", v), ("a", a)],
         scenario,
-        &[NJ],
+        &[PAPER_NJ],
         |m, d, x, y| y.extend_from_slice(dynamics::rnea(m, d, x[0], x[1], x[2])),
     )
 }
@@ -148,7 +151,7 @@ pub(crate) fn aba<'py>(
         py,
         &[("q", q), ("v", v), ("tau", tau)],
         scenario,
-        &[NJ],
+        &[PAPER_NJ],
         |m, d, x, y| y.extend_from_slice(dynamics::aba(m, d, x[0], x[1], x[2], JointSet::EMPTY)),
     )
 }
@@ -164,9 +167,13 @@ pub(crate) fn crba<'py>(
     q: &Bound<'py, PyAny>,
     scenario: Option<&Bound<'py, PyScenario>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    per_row(py, &[("q", q)], scenario, &[NJ, NJ], |m, d, x, y| {
-        y.extend_from_slice(dynamics::crba(m, d, x[0]))
-    })
+    per_row(
+        py,
+        &[("q", q)],
+        scenario,
+        &[PAPER_NJ, PAPER_NJ],
+        |m, d, x, y| y.extend_from_slice(dynamics::crba(m, d, x[0])),
+    )
 }
 
 /// com(q, scenario=None) -> c

@@ -6,7 +6,6 @@
 //! into a `ValueError` carrying the message the CLI prints after `halfstep: `.
 
 use halfstep::experiment;
-use halfstep::model::NJ;
 use halfstep::sim::{Controller, Recording as CoreRecording};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
@@ -284,17 +283,17 @@ impl PyRecording {
     /// Joint angles, rad: (samples, 54), paper joint order 1..54.
     #[getter]
     fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        arr2(py, &self.rec.q, NJ)
+        arr2(py, &self.rec.q, self.rec.nv)
     }
     /// Joint velocities, rad/s: (samples, 54).
     #[getter]
     fn v<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        arr2(py, &self.rec.v, NJ)
+        arr2(py, &self.rec.v, self.rec.nv)
     }
     /// Reference joint angles, rad: (samples, 54).
     #[getter]
     fn q_ref<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        arr2(py, &self.rec.q_ref, NJ)
+        arr2(py, &self.rec.q_ref, self.rec.nv)
     }
     /// Total actuator input u = u_ref + Δu_ZMP + Δu_local: (samples, 54), V for DC motors
     /// (N·m for ideal actuators).
@@ -304,22 +303,22 @@ impl PyRecording {
         let u: Vec<f64> = (0..r.u_ref.len())
             .map(|i| r.u_ref[i] + r.du_zmp[i] + r.du_local[i])
             .collect();
-        arr2(py, &u, NJ)
+        arr2(py, &u, r.nv)
     }
     /// Reference actuator input u_ref: (samples, 54), V (N·m for ideal actuators).
     #[getter]
     fn u_ref<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        arr2(py, &self.rec.u_ref, NJ)
+        arr2(py, &self.rec.u_ref, self.rec.nv)
     }
     /// ZMP correction Δu_ZMP: (samples, 54), V (twins included).
     #[getter]
     fn du_zmp<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        arr2(py, &self.rec.du_zmp, NJ)
+        arr2(py, &self.rec.du_zmp, self.rec.nv)
     }
     /// Local correction Δu_local: (samples, 54), V (twins included).
     #[getter]
     fn du_local<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        arr2(py, &self.rec.du_local, NJ)
+        arr2(py, &self.rec.du_local, self.rec.nv)
     }
     /// The scheduled gains and k_fuzzy: (samples, len(gain_names)); NaN where a gain is not
     /// defined (k_fuzzy in a PID run).

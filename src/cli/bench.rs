@@ -2,7 +2,7 @@
 
 use super::CliResult;
 use halfstep::dynamics::{self, Data, JointSet};
-use halfstep::model::{self, NJ};
+use halfstep::model;
 use serde_json::json;
 use std::hint::black_box;
 use std::time::Instant;
@@ -47,6 +47,7 @@ pub fn bench_cmd(json_out: bool, quick: bool) -> CliResult {
     let sample_ns = per_sample[per_sample.len() / 2];
     let m = model::paper_humanoid().with_actuators(|_| model::Actuator::None)?;
     let mut d = Data::new(&m);
+    let nv = m.nv();
     let mut s = 0x9E3779B97F4A7C15u64;
     let mut rnd = || {
         s ^= s << 13;
@@ -54,10 +55,10 @@ pub fn bench_cmd(json_out: bool, quick: bool) -> CliResult {
         s ^= s << 17;
         (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
     };
-    let q: Vec<f64> = (0..NJ).map(|_| rnd()).collect();
-    let v: Vec<f64> = (0..NJ).map(|_| rnd()).collect();
-    let a: Vec<f64> = (0..NJ).map(|_| rnd()).collect();
-    let tau: Vec<f64> = (0..NJ).map(|_| rnd()).collect();
+    let q: Vec<f64> = (0..nv).map(|_| rnd()).collect();
+    let v: Vec<f64> = (0..nv).map(|_| rnd()).collect();
+    let a: Vec<f64> = (0..nv).map(|_| rnd()).collect();
+    let tau: Vec<f64> = (0..nv).map(|_| rnd()).collect();
     let (n, reps) = if quick { (200, 3) } else { (20_000, 15) };
     let rnea = time(n, reps, || {
         black_box(dynamics::rnea(&m, &mut d, black_box(&q), &v, &a));

@@ -3,7 +3,7 @@
 use super::CliResult;
 use anyhow::{Context, bail};
 use halfstep::dynamics::{self, Data, JointSet};
-use halfstep::model::{self, Actuator, Model, NJ};
+use halfstep::model::{self, Actuator, Model};
 use serde_json::{Value, json};
 use std::io::Read;
 use std::path::Path;
@@ -48,18 +48,19 @@ pub fn export_urdf(scenario: Option<&Path>, out: Option<&Path>) -> CliResult {
     }
 }
 
-fn read_vec(v: &Value, key: &str) -> CliResult<Option<Vec<f64>>> {
+/// Field `key` of `v`: an array of `nj` finite numbers (the model's joint count), if present.
+fn read_vec(v: &Value, key: &str, nj: usize) -> CliResult<Option<Vec<f64>>> {
     let Some(x) = v.get(key) else { return Ok(None) };
     let Some(arr) = x.as_array() else {
-        bail!("field `{key}`: expected an array of {NJ} numbers")
+        bail!("field `{key}`: expected an array of {nj} numbers")
     };
-    if arr.len() != NJ {
+    if arr.len() != nj {
         bail!(
-            "field `{key}`: expected {NJ} numbers (paper joint order 1..{NJ}), got {}",
+            "field `{key}`: expected {nj} numbers (paper joint order 1..{nj}), got {}",
             arr.len()
         );
     }
-    let mut out = Vec::with_capacity(NJ);
+    let mut out = Vec::with_capacity(nj);
     for (i, e) in arr.iter().enumerate() {
         match e.as_f64() {
             Some(f) if f.is_finite() => out.push(f),
@@ -99,11 +100,14 @@ pub fn dynamics_cmd() -> CliResult {
             }
         }
     }
-    let q = read_vec(&v, "q")?.context("field `q`: missing (54 joint angles, rad)")?;
-    let qd = read_vec(&v, "v")?.context("field `v`: missing (54 joint velocities, rad/s)")?;
-    let a_in = read_vec(&v, "a")?;
-    let tau_in = read_vec(&v, "tau")?;
     let m = plain_model();
+    let nj = m.nv();
+    let q = read_vec(&v, "q", nj)?
+        .with_context(|| format!("field `q`: missing ({nj} joint angles, rad)"))?;
+    let qd = read_vec(&v, "v", nj)?
+        .with_context(|| format!("field `v`: missing ({nj} joint velocities, rad/s)"))?;
+    let a_in = read_vec(&v, "a", nj)?;
+    let tau_in = read_vec(&v, "tau", nj)?;
     let mut d = Data::new(&m);
     let (tau, a) = match (a_in, tau_in) {
         (Some(a), None) => (dynamics::rnea(&m, &mut d, &q, &qd, &a).to_vec(), a),
@@ -112,7 +116,7 @@ pub fn dynamics_cmd() -> CliResult {
             (t, a)
         }
         (Some(_), Some(_)) => bail!("fields `a` and `tau`: give one of them, not both"),
-        (None, None) => bail!("field `a` or `tau`: missing (54 numbers)"),
+        (None, None) => bail!("field `a` or `tau`: missing ({nj} numbers)"),
     };
     // Forward dynamics of the torques and the reaction wrench at the accelerations used.
     let a_fd = dynamics::aba(&m, &mut d, &q, &qd, &tau, JointSet::EMPTY).to_vec();
@@ -207,7 +211,7 @@ fn read_impact(
 pub fn model_cmd(scenario: Option<&Path>, json_out: bool) -> CliResult {
     let m = plain_model_of(scenario)?;
     let mut d = Data::new(&m);
-    let com = dynamics::center_of_mass(&m, &mut d, &vec![0.0; NJ]);
+    let com = dynamics::center_of_mass(&m, &mut d, &vec![0.0; m.nv()]);
     let height = halfstep::dynamics::standing_height_m(&m);
     let axis = |a: halfstep::spatial::Axis| match a {
         halfstep::spatial::Axis::X => "x",

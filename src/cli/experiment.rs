@@ -4,7 +4,6 @@ use super::CliResult;
 use super::core::write_atomic;
 use anyhow::Context;
 use halfstep::gait;
-use halfstep::model::NJ;
 use halfstep::scenario::Scenario;
 use serde_json::json;
 use std::fmt::Write;
@@ -62,21 +61,22 @@ pub fn reference_cmd(path: Option<&Path>, csv: Option<&Path>, json_out: bool) ->
             sc.hash()
         );
         let mut head = String::from("t_s");
-        for j in 1..=NJ {
+        let nv = r.nv;
+        for j in 1..=nv {
             let _ = write!(head, ",q{j:02}_rad");
         }
-        for j in 1..=NJ {
+        for j in 1..=nv {
             let _ = write!(head, ",v{j:02}_rad_s");
         }
         head.push_str(",zmp_ref_x_m,zmp_ref_y_m,zmp_x_m,zmp_y_m,com_x_m,com_y_m,com_z_m");
         let _ = writeln!(s, "{head}");
         for i in 0..r.len {
             let _ = write!(s, "{:.6}", r.time(i));
-            for j in 0..NJ {
-                let _ = write!(s, ",{:.9e}", r.q[i * NJ + j]);
+            for x in r.row(&r.q, i) {
+                let _ = write!(s, ",{x:.9e}");
             }
-            for j in 0..NJ {
-                let _ = write!(s, ",{:.9e}", r.v[i * NJ + j]);
+            for x in r.row(&r.v, i) {
+                let _ = write!(s, ",{x:.9e}");
             }
             let (zr, z, c) = (r.zmp_ref[i], r.zmp[i], r.com[i]);
             let _ = writeln!(

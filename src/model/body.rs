@@ -2,7 +2,7 @@
 //! from it, scaled to a body mass and stature.
 
 use super::joint_table::{JointSpec, leg_joints, upper_joints};
-use super::{Actuator, Joint, Link, Model, NJ, Role, Shape, shift_shape};
+use super::{Actuator, Joint, Link, Model, PAPER_NJ, Role, Shape, shift_shape};
 use crate::error::{Error, Result};
 use crate::spatial::{Inertia, M3, Se3, V3};
 use serde::{Deserialize, Serialize};
@@ -561,14 +561,14 @@ pub fn build_humanoid(
         ));
     }
     let d = Dims::new(table, mass_kg, height_m)?;
-    let mut js: Vec<JointSpec> = Vec::with_capacity(NJ);
+    let mut js: Vec<JointSpec> = Vec::with_capacity(PAPER_NJ);
     leg_joints(&d, &mut js);
     upper_joints(&d, &mut js);
-    debug_assert_eq!(js.len(), NJ);
+    debug_assert_eq!(js.len(), PAPER_NJ);
 
     let mut ls = Links {
         js: &js,
-        links: (0..NJ)
+        links: (0..PAPER_NJ)
             .map(|_| Link {
                 name: String::new(),
                 inertia: Inertia::ZERO,
@@ -588,7 +588,7 @@ pub fn build_humanoid(
         }
     }
 
-    let mut joints = Vec::with_capacity(NJ);
+    let mut joints = Vec::with_capacity(PAPER_NJ);
     for (i, j) in js.iter().enumerate() {
         let parent_pos = j.parent.map(|p| js[p].pos).unwrap_or(V3::ZERO);
         let (lo, hi) = table.limit(j.kind)?;
@@ -632,14 +632,17 @@ mod tests {
     #[test]
     fn humanoid_shape_and_mass() {
         let m = paper_humanoid();
-        assert_eq!(m.nv(), NJ);
+        assert_eq!(m.nv(), PAPER_NJ);
         assert!((m.total_mass_kg - 75.0).abs() < 1e-9, "{}", m.total_mass_kg);
         for (i, j) in m.joints.iter().enumerate() {
             assert_eq!(j.number, i + 1);
             assert!(j.name.starts_with(&format!("j{:02}_", i + 1)));
         }
         // Fictitious links: the ones inside multi-DOF joints.
-        let massive: Vec<usize> = (0..NJ).filter(|&i| !m.massless[i]).map(|i| i + 1).collect();
+        let massive: Vec<usize> = (0..PAPER_NJ)
+            .filter(|&i| !m.massless[i])
+            .map(|i| i + 1)
+            .collect();
         assert_eq!(
             massive,
             vec![

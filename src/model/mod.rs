@@ -18,8 +18,11 @@ use crate::error::{Error, Result};
 use crate::spatial::{Axis, Inertia, M3, Se3, V3};
 use serde::{Deserialize, Serialize};
 
-/// Number of joints of the paper's humanoid.
-pub const NJ: usize = 54;
+/// Number of joints of the paper's humanoid: what the built-in body (`build_humanoid`, the joint
+/// table) has, and the range of the paper joint numbers a scenario names. Not used by the
+/// algorithms: they take a model's joint count from [`Model::nv`] (a `Reference` and a
+/// `Recording` carry theirs as `nv`).
+pub const PAPER_NJ: usize = 54;
 
 /// The part of the body a joint belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

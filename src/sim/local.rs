@@ -52,7 +52,7 @@ impl FuzzyLocal {
         })
     }
 
-    pub(super) fn update(&mut self, err: &[f64], inside: bool, du: &mut [f64; NJ]) -> Result<()> {
+    pub(super) fn update(&mut self, err: &[f64], inside: bool, du: &mut [f64]) -> Result<()> {
         self.k_fuzzy.step(inside);
         for (k, &j) in self.joints.iter().enumerate() {
             let e = err[j];

@@ -28,7 +28,7 @@ use crate::dynamics::{self, Data, JointSet, Polygon};
 use crate::error::{Error, Result};
 use crate::fuzzy::{Evaluator, Fis};
 use crate::gait::{self, Reference};
-use crate::model::{Model, NJ};
+use crate::model::Model;
 use crate::scenario::{LocalKind, Method, Scenario};
 use crate::sensing::ZmpSensor;
 use crate::spatial::{Se3, V3};
@@ -201,14 +201,16 @@ pub struct Simulation {
     tmp_q: Vec<f64>,
     tmp_v: Vec<f64>,
     tau: Vec<f64>,
-    u: [f64; NJ],
+    u: Vec<f64>,
+    /// The per-joint buffers of one sample (`step.rs`), reused from sample to sample.
+    scratch: Scratch,
     sole: Polygon,
     com: V3,
     com_vel: V3,
     /// Which terms of Eq. 1 run.
     controller: Controller,
     /// Slope of u_ref over the current sample, per s.
-    u_slope: [f64; NJ],
+    u_slope: Vec<f64>,
     /// Time into the sample at which the ZMP is measured (the sample's end).
     s_meas: f64,
     /// The re-rooting map for the support exchange (built at the first heel strike).
@@ -220,6 +222,59 @@ pub struct Simulation {
     checkpoint_every: usize,
     /// The snapshots taken so far, in sample order.
     checkpoints: Vec<Snapshot>,
+}
+
+/// The per-joint work buffers of one sample, each of the model's `nv()`: allocated once with the
+/// simulation, so that [`Simulation::step`] does not allocate.
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    /// The sample's joint reference and feed-forward (capture_step re-plans them).
+    q_ref: Vec<f64>,
+    u_ref: Vec<f64>,
+    /// capture_step's swing-leg PD, Δu_ZMP and Δu_local of the sample.
+    du_swing: Vec<f64>,
+    du_zmp: Vec<f64>,
+    du_loc: Vec<f64>,
+    /// capture_step's re-planned swing reference (q, v, a).
+    q1: Vec<f64>,
+    v1: Vec<f64>,
+    a1: Vec<f64>,
+    /// The regulators' buffers.
+    reg: RegBuf,
+}
+
+impl Scratch {
+    fn new(nv: usize) -> Scratch {
+        let z = || vec![0.0; nv];
+        Scratch {
+            q_ref: z(),
+            u_ref: z(),
+            du_swing: z(),
+            du_zmp: z(),
+            du_loc: z(),
+            q1: z(),
+            v1: z(),
+            a1: z(),
+            reg: RegBuf::new(nv),
+        }
+    }
+}
+
+/// The work buffers of [`step::regulate`] (the joint errors, the twins' shares), of the model's
+/// `nv()`.
+#[derive(Clone, Debug, Default)]
+pub(super) struct RegBuf {
+    err: Vec<f64>,
+    add: Vec<f64>,
+}
+
+impl RegBuf {
+    pub(super) fn new(nv: usize) -> RegBuf {
+        RegBuf {
+            err: vec![0.0; nv],
+            add: vec![0.0; nv],
+        }
+    }
 }
 
 const FALL_TILT_RAD: f64 = 20.0 * std::f64::consts::PI / 180.0;
@@ -253,11 +308,24 @@ impl Simulation {
                 "does not match the scenario's timing",
             ));
         }
-        let mut q = Reference::row(&reference.q, 0).to_vec();
+        let nv = model.nv();
+        if reference.nv != nv {
+            return Err(Error::input(
+                "reference",
+                format!("has {} joints per sample, the model {nv}", reference.nv),
+            ));
+        }
+        let mut q = reference.row(&reference.q, 0).to_vec();
         for (k, off) in &sc.perturbation.offsets_deg {
             let j: usize = k
                 .parse()
                 .map_err(|_| Error::input("perturbation", "bad key"))?;
+            if j == 0 || j > nv {
+                return Err(Error::input(
+                    format!("perturbation.offsets_deg.\"{k}\""),
+                    format!("joint number {j} is not in 1..={nv}"),
+                ));
+            }
             q[j - 1] += off.to_radians();
             let (lo, hi) = model.joints[j - 1].limits_rad;
             if q[j - 1] < lo || q[j - 1] > hi {
@@ -272,7 +340,7 @@ impl Simulation {
                 ));
             }
         }
-        let v = Reference::row(&reference.v, 0).to_vec();
+        let v = reference.row(&reference.v, 0).to_vec();
         let local = resume::new_local(sc, controller)?;
         let gain_names = gain_names(sc);
         // A walk reserves up to 8 half-steps (a 1000-step walk would reserve gigabytes up front;
@@ -282,12 +350,13 @@ impl Simulation {
             dt: sc.timing.sample_s,
             samples: n,
             t: Vec::with_capacity(cap),
-            q: Vec::with_capacity(cap * NJ),
-            v: Vec::with_capacity(cap * NJ),
-            q_ref: Vec::with_capacity(cap * NJ),
-            u_ref: Vec::with_capacity(cap * NJ),
-            du_zmp: Vec::with_capacity(cap * NJ),
-            du_local: Vec::with_capacity(cap * NJ),
+            nv,
+            q: Vec::with_capacity(cap * nv),
+            v: Vec::with_capacity(cap * nv),
+            q_ref: Vec::with_capacity(cap * nv),
+            u_ref: Vec::with_capacity(cap * nv),
+            du_zmp: Vec::with_capacity(cap * nv),
+            du_local: Vec::with_capacity(cap * nv),
             gains: Vec::with_capacity(cap * gain_names.len()),
             gain_names,
             zmp: Vec::with_capacity(cap),
@@ -343,16 +412,17 @@ impl Simulation {
             },
             recording,
             n,
-            k: std::array::from_fn(|_| vec![0.0; NJ]),
-            tmp_q: vec![0.0; NJ],
-            tmp_v: vec![0.0; NJ],
-            tau: vec![0.0; NJ],
-            u: [0.0; NJ],
+            k: std::array::from_fn(|_| vec![0.0; nv]),
+            tmp_q: vec![0.0; nv],
+            tmp_v: vec![0.0; nv],
+            tau: vec![0.0; nv],
+            u: vec![0.0; nv],
+            scratch: Scratch::new(nv),
             sole,
             com: V3::ZERO,
             com_vel: V3::ZERO,
             controller,
-            u_slope: [0.0; NJ],
+            u_slope: vec![0.0; nv],
             s_meas: 0.0,
             reroot: None,
             data_ff: Data::new(&model_ff),
@@ -360,7 +430,8 @@ impl Simulation {
             checkpoints: Vec::new(),
         };
         // The ZMP at t = 0 under the reference control.
-        sim.u.copy_from_slice(Reference::row(&sim.reference.u, 0));
+        sim.u
+            .copy_from_slice(sim.reference.row(&sim.reference.u, 0));
         sim.recording.steps[0].frame = sim.st.frame;
         sim.st.zmp_meas = sim.measure_zmp()?;
         // The sensor has been reading the standing robot: in steady state at the first ZMP.

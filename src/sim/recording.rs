@@ -12,7 +12,9 @@ pub struct Recording {
     pub samples: usize,
     /// Time of each sample, s.
     pub t: Vec<f64>,
-    /// Joint angles, rad (`len × 54`).
+    /// Joints per row of the per-joint arrays (the model's `nv()`).
+    pub nv: usize,
+    /// Joint angles, rad (`len × nv`).
     pub q: Vec<f64>,
     /// Joint velocities, rad/s.
     pub v: Vec<f64>,
@@ -154,6 +156,7 @@ impl Default for Recording {
             dt: 0.0,
             samples: 0,
             t: Vec::new(),
+            nv: 0,
             q: Vec::new(),
             v: Vec::new(),
             q_ref: Vec::new(),
@@ -189,7 +192,7 @@ impl Recording {
     /// version and the scenario (name, hash), a header, then per sample time, ZMP (actual,
     /// reference), CoM, ZMP margin to the support polygon's edge, balance state, the sensed ZMP,
     /// the capture point (actual, reference) and its margin to the reachable region, per joint
-    /// (01–54) q (rad), q̇ (`vNN_rad_s`, rad/s), q_ref (rad), u_ref, Δu_ZMP, Δu_local, then the
+    /// (01, 02, …, `nv`) q (rad), q̇ (`vNN_rad_s`, rad/s), q_ref (rad), u_ref, Δu_ZMP, Δu_local, then the
     /// scheduled gains (empty when not defined). SI units.
     pub fn to_csv(&self, sc: &Scenario, range: std::ops::Range<usize>) -> String {
         let rec = self;
@@ -207,7 +210,8 @@ impl Recording {
              zmp_sensed_x_m,zmp_sensed_y_m,capture_x_m,capture_y_m,capture_ref_x_m,capture_ref_y_m,\
              capture_margin_m",
         );
-        for j in 1..=NJ {
+        let nv = rec.nv;
+        for j in 1..=nv {
             let _ = write!(
                 head,
                 ",q{j:02}_rad,v{j:02}_rad_s,q_ref{j:02}_rad,u_ref{j:02},du_zmp{j:02},du_local{j:02}"
@@ -255,8 +259,8 @@ impl Recording {
                 xr[1],
                 rec.reach_region.signed_distance(xi)
             );
-            for j in 0..NJ {
-                let k = i * NJ + j;
+            for j in 0..nv {
+                let k = i * nv + j;
                 let _ = write!(
                     s,
                     ",{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
@@ -284,9 +288,10 @@ impl Recording {
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
     }
-    /// Row `i` of a per-joint array.
-    pub fn row(x: &[f64], i: usize) -> &[f64] {
-        &x[i * NJ..(i + 1) * NJ]
+    /// Row `i` of one of this recording's per-joint arrays (`q`, `v`, `q_ref`, `u_ref`,
+    /// `du_zmp`, `du_local`: `len × nv`).
+    pub fn row<'a>(&self, x: &'a [f64], i: usize) -> &'a [f64] {
+        &x[i * self.nv..(i + 1) * self.nv]
     }
     /// Appends the first `n` samples of `other` (a run of the same scenario layout: the same
     /// gain names) to this recording's per-sample arrays, keeping this recording's reserved
@@ -294,13 +299,15 @@ impl Recording {
     pub(super) fn extend_from_prefix(&mut self, other: &Recording, n: usize) {
         let n = n.min(other.len());
         let g = other.gain_names.len();
+        let nv = other.nv;
+        debug_assert_eq!(nv, self.nv);
         self.t.extend_from_slice(&other.t[..n]);
-        self.q.extend_from_slice(&other.q[..n * NJ]);
-        self.v.extend_from_slice(&other.v[..n * NJ]);
-        self.q_ref.extend_from_slice(&other.q_ref[..n * NJ]);
-        self.u_ref.extend_from_slice(&other.u_ref[..n * NJ]);
-        self.du_zmp.extend_from_slice(&other.du_zmp[..n * NJ]);
-        self.du_local.extend_from_slice(&other.du_local[..n * NJ]);
+        self.q.extend_from_slice(&other.q[..n * nv]);
+        self.v.extend_from_slice(&other.v[..n * nv]);
+        self.q_ref.extend_from_slice(&other.q_ref[..n * nv]);
+        self.u_ref.extend_from_slice(&other.u_ref[..n * nv]);
+        self.du_zmp.extend_from_slice(&other.du_zmp[..n * nv]);
+        self.du_local.extend_from_slice(&other.du_local[..n * nv]);
         self.gains.extend_from_slice(&other.gains[..n * g]);
         self.zmp.extend_from_slice(&other.zmp[..n]);
         self.zmp_sensed.extend_from_slice(&other.zmp_sensed[..n]);
@@ -318,7 +325,7 @@ impl Recording {
     }
 
     pub(super) fn truncate(&mut self, n: usize) {
-        let g = self.gain_names.len();
+        let (g, nv) = (self.gain_names.len(), self.nv);
         self.t.truncate(n);
         for x in [
             &mut self.q,
@@ -328,7 +335,7 @@ impl Recording {
             &mut self.du_zmp,
             &mut self.du_local,
         ] {
-            x.truncate(n * NJ);
+            x.truncate(n * nv);
         }
         self.gains.truncate(n * g);
         self.zmp.truncate(n);

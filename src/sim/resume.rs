@@ -102,6 +102,8 @@ fn first_changed(
     let mut gains = Vec::with_capacity(ng);
     let mut saved = None;
     let mut k = 0;
+    let nv = rec.nv;
+    let (mut du_zmp, mut du_loc, mut buf) = (vec![0.0; nv], vec![0.0; nv], RegBuf::new(nv));
     for i in 0..len {
         if i > 0 && rec.step_of[i] != rec.step_of[i - 1] {
             // The support exchange starts fresh regulators.
@@ -113,15 +115,16 @@ fn first_changed(
             }
             k += 1;
         }
-        let mut du_zmp = [0.0; NJ];
-        let mut du_loc = [0.0; NJ];
+        du_zmp.fill(0.0);
+        du_loc.fill(0.0);
         if regulate(
             (&mut regs.zone, &mut regs.zmp, &mut regs.local),
             zmp_on,
             &sc.control.twins,
             (rec.zmp_ref[i], rec.zmp_sensed[i]),
-            (Recording::row(&rec.q_ref, i), Recording::row(&rec.q, i)),
+            (rec.row(&rec.q_ref, i), rec.row(&rec.q, i)),
             (&mut du_zmp, &mut du_loc),
+            &mut buf,
         )
         .is_err()
         {
@@ -134,8 +137,8 @@ fn first_changed(
         }
         gains.clear();
         push_gains(&mut gains, zmp_on, &regs.zmp, &regs.local, n_local);
-        if !same_bits(&du_zmp, Recording::row(&rec.du_zmp, i))
-            || !same_bits(&du_loc, Recording::row(&rec.du_local, i))
+        if !same_bits(&du_zmp, rec.row(&rec.du_zmp, i))
+            || !same_bits(&du_loc, rec.row(&rec.du_local, i))
             || !same_bits(&gains, &rec.gains[i * ng..(i + 1) * ng])
         {
             return Ok((i, saved));

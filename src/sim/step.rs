@@ -13,16 +13,12 @@ impl Simulation {
     }
 
     /// Joint torques at time `s` into the sample for input `u + s·slope` at velocity `v`.
-    fn torques(
-        model: &Model,
-        u: &[f64; NJ],
-        slope: &[f64; NJ],
-        s: f64,
-        v: &[f64],
-        tau: &mut [f64],
-    ) {
-        for j in 0..NJ {
-            tau[j] = model.gain[j] * (u[j] + s * slope[j]) - model.damping_nms[j] * v[j];
+    fn torques(model: &Model, u: &[f64], slope: &[f64], s: f64, v: &[f64], tau: &mut [f64]) {
+        let n = tau.len();
+        let (u, slope, v) = (&u[..n], &slope[..n], &v[..n]);
+        let (gain, damping) = (&model.gain[..n], &model.damping_nms[..n]);
+        for j in 0..n {
+            tau[j] = gain[j] * (u[j] + s * slope[j]) - damping[j] * v[j];
         }
     }
 
@@ -72,50 +68,51 @@ impl Simulation {
     }
 
     fn step_inner(&mut self) -> Result<()> {
+        // The buffers leave `self` for the sample (no allocation: an empty `Scratch` holds none)
+        // and come back whatever it returns.
+        let mut w = std::mem::take(&mut self.scratch);
+        let r = self.sample_with(&mut w);
+        self.scratch = w;
+        r
+    }
+
+    fn sample_with(&mut self, w: &mut Scratch) -> Result<()> {
         let i = self.st.i;
         let li = i - self.st.step_start;
         let t = self.time();
         let r = Arc::clone(&self.st.step_ref);
-        let mut q_ref_buf = [0.0; NJ];
-        q_ref_buf.copy_from_slice(Reference::row(&r.q, li));
-        let mut u_ref_buf = [0.0; NJ];
-        u_ref_buf.copy_from_slice(Reference::row(&r.u, li));
+        w.q_ref.copy_from_slice(r.row(&r.q, li));
+        w.u_ref.copy_from_slice(r.row(&r.u, li));
         let mut zr = r.zmp_ref[li];
-        let mut du_swing = [0.0; NJ];
+        w.du_swing.fill(0.0);
         if self.scenario.timing.steps > 1 && li == self.replan_sample() {
             self.capture_demand(li, &r);
         }
         if self.st.capture.is_some() {
-            self.capture_step_sample(
-                li,
-                &r,
-                &mut zr,
-                &mut q_ref_buf,
-                &mut u_ref_buf,
-                &mut du_swing,
-            );
+            self.capture_step_sample(li, &r, &mut zr, w);
         }
-        let q_ref = &q_ref_buf[..];
         // The regulators read the sensed ZMP (scenario `[sensing]`; ideal: the true one).
-        let mut du_zmp = [0.0; NJ];
-        let mut du_loc = [0.0; NJ];
+        w.du_zmp.fill(0.0);
+        w.du_loc.fill(0.0);
         let st = &mut self.st;
         regulate(
             (&mut st.zone, &mut st.zmp_reg, &mut st.local),
             st.zmp_on,
             &self.scenario.control.twins,
             (zr, st.zmp_sensed),
-            (q_ref, &st.q),
-            (&mut du_zmp, &mut du_loc),
+            (&w.q_ref, &st.q),
+            (&mut w.du_zmp, &mut w.du_loc),
+            &mut w.reg,
         )?;
-        for j in 0..NJ {
-            du_loc[j] += du_swing[j];
+        for (d, s) in w.du_loc.iter_mut().zip(&w.du_swing) {
+            *d += *s;
         }
-        let u_ref = &u_ref_buf[..];
-        for j in 0..NJ {
+        let n = self.u.len();
+        let (u_ref, du_zmp, du_loc) = (&w.u_ref[..n], &w.du_zmp[..n], &w.du_loc[..n]);
+        for j in 0..n {
             self.u[j] = u_ref[j] + du_zmp[j] + du_loc[j];
         }
-        self.record(t, q_ref, u_ref, zr, &du_zmp, &du_loc);
+        self.record(t, &w.q_ref, &w.u_ref, zr, &w.du_zmp, &w.du_loc);
         if li == self.n
             && self.st.touchdown != Some(i)
             && self.st.step + 1 < self.scenario.timing.steps
@@ -133,11 +130,11 @@ impl Simulation {
         }
         let sub = self.scenario.timing.substeps;
         let h = self.scenario.timing.sample_s / sub as f64;
-        let u_next = Reference::row(&r.u, li + 1);
-        let u_now = Reference::row(&r.u, li);
-        for j in 0..NJ {
+        let (u_next, u_now) = (r.row(&r.u, li + 1), r.row(&r.u, li));
+        let dt = self.scenario.timing.sample_s;
+        for ((s, a), b) in self.u_slope.iter_mut().zip(u_next).zip(u_now) {
             // The slope of the (nominal) feed-forward over the sample.
-            self.u_slope[j] = (u_next[j] - u_now[j]) / self.scenario.timing.sample_s;
+            *s = (a - b) / dt;
         }
         for k in 0..sub {
             self.integrate(h, k as f64 * h);
@@ -259,8 +256,8 @@ impl Simulation {
         q_ref: &[f64],
         u_ref: &[f64],
         zmp_ref: [f64; 2],
-        du_zmp: &[f64; NJ],
-        du_loc: &[f64; NJ],
+        du_zmp: &[f64],
+        du_loc: &[f64],
     ) {
         let li = self.st.i - self.st.step_start;
         let rec = &mut self.recording;
@@ -310,9 +307,9 @@ impl Simulation {
             Method::SemiImplicitEuler => {
                 Self::torques(m, &self.u, &self.u_slope, s0, &self.st.v, &mut self.tau);
                 let a = dynamics::aba(m, &mut self.data, &self.st.q, &self.st.v, &self.tau, held);
-                for j in 0..NJ {
-                    self.st.v[j] += h * a[j];
-                    self.st.q[j] += h * self.st.v[j];
+                for ((q, v), a) in self.st.q.iter_mut().zip(&mut self.st.v).zip(a) {
+                    *v += h * a;
+                    *q += h * *v;
                 }
             }
             Method::Rk4 => {
@@ -325,11 +322,14 @@ impl Simulation {
                 acc_v.fill(0.0);
                 kq.fill(0.0);
                 kv.fill(0.0);
+                let n = q0.len();
                 for stage in 0..4 {
                     let c = C[stage] * h;
-                    for j in 0..NJ {
-                        self.tmp_q[j] = q0[j] + c * kq[j];
-                        self.tmp_v[j] = v0[j] + c * kv[j];
+                    let (tq, tv) = (&mut self.tmp_q[..n], &mut self.tmp_v[..n]);
+                    let (q0s, v0s, kqs, kvs) = (&q0[..n], &v0[..n], &kq[..n], &kv[..n]);
+                    for j in 0..n {
+                        tq[j] = q0s[j] + c * kqs[j];
+                        tv[j] = v0s[j] + c * kvs[j];
                     }
                     Self::torques(
                         m,
@@ -341,16 +341,20 @@ impl Simulation {
                     );
                     let a =
                         dynamics::aba(m, &mut self.data, &self.tmp_q, &self.tmp_v, &self.tau, held);
-                    for j in 0..NJ {
-                        acc_q[j] += W[stage] * self.tmp_v[j];
-                        acc_v[j] += W[stage] * a[j];
+                    let (aq, av, tv, a) =
+                        (&mut acc_q[..n], &mut acc_v[..n], &self.tmp_v[..n], &a[..n]);
+                    for j in 0..n {
+                        aq[j] += W[stage] * tv[j];
+                        av[j] += W[stage] * a[j];
                     }
                     kq.copy_from_slice(&self.tmp_v);
                     kv.copy_from_slice(a);
                 }
-                for j in 0..NJ {
-                    self.st.q[j] += h / 6.0 * acc_q[j];
-                    self.st.v[j] += h / 6.0 * acc_v[j];
+                let (q, v) = (&mut self.st.q[..n], &mut self.st.v[..n]);
+                let (aq, av) = (&acc_q[..n], &acc_v[..n]);
+                for j in 0..n {
+                    q[j] += h / 6.0 * aq[j];
+                    v[j] += h / 6.0 * av[j];
                 }
             }
         }
@@ -389,25 +393,27 @@ pub(super) fn regulate(
     twins: &[crate::scenario::Twin],
     (zr, zs): ([f64; 2], [f64; 2]),
     (q_ref, q): (&[f64], &[f64]),
-    (du_zmp, du_loc): (&mut [f64; NJ], &mut [f64; NJ]),
+    (du_zmp, du_loc): (&mut [f64], &mut [f64]),
+    buf: &mut RegBuf,
 ) -> Result<()> {
     let dev_mm = [(zr[0] - zs[0]) * 1e3, (zr[1] - zs[1]) * 1e3];
     let outside = zone.update(dev_mm);
     let inside = zone.inside();
-    let mut err = [0.0; NJ];
-    for j in 0..NJ {
-        err[j] = q_ref[j] - q[j];
+    let err = &mut buf.err;
+    debug_assert_eq!(err.len(), q.len());
+    for ((e, r), q) in err.iter_mut().zip(q_ref).zip(q) {
+        *e = r - q;
     }
     if zmp_on {
         zmp.update(dev_mm, outside, du_zmp);
     }
     match local {
         LocalRegulator::Off => {}
-        LocalRegulator::Pid(p) => p.update(&err, inside, du_loc),
-        LocalRegulator::Fuzzy(f) => f.update(&err, inside, du_loc)?,
+        LocalRegulator::Pid(p) => p.update(err, inside, du_loc),
+        LocalRegulator::Fuzzy(f) => f.update(err, inside, du_loc)?,
     }
-    apply_twins(twins, du_zmp);
-    apply_twins(twins, du_loc);
+    apply_twins(twins, du_zmp, &mut buf.add);
+    apply_twins(twins, du_loc, &mut buf.add);
     Ok(())
 }
 

@@ -99,10 +99,9 @@ impl Simulation {
         li: usize,
         r: &Reference,
         zr: &mut [f64; 2],
-        q_ref: &mut [f64; NJ],
-        u_ref: &mut [f64; NJ],
-        du_swing: &mut [f64; NJ],
+        w: &mut Scratch,
     ) {
+        let (q_ref, u_ref, du_swing) = (&mut w.q_ref, &mut w.u_ref, &mut w.du_swing);
         let cfg = self.scenario.walk.capture_step.clone();
         let dt = self.scenario.timing.sample_s;
         let t = li as f64 * dt;
@@ -147,10 +146,10 @@ impl Simulation {
             shift[1] = y - nominal[1];
             // The posture predicted at touch-down: the reference's, plus the actual deviation of
             // every joint but the swing leg's (the support leg and trunk keep their error).
-            let q_end = Reference::row(&r.q, r.len - 1);
-            let q_now_ref = Reference::row(&r.q, li);
+            let q_end = r.row(&r.q, r.len - 1);
+            let q_now_ref = r.row(&r.q, li);
             let mut q_pred = q_end.to_vec();
-            for j in 0..NJ {
+            for j in 0..q_pred.len() {
                 if !SWING.contains(&j) {
                     q_pred[j] += self.st.q[j] - q_now_ref[j];
                 }
@@ -175,10 +174,10 @@ impl Simulation {
             }
         }
         // The swing reference: the step's own, plus the re-planning ramps (none yet: as is).
-        let (mut q1, mut v1, mut a1) = ([0.0; NJ], [0.0; NJ], [0.0; NJ]);
-        q1.copy_from_slice(Reference::row(&r.q, li));
-        v1.copy_from_slice(Reference::row(&r.v, li));
-        a1.copy_from_slice(Reference::row(&r.a, li));
+        let (q1, v1, a1) = (&mut w.q1, &mut w.v1, &mut w.a1);
+        q1.copy_from_slice(r.row(&r.q, li));
+        v1.copy_from_slice(r.row(&r.v, li));
+        a1.copy_from_slice(r.row(&r.a, li));
         if !st.ramps.is_empty() {
             let off = st.offsets(t);
             for (k, &j) in SWING.iter().enumerate() {
@@ -189,9 +188,9 @@ impl Simulation {
             }
             // u_ref' = inverse dynamics of the re-planned reference (the trunk is not
             // re-solved, so its ZMP moves off the prescribed path by the swing leg's change).
-            let tau = dynamics::rnea(&self.base_model, &mut self.data_ff, &q1, &v1, &a1);
+            let tau = dynamics::rnea(&self.base_model, &mut self.data_ff, q1, v1, a1);
             let m = &self.base_model;
-            for j in 6..NJ {
+            for j in 6..m.nv() {
                 if m.gain[j] != 0.0 {
                     u_ref[j] = (tau[j] + m.damping_nms[j] * v1[j]) / m.gain[j];
                 }
@@ -379,10 +378,7 @@ impl Simulation {
         // previous step's steering where there was one.
         let end = {
             let (r0, c) = (&self.reference, sc.gait.compensating);
-            let (q, v) = (
-                Reference::row(&r0.q, r0.len - 1),
-                Reference::row(&r0.v, r0.len - 1),
-            );
+            let (q, v) = (r0.row(&r0.q, r0.len - 1), r0.row(&r0.v, r0.len - 1));
             Some(gait::Steer {
                 end: [q[c[0] - 1], q[c[1] - 1], v[c[0] - 1], v[c[1] - 1]],
                 warm: self.st.step_ref.steer_warm,
@@ -446,8 +442,8 @@ impl Simulation {
         self.recording.steps.push(info);
         self.st.step_ref = next_ref;
         self.u
-            .copy_from_slice(Reference::row(&self.st.step_ref.u, 0));
-        self.u_slope = [0.0; NJ];
+            .copy_from_slice(self.st.step_ref.row(&self.st.step_ref.u, 0));
+        self.u_slope.fill(0.0);
         self.s_meas = 0.0;
         match self.measure_zmp() {
             Ok(z) => self.st.zmp_meas = z,

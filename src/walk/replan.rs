@@ -258,7 +258,7 @@ pub fn replan_legs(
     dynamics::forward_kinematics(model, &mut d, q0);
     let (ankle0, hip0) = (d.o_m_i[ankle].p, d.o_m_i[hip].p);
     let (zp0, zf0) = (d.o_m_i[pelvis].r.col(2), d.o_m_i[ankle].r.col(2));
-    dynamics::forward_kinematics(model, &mut d, Reference::row(&nominal.q, 0));
+    dynamics::forward_kinematics(model, &mut d, nominal.row(&nominal.q, 0));
     let ankle_off = ankle0 - d.o_m_i[ankle].p;
     // Where the hip and the orientations start, against the path: faded out over the step.
     let hip_off = hip0 - d.o_m_i[hip].p - V3::new(d0.x, d0.y, 0.0);
@@ -300,7 +300,7 @@ pub fn replan_legs(
     let mut q = q0.to_vec();
     for (k, &t) in times.iter().enumerate() {
         let i = ((t / nominal.dt).round() as usize).min(nominal.len - 1);
-        let qn = Reference::row(&nominal.q, i);
+        let qn = nominal.row(&nominal.q, i);
         dynamics::forward_kinematics(model, &mut d, qn);
         let (hip_n, rp_n) = (d.o_m_i[hip].p, d.o_m_i[pelvis].r);
         let (ank_n, rf_n) = (d.o_m_i[ankle].p, d.o_m_i[ankle].r);

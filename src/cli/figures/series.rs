@@ -6,7 +6,6 @@ use super::super::CliResult;
 use super::caption::{LegendItem, Mark, rgb8};
 use super::output::Plot;
 use super::plots::{DESC_PX, SERIES, TICK_PX, frame, padded, rgb};
-use halfstep::model::NJ;
 use halfstep::render::font::FAMILY;
 use halfstep::sim::Recording;
 use plotters::coord::Shift;
@@ -18,8 +17,8 @@ pub(super) fn cumulative_effort(rec: &Recording) -> Vec<f64> {
     let mut acc = 0.0;
     (0..rec.len())
         .map(|i| {
-            for j in 0..NJ {
-                let du = rec.du_zmp[i * NJ + j] + rec.du_local[i * NJ + j];
+            for j in 0..rec.nv {
+                let du = rec.du_zmp[i * rec.nv + j] + rec.du_local[i * rec.nv + j];
                 acc += du * du * rec.dt;
             }
             acc
@@ -29,7 +28,7 @@ pub(super) fn cumulative_effort(rec: &Recording) -> Vec<f64> {
 
 /// Joint `j`'s error q − q_ref at sample `i`, deg.
 fn joint_error_deg(rec: &Recording, i: usize, j: usize) -> f64 {
-    (Recording::row(&rec.q, i)[j] - Recording::row(&rec.q_ref, i)[j]).to_degrees()
+    (rec.row(&rec.q, i)[j] - rec.row(&rec.q_ref, i)[j]).to_degrees()
 }
 
 /// The norm of the perturbed joints' errors at sample `i`, deg (as the metrics compute it).

@@ -3,7 +3,7 @@
 
 use super::{RED, fmt, legend};
 use crate::fuzzy::Fis;
-use crate::model::NJ;
+use crate::model::PAPER_NJ;
 use crate::scenario::LocalKind;
 use crate::sim::Recording;
 use crate::workbench::{App, Status};
@@ -13,7 +13,7 @@ use egui_plot::{Line, Plot, VLine};
 /// The fuzzy inputs at sample `i` for local joint `j` (paper number): scaled error and change.
 fn fuzzy_inputs(app: &App, rec: &Recording, i: usize, j: usize) -> [f64; 2] {
     let f = &app.scenario.control.fuzzy;
-    let e = |i: usize| Recording::row(&rec.q_ref, i)[j - 1] - Recording::row(&rec.q, i)[j - 1];
+    let e = |i: usize| rec.row(&rec.q_ref, i)[j - 1] - rec.row(&rec.q, i)[j - 1];
     crate::sim::fuzzy_inputs(
         [f.error_scale, f.error_change_scale],
         e(i),
@@ -63,7 +63,7 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
         .flatten()
         .find(|r| r.kind == LocalKind::Fuzzy && !r.rec.is_empty());
     let joints: Vec<usize> = (app.scenario.control.local_joints.iter().copied())
-        .filter(|j| (1..=NJ).contains(j))
+        .filter(|j| (1..=PAPER_NJ).contains(j))
         .collect();
     if app.fuzzy_joint >= joints.len() {
         app.fuzzy_joint = 0;

@@ -6,7 +6,6 @@
 //! into one or two columns in a vertical scroll area, so none is cut off.
 
 use super::RED;
-use crate::model::NJ;
 use crate::sim::Recording;
 use crate::workbench::plot_data::{self, Win, finite};
 use crate::workbench::{App, RunResult};
@@ -263,7 +262,7 @@ fn time_plots<'a>(
         });
     }
     let joints = app.scenario.control.local_joints.iter().copied();
-    let joints: Vec<usize> = joints.filter(|&j| (1..=NJ).contains(&j)).collect();
+    let joints: Vec<usize> = joints.filter(|&j| (1..=rec.nv).contains(&j)).collect();
     v.push(TimePlot {
         title: "Joint errors of the local joints (reference − actual)".into(),
         y_label: "error [deg]",
@@ -276,8 +275,7 @@ fn time_plots<'a>(
                     PALETTE[k % PALETTE.len()],
                     rec,
                     move |i| {
-                        (Recording::row(&rec.q_ref, i)[j - 1] - Recording::row(&rec.q, i)[j - 1])
-                            .to_degrees()
+                        (rec.row(&rec.q_ref, i)[j - 1] - rec.row(&rec.q, i)[j - 1]).to_degrees()
                     },
                 )
             })
@@ -289,10 +287,10 @@ fn time_plots<'a>(
         y_label: "Δu [V]",
         curves: vec![
             Curve::new("Δu_ZMP", PALETTE[0], rec, |i| {
-                Recording::row(&rec.du_zmp, i).iter().sum()
+                rec.row(&rec.du_zmp, i).iter().sum()
             }),
             Curve::new("Δu_local", PALETTE[1], rec, |i| {
-                Recording::row(&rec.du_local, i).iter().sum()
+                rec.row(&rec.du_local, i).iter().sum()
             }),
         ],
         hline: None,

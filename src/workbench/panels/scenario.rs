@@ -2,7 +2,7 @@
 //! scales, body and timing; every edit goes through [`App::apply_edit`].
 
 use super::num;
-use crate::model::NJ;
+use crate::model::PAPER_NJ;
 use crate::scenario::{LocalKind, Scenario, Schedule, ScheduledPid};
 use crate::workbench::App;
 use egui::{RichText, Ui};
@@ -117,7 +117,11 @@ fn perturbation(ui: &mut Ui, sc: &mut Scenario, drag: &mut bool) {
             ui.horizontal(|ui| {
                 let id = ui.make_persistent_id("newjoint");
                 let mut j: usize = ui.data_mut(|d| *d.get_temp_mut_or(id, 7usize));
-                ui.add(egui::DragValue::new(&mut j).range(1..=NJ).prefix("joint "));
+                ui.add(
+                    egui::DragValue::new(&mut j)
+                        .range(1..=PAPER_NJ)
+                        .prefix("joint "),
+                );
                 ui.data_mut(|d| d.insert_temp(id, j));
                 if ui.button("add offset").clicked() {
                     sc.perturbation
