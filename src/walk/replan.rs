@@ -375,7 +375,7 @@ mod tests {
     /// solution e(t) = P + (e₀ − P) e^{ωt} (no ramp) to 1e-9 m.
     #[test]
     fn lip_error_matches_the_closed_forms() {
-        let (w, t) = (3.14, 0.5);
+        let (w, t) = (3.2, 0.5);
         let (d0, dd0) = (V3::new(0.01, -0.02, 0.0), V3::new(0.05, 0.03, 0.0));
         let (d, dd) = lip_error(d0, dd0, w, &ZmpOffset::default(), t);
         let (ch, sh) = ((w * t).cosh(), (w * t).sinh());
@@ -400,7 +400,7 @@ mod tests {
     fn the_offset_catches_what_fits_in_the_sole() {
         let sc = Scenario::paper();
         let model = sc.build_model().unwrap();
-        let (w, t_end) = (3.14, sc.timing.duration_s);
+        let (w, t_end) = (3.2, sc.timing.duration_s);
         let small = V3::new(0.005, -0.008, 0.0);
         let off = offset_plan(&sc, &model, small, w, t_end, 0.02, 0.1);
         let (d, dd) = lip_error(small, V3::ZERO, w, &off, t_end);
