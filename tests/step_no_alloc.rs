@@ -1,0 +1,64 @@
+//! The per-sample path does not allocate (ARCHITECTURE's invariant): `Simulation::step` on the
+//! paper scenario, PID and fuzzy, counted by a global allocator on this thread only.
+
+use halfstep::scenario::{LocalKind, Scenario};
+use halfstep::sim::Simulation;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ON: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if ON.with(Cell::get) {
+            COUNT.with(|c| c.set(c.get() + 1));
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if ON.with(Cell::get) {
+            COUNT.with(|c| c.set(c.get() + 1));
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+/// Allocations during `f` on this thread.
+fn allocations(f: impl FnOnce()) -> usize {
+    COUNT.with(|c| c.set(0));
+    ON.with(|o| o.set(true));
+    f();
+    ON.with(|o| o.set(false));
+    COUNT.with(Cell::get)
+}
+
+#[test]
+fn a_sample_does_not_allocate() {
+    for kind in [LocalKind::Pid, LocalKind::Fuzzy] {
+        let sc = Scenario::paper();
+        let model = sc.build_model().unwrap();
+        let reference = std::sync::Arc::new(halfstep::gait::reference(&sc, &model).unwrap());
+        let mut sim = Simulation::with_reference(&sc, model, reference, kind).unwrap();
+        for _ in 0..5 {
+            sim.step().unwrap();
+        }
+        let n = allocations(|| {
+            for _ in 0..200 {
+                sim.step().unwrap();
+            }
+        });
+        assert!(!sim.done(), "{kind:?}: the run ended early");
+        assert_eq!(n, 0, "{kind:?}: {n} allocations in 200 samples");
+    }
+}
