@@ -261,7 +261,7 @@ pub fn replan_legs(
     dynamics::forward_kinematics(model, &mut d, q0);
     let (ankle0, hip0) = (d.o_m_i[ankle].p, d.o_m_i[hip].p);
     let (zp0, zf0) = (d.o_m_i[pelvis].r.col(2), d.o_m_i[ankle].r.col(2));
-    dynamics::forward_kinematics(model, &mut d, Reference::row(&nominal.q, 0));
+    dynamics::forward_kinematics(model, &mut d, nominal.row(&nominal.q, 0));
     let ankle_off = ankle0 - d.o_m_i[ankle].p;
     // Where the hip and the orientations start, against the path: faded out over the step.
     let hip_off = hip0 - d.o_m_i[hip].p - V3::new(d0.x, d0.y, 0.0);
@@ -303,7 +303,7 @@ pub fn replan_legs(
     let mut q = q0.to_vec();
     for (k, &t) in times.iter().enumerate() {
         let i = ((t / nominal.dt).round() as usize).min(nominal.len - 1);
-        let qn = Reference::row(&nominal.q, i);
+        let qn = nominal.row(&nominal.q, i);
         dynamics::forward_kinematics(model, &mut d, qn);
         let (hip_n, rp_n) = (d.o_m_i[hip].p, d.o_m_i[pelvis].r);
         let (ank_n, rf_n) = (d.o_m_i[ankle].p, d.o_m_i[ankle].r);
@@ -378,7 +378,7 @@ mod tests {
     /// solution e(t) = P + (e₀ − P) e^{ωt} (no ramp) to 1e-9 m.
     #[test]
     fn lip_error_matches_the_closed_forms() {
-        let (w, t) = (3.14, 0.5);
+        let (w, t) = (3.2, 0.5);
         let (d0, dd0) = (V3::new(0.01, -0.02, 0.0), V3::new(0.05, 0.03, 0.0));
         let (d, dd) = lip_error(d0, dd0, w, &ZmpOffset::default(), t);
         let (ch, sh) = ((w * t).cosh(), (w * t).sinh());
@@ -403,7 +403,7 @@ mod tests {
     fn the_offset_catches_what_fits_in_the_sole() {
         let sc = Scenario::paper();
         let model = sc.build_model().unwrap();
-        let (w, t_end) = (3.14, sc.timing.duration_s);
+        let (w, t_end) = (3.2, sc.timing.duration_s);
         let small = V3::new(0.005, -0.008, 0.0);
         let off = offset_plan(&sc, &model, small, w, t_end, 0.02, 0.1);
         let (d, dd) = lip_error(small, V3::ZERO, w, &off, t_end);
