@@ -80,6 +80,14 @@ fn dynamics_bad_input_names_the_field() {
     q[7] = serde_json::json!("x");
     let s = serde_json::json!({"q": q, "v": zeros, "a": zeros}).to_string();
     assert_bad(&halfstep(&["dynamics"], Some(&s)), "joint 8");
+    // Finite but so large that the torques overflow: an error naming the input, not `null`.
+    let mut v = zeros.clone();
+    v[20] = 1e200;
+    let s = serde_json::json!({"q": zeros, "v": v, "a": zeros}).to_string();
+    assert_bad(
+        &halfstep(&["dynamics"], Some(&s)),
+        "field `v`[20] = 1e200: the dynamics overflow",
+    );
 }
 
 #[test]

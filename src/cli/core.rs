@@ -109,6 +109,12 @@ pub fn dynamics_cmd() -> CliResult {
     let a_in = read_vec(&v, "a", nj)?;
     let tau_in = read_vec(&v, "tau", nj)?;
     let mut d = Data::new(&m);
+    // The inputs, for an overflow's message below.
+    let given: Vec<(&str, Vec<f64>)> = [("q", q.clone()), ("v", qd.clone())]
+        .into_iter()
+        .chain(a_in.clone().map(|x| ("a", x)))
+        .chain(tau_in.clone().map(|x| ("tau", x)))
+        .collect();
     let (tau, a) = match (a_in, tau_in) {
         (Some(a), None) => (dynamics::rnea(&m, &mut d, &q, &qd, &a).to_vec(), a),
         (None, Some(t)) => {
@@ -140,6 +146,26 @@ pub fn dynamics_cmd() -> CliResult {
             "impulse": r.impulse,
             "delta_ke": r.delta_ke_j,
         });
+    }
+    // Finite inputs so large that the dynamics overflow (|v| ~ 1e200 squares past f64) would
+    // print `null`: an error naming the largest input instead (issue 21). `zmp` is null by
+    // design where there is no vertical force.
+    let overflow = ["tau", "a", "com", "root_wrench", "impact"]
+        .iter()
+        .filter_map(|k| out.get(*k))
+        .any(|o| o.to_string().contains("null"));
+    if overflow {
+        let (mut key, mut idx, mut big) = ("q", 0, 0.0f64);
+        for (k, xs) in &given {
+            for (i, x) in xs.iter().enumerate() {
+                if x.abs() > big {
+                    (key, idx, big) = (*k, i, x.abs());
+                }
+            }
+        }
+        bail!(
+            "field `{key}`[{idx}] = {big:e}: the dynamics overflow at this state (no finite result); the largest input is this one"
+        );
     }
     println!("{out}");
     Ok(())

@@ -5,24 +5,11 @@
 
 use super::one_line;
 
-/// Largest magnitude of an input number for which every output must be finite (beyond it,
-/// velocities squared may overflow; see docs/guide/reliability.md).
-pub const PHYSICAL: f64 = 1e6;
-
-fn numbers(v: &serde_json::Value, out: &mut Vec<f64>) {
-    match v {
-        serde_json::Value::Number(n) => out.extend(n.as_f64()),
-        serde_json::Value::Array(a) => a.iter().for_each(|x| numbers(x, out)),
-        serde_json::Value::Object(o) => o.values().for_each(|x| numbers(x, out)),
-        _ => {}
-    }
-}
-
 /// Judges one run of `halfstep dynamics` on `input`: `Err` is the message the binary prints
 /// after `halfstep: ` (exit 2), `Ok` its standard output. An error is one line naming the
 /// JSON line and column, a field, or stdin; an output is one JSON object whose `tau` and `a`
-/// have 54 numbers, `com` 3, and where every number of the input is at most [`PHYSICAL`] in
-/// magnitude, every output number is finite (`zmp` may be null: no vertical force).
+/// have 54 numbers, `com` 3, and every output number is finite (`zmp` may be null: no vertical
+/// force); an input so large that the dynamics overflow is an error naming the field.
 pub fn judge(input: &[u8], outcome: Result<String, String>) {
     let text = String::from_utf8_lossy(input);
     match outcome {
@@ -48,19 +35,13 @@ pub fn judge(input: &[u8], outcome: Result<String, String>) {
             assert_eq!(len("tau"), Some(54), "{out}");
             assert_eq!(len("a"), Some(54), "{out}");
             assert_eq!(len("com"), Some(3), "{out}");
-            let input: serde_json::Value =
-                serde_json::from_str(&text).expect("a state that ran is JSON");
-            let mut xs = Vec::new();
-            numbers(&input, &mut xs);
-            if xs.iter().all(|x| x.abs() <= PHYSICAL) {
-                for k in ["tau", "a", "com", "root_wrench", "impact"] {
-                    let Some(o) = v.get(k) else { continue };
-                    let s = o.to_string();
-                    assert!(
-                        !s.contains("null"),
-                        "`{k}` has a non-finite number: {s}\ninput: {text}"
-                    );
-                }
+            for k in ["tau", "a", "com", "root_wrench", "impact"] {
+                let Some(o) = v.get(k) else { continue };
+                let s = o.to_string();
+                assert!(
+                    !s.contains("null"),
+                    "`{k}` has a non-finite number: {s}\ninput: {text}"
+                );
             }
         }
     }
