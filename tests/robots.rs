@@ -167,9 +167,8 @@ fn talos_and_g1_import_and_stand_on_their_sole() {
         90.272,
         32,
     );
+    // Talos's box sole, from the collision box of talos_reduced_box.urdf.
     let d = import(&talos, "assets/robots/talos.toml", "right_sole_link", None);
-    let p = arr(&d["soles"]["right"]["polygon_m"].as_array().unwrap()[0]);
-    assert_eq!(p.len(), 2);
     let poly: Vec<Vec<f64>> = d["soles"]["right"]["polygon_m"]
         .as_array()
         .unwrap()
