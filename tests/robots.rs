@@ -8,7 +8,7 @@
 //!
 //! What is checked, against numbers that do not come from halfstep: the total masses
 //! (Pinocchio's on the same files: 90.272 and 33.341 kg), the movable joint counts, Talos's box
-//! sole (0.21 × 0.13 m); and, on the re-rooted tree with the sole held, Newton's law for the
+//! sole found from its collision box (0.21 × 0.13 m, PAL's foot); and, on the re-rooted tree with the sole held, Newton's law for the
 //! whole body: at rest the ground reaction is m·g straight up through the CoM; at a random state
 //! its force is m (c̈ − g), with c̈ from the CoM at three postures along the motion (central
 //! difference).
@@ -167,8 +167,19 @@ fn talos_and_g1_import_and_stand_on_their_sole() {
         90.272,
         32,
     );
-    // Talos's box sole, from the collision box of talos_reduced_box.urdf.
-    let d = import(&talos, "assets/robots/talos.toml", "right_sole_link", None);
+    // Talos's box sole from the collision box of talos_reduced_box.urdf: the map without its
+    // polygons (they are there for talos_reduced.urdf, whose foot is a mesh).
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("assets/robots/talos.toml")).unwrap();
+    let no_poly: String = text
+        .lines()
+        .filter(|l| !l.starts_with("sole_polygon_m"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let map = std::env::temp_dir().join(format!("halfstep-talos-{}.toml", std::process::id()));
+    std::fs::write(&map, no_poly).unwrap();
+    let d = import(&talos, map.to_str().unwrap(), "right_sole_link", None);
+    assert_eq!(d["soles"]["right"]["from_geometry"], true, "{}", d["soles"]);
     let poly: Vec<Vec<f64>> = d["soles"]["right"]["polygon_m"]
         .as_array()
         .unwrap()
