@@ -62,3 +62,33 @@ fn a_sample_does_not_allocate() {
         assert_eq!(n, 0, "{kind:?}: {n} allocations in 200 samples");
     }
 }
+
+/// `capture_step` too, over 200 samples of its first swing (t = 0.03–0.23 s) in the walk
+/// scenario: its re-planning every 20 ms (the landing IK, the ramps) reuses its buffers.
+#[test]
+fn a_capture_step_sample_does_not_allocate() {
+    let sc = Scenario::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/walk-pid.toml"
+    )))
+    .unwrap();
+    let model = sc.build_model().unwrap();
+    let reference = std::sync::Arc::new(halfstep::gait::reference(&sc, &model).unwrap());
+    let mut sim = Simulation::with_reference(
+        &sc,
+        model,
+        reference,
+        halfstep::sim::Controller::CaptureStep,
+    )
+    .unwrap();
+    for _ in 0..30 {
+        sim.step().unwrap();
+    }
+    let n = allocations(|| {
+        for _ in 0..200 {
+            sim.step().unwrap();
+        }
+    });
+    assert_eq!(sim.recording.steps.len(), 1, "still in the first step");
+    assert_eq!(n, 0, "capture_step: {n} allocations in 200 samples");
+}

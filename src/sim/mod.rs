@@ -239,6 +239,10 @@ struct Scratch {
     q1: Vec<f64>,
     v1: Vec<f64>,
     a1: Vec<f64>,
+    /// capture_step's re-planning: the posture predicted at touch-down, and the landing IK's
+    /// iterate.
+    q_pred: Vec<f64>,
+    q_ik: Vec<f64>,
     /// The regulators' buffers.
     reg: RegBuf,
 }
@@ -255,6 +259,8 @@ impl Scratch {
             q1: z(),
             v1: z(),
             a1: z(),
+            q_pred: z(),
+            q_ik: z(),
             reg: RegBuf::new(nv),
         }
     }

@@ -84,10 +84,17 @@ const LANDING: Newton = Newton {
 
 /// Swing-joint changes from the swing values of `q_base` (a predicted posture at touch-down)
 /// that put the landing sole's centre at `goal` (x, y, lowest-point height) with the sole flat.
-fn landing_ik(model: &Model, d: &mut Data, q_base: &[f64], goal: [f64; 3]) -> Option<[f64; 5]> {
+/// `q` is the IK's iterate (a buffer of the model's size, overwritten).
+fn landing_ik(
+    model: &Model,
+    d: &mut Data,
+    q_base: &[f64],
+    q: &mut [f64],
+    goal: [f64; 3],
+) -> Option<[f64; 5]> {
     let goal = [goal[0], goal[1], goal[2], 0.0, 0.0];
-    let mut q = q_base.to_vec();
-    walk::ik5(model, d, &mut q, SWING, &swing_task, goal, LANDING)
+    q.copy_from_slice(q_base);
+    walk::ik5(model, d, q, SWING, &swing_task, goal, LANDING)
 }
 
 impl Simulation {
@@ -148,7 +155,8 @@ impl Simulation {
             // every joint but the swing leg's (the support leg and trunk keep their error).
             let q_end = r.row(&r.q, r.len - 1);
             let q_now_ref = r.row(&r.q, li);
-            let mut q_pred = q_end.to_vec();
+            let q_pred = &mut w.q_pred;
+            q_pred.copy_from_slice(q_end);
             for j in 0..q_pred.len() {
                 if !SWING.contains(&j) {
                     q_pred[j] += self.st.q[j] - q_now_ref[j];
@@ -157,7 +165,14 @@ impl Simulation {
             dynamics::forward_kinematics(&self.base_model, &mut self.data_ff, q_end);
             let h_end = swing_task(&self.base_model, &self.data_ff)[2];
             let goal = [nominal[0] + shift[0], nominal[1] + shift[1], h_end];
-            if let Some(dq) = landing_ik(&self.base_model, &mut self.data_ff, &q_pred, goal) {
+            let ik = landing_ik(
+                &self.base_model,
+                &mut self.data_ff,
+                &w.q_pred,
+                &mut w.q_ik,
+                goal,
+            );
+            if let Some(dq) = ik {
                 let mut add = [0.0; 5];
                 for k in 0..5 {
                     add[k] = dq[k] - st.planned[k];
