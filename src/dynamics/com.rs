@@ -5,7 +5,8 @@ use super::{Data, forward_kinematics};
 use crate::model::Model;
 use crate::spatial::{Motion, V3, sin_cos_into};
 
-/// Centre of mass at `q` (world, m), into `data.com`; also updates the link poses.
+/// Centre of mass at `q` (world, m), into `data.com`; also updates the link poses. A tree without
+/// mass (`total_mass_kg` 0: an imported robot with all its mass in the root) has none: NaN.
 pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> V3 {
     forward_kinematics(model, data, q);
     let mut s = V3::ZERO;

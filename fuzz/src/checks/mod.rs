@@ -149,7 +149,9 @@ pub fn model_problems(m: &Model) -> Vec<String> {
         if !finite3(d.root_wrench.f) || !finite3(d.root_wrench.n) {
             out.push("RNEA at rest: non-finite ground reaction".into());
         }
-        if !finite3(dyn_::center_of_mass(m, &mut d, &zero)) {
+        // A tree whose links carry no mass (an imported robot can keep all of it in the root,
+        // which the fixed-base model leaves out) has no centre of mass: 0/0 (found by `urdf`).
+        if m.total_mass_kg > 0.0 && !finite3(dyn_::center_of_mass(m, &mut d, &zero)) {
             out.push("non-finite centre of mass".into());
         }
     }
