@@ -228,11 +228,6 @@ impl Prescription {
         self
     }
 
-    /// The ZMP path's offset (zero but for a `capture_step` re-plan).
-    pub fn zmp_offset(&self) -> ZmpOffset {
-        self.zmp_offset
-    }
-
     fn check(&self, sc: &Scenario, model: &Model) -> Result<()> {
         let n = sc.samples();
         let dt = sc.timing.sample_s;

@@ -572,11 +572,12 @@ impl Scenario {
     /// `base_dir` the one recorded in the first line (without that line, the file's folder, as
     /// [`Scenario::load`]), so that relative paths resolve as they did before the crash.
     pub fn load_recovery(path: &Path) -> Result<Scenario> {
-        let mut s = Scenario::load(path)?;
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
             path: path.display().to_string(),
             source: e,
         })?;
+        let mut s = Scenario::from_toml(&text, &path.display().to_string())?;
+        s.base_dir = path.parent().map(Path::to_path_buf);
         if let Some(rest) = text
             .lines()
             .next()

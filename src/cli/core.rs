@@ -109,12 +109,20 @@ pub fn dynamics_cmd() -> CliResult {
     let a_in = read_vec(&v, "a", nj)?;
     let tau_in = read_vec(&v, "tau", nj)?;
     let mut d = Data::new(&m);
-    // The inputs, for an overflow's message below.
-    let given: Vec<(&str, Vec<f64>)> = [("q", q.clone()), ("v", qd.clone())]
-        .into_iter()
-        .chain(a_in.clone().map(|x| ("a", x)))
-        .chain(tau_in.clone().map(|x| ("tau", x)))
-        .collect();
+    // The largest input (field, index, magnitude), for an overflow's message below.
+    let mut largest = ("q", 0, 0.0f64);
+    for (k, xs) in [
+        ("q", Some(&q)),
+        ("v", Some(&qd)),
+        ("a", a_in.as_ref()),
+        ("tau", tau_in.as_ref()),
+    ] {
+        for (i, x) in xs.into_iter().flatten().enumerate() {
+            if x.abs() > largest.2 {
+                largest = (k, i, x.abs());
+            }
+        }
+    }
     let (tau, a) = match (a_in, tau_in) {
         (Some(a), None) => (dynamics::rnea(&m, &mut d, &q, &qd, &a).to_vec(), a),
         (None, Some(t)) => {
@@ -155,14 +163,7 @@ pub fn dynamics_cmd() -> CliResult {
         .filter_map(|k| out.get(*k))
         .any(|o| o.to_string().contains("null"));
     if overflow {
-        let (mut key, mut idx, mut big) = ("q", 0, 0.0f64);
-        for (k, xs) in &given {
-            for (i, x) in xs.iter().enumerate() {
-                if x.abs() > big {
-                    (key, idx, big) = (*k, i, x.abs());
-                }
-            }
-        }
+        let (key, idx, big) = largest;
         bail!(
             "field `{key}`[{idx}] = {big:e}: the dynamics overflow at this state (no finite result); the largest input is this one"
         );

@@ -30,6 +30,17 @@ impl Polygon {
     pub fn points(&self) -> &[[f64; 2]] {
         &self.pts[..self.len]
     }
+    /// The bounding box (lower, upper corner), m; (+∞, −∞) for an empty polygon.
+    pub fn bounds(&self) -> ([f64; 2], [f64; 2]) {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in self.points() {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        (lo, hi)
+    }
     /// Signed distance from `p` to the polygon's boundary: positive inside (the margin), negative
     /// outside, m. An empty polygon gives −∞.
     pub fn signed_distance(&self, p: [f64; 2]) -> f64 {

@@ -118,13 +118,7 @@ impl Simulation {
         let zr_nominal = *zr;
         // (a) ξ feedback on the ZMP reference, clamped into the sole less the margin.
         if cfg.k_xi > 0.0 {
-            let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-            for p in self.sole.points() {
-                for k in 0..2 {
-                    lo[k] = lo[k].min(p[k]);
-                    hi[k] = hi[k].max(p[k]);
-                }
-            }
+            let (lo, hi) = self.sole.bounds();
             for k in 0..2 {
                 let z = zr[k] + cfg.k_xi * (xi[k] - xi_ref[k]);
                 zr[k] = z.clamp(lo[k] + cfg.zmp_margin_m, hi[k] - cfg.zmp_margin_m);

@@ -204,14 +204,7 @@ pub(crate) fn offset_plan(
         * w;
     let g = (w * t_end).exp();
     // The room the sole leaves around the nominal path.
-    let sole = crate::gait::standing_sole(model);
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in sole.points() {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (lo, hi) = crate::gait::standing_sole(model).bounds();
     let z = &sc.zmp_reference;
     let path = [
         Spline::new(&z.times_s, &z.x_m),
