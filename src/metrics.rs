@@ -101,8 +101,11 @@ pub struct WalkMetrics {
     /// |ξ − ξ_ref| at each heel strike relative to the landing sole (see
     /// `StepInfo::capture_point_error_at_touchdown_mm`), mm.
     pub capture_point_error_at_touchdown_mm: Vec<f64>,
+    /// The trunk's lean at each heel strike (pelvis-to-head line from the vertical toward world
+    /// +x and +y; see `StepInfo::trunk_lean_at_touchdown_deg`), deg.
+    pub trunk_lean_at_touchdown_deg: Vec<[f64; 2]>,
     /// The first step from which |ξ − ξ_ref| at heel strike stays under `walk.recovered_mm`
-    /// for the rest of a walk that does not fall; null if never.
+    /// for the rest of a walk that neither falls nor diverges; null if never.
     pub recovered_at_step: Option<usize>,
     /// Per step begun: the landing one step would need to capture ξ (world x, y, found 20 ms into
     /// the swing by the LIP; null if the step ended before), m.
@@ -137,14 +140,17 @@ pub fn walk_metrics(rec: &Recording, recovered_mm: f64) -> Option<WalkMetrics> {
         .collect();
     let (fall_s, fall_step) = match (&rec.fall, rec.end) {
         (Some(f), _) => (Some(f.at_s), Some(f.step)),
-        (None, Balance::Fallen { at_s, .. }) => (Some(at_s), Some(rec.steps.len())),
+        (None, Balance::Fallen { at_s, .. } | Balance::LiftOff { at_s, .. }) => {
+            (Some(at_s), Some(rec.steps.len()))
+        }
         _ => (None, None),
     };
+    let diverged = matches!(rec.end, Balance::Diverged { .. });
     let errs: Vec<f64> = done
         .iter()
         .map(|s| s.capture_point_error_at_touchdown_mm.unwrap_or(f64::NAN))
         .collect();
-    let recovered_at_step = if fall_s.is_some() || errs.is_empty() {
+    let recovered_at_step = if fall_s.is_some() || diverged || errs.is_empty() {
         None
     } else {
         let mut k = errs.len();
@@ -171,6 +177,10 @@ pub fn walk_metrics(rec: &Recording, recovered_mm: f64) -> Option<WalkMetrics> {
             })
             .collect(),
         capture_point_error_at_touchdown_mm: errs,
+        trunk_lean_at_touchdown_deg: done
+            .iter()
+            .map(|s| s.trunk_lean_at_touchdown_deg.unwrap_or([f64::NAN; 2]))
+            .collect(),
         recovered_at_step,
         capture_landing_m: rec.steps.iter().map(|s| s.capture_landing_m).collect(),
         capture_landing_beyond_reach_mm: rec
@@ -260,7 +270,8 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
     {
         None => Balance::Kept,
         Some(first) => match rec.end {
-            last @ (Balance::Fallen { .. } | Balance::Diverged { .. }) => last,
+            last
+            @ (Balance::Fallen { .. } | Balance::LiftOff { .. } | Balance::Diverged { .. }) => last,
             _ => first,
         },
     };

@@ -54,6 +54,14 @@ pub enum Balance {
         /// When the tilt passed 20°, s.
         at_s: f64,
     },
+    /// The support foot left the ground: the ground would have to pull on it to hold it (the
+    /// vertical reaction is not positive), which a unilateral contact cannot (a fall).
+    LiftOff {
+        /// When balance was lost (the foot began to tip, or this sample where it lifted flat), s.
+        lost_s: f64,
+        /// When the foot left the ground, s.
+        at_s: f64,
+    },
     /// The state became non-finite or ran away.
     Diverged {
         /// When, s.
@@ -544,6 +552,7 @@ impl Simulation {
             last.touchdown_s = None;
             last.foothold_m = None;
             last.capture_point_error_at_touchdown_mm = None;
+            last.trunk_lean_at_touchdown_deg = None;
             last.impact = None;
         }
         self.recording.fall = s.state.fell.clone();
@@ -658,6 +667,9 @@ pub fn outcome_text(b: Balance) -> String {
         Balance::Tipping { since_s, .. } => format!("balance lost at t = {since_s:.3} s"),
         Balance::Fallen { lost_s, at_s } => format!(
             "balance lost at t = {lost_s:.3} s; fell (foot tilted 20 deg at t = {at_s:.3} s)"
+        ),
+        Balance::LiftOff { lost_s, at_s } => format!(
+            "balance lost at t = {lost_s:.3} s; fell (the support foot left the ground at t = {at_s:.3} s)"
         ),
         Balance::Diverged { at_s } => format!("diverged at t = {at_s:.3} s"),
     }

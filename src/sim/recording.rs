@@ -90,6 +90,9 @@ pub struct StepInfo {
     /// |(ξ − c) − (ξ_ref − c_nominal)|, c the landing sole's centre reached, c_nominal the plan's
     /// (a step that moved with ξ caught that much of its error).
     pub capture_point_error_at_touchdown_mm: Option<f64>,
+    /// The trunk's lean at the touch-down: the pelvis-to-head line's angle from the vertical
+    /// toward world +x (forward) and +y (left), deg (what the fall test's tilt is made of).
+    pub trunk_lean_at_touchdown_deg: Option<[f64; 2]>,
     /// The landing impact's checks.
     pub impact: Option<crate::walk::ImpactChecks>,
     /// The landing one step would need to capture ξ (world x, y), found at the first re-planning
@@ -128,6 +131,7 @@ impl StepInfo {
             foothold_m: None,
             nominal_foothold_m: [w.x, w.y],
             capture_point_error_at_touchdown_mm: None,
+            trunk_lean_at_touchdown_deg: None,
             impact: None,
             capture_landing_m: None,
             capture_landing_beyond_reach_m: None,
@@ -227,7 +231,7 @@ impl Recording {
             let bal = match rec.balance[i] {
                 Balance::Kept => "kept",
                 Balance::Tipping { .. } => "tipping",
-                Balance::Fallen { .. } => "fallen",
+                Balance::Fallen { .. } | Balance::LiftOff { .. } => "fallen",
                 Balance::Diverged { .. } => "diverged",
             };
             let _ = write!(
@@ -384,6 +388,9 @@ impl Recording {
             Balance::Tipping { since_s, .. }
             | Balance::Fallen {
                 lost_s: since_s, ..
+            }
+            | Balance::LiftOff {
+                lost_s: since_s, ..
             } => Some((since_s, step_at(since_s))),
             _ => None,
         });
@@ -397,6 +404,10 @@ impl Recording {
             )),
             (None, Balance::Fallen { at_s, .. }) => parts.push(format!(
                 "fell at t = {at_s:.3} s (step {}): the support foot tilted 20 deg",
+                step_at(at_s)
+            )),
+            (None, Balance::LiftOff { at_s, .. }) => parts.push(format!(
+                "fell at t = {at_s:.3} s (step {}): the support foot left the ground",
                 step_at(at_s)
             )),
             (None, Balance::Diverged { at_s }) => parts.push(format!(

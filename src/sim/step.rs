@@ -205,7 +205,12 @@ impl Simulation {
         match self.measure_zmp() {
             Ok(z) => self.st.zmp_meas = z,
             Err(_) => {
-                self.st.balance = Balance::Diverged { at_s: t1 };
+                // No positive vertical reaction: the ground would have to pull the foot down.
+                let lost_s = match self.st.balance {
+                    Balance::Tipping { since_s, .. } => since_s,
+                    _ => t1,
+                };
+                self.st.balance = Balance::LiftOff { lost_s, at_s: t1 };
                 self.st.stopped = true;
                 return Ok(());
             }
@@ -220,8 +225,12 @@ impl Simulation {
                         .base_model
                         .with_ground_pivot(V3::new(pivot[0], pivot[1], 0.0))?;
                     self.st.pivot = Some(V3::new(pivot[0], pivot[1], 0.0));
-                    // Data caches the links' articulated inertias; link 3's frame moved.
+                    // Data caches the links' articulated inertias; link 3's frame moved. The
+                    // frames are recomputed at once: the fall test, the heel-strike test and the
+                    // touch-down record of this sample read them (a fresh Data's are all at the
+                    // origin, which read as a swing sole on the ground and a trunk of no length).
                     self.data = Data::new(&self.model);
+                    dynamics::forward_kinematics(&self.model, &mut self.data, &self.st.q);
                     self.st.balance = Balance::Tipping { since_s: t1, joint };
                 }
             }

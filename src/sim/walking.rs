@@ -277,6 +277,14 @@ impl Simulation {
         }
     }
 
+    /// The trunk's lean now (frames of the last ZMP measurement): the pelvis-to-head line's
+    /// angle from the vertical toward world +x and +y, deg.
+    fn trunk_lean_deg(&self) -> [f64; 2] {
+        let d = self.data.o_m_i[self.model.head].p - self.data.o_m_i[self.model.pelvis].p;
+        let d = self.st.frame.vector(d);
+        [d.x.atan2(d.z).to_degrees(), d.y.atan2(d.z).to_degrees()]
+    }
+
     fn fall_now(&mut self, t: f64, why: String) {
         let f = Fall {
             at_s: t,
@@ -288,7 +296,6 @@ impl Simulation {
         self.st.stopped = true;
     }
 
-    /// The support exchange at the heel strike just found (state at sample `st.i`, pre-impact).
     /// The heel strike just found, into the step's summary: its time, the landing sole's centre
     /// (world) and ξ's error relative to it, (ξ − c) − (ξ_ref − c_nominal), with c the sole's
     /// centre reached and c_nominal the plan's: what the next step starts with (a step that
@@ -309,10 +316,12 @@ impl Simulation {
             .st
             .frame
             .point(crate::spatial::V3::new(c[0], c[1], 0.0));
+        let lean = self.trunk_lean_deg();
         let s = self.recording.steps.last_mut().expect("a step");
         s.touchdown_s = Some(t);
         s.foothold_m = Some([w.x, w.y]);
         s.capture_point_error_at_touchdown_mm = Some(1e3 * e[0].hypot(e[1]));
+        s.trunk_lean_at_touchdown_deg = Some(lean);
     }
 
     /// The support exchange at the heel strike just found (state at sample `st.i`, pre-impact).
