@@ -361,6 +361,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
 }
 
 fn main() -> ExitCode {
+    cli::interrupt::default_sigpipe();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) if !e.use_stderr() => e.exit(), // --help, --version

@@ -472,3 +472,26 @@ fn a_read_only_folder_is_one_line_naming_the_path_and_nothing_is_written() {
         assert_eq!(names(&m.0), Vec::<String>::new(), "{args:?}");
     }
 }
+
+#[test]
+fn a_closed_stdout_ends_the_process_quietly() {
+    // `halfstep run | head -1`: the reader is gone before the metrics are printed (the run takes
+    // ~0.1 s first). The process ends by SIGPIPE, as a Unix filter does, not by a panic.
+    use std::os::unix::process::ExitStatusExt;
+    let mut child = cmd(&["run"]).spawn().expect("spawn halfstep");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("wait");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "stderr: {err}");
+    assert_eq!(
+        out.status.signal(),
+        Some(libc_sigpipe()),
+        "status {:?}, stderr: {err}",
+        out.status
+    );
+}
+
+/// SIGPIPE's number (13 on Linux and the BSDs).
+fn libc_sigpipe() -> i32 {
+    13
+}

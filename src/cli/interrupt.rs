@@ -13,6 +13,17 @@ pub const HELP: &str = "Exit status: 0 done; 2 an error (one line `halfstep: …
 stop between units of work and leave only whole files and whole lines (`sweep --resume` \
 completes an interrupted sweep); a second Ctrl-C ends the process at once.";
 
+/// Restores SIGPIPE's default action (Unix; elsewhere nothing), which the Rust runtime sets to
+/// ignore: a write to a closed pipe (`halfstep run | head -1`) then ends the process quietly, as
+/// it does any Unix filter, instead of a panic in `println!` with "failed printing to stdout".
+pub fn default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: signal(2) with the default disposition; no handler runs.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 /// Installs the SIGINT and SIGTERM handlers (Unix; elsewhere nothing: the default handling),
 /// and a panic hook that keeps [`unwind_if_interrupted`]'s unwinding silent.
 pub fn install() {
