@@ -182,15 +182,10 @@ impl Evaluator {
             for k in 0..n {
                 grids.push(grid_point(lo, hi, k, n, matlab));
             }
-            let kind = match o.opts.tsukamoto {
-                Some(true) => Weighted::Tsukamoto,
-                Some(false) => Weighted::Value,
-                None if !o.mfs.iter().all(|m| m.kind.is_sugeno_output())
-                    && o.mfs.iter().all(|m| m.kind.is_monotonic()) =>
-                {
-                    Weighted::Tsukamoto
-                }
-                None => Weighted::Value,
+            let kind = if fis.output_is_tsukamoto(oi) {
+                Weighted::Tsukamoto
+            } else {
+                Weighted::Value
             };
             let agg = match o.opts.aggregation {
                 Some(a) => a,

@@ -134,3 +134,21 @@ fn malformed_files_name_the_line() {
     assert!(m.starts_with(&format!("x.fll:{l}:")), "{m}");
     assert!(e("Engine: x\n".into()).contains("InputVariable"));
 }
+
+#[test]
+fn a_tsukamoto_term_of_height_zero_is_refused() {
+    // Found by the `fll` fuzz target (hour-long run, 2026-12-23): a Ramp of height 0 on a
+    // Tsukamoto output has no inverse, and the evaluator returned -inf.
+    let text = "Engine: t\nInputVariable: x\n  range: 0 1\n  term: hi Ramp 0 1\n\
+OutputVariable: y\n  range: 0 1\n  defuzzifier: WeightedAverage Tsukamoto\n  default: nan\n\
+  term: down Ramp 1 0 0\nRuleBlock: b\n  rule: if x is hi then y is down\n";
+    let e = from_fll_str(text, "t.fll")
+        .unwrap()
+        .validate()
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("'down' has height 0"), "{e}");
+    // Height 1 is fine.
+    let ok = text.replace("Ramp 1 0 0", "Ramp 1 0");
+    from_fll_str(&ok, "t.fll").unwrap().validate().unwrap();
+}

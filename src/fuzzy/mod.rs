@@ -427,9 +427,23 @@ impl Fis {
                 if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
                     return bad(what, format!("empty or invalid range [{lo}, {hi}]"));
                 }
+                let inverted =
+                    is_out && self.output_is_weighted(vi) && self.output_is_tsukamoto(vi);
                 for mf in &v.mfs {
                     if let Some(msg) = mf.check(self.inputs.len()) {
                         return bad(what, msg);
+                    }
+                    if inverted
+                        && mf.kind.is_monotonic()
+                        && !(mf.height.is_finite() && mf.height != 0.0)
+                    {
+                        return bad(
+                            what,
+                            format!(
+                                "'{}' has height {}, which a Tsukamoto output cannot invert (it needs a finite height other than 0)",
+                                mf.name, mf.height
+                            ),
+                        );
                     }
                     let so = mf.kind.is_sugeno_output();
                     if !matlab {
@@ -554,6 +568,20 @@ impl Fis {
     /// True when output `o` is weighted (Sugeno / Tsukamoto), not defuzzified from a set.
     pub fn output_is_weighted(&self, o: usize) -> bool {
         self.output_defuzz(o).is_sugeno()
+    }
+
+    /// Whether output `o`'s terms, when it is weighted, are inverted (Tsukamoto: the `.fll`
+    /// defuzzifier's `Tsukamoto` type, or, without a type, every term monotonic and none a
+    /// Sugeno constant/linear) rather than taken as values.
+    pub fn output_is_tsukamoto(&self, o: usize) -> bool {
+        let v = &self.outputs[o];
+        match v.opts.tsukamoto {
+            Some(t) => t,
+            None => {
+                !v.mfs.iter().all(|m| m.kind.is_sugeno_output())
+                    && v.mfs.iter().all(|m| m.kind.is_monotonic())
+            }
+        }
     }
 
     /// Rule block `b`'s AND, OR, implication and activation (0: the system's own).
