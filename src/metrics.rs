@@ -269,11 +269,31 @@ pub fn metrics(model: &Model, rec: &Recording, zone_mm: f64, perturbed: &[usize]
         .find(|b| !matches!(b, Balance::Kept))
     {
         None => Balance::Kept,
-        Some(first) => match rec.end {
-            last
-            @ (Balance::Fallen { .. } | Balance::LiftOff { .. } | Balance::Diverged { .. }) => last,
-            _ => first,
-        },
+        Some(first) => {
+            // A foot that tipped, landed flat again and tipped once more lost balance the first
+            // time: the fall keeps that time.
+            let first_s = match first {
+                Balance::Tipping { since_s, .. }
+                | Balance::Fallen {
+                    lost_s: since_s, ..
+                }
+                | Balance::LiftOff {
+                    lost_s: since_s, ..
+                } => Some(since_s),
+                _ => None,
+            };
+            match (rec.end, first_s) {
+                (Balance::Fallen { at_s, .. }, Some(lost_s)) => Balance::Fallen { lost_s, at_s },
+                (Balance::LiftOff { at_s, .. }, Some(lost_s)) => Balance::LiftOff { lost_s, at_s },
+                (
+                    last @ (Balance::Fallen { .. }
+                    | Balance::LiftOff { .. }
+                    | Balance::Diverged { .. }),
+                    _,
+                ) => last,
+                _ => first,
+            }
+        }
     };
     let nf = n.max(1) as f64;
     let (ringing, lag1) = ringing(&rec.zmp);

@@ -101,7 +101,8 @@ fn model_json_lists_54_joints_and_the_mass() {
 
 #[test]
 fn urdf_export_parses_back_with_the_same_inertias() {
-    let dir = std::env::temp_dir().join(format!("halfstep-urdf-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-urdf-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join("h.urdf");
     let o = halfstep(&["export-urdf", "-o", p.to_str().unwrap()], None);
@@ -194,7 +195,8 @@ fn reference_run_and_compare_json_keys() {
 
 #[test]
 fn run_writes_csv_with_version_and_hash() {
-    let dir = std::env::temp_dir().join(format!("halfstep-csv-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-csv-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join("run.csv");
     let o = halfstep(&["run", "--csv", p.to_str().unwrap()], None);
@@ -221,7 +223,8 @@ fn run_writes_csv_with_version_and_hash() {
 
 #[test]
 fn bad_scenarios_and_arguments_exit_2() {
-    let dir = std::env::temp_dir().join(format!("halfstep-bad-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let text = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -360,7 +363,8 @@ fn urdf_masses(text: &str) -> Vec<f64> {
 
 #[test]
 fn export_urdf_and_model_describe_the_scenarios_body() {
-    let dir = std::env::temp_dir().join(format!("halfstep-body-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-body-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let paper = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -407,7 +411,8 @@ fn export_urdf_and_model_describe_the_scenarios_body() {
 
 #[test]
 fn the_csvs_carry_every_joints_velocity() {
-    let dir = std::env::temp_dir().join(format!("halfstep-csv-v-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-csv-v-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for cmd in ["run", "reference"] {
         let p = dir.join(format!("{cmd}.csv"));

@@ -13,7 +13,8 @@ use std::sync::OnceLock;
 fn xdg_dir() -> &'static PathBuf {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        let dir = std::env::temp_dir().join(format!("halfstep-cli-xdg-{}", std::process::id()));
+        let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("halfstep-cli-xdg-{}", std::process::id()));
         let _ = std::fs::create_dir_all(&dir);
         #[cfg(unix)]
         {
@@ -63,7 +64,8 @@ fn have_adapter() -> bool {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("halfstep-cli-figures-{}", std::process::id()));
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-cli-figures-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d.join(name)
 }

@@ -264,7 +264,8 @@ fn the_half_step_ends_when_the_swing_foot_reaches_the_ground() {
 /// simulation stops with an error naming the fuzzy regulator (no NaN reaches the actuators).
 #[test]
 fn a_fuzzy_regulator_answering_nan_is_an_error_not_a_nan_run() {
-    let dir = std::env::temp_dir().join(format!("halfstep-nan-fll-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-nan-fll-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let fll = "Engine: never\n\
 InputVariable: e\n  enabled: true\n  range: -1.000 1.000\n  lock-range: false\n  term: FAR Triangle 0.900 0.950 1.000\n\

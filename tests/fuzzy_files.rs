@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn tmp(name: &str, text: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("halfstep-fuzzy-files-{}", std::process::id()));
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-fuzzy-files-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     let p = d.join(name);
     std::fs::write(&p, text).unwrap();
@@ -107,7 +108,8 @@ fn fis_with_decimal_indices_spacing_octave_norms_and_hedges() {
     let got = batch(&f, &[], &format!("{x} {y}\n"));
     assert!((got[0][0] - want).abs() < 1e-12, "{got:?} vs {want}");
     // Written back as MATLAB writes it, with Octave's hedge kept as `2.20`.
-    let out = std::env::temp_dir().join(format!("halfstep-ff-{}.fis", std::process::id()));
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-ff-{}.fis", std::process::id()));
     let o = run(
         &["fis", "convert", f.to_str().unwrap(), out.to_str().unwrap()],
         "",
@@ -308,7 +310,8 @@ fn chained_rules_read_the_degrees_of_earlier_conclusions() {
     let want = c((1.0 - x).max(x), x * x);
     assert!((rows[0][1] - want).abs() < 1e-9, "{rows:?} vs {want}");
     // .fis cannot hold it, and says so.
-    let out = std::env::temp_dir().join(format!("halfstep-chain-{}.fis", std::process::id()));
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-chain-{}.fis", std::process::id()));
     let o = run(
         &["fis", "convert", f.to_str().unwrap(), out.to_str().unwrap()],
         "",

@@ -356,7 +356,7 @@ fn bad_sizes_and_paths_are_errors_not_panics() {
             o.render_png(&scene, &cam, 10, 10, bad),
             Err(Error::Io { .. })
         ));
-        let dir = std::env::temp_dir();
+        let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
         assert!(matches!(
             o.render_png(&scene, &cam, 10, 10, &dir),
             Err(Error::Io { .. })
@@ -401,7 +401,8 @@ fn png_file_matches_the_readback() {
         let input = full_input();
         let scene = build_scene(&input);
         let cam = Camera::framed(View::Sagittal, &Bounds::of_input(&input), 1.5);
-        let path = std::env::temp_dir().join(format!("halfstep-test-{}.png", std::process::id()));
+        let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("halfstep-test-{}.png", std::process::id()));
         o.render_png(&scene, &cam, 300, 200, &path).unwrap();
         let png = image::open(&path).unwrap().to_rgba8();
         let _ = std::fs::remove_file(&path);
@@ -476,7 +477,8 @@ fn workbench_screenshot_shows_the_previous_run_and_saves_atomically() {
         assert!(app.apply_edit(before, false), "{}", app.status);
         assert!(app.ghost.is_some());
         app.set_cursor(app.len() / 2);
-        let dir = std::env::temp_dir().join(format!("halfstep-shot-{}", std::process::id()));
+        let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("halfstep-shot-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let stick = srgb8(Palette::default().previous_body[2]);
         let (w, h) = (480, 360);

@@ -9,7 +9,8 @@ fn exe() -> &'static str {
 }
 
 fn tmp(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("halfstep_urdf_{tag}_{}", std::process::id()));
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep_urdf_{tag}_{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }

@@ -412,7 +412,8 @@ fn csv_of_the_selected_range_and_a_pinned_ab_run() {
     let dt_ms = h.state().dt() * 1e3;
     let want = (100.0 / dt_ms).round() as usize..=(200.0 / dt_ms).round() as usize;
     assert_eq!(h.state().range, (*want.start(), *want.end()));
-    let dir = std::env::temp_dir().join(format!("halfstep-csv-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-csv-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (part, all) = (dir.join("range.csv"), dir.join("all.csv"));
     assert!(h.state_mut().export_csv(&part, true));
@@ -621,7 +622,8 @@ RuleBlock:
 
 #[test]
 fn a_three_input_sugeno_system_opens_for_viewing() {
-    let p = std::env::temp_dir().join(format!("halfstep-ui-three-{}.fll", std::process::id()));
+    let p = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-ui-three-{}.fll", std::process::id()));
     std::fs::write(&p, THREE_INPUTS_FLL).unwrap();
     let mut app = App::paper();
     let regulator = app.fis().unwrap();

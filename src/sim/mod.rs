@@ -54,10 +54,11 @@ pub enum Balance {
         /// When the tilt passed 20°, s.
         at_s: f64,
     },
-    /// The support foot left the ground: the ground would have to pull on it to hold it (the
-    /// vertical reaction is not positive), which a unilateral contact cannot (a fall).
+    /// The support foot, tipping about an edge, left the ground: the ground would have to pull on
+    /// it to hold it (the vertical reaction is not positive), which a unilateral contact cannot (a
+    /// fall). A flat foot pulled off is [`Balance::Diverged`] (a runaway state).
     LiftOff {
-        /// When balance was lost (the foot began to tip, or this sample where it lifted flat), s.
+        /// When balance was lost (the foot began to tip), s.
         lost_s: f64,
         /// When the foot left the ground, s.
         at_s: f64,

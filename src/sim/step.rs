@@ -205,12 +205,16 @@ impl Simulation {
         match self.measure_zmp() {
             Ok(z) => self.st.zmp_meas = z,
             Err(_) => {
-                // No positive vertical reaction: the ground would have to pull the foot down.
-                let lost_s = match self.st.balance {
-                    Balance::Tipping { since_s, .. } => since_s,
-                    _ => t1,
+                // No positive vertical reaction: the ground would have to pull the foot down. A
+                // foot already tipping about an edge that leaves the ground is a fall; a flat foot
+                // pulled off is the sign of a runaway (an unstable gain): diverged.
+                self.st.balance = match self.st.balance {
+                    Balance::Tipping { since_s, .. } => Balance::LiftOff {
+                        lost_s: since_s,
+                        at_s: t1,
+                    },
+                    _ => Balance::Diverged { at_s: t1 },
                 };
-                self.st.balance = Balance::LiftOff { lost_s, at_s: t1 };
                 self.st.stopped = true;
                 return Ok(());
             }
