@@ -1,6 +1,6 @@
 //! The small-disturbance boundary (issue 11, item 5): the scenario's perturbation scaled over
-//! amplitudes, for each lateral/medial sign pattern of the hip and ankle rolls (9, 15, 16, 22)
-//! and each controller of the ablation, the largest amplitude at which balance is kept and the
+//! amplitudes, for each lateral/medial sign pattern of the hip and ankle rolls
+//! ([`pattern_joints`]: the paper body's 9, 15, 16, 22) and each controller of the ablation, the largest amplitude at which balance is kept and the
 //! largest at which the disturbance is *small* (balance kept and the perturbed joints' error
 //! diminishing, the paper's footnote 1; [`crate::metrics::Metrics::perturbed_error_diminishing`]).
 //!
@@ -17,18 +17,24 @@
 use crate::error::{Error, Result};
 use crate::experiment;
 use crate::gait::Reference;
-use crate::model::Model;
+use crate::model::{Model, Roles};
 use crate::scenario::Scenario;
 use crate::sim::Controller;
 use serde::Serialize;
 use std::sync::Arc;
 
-/// The perturbed joints whose signs make a pattern (paper numbers).
-pub const PATTERN_JOINTS: [usize; 4] = [9, 15, 16, 22];
+/// The perturbed joints whose signs make a pattern, as a scenario numbers them (index + 1): the
+/// support ankle roll, the support hip roll, the swing hip roll and the swing ankle roll of
+/// `roles` (the paper body's 9, 15, 16, 22); an error where the model has no legs' roles.
+pub fn pattern_joints(roles: &Roles) -> Result<[usize; 4]> {
+    let (s, w) = (roles.support_leg()?, roles.swing_leg()?);
+    Ok([s.ankle_roll, s.hip_roll, w.hip_roll, w.ankle_roll].map(|i| i + 1))
+}
 
-/// The four sign patterns that tilt the body laterally or medially: the support ankle (9) and
-/// hip (15) roll either way, and the swing leg's twins follow them anatomically (16 = −15,
-/// 22 = −9, as the twin map's sign −1 says). The first is the paper scenario's.
+/// The four sign patterns of [`pattern_joints`] that tilt the body laterally or medially: the
+/// support ankle and hip roll either way, and the swing leg's twins follow them anatomically
+/// (swing hip = −support hip, swing ankle = −support ankle, as the twin map's sign −1 says). The
+/// first is the paper scenario's.
 pub const PATTERNS: [[f64; 4]; 4] = [
     [1.0, -1.0, 1.0, -1.0],
     [-1.0, 1.0, -1.0, 1.0],
@@ -166,10 +172,23 @@ pub fn check_amplitudes(a: &[f64], what: &str) -> Result<()> {
     Ok(())
 }
 
-/// The scenario with its perturbation scaled to `amplitude_deg` along `signs`: joints 9, 15, 16,
-/// 22 get sign · amplitude · (their share of the scenario's largest offset; 1 when the scenario
-/// does not perturb them); any other perturbed joint is scaled by the same factor.
+/// The scenario with its perturbation scaled to `amplitude_deg` along `signs`: the
+/// [`pattern_joints`] of the paper body (the scenario's body; [`crate::model::paper_roles`]) get
+/// sign · amplitude · (their share of the scenario's largest offset; 1 when the scenario does not
+/// perturb them); any other perturbed joint is scaled by the same factor.
 pub fn perturbed(sc: &Scenario, signs: [f64; 4], amplitude_deg: f64) -> Scenario {
+    let pattern = pattern_joints(&crate::model::paper_roles())
+        .expect("the paper body's roles name both legs (tested)");
+    perturbed_at(sc, pattern, signs, amplitude_deg)
+}
+
+/// [`perturbed`] with the pattern's joint numbers given (a model's [`pattern_joints`]).
+pub fn perturbed_at(
+    sc: &Scenario,
+    pattern: [usize; 4],
+    signs: [f64; 4],
+    amplitude_deg: f64,
+) -> Scenario {
     let offs = &sc.perturbation.offsets_deg;
     let largest = offs.values().fold(0.0f64, |m, v| m.max(v.abs()));
     let mut out = sc.clone();
@@ -181,7 +200,7 @@ pub fn perturbed(sc: &Scenario, signs: [f64; 4], amplitude_deg: f64) -> Scenario
     for v in out.perturbation.offsets_deg.values_mut() {
         *v *= scale;
     }
-    for (j, s) in PATTERN_JOINTS.iter().zip(signs) {
+    for (j, s) in pattern.iter().zip(signs) {
         let share = match offs.get(&j.to_string()) {
             Some(v) if largest > 0.0 => v.abs() / largest,
             _ => 1.0,
@@ -258,12 +277,13 @@ pub fn boundary_with_progress(
     let reference = Arc::new(crate::gait::reference(sc, &model)?);
     let steps = sc.timing.steps;
     let ctls = controllers(steps);
+    let pattern = pattern_joints(&model.roles)?;
     let scenarios: Vec<Vec<Scenario>> = PATTERNS
         .iter()
         .map(|s| {
             amplitudes_deg
                 .iter()
-                .map(|&a| perturbed(sc, *s, a))
+                .map(|&a| perturbed_at(sc, pattern, *s, a))
                 .collect()
         })
         .collect();

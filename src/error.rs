@@ -32,6 +32,15 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// The model does not fill a role ([`crate::model::Roles`]) that the code asked for needs: an
+    /// imported robot without a joint-role map, or a role a map cannot give yet.
+    #[error("the model has no {role}: {why}")]
+    MissingRole {
+        /// The role, in words (`swing leg chain`, …).
+        role: &'static str,
+        /// Why it is missing, and what would fill it.
+        why: &'static str,
+    },
     /// No graphics adapter (GPU or software) could be found: rendering is impossible here.
     #[error("no graphics adapter: {0}")]
     NoAdapter(String),

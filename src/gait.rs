@@ -13,7 +13,7 @@
 //! its initial angle and rate, roll to minus them — solved by Newton with a finite-difference
 //! Jacobian (the map is nearly affine; 2–3 iterations).
 
-use crate::dynamics::{self, Data, JointSet, Polygon};
+use crate::dynamics::{self, Data, JointMask, Polygon};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::scenario::Scenario;
@@ -96,6 +96,8 @@ pub struct Prescription {
     blend: Option<Blend>,
     /// A constant offset of the ZMP path ramped in at the start (`capture_step`'s re-plan).
     zmp_offset: ZmpOffset,
+    /// The model's held joints ([`crate::model::Roles::held`]): the start blend leaves them.
+    held: JointMask,
 }
 
 /// A constant offset P of a later step's ZMP path, ramped in by a quintic smoothstep over
@@ -219,6 +221,7 @@ impl Prescription {
             same_subtree,
             blend: None,
             zmp_offset: ZmpOffset::default(),
+            held: model.roles.held.clone(),
         }
     }
 
@@ -282,8 +285,8 @@ impl Prescription {
         }
         if let Some(b) = &self.blend {
             let h = b.basis(t);
-            for j in 6..q.len() {
-                if j == self.comp[0] || j == self.comp[1] {
+            for j in 0..q.len() {
+                if self.held.contains(j) || j == self.comp[0] || j == self.comp[1] {
                     continue;
                 }
                 if !self.joints.iter().any(|(k, _)| *k == j) {
@@ -366,7 +369,8 @@ pub struct Reference {
     pub a: Vec<f64>,
     /// Joint torques of the reference motion (inverse dynamics with armature), N·m.
     pub tau: Vec<f64>,
-    /// Reference control input u_ref (V for a DC motor), 0 on held joints (1–6).
+    /// Reference control input u_ref (V for a DC motor), 0 on the held joints
+    /// ([`crate::model::Roles::held`]) and the unactuated ones.
     pub u: Vec<f64>,
     /// Prescribed ZMP, m.
     pub zmp_ref: Vec<[f64; 2]>,
@@ -1093,7 +1097,7 @@ fn record(s: &mut Solver, n: usize, dt: f64, trunk: Trunk, iterations: usize) ->
         zmp_offset: p.zmp_offset,
     };
     let mut d = Data::new(model);
-    let held = JointSet::first(6);
+    let held = &model.roles.held;
     let (mut q, mut v, mut a) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
     for i in 0..len {
         let t = i as f64 * dt;

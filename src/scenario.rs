@@ -691,6 +691,9 @@ impl Scenario {
             Ok(j)
         };
         let g = &self.gait;
+        // A scenario's joint numbers are the paper body's: its roles say which are held and
+        // which are trunk joints.
+        let paper = model::paper_roles();
         increasing(&g.times_s, "gait.times_s")?;
         for (k, v) in &g.joints_deg {
             let j = key(k, "gait.joints_deg")?;
@@ -704,10 +707,13 @@ impl Scenario {
                     ),
                 ));
             }
-            if j <= 6 {
+            if paper.held.contains(j - 1) {
                 return Err(Error::input(
                     format!("gait.joints_deg.\"{k}\""),
-                    "joints 1-6 are held (support foot flat) and stay at 0",
+                    format!(
+                        "joints {} are held (support foot flat) and stay at 0",
+                        number_runs(paper.held.iter(), "-")
+                    ),
                 ));
             }
             if v.iter().any(|x| !x.is_finite()) {
@@ -719,10 +725,13 @@ impl Scenario {
         }
         for &c in &g.compensating {
             joint(c, "gait.compensating")?;
-            if !(28..=48).contains(&c) {
+            if !paper.trunk.contains(&(c - 1)) {
                 return Err(Error::input(
                     "gait.compensating",
-                    format!("joint {c}: compensating joints must be trunk joints 28..=48"),
+                    format!(
+                        "joint {c}: compensating joints must be trunk joints {}",
+                        number_runs(paper.trunk.iter().copied(), "..=")
+                    ),
                 ));
             }
             if g.joints_deg.contains_key(&c.to_string()) {
@@ -857,6 +866,26 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// Joint indices (increasing) as joint numbers in runs: `1-6`, `28..=48`, `3, 7-9` with `sep`
+/// between a run's ends.
+fn number_runs(ix: impl Iterator<Item = usize>, sep: &str) -> String {
+    let mut runs: Vec<(usize, usize)> = Vec::new();
+    for i in ix.map(|i| i + 1) {
+        match runs.last_mut() {
+            Some((_, hi)) if *hi + 1 == i => *hi = i,
+            _ => runs.push((i, i)),
+        }
+    }
+    let run = |&(lo, hi): &(usize, usize)| {
+        if lo == hi {
+            lo.to_string()
+        } else {
+            format!("{lo}{sep}{hi}")
+        }
+    };
+    runs.iter().map(run).collect::<Vec<_>>().join(", ")
 }
 
 fn increasing(t: &[f64], what: &str) -> Result<()> {

@@ -22,18 +22,19 @@ pub fn aba<'a>(
     q: &[f64],
     qd: &[f64],
     tau: &[f64],
-    held: JointSet,
+    held: JointSet<'_>,
 ) -> &'a [f64] {
     let n = model.nv();
-    // Held joints whose ancestors are all held: nothing above them needs their articulated inertia.
-    let mut held_root = JointSet::EMPTY;
+    // Held joints whose ancestors are all held: nothing above them needs their articulated
+    // inertia (`data.held_root`, one flag per joint, rewritten here).
     sin_cos_into(&q[..n], &mut data.sc[..n]);
     for i in 0..n {
         let sc = data.sc[i];
-        if held.contains(i) && model.parents[i].is_none_or(|p| held_root.contains(p)) {
+        let root = held.contains(i) && model.parents[i].is_none_or(|p| data.held_root[p]);
+        data.held_root[i] = root;
+        if root {
             // Held with every ancestor held: at rest relative to the ground (held joints have
             // zero velocity), and nothing above needs its articulated inertia.
-            held_root.0 |= 1 << i;
             data.v[i] = Motion::ZERO;
             continue;
         }
@@ -45,11 +46,11 @@ pub fn aba<'a>(
         }
     }
     for i in (0..n).rev() {
-        if held_root.contains(i) {
+        if data.held_root[i] {
             continue;
         }
+        let parent_needs = model.parents[i].filter(|&p| !data.held_root[p]);
         let args = (model, &mut *data, i, qd[i], tau[i], held.contains(i));
-        let parent_needs = model.parents[i].filter(|&p| !held_root.contains(p));
         match model.axes[i] {
             Axis::X => joint_backward::<0>(args, parent_needs),
             Axis::Y => joint_backward::<1>(args, parent_needs),
@@ -57,14 +58,8 @@ pub fn aba<'a>(
         }
     }
     for i in 0..n {
-        let args = (
-            model,
-            &mut *data,
-            i,
-            qd[i],
-            held.contains(i),
-            held_root.contains(i),
-        );
+        let root = data.held_root[i];
+        let args = (model, &mut *data, i, qd[i], held.contains(i), root);
         match model.axes[i] {
             Axis::X => joint_forward::<0>(args),
             Axis::Y => joint_forward::<1>(args),
@@ -179,4 +174,59 @@ pub(super) fn link_inertias(model: &Model) -> Vec<SymAbi> {
         .iter()
         .map(|l| SymAbi::from_abi(&crate::spatial::Abi::from_inertia(&l.inertia)))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{JointMask, crba, rnea};
+    use crate::model::{Actuator, Joint, Link, Role};
+    use crate::spatial::{Inertia, M3, Se3, V3};
+
+    /// A 70-joint chain with the first 66 joints held (indices past one 64-bit word): the held
+    /// accelerations are zero and the free ones solve the reduced system M_ff a_f = τ_f − h_f.
+    #[test]
+    fn holds_joints_past_index_63() {
+        let n = 70;
+        let axes = [Axis::Y, Axis::X, Axis::Z];
+        let joints = (0..n)
+            .map(|i| Joint {
+                number: i + 1,
+                name: format!("j{i}"),
+                parent: i.checked_sub(1),
+                axis: axes[i % 3],
+                placement: Se3::translation(V3::new(0.0, 0.01, 0.05)),
+                limits_rad: (-3.0, 3.0),
+                role: Role::Trunk,
+                actuator: Actuator::Ideal,
+            })
+            .collect();
+        let links = (0..n)
+            .map(|i| Link {
+                name: format!("l{i}"),
+                inertia: Inertia {
+                    mass_kg: 1.0 + 0.01 * i as f64,
+                    com_m: V3::new(0.01, 0.0, 0.025),
+                    i_com: M3::diag(V3::new(1e-3, 2e-3, 1.5e-3)),
+                },
+                shape: None,
+                sole_m: Vec::new(),
+            })
+            .collect();
+        let m = Model::from_parts(joints, links).unwrap();
+        let held: JointMask = (0..66).collect();
+        let mut d = Data::new(&m);
+        let q: Vec<f64> = (0..n).map(|i| 0.1 * ((i * 7 % 11) as f64 - 5.0)).collect();
+        let v: Vec<f64> = (0..n).map(|i| if i < 66 { 0.0 } else { 0.3 }).collect();
+        let tau: Vec<f64> = (0..n).map(|i| 0.05 * (i % 5) as f64).collect();
+        let a = aba(&m, &mut d, &q, &v, &tau, held.as_set()).to_vec();
+        assert!(a[..66].iter().all(|&x| x == 0.0), "{:?}", &a[..66]);
+        let h = rnea(&m, &mut d, &q, &v, &vec![0.0; n]).to_vec();
+        let mm = crba(&m, &mut d, &q).to_vec();
+        for i in 66..n {
+            let r: f64 = (0..n).map(|j| mm[i * n + j] * a[j]).sum::<f64>() + h[i] - tau[i];
+            assert!(r.abs() < 1e-9, "row {i}: residual {r:e}");
+        }
+        assert!(a[66..].iter().any(|x| x.abs() > 1e-3), "{:?}", &a[66..]);
+    }
 }

@@ -32,31 +32,8 @@ pub use polygon::{MAX_POLY, Polygon, lowest_sole_z_m, support_polygon};
 pub use rnea::rnea;
 pub use zmp::{root_wrench_range, zmp, zmp_after_aba, zmp_from_wrench};
 
-/// A set of joints by index (0-based), as a bit mask; the humanoid has 54 < 64 joints.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct JointSet(pub u64);
-
-impl JointSet {
-    /// The empty set.
-    pub const EMPTY: JointSet = JointSet(0);
-    /// Joints with indices `0..n`.
-    pub fn first(n: usize) -> JointSet {
-        JointSet(if n >= 64 { u64::MAX } else { (1u64 << n) - 1 })
-    }
-    /// Membership.
-    #[inline(always)]
-    pub fn contains(self, i: usize) -> bool {
-        (self.0 >> i) & 1 == 1
-    }
-    /// Number of members.
-    pub fn len(self) -> usize {
-        self.0.count_ones() as usize
-    }
-    /// True when empty.
-    pub fn is_empty(self) -> bool {
-        self.0 == 0
-    }
-}
+/// The joint sets ABA's held joints come in (any number of joints; see `model::joint_set`).
+pub use crate::model::{JointMask, JointSet};
 
 /// The reusable workspace of the algorithms: one per thread of work, allocated once.
 #[derive(Clone, Debug)]
@@ -94,6 +71,8 @@ pub struct Data {
     abi0: Vec<SymAbi>,
     sc: Vec<(f64, f64)>,
     chol: nalgebra::DMatrix<f64>,
+    /// ABA's held joints whose ancestors are all held (at rest with the ground).
+    held_root: Vec<bool>,
 }
 
 impl Data {
@@ -120,6 +99,7 @@ impl Data {
             abi0: aba::link_inertias(model),
             sc: vec![(0.0, 1.0); n],
             chol: nalgebra::DMatrix::zeros(n, n),
+            held_root: vec![false; n],
         }
     }
 }

@@ -9,10 +9,16 @@
 
 mod actuator;
 mod body;
+mod joint_set;
 mod joint_table;
+mod roles;
 
 pub use actuator::Actuator;
-pub use body::{BodyTable, DEFAULT_BODY_TOML, Geometry, Segment, build_humanoid, paper_humanoid};
+pub use body::{
+    BodyTable, DEFAULT_BODY_TOML, Geometry, Segment, build_humanoid, paper_humanoid, paper_roles,
+};
+pub use joint_set::{JointMask, JointSet};
+pub use roles::{LegChain, Roles};
 
 use crate::error::{Error, Result};
 use crate::spatial::{Axis, Inertia, M3, Se3, V3};
@@ -139,6 +145,10 @@ pub struct Model {
     pub head: usize,
     /// Total mass, kg.
     pub total_mass_kg: f64,
+    /// The joints and links by role (held joints, legs, ground pivots, mirror map, …): what the
+    /// core looks up instead of joint numbers. Empty ([`Roles::default`]) from
+    /// [`Model::from_parts`]; set by the body's builder ([`Model::with_roles`]).
+    pub roles: Roles,
 }
 
 impl Model {
@@ -228,6 +238,7 @@ impl Model {
             pelvis,
             head,
             total_mass_kg,
+            roles: Roles::default(),
             joints,
             links,
             gravity: V3::new(0.0, 0.0, -9.81),
@@ -246,8 +257,25 @@ impl Model {
             })
             .collect();
         let mut m = Model::from_parts(joints, self.links.clone())?;
-        m.gravity = self.gravity;
+        m.keep_labels(self);
         Ok(m)
+    }
+
+    /// The same model with `roles` (checked: every index within the model).
+    pub fn with_roles(mut self, roles: Roles) -> Result<Model> {
+        roles.check(self.nv())?;
+        self.roles = roles;
+        Ok(self)
+    }
+
+    /// Takes over `from`'s gravity, roles and named links (the same tree, rebuilt).
+    fn keep_labels(&mut self, from: &Model) {
+        self.gravity = from.gravity;
+        self.roles = from.roles.clone();
+        self.support_foot = from.support_foot;
+        self.swing_foot = from.swing_foot;
+        self.pelvis = from.pelvis;
+        self.head = from.head;
     }
 
     /// Index of the joint with paper number `number` (1–54).
@@ -255,29 +283,32 @@ impl Model {
         self.joints.iter().position(|j| j.number == number)
     }
 
-    /// The same model with the ground-contact joints (1, 2, 3) moved to the ground point `pivot_m`
-    /// while keeping every link where it is at the current posture; used when the support foot
-    /// starts to tip about an edge. Valid when q₁ = q₂ = q₃ = 0.
+    /// The same model with the ground-contact joints ([`Roles::ground`]: the paper body's 1, 2,
+    /// 3) moved to the ground point `pivot_m` while keeping every link where it is at the
+    /// current posture; used when the support foot starts to tip about an edge. Valid when the
+    /// ground joints are at 0.
     pub fn with_ground_pivot(&self, pivot_m: V3) -> Result<Model> {
+        let [first, _, last] = self.roles.ground()?;
         let mut joints = self.joints.clone();
-        let old = joints[0].placement.p;
-        joints[0].placement.p = pivot_m;
-        // Joint 2 and 3 sit on joint 1 (zero length); joint 4's placement in link 3 shifts back.
-        for j in joints.iter_mut().skip(1) {
-            if j.parent == Some(2) {
+        let old = joints[first].placement.p;
+        joints[first].placement.p = pivot_m;
+        // The other ground joints sit on the first (zero length); the placements of the joints
+        // on the last one's link shift back.
+        for j in joints.iter_mut() {
+            if j.parent == Some(last) {
                 j.placement.p += old - pivot_m;
             }
         }
         let mut m = Model::from_parts(joints, self.links.clone())?;
-        // Link 3's inertia and shapes are in its own frame, which moved: shift them too.
+        // That link's inertia and shapes are in its own frame, which moved: shift them too.
         let d = old - pivot_m;
-        let l = &mut m.links[2];
+        let l = &mut m.links[last];
         l.inertia.com_m += d;
         l.shape = l.shape.map(|s| shift_shape(s, d));
         for p in l.sole_m.iter_mut() {
             *p += d;
         }
-        m.gravity = self.gravity;
+        m.keep_labels(self);
         Ok(m)
     }
 }

@@ -23,10 +23,10 @@
 //! [`Rerooted::link_frame`] the body and the new link frame in the body's imported frame (for
 //! geometry).
 
-use super::RobotMap;
+use super::{LegMap, RobotMap};
 use crate::dynamics::{Data, forward_kinematics};
 use crate::error::{Error, Result};
-use crate::model::{Actuator, Joint, Link, Model, Role};
+use crate::model::{Actuator, Joint, LegChain, Link, Model, Role, Roles};
 use crate::spatial::{Axis, Inertia, Se3, V3};
 use crate::urdf::Imported;
 use std::collections::HashMap;
@@ -198,7 +198,10 @@ impl Builder<'_> {
 /// Re-roots `imp` at the sole link `sole_link` (see the module documentation). With a map, the
 /// joints of the other leg get `Role::SwingLeg`, the map's arms `Role::Arm`, the sole polygons
 /// go on the two feet (`Link::sole_m`) and the model's `support_foot`/`swing_foot`/`pelvis`
-/// indices are set; without one, everything off the support chain is `Role::Trunk`.
+/// indices are set; without one, everything off the support chain is `Role::Trunk`. The model's
+/// [`Roles`]: the three ground joints (held, no toe joints: the foot is one body), the trunk
+/// (`Role::Trunk`), and with a map the support leg (the one whose sole is `sole_link`), the
+/// swing leg and the compensators; never the mirror map (not known yet).
 pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result<Rerooted> {
     let m = &imp.model;
     let n = m.nv();
@@ -334,7 +337,8 @@ pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result
             }
         }
     }
-    let mut model = Model::from_parts(joints, links)?;
+    let roles = rerooted_roles(&joints, map, sole_link, &new_index);
+    let mut model = Model::from_parts(joints, links)?.with_roles(roles)?;
     model.gravity = m.gravity;
     model.pelvis = link_of(None).unwrap_or(0);
     model.support_foot = [2, 2];
@@ -351,4 +355,43 @@ pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result
         sole_in_world,
         new_index,
     })
+}
+
+/// The re-rooted model's [`Roles`] (see [`reroot`]); `new_index` maps imported joints to new ones.
+fn rerooted_roles(
+    joints: &[Joint],
+    map: Option<&RobotMap>,
+    sole_link: &str,
+    new_index: &[usize],
+) -> Roles {
+    let ground = [0, 1, 2];
+    let chain = |l: &LegMap| LegChain {
+        hip_yaw: l.hip_yaw.as_ref().map(|j| new_index[j.index]),
+        hip_roll: new_index[l.hip_roll.index],
+        hip_pitch: new_index[l.hip_pitch.index],
+        knee: new_index[l.knee.index],
+        ankle_pitch: new_index[l.ankle_pitch.index],
+        ankle_roll: new_index[l.ankle_roll.index],
+    };
+    let legs = map.and_then(|mp| {
+        let support = mp.leg_of_sole(sole_link)?;
+        let swing = if support.sole_link == mp.right.sole_link {
+            &mp.left
+        } else {
+            &mp.right
+        };
+        Some((chain(support), chain(swing)))
+    });
+    Roles {
+        ground: Some(ground),
+        toes: Vec::new(),
+        held: ground.into_iter().collect(),
+        support: legs.as_ref().map(|l| l.0.clone()),
+        swing: legs.map(|l| l.1),
+        trunk: (0..joints.len())
+            .filter(|&i| joints[i].role == Role::Trunk)
+            .collect(),
+        compensators: map.map(|mp| [new_index[mp.zmp_x.index], new_index[mp.zmp_y.index]]),
+        mirror: None,
+    }
 }

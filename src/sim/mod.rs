@@ -6,9 +6,10 @@
 //! read through the sensor model (`[sensing]`: low-pass, delay, noise), gives ΔZMP; the regulators update; over the sample the
 //! corrections Δu_ZMP + Δu_local are held and u_ref is interpolated linearly to the next sample's
 //! value (a known feed-forward; `step.rs`, `integrate`) while the integrator advances (RK4 or semi-implicit Euler, `substeps` steps); the new ZMP and
-//! the balance state are evaluated. While the ZMP is strictly inside the sole, joints 1–6 are held
-//! exactly (hybrid ABA). When it reaches the edge, the ground joint whose axis runs along that
-//! edge (1: roll, 2: pitch) is freed about a pivot on the edge: the run reports "balance lost at
+//! the balance state are evaluated. While the ZMP is strictly inside the sole, the held joints
+//! (`Roles::held`: the ground and toe joints, the paper body's 1–6) are held exactly (hybrid
+//! ABA). When it reaches the edge, the ground joint whose axis runs along that edge (roll or
+//! pitch, `Roles::ground`) is freed about a pivot on the edge: the run reports "balance lost at
 //! t = …" and goes on until the foot has tipped 20° ("fell") or the half-step ends. A non-finite
 //! or runaway state stops the run with "diverged at t = …".
 
@@ -44,7 +45,8 @@ pub enum Balance {
     Tipping {
         /// When the ZMP reached the edge, s.
         since_s: f64,
-        /// The freed ground joint (0: roll, 1: pitch).
+        /// The freed ground joint's index (`Roles::ground`'s roll or pitch joint: the paper
+        /// body's 0 or 1).
         joint: usize,
     },
     /// The foot has tipped beyond 20°: the fall is evident.

@@ -3,14 +3,17 @@
 
 use super::*;
 
-impl Simulation {
-    /// The held joints in the current balance state.
-    fn held(&self) -> JointSet {
-        match self.st.balance {
-            Balance::Tipping { joint, .. } => JointSet(JointSet::first(6).0 & !(1u64 << joint)),
-            _ => JointSet::first(6),
-        }
+/// The held joints of `model` in balance state `b`: its flat foot's ([`crate::model::Roles::held`]),
+/// less the freed ground joint while the foot tips.
+fn held(model: &Model, b: Balance) -> JointSet<'_> {
+    let flat = model.roles.held.as_set();
+    match b {
+        Balance::Tipping { joint, .. } => flat.without(joint),
+        _ => flat,
     }
+}
+
+impl Simulation {
 
     /// Joint torques at time `s` into the sample for input `u + s·slope` at velocity `v`.
     fn torques(model: &Model, u: &[f64], slope: &[f64], s: f64, v: &[f64], tau: &mut [f64]) {
@@ -25,7 +28,7 @@ impl Simulation {
     /// The ZMP (and the CoM, into `self.com`) at the current state under `self.u`: ABA, then the
     /// ground reaction from the link accelerations it found.
     pub(super) fn measure_zmp(&mut self) -> Result<[f64; 2]> {
-        let held = self.held();
+        let held = held(&self.model, self.st.balance);
         Self::torques(
             &self.model,
             &self.u,
@@ -89,7 +92,7 @@ impl Simulation {
             self.capture_demand(li, &r);
         }
         if self.st.capture.is_some() {
-            self.capture_step_sample(li, &r, &mut zr, w);
+            self.capture_step_sample(li, &r, &mut zr, w)?;
         }
         // The regulators read the sensed ZMP (scenario `[sensing]`; ideal: the true one).
         w.du_zmp.fill(0.0);
@@ -215,7 +218,8 @@ impl Simulation {
                 let margin = self.sole.signed_distance(self.st.zmp_meas);
                 if margin <= 0.0 {
                     // Tip about the nearest edge: free the ground joint along it, pivot on the edge.
-                    let (pivot, joint) = nearest_edge(&self.sole, self.st.zmp_meas);
+                    let [roll, pitch, _] = self.base_model.roles.ground()?;
+                    let (pivot, joint) = nearest_edge(&self.sole, self.st.zmp_meas, [roll, pitch]);
                     self.model = self
                         .base_model
                         .with_ground_pivot(V3::new(pivot[0], pivot[1], 0.0))?;
@@ -301,7 +305,7 @@ impl Simulation {
     /// held over the sample, u_ref (a known feed-forward) is interpolated linearly to the next
     /// sample's value.
     fn integrate(&mut self, h: f64, s0: f64) {
-        let held = self.held();
+        let held = held(&self.model, self.st.balance);
         let m = &self.model;
         match self.scenario.integrator.method {
             Method::SemiImplicitEuler => {
@@ -359,7 +363,7 @@ impl Simulation {
             }
         }
         // Held joints stay exactly where they are.
-        for j in 0..6 {
+        for j in self.model.roles.held.iter() {
             if held.contains(j) {
                 self.st.v[j] = 0.0;
             }
@@ -371,15 +375,16 @@ impl Simulation {
 pub const LANDING_GAP_M: f64 = 0.01;
 
 /// The point on the polygon's boundary nearest to `p`, and the ground joint whose axis runs along
-/// that edge (0: x-directed edge → roll joint 1, 1: y-directed edge → pitch joint 2).
-fn nearest_edge(poly: &Polygon, p: [f64; 2]) -> ([f64; 2], usize) {
+/// that edge (an x-directed edge → the roll joint `pivots[0]`, a y-directed one → the pitch
+/// joint `pivots[1]`).
+fn nearest_edge(poly: &Polygon, p: [f64; 2], pivots: [usize; 2]) -> ([f64; 2], usize) {
     match poly.nearest_boundary_point(p) {
         Some((c, k, _)) => {
             let (a, b) = (poly.pts[k], poly.pts[(k + 1) % poly.len]);
             let along_x = (b[0] - a[0]).abs() >= (b[1] - a[1]).abs();
-            (c, if along_x { 0 } else { 1 })
+            (c, if along_x { pivots[0] } else { pivots[1] })
         }
-        None => (p, 0),
+        None => (p, pivots[0]),
     }
 }
 

@@ -3,7 +3,7 @@
 //! smoothly re-planned swing leg, swing-leg tracking).
 
 use super::*;
-use crate::walk::{self, Newton, Reroot, SWING};
+use crate::walk::{self, Newton, Reroot};
 
 /// One smooth re-planning ramp: from `t0_s` to `t1_s` (step-local times) the swing joints move
 /// by `dq` with a quintic smoothstep (zero velocity and acceleration at both ends), so a new
@@ -82,32 +82,36 @@ const LANDING: Newton = Newton {
     max_step: f64::INFINITY,
 };
 
-/// Swing-joint changes from the swing values of `q_base` (a predicted posture at touch-down)
-/// that put the landing sole's centre at `goal` (x, y, lowest-point height) with the sole flat.
-/// `q` is the IK's iterate (a buffer of the model's size, overwritten).
+/// Swing-joint changes (of `swing`, the swing leg's five main joints) from the swing values of
+/// `q_base` (a predicted posture at touch-down) that put the landing sole's centre at `goal`
+/// (x, y, lowest-point height) with the sole flat. `q` is the IK's iterate (a buffer of the
+/// model's size, overwritten).
 fn landing_ik(
     model: &Model,
     d: &mut Data,
     q_base: &[f64],
     q: &mut [f64],
     goal: [f64; 3],
+    swing: [usize; 5],
 ) -> Option<[f64; 5]> {
     let goal = [goal[0], goal[1], goal[2], 0.0, 0.0];
     q.copy_from_slice(q_base);
-    walk::ik5(model, d, q, SWING, &swing_task, goal, LANDING)
+    walk::ik5(model, d, q, swing, &swing_task, goal, LANDING)
 }
 
 impl Simulation {
     /// The capture_step controller's part of sample `li` (step-local): the ZMP reference with ξ
     /// feedback (into `zr`), the re-planned swing reference (into `q_ref`), its feed-forward
-    /// (inverse dynamics of the re-planned motion, into `u_ref`), and the swing-leg PD.
+    /// (inverse dynamics of the re-planned motion, into `u_ref`), and the swing-leg PD. Errs when
+    /// the model has no swing leg chain ([`crate::model::Roles::swing_leg`]).
     pub(super) fn capture_step_sample(
         &mut self,
         li: usize,
         r: &Reference,
         zr: &mut [f64; 2],
         w: &mut Scratch,
-    ) {
+    ) -> Result<()> {
+        let swing = self.base_model.roles.swing_leg()?.main();
         let (q_ref, u_ref, du_swing) = (&mut w.q_ref, &mut w.u_ref, &mut w.du_swing);
         let cfg = self.scenario.walk.capture_step.clone();
         let dt = self.scenario.timing.sample_s;
@@ -152,7 +156,7 @@ impl Simulation {
             let q_pred = &mut w.q_pred;
             q_pred.copy_from_slice(q_end);
             for j in 0..q_pred.len() {
-                if !SWING.contains(&j) {
+                if !swing.contains(&j) {
                     q_pred[j] += self.st.q[j] - q_now_ref[j];
                 }
             }
@@ -165,6 +169,7 @@ impl Simulation {
                 &w.q_pred,
                 &mut w.q_ik,
                 goal,
+                swing,
             );
             if let Some(dq) = ik {
                 let mut add = [0.0; 5];
@@ -189,7 +194,7 @@ impl Simulation {
         a1.copy_from_slice(r.row(&r.a, li));
         if !st.ramps.is_empty() {
             let off = st.offsets(t);
-            for (k, &j) in SWING.iter().enumerate() {
+            for (k, &j) in swing.iter().enumerate() {
                 q1[j] += off[k][0];
                 v1[j] += off[k][1];
                 a1[j] += off[k][2];
@@ -199,18 +204,19 @@ impl Simulation {
             // re-solved, so its ZMP moves off the prescribed path by the swing leg's change).
             let tau = dynamics::rnea(&self.base_model, &mut self.data_ff, q1, v1, a1);
             let m = &self.base_model;
-            for j in 6..m.nv() {
-                if m.gain[j] != 0.0 {
+            for j in 0..m.nv() {
+                if m.gain[j] != 0.0 && !m.roles.held.contains(j) {
                     u_ref[j] = (tau[j] + m.damping_nms[j] * v1[j]) / m.gain[j];
                 }
             }
         }
         let lim = cfg.swing_max_v;
-        for &j in &SWING {
+        for &j in &swing {
             du_swing[j] = (cfg.swing_kp * (q1[j] - self.st.q[j])
                 + cfg.swing_kd * (v1[j] - self.st.v[j]))
                 .clamp(-lim, lim);
         }
+        Ok(())
     }
 
     /// What one step would have to do, for any controller (the one-step capture region of the

@@ -13,7 +13,7 @@ mod replan;
 mod reroot;
 
 pub use replan::{Landing, replan_legs};
-pub(crate) use replan::{Newton, SWING, ik5};
+pub(crate) use replan::{Newton, ik5};
 pub use reroot::{Frame, Relabelled, Reroot};
 
 use crate::dynamics::{self, Constraint, Data, ImpactResult};
@@ -103,9 +103,10 @@ pub fn support_exchange(
         .fold(f64::INFINITY, f64::min);
     let double_support = min_vz < -1e-6;
     if double_support {
-        // Both soles stop: the base and the ground and toe joints of the old support foot too.
+        // Both soles stop: the base and the ground and toe joints of the old support foot too
+        // (its held joints, `Roles::held`).
         cs.push(Constraint::Base);
-        cs.push(Constraint::Joints((0..6).collect()));
+        cs.push(Constraint::Joints(old.roles.held.iter().collect()));
         r = dynamics::impact(old, &mut d, q, v, &cs)?;
     }
     let imp = &r.impulse;
@@ -132,15 +133,15 @@ pub fn support_exchange(
     };
     let mut vv = r.v.clone();
     if double_support {
-        for x in vv.iter_mut().take(6) {
-            *x = 0.0;
+        for j in old.roles.held.iter() {
+            vv[j] = 0.0;
         }
     }
     let mut dn = Data::new(new);
     let mut next = reroot.apply(old, new, &mut d, &mut dn, q, &vv, r.base_vel_m_s)?;
     // The new support sole is held: its ground and toe joints are at rest (to round-off).
-    for x in next.v.iter_mut().take(6) {
-        *x = 0.0;
+    for j in new.roles.held.iter() {
+        next.v[j] = 0.0;
     }
     Ok(Exchange {
         next,

@@ -22,12 +22,6 @@ use crate::model::Model;
 use crate::scenario::Scenario;
 use crate::spatial::V3;
 
-/// Support-leg joints solved (7, 9, 10, 13, 15).
-const SUPPORT: [usize; 5] = [6, 8, 9, 12, 14];
-/// The swing leg's five main joints (16 hip roll, 18 hip pitch, 19 knee, 22 ankle roll, 24 ankle
-/// pitch): what the re-plan solves and `capture_step` re-plans and tracks.
-pub(crate) const SWING: [usize; 5] = [15, 17, 18, 21, 23];
-
 /// The settings of [`ik5`]'s Newton iteration.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Newton {
@@ -244,7 +238,12 @@ pub fn replan_legs(
     landing: Landing,
 ) -> Result<Prescription> {
     let mut d = Data::new(model);
-    let hip = model.index_of(13).unwrap_or(12);
+    // The support leg's and the swing leg's five main joints (`LegChain::main`: the paper body's
+    // 7, 9, 10, 13, 15 and 16, 18, 19, 22, 24): what the re-plan solves (`capture_step` re-plans
+    // and tracks the swing ones).
+    let support = model.roles.support_leg()?.main();
+    let swing = model.roles.swing_leg()?.main();
+    let hip = model.roles.support_hip()?;
     let pelvis = model.pelvis;
     let ankle = model.swing_foot[0];
     let w = nominal.omega;
@@ -307,14 +306,14 @@ pub fn replan_legs(
         let ank_goal = ank_n + ankle_off * fade + shift * (1.0 - fade);
         // Everything but the ten leg joints as in the nominal half-step at t.
         for j in 0..q.len() {
-            if !SUPPORT.contains(&j) && !SWING.contains(&j) {
+            if !support.contains(&j) && !swing.contains(&j) {
                 q[j] = qn[j];
             }
         }
         let zp = rp_n.col(2) + zp_off * fade;
         let hip_task = point_and_tilt(hip, pelvis);
         let hip_goal = [hip_goal.x, hip_goal.y, hip_goal.z, zp.x, zp.y];
-        if ik5(model, &mut d, &mut q, SUPPORT, &hip_task, hip_goal, REPLAN).is_none() {
+        if ik5(model, &mut d, &mut q, support, &hip_task, hip_goal, REPLAN).is_none() {
             return Err(Error::input(
                 "walk",
                 format!(
@@ -335,7 +334,7 @@ pub fn replan_legs(
             model,
             &mut d,
             &mut q,
-            SWING,
+            swing,
             &ankle_task,
             ankle_goal,
             n_swing,
@@ -347,13 +346,13 @@ pub fn replan_legs(
                 format!("re-planning: the swing foot cannot follow its path at t = {t:.3} s"),
             ));
         }
-        for (c, &j) in SUPPORT.iter().chain(SWING.iter()).enumerate() {
+        for (c, &j) in support.iter().chain(swing.iter()).enumerate() {
             vals[k][c] = q[j];
         }
     }
-    let joints = SUPPORT
+    let joints = support
         .iter()
-        .chain(SWING.iter())
+        .chain(swing.iter())
         .enumerate()
         .map(|(c, &j)| {
             let y: Vec<f64> = vals.iter().map(|v| v[c]).collect();

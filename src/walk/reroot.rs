@@ -4,7 +4,8 @@
 //! rooted at the left sole is the same [`Model`] seen in a mirrored frame. A state of the body
 //! with the left foot down is therefore expressed, for the next step, in the *step frame* of the
 //! landing sole: x along the foot, the mirror image of the world (y → −y), origin on the ground
-//! under the new support ankle. Links correspond by name (`*_r` ↔ `*_l`, the rest to
+//! under the new support ankle. Links correspond by the model's mirror map
+//! ([`crate::model::Roles::mirror`]; the built-in body's by name, `*_r` ↔ `*_l`, the rest to
 //! themselves; the fictitious links between the joints of one group have no counterpart).
 //!
 //! The new joint angles are not a signed permutation of the old ones: where a reversed chain's
@@ -109,29 +110,19 @@ const S: M3 = M3 {
     m: [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]],
 };
 
-fn mirror_name(n: &str) -> String {
-    if let Some(b) = n.strip_suffix("_r") {
-        format!("{b}_l")
-    } else if let Some(b) = n.strip_suffix("_l") {
-        format!("{b}_r")
-    } else {
-        n.to_string()
-    }
-}
-
 impl Reroot {
-    /// The relabelling of `model` (fictitious links are named `fict…`).
+    /// The relabelling of `model`, from its links' mirror map ([`crate::model::Roles::mirror`];
+    /// an error where the model has none: an imported robot, for now).
     pub fn new(model: &Model) -> Result<Reroot> {
         let n = model.nv();
+        let mirror = model.roles.mirror_links()?;
         let mut d = Data::new(model);
         dynamics::forward_kinematics(model, &mut d, &vec![0.0; n]);
         let o: Vec<V3> = d.o_m_i.iter().map(|x| x.p).collect();
-        let real = |i: usize| !model.links[i].name.starts_with("fict");
-        let find = |name: &str| model.links.iter().position(|l| l.name == name);
         // The mirror plane: the mean of the paired links' origins.
         let (mut ys, mut cnt) = (0.0, 0.0);
-        for i in (0..n).filter(|&i| real(i)) {
-            if let Some(k) = find(&mirror_name(&model.links[i].name)).filter(|&k| k != i) {
+        for (i, k) in mirror.iter().enumerate() {
+            if let Some(k) = k.filter(|&k| k != i) {
                 ys += 0.5 * (o[i].y + o[k].y);
                 cnt += 1.0;
             }
@@ -139,15 +130,10 @@ impl Reroot {
         let yc = if cnt > 0.0 { ys / cnt } else { 0.0 };
         let m0 = |p: V3| V3::new(p.x, 2.0 * yc - p.y, p.z);
         let mut map = vec![None; n];
-        for i in (0..n).filter(|&i| real(i)) {
-            let name = mirror_name(&model.links[i].name);
-            let k = find(&name).ok_or_else(|| {
-                Error::input(
-                    "model",
-                    format!("link {} has no mirror link {name}", model.links[i].name),
-                )
-            })?;
-            map[i] = Some((k, m0(o[i])));
+        for (i, k) in mirror.iter().enumerate() {
+            if let Some(k) = *k {
+                map[i] = Some((k, m0(o[i])));
+            }
         }
         let root = model.support_foot[1];
         let mut groups = Vec::new();
