@@ -2,9 +2,7 @@
 //! from it, scaled to a body mass and stature.
 
 use super::joint_table::{JointSpec, leg_joints, upper_joints};
-use super::{
-    Actuator, Joint, LegChain, Link, Model, PAPER_NJ, Role, Roles, Shape, shift_shape,
-};
+use super::{Actuator, Joint, LegChain, Link, Model, PAPER_NJ, Role, Roles, Shape, shift_shape};
 use crate::error::{Error, Result};
 use crate::spatial::{Inertia, M3, Se3, V3};
 use serde::{Deserialize, Serialize};

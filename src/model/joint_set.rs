@@ -152,7 +152,15 @@ impl<'a> JointSet<'a> {
             n += w.count_ones() as usize;
         }
         match self.except {
-            Some(e) if JointSet { except: None, ..self }.contains(e) => n - 1,
+            Some(e)
+                if JointSet {
+                    except: None,
+                    ..self
+                }
+                .contains(e) =>
+            {
+                n - 1
+            }
             _ => n,
         }
     }

@@ -140,7 +140,10 @@ impl Roles {
             ("toes", self.toes.clone()),
             ("held", self.held.iter().collect()),
             ("trunk", self.trunk.clone()),
-            ("compensators", self.compensators.into_iter().flatten().collect()),
+            (
+                "compensators",
+                self.compensators.into_iter().flatten().collect(),
+            ),
         ];
         for (what, ix) in groups {
             if let Some(&i) = ix.iter().find(|&&i| i >= nv) {

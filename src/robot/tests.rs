@@ -213,3 +213,46 @@ fn rerooted_at_the_other_foot_is_the_same_body() {
     assert!((w.f - V3::new(0.0, 0.0, 9.81 * mm.total_mass_kg)).norm() < 1e-9);
     assert!((w.n - com.cross(w.f)).norm() < 1e-9);
 }
+
+/// The re-rooted model's roles: the ground joints held, the map's legs with the support leg the
+/// one standing on the sole, the compensators; no mirror map yet, so the code that needs one
+/// (the support exchange's `walk::Reroot`) and, without a map, the legs' users return
+/// `Error::MissingRole`; an unrooted tree has no ground joints to pivot.
+#[test]
+fn rerooted_roles_come_from_the_map() {
+    let (_, imp) = paper();
+    let map = RobotMap::parse(PAPER_MAP, "halfstep-paper.toml", &imp).unwrap();
+    let rr = reroot(&imp, "l24_foot_l", Some(&map)).unwrap();
+    let (mm, r) = (&rr.model, &rr.model.roles);
+    let name = |i: usize| mm.joints[i].name.as_str();
+    assert_eq!(r.ground().unwrap(), [0, 1, 2]);
+    assert_eq!(r.held.iter().collect::<Vec<_>>(), vec![0, 1, 2]);
+    let (s, w) = (r.support_leg().unwrap(), r.swing_leg().unwrap());
+    assert_eq!(
+        [s.hip_pitch, s.knee, s.ankle_pitch, s.ankle_roll].map(name),
+        [
+            "j18_l_hip_pitch",
+            "j19_l_knee_pitch",
+            "j24_l_ankle_pitch",
+            "j22_l_ankle_roll"
+        ]
+    );
+    assert_eq!(name(s.hip_yaw.unwrap()), "j17_l_hip_yaw");
+    assert_eq!(name(w.hip_roll), "j15_r_hip_roll");
+    assert_eq!(name(r.support_hip().unwrap()), "j18_l_hip_pitch");
+    assert_eq!(
+        r.compensators.unwrap().map(name),
+        ["j28_lumbar_pitch", "j30_lumbar_roll"]
+    );
+    assert!(r.trunk.iter().all(|&i| mm.joints[i].role == Role::Trunk));
+    assert_eq!(r.trunk.len(), 21);
+    let missing = |e: crate::error::Error| matches!(e, crate::error::Error::MissingRole { .. });
+    assert!(missing(crate::walk::Reroot::new(mm).unwrap_err()));
+    assert!(mm.with_ground_pivot(V3::new(0.01, 0.0, 0.0)).is_ok());
+    let bare = reroot(&imp, "l24_foot_l", None).unwrap();
+    assert!(missing(bare.model.roles.swing_leg().unwrap_err()));
+    assert!(missing(
+        crate::boundary::pattern_joints(&bare.model.roles).unwrap_err()
+    ));
+    assert!(missing(imp.model.with_ground_pivot(V3::ZERO).unwrap_err()));
+}

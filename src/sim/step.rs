@@ -14,7 +14,6 @@ fn held(model: &Model, b: Balance) -> JointSet<'_> {
 }
 
 impl Simulation {
-
     /// Joint torques at time `s` into the sample for input `u + s·slope` at velocity `v`.
     fn torques(model: &Model, u: &[f64], slope: &[f64], s: f64, v: &[f64], tau: &mut [f64]) {
         let n = tau.len();
