@@ -1,8 +1,8 @@
 //! The paper's joint table (PAPER-NOTES "Joint numbering"): where each of the 54 joints sits
 //! at q = 0, its axis, parent, kind and role.
 
-use super::Role;
 use super::body::Dims;
+use super::{LegChain, Role, Roles};
 use crate::spatial::{Axis, V3};
 
 /// One row of the joint table: where the joint sits at q = 0 and what it is.
@@ -250,4 +250,107 @@ pub(super) fn upper_joints(d: &Dims, js: &mut Vec<JointSpec>) {
     add("l_shoulder_pitch", 47, Y, sh_l, "shoulder_pitch", Arm);
     add("l_shoulder_roll", 51, X, sh_l, "shoulder_roll", Arm);
     add("l_elbow_pitch", 52, Y, el_l, "elbow", Arm);
+}
+
+/// The paper body's roles by its joint numbers (PAPER-NOTES "Joint numbering"; index = number
+/// − 1): the one place in the core that names them. The mirror map, which needs the links'
+/// names, is added by [`super::build_humanoid`] (`None` here).
+pub fn paper_roles() -> Roles {
+    let ix = |number: usize| number - 1;
+    let ground = [ix(1), ix(2), ix(3)];
+    let toes = vec![ix(4), ix(5), ix(6)];
+    Roles {
+        ground: Some(ground),
+        held: ground.into_iter().chain(toes.iter().copied()).collect(),
+        toes,
+        support: Some(LegChain {
+            hip_yaw: Some(ix(14)),
+            hip_roll: ix(15),
+            hip_pitch: ix(13),
+            knee: ix(10),
+            ankle_pitch: ix(7),
+            ankle_roll: ix(9),
+        }),
+        swing: Some(LegChain {
+            hip_yaw: Some(ix(17)),
+            hip_roll: ix(16),
+            hip_pitch: ix(18),
+            knee: ix(19),
+            ankle_pitch: ix(24),
+            ankle_roll: ix(22),
+        }),
+        trunk: (28..=48).map(ix).collect(),
+        compensators: Some([ix(28), ix(30)]),
+        mirror: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::paper_humanoid;
+
+    /// The paper body's roles are the joint numbers of PAPER-NOTES' joint table (and the joint
+    /// names the builder gives them agree); the mirror map pairs the two legs' links.
+    #[test]
+    fn paper_roles_are_the_paper_notes_joint_numbers() {
+        let m = paper_humanoid();
+        let r = &m.roles;
+        let num = |i: usize| m.joints[i].number;
+        let nums = |ix: &[usize]| ix.iter().map(|&i| num(i)).collect::<Vec<_>>();
+        let ground = r.ground().unwrap();
+        assert_eq!(nums(&ground), [1, 2, 3]);
+        assert_eq!(ground.map(|i| m.axes[i]), [Axis::X, Axis::Y, Axis::Z]);
+        assert_eq!(nums(&r.toes), [4, 5, 6]);
+        assert_eq!(nums(&r.held.iter().collect::<Vec<_>>()), [1, 2, 3, 4, 5, 6]);
+        let chain = |c: &LegChain| {
+            [
+                c.hip_yaw.map(num).unwrap_or(0),
+                num(c.hip_roll),
+                num(c.hip_pitch),
+                num(c.knee),
+                num(c.ankle_pitch),
+                num(c.ankle_roll),
+            ]
+        };
+        let (s, w) = (r.support_leg().unwrap(), r.swing_leg().unwrap());
+        // hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll
+        assert_eq!(chain(s), [14, 15, 13, 10, 7, 9]);
+        assert_eq!(chain(w), [17, 16, 18, 19, 24, 22]);
+        assert_eq!(nums(&s.main()), [7, 9, 10, 13, 15]);
+        assert_eq!(nums(&w.main()), [16, 18, 19, 22, 24]);
+        assert_eq!(num(r.support_hip().unwrap()), 13);
+        for (c, side) in [(s, "r"), (w, "l")] {
+            for (i, what) in [
+                (c.hip_yaw.unwrap(), "hip_yaw"),
+                (c.hip_roll, "hip_roll"),
+                (c.hip_pitch, "hip_pitch"),
+                (c.knee, "knee_pitch"),
+                (c.ankle_pitch, "ankle_pitch"),
+                (c.ankle_roll, "ankle_roll"),
+            ] {
+                let name = &m.joints[i].name;
+                assert!(name.ends_with(&format!("_{side}_{what}")), "{name}");
+            }
+        }
+        assert_eq!(nums(&r.trunk), (28..=48).collect::<Vec<_>>());
+        assert_eq!(nums(&r.compensators.unwrap()), [28, 30]);
+        // Links by number: toes 3 ↔ 27, foot 6 ↔ 24, shank 9 ↔ 21, thigh 12 ↔ 18, the pelvis and
+        // the trunk to themselves, the fictitious links (1, 2, inside the joints) to none.
+        let mirror = r.mirror_links().unwrap();
+        let mm = |n: usize| mirror[n - 1].map(|k| k + 1);
+        for (a, b) in [(3, 27), (6, 24), (9, 21), (12, 18)] {
+            assert_eq!((mm(a), mm(b)), (Some(b), Some(a)), "links {a}, {b}");
+        }
+        for n in [15, 30, 48] {
+            assert_eq!(mm(n), Some(n));
+        }
+        for n in [1, 2, 4, 5, 7, 8] {
+            assert_eq!(mm(n), None);
+        }
+        // The builder's roles are paper_roles() plus the mirror map.
+        let mut p = paper_roles();
+        p.mirror = r.mirror.clone();
+        assert_eq!(&p, r);
+    }
 }

@@ -14,10 +14,9 @@ mod joint_table;
 mod roles;
 
 pub use actuator::Actuator;
-pub use body::{
-    BodyTable, DEFAULT_BODY_TOML, Geometry, Segment, build_humanoid, paper_humanoid, paper_roles,
-};
+pub use body::{BodyTable, DEFAULT_BODY_TOML, Geometry, Segment, build_humanoid, paper_humanoid};
 pub use joint_set::{JointMask, JointSet};
+pub use joint_table::paper_roles;
 pub use roles::{LegChain, Roles};
 
 use crate::error::{Error, Result};
