@@ -1,7 +1,7 @@
 //! The small-disturbance boundary (issue 11, item 5): the scenario's perturbation scaled over
 //! amplitudes, for each lateral/medial sign pattern of the hip and ankle rolls
-//! ([`pattern_joints`]: the paper body's 9, 15, 16, 22) and each controller of the ablation, the largest amplitude at which balance is kept and the
-//! largest at which the disturbance is *small* (balance kept and the perturbed joints' error
+//! ([`pattern_joints`]: the paper body's 9, 15, 16, 22) and each controller of the ablation, the
+//! largest amplitude at which balance is kept and the largest at which the disturbance is *small* (balance kept and the perturbed joints' error
 //! diminishing, the paper's footnote 1; [`crate::metrics::Metrics::perturbed_error_diminishing`]).
 //!
 //! "Largest" is along the amplitude list from its smallest value: the last amplitude before the

@@ -121,7 +121,8 @@ impl Roles {
     pub fn mirror_links(&self) -> Result<&[Option<usize>]> {
         self.mirror.as_deref().ok_or(Error::MissingRole {
             role: "mirror map of the links",
-            why: "the support exchange re-roots the body by mirroring, and an imported robot's map does not name the mirror links yet",
+            why: "the support exchange re-roots the body by mirroring, and an imported robot's \
+                  map does not name the mirror links yet",
         })
     }
 

@@ -364,6 +364,7 @@ fn rerooted_roles(
     sole_link: &str,
     new_index: &[usize],
 ) -> Roles {
+    // The re-rooted tree starts with its three ground joints (roll, pitch, yaw).
     let ground = [0, 1, 2];
     let chain = |l: &LegMap| LegChain {
         hip_yaw: l.hip_yaw.as_ref().map(|j| new_index[j.index]),
@@ -382,12 +383,13 @@ fn rerooted_roles(
         };
         Some((chain(support), chain(swing)))
     });
+    let (support, swing) = legs.unzip();
     Roles {
         ground: Some(ground),
         toes: Vec::new(),
         held: ground.into_iter().collect(),
-        support: legs.as_ref().map(|l| l.0.clone()),
-        swing: legs.map(|l| l.1),
+        support,
+        swing,
         trunk: (0..joints.len())
             .filter(|&i| joints[i].role == Role::Trunk)
             .collect(),

@@ -3,8 +3,8 @@
 
 use super::*;
 
-/// The held joints of `model` in balance state `b`: its flat foot's ([`crate::model::Roles::held`]),
-/// less the freed ground joint while the foot tips.
+/// The held joints of `model` in balance state `b`: its flat foot's
+/// ([`crate::model::Roles::held`]), less the freed ground joint while the foot tips.
 fn held(model: &Model, b: Balance) -> JointSet<'_> {
     let flat = model.roles.held.as_set();
     match b {
