@@ -13,6 +13,56 @@ use super::{Data, JointSet};
 use crate::model::Model;
 use crate::spatial::{Axis, Force, Motion, SymAbi, sin_cos_into};
 
+/// Which joints are held, and which are held with every ancestor held (the *roots*: at rest
+/// with the ground; nothing above needs their articulated inertia).
+trait Held {
+    fn held(&self, i: usize) -> bool;
+    fn root(&self, i: usize) -> bool;
+    fn set_root(&mut self, i: usize);
+}
+
+/// A tree of at most 64 joints: one bit per joint in two words (kept in registers).
+struct Bits {
+    held: u64,
+    root: u64,
+}
+
+impl Held for Bits {
+    #[inline(always)]
+    fn held(&self, i: usize) -> bool {
+        (self.held >> i) & 1 == 1
+    }
+    #[inline(always)]
+    fn root(&self, i: usize) -> bool {
+        (self.root >> i) & 1 == 1
+    }
+    #[inline(always)]
+    fn set_root(&mut self, i: usize) {
+        self.root |= 1 << i;
+    }
+}
+
+/// A larger tree: the set, and one flag per joint in `Data` for the roots.
+struct Flags<'s> {
+    held: JointSet<'s>,
+    root: &'s mut [bool],
+}
+
+impl Held for Flags<'_> {
+    #[inline(always)]
+    fn held(&self, i: usize) -> bool {
+        self.held.contains(i)
+    }
+    #[inline(always)]
+    fn root(&self, i: usize) -> bool {
+        self.root[i]
+    }
+    #[inline(always)]
+    fn set_root(&mut self, i: usize) {
+        self.root[i] = true;
+    }
+}
+
 /// Articulated-body algorithm: joint accelerations (into `data.qdd`, rad/s²) for torques `tau`
 /// (N·m), with armature. Joints in `held` are held: their acceleration is zero and their reaction
 /// is whatever it takes (exact hybrid dynamics, not a stiff spring); their velocity must be zero.
@@ -25,16 +75,36 @@ pub fn aba<'a>(
     held: JointSet<'_>,
 ) -> &'a [f64] {
     let n = model.nv();
-    // Held joints whose ancestors are all held: nothing above them needs their articulated
-    // inertia (`data.held_root`, one flag per joint, rewritten here).
+    if n <= 64 {
+        let mut h = Bits {
+            held: held.low_word(),
+            root: 0,
+        };
+        aba_held(model, data, q, qd, tau, &mut h);
+    } else {
+        // The roots' flags are taken out of `data` for the call (no allocation) and put back.
+        let mut root = std::mem::take(&mut data.held_root);
+        root[..n].fill(false);
+        let mut h = Flags {
+            held,
+            root: &mut root[..n],
+        };
+        aba_held(model, data, q, qd, tau, &mut h);
+        data.held_root = root;
+    }
+    &data.qdd
+}
+
+/// [`aba`]'s three passes with the held joints `h`.
+fn aba_held(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], tau: &[f64], h: &mut impl Held) {
+    let n = model.nv();
     sin_cos_into(&q[..n], &mut data.sc[..n]);
     for i in 0..n {
         let sc = data.sc[i];
-        let root = held.contains(i) && model.parents[i].is_none_or(|p| data.held_root[p]);
-        data.held_root[i] = root;
-        if root {
+        if h.held(i) && model.parents[i].is_none_or(|p| h.root(p)) {
             // Held with every ancestor held: at rest relative to the ground (held joints have
             // zero velocity), and nothing above needs its articulated inertia.
+            h.set_root(i);
             data.v[i] = Motion::ZERO;
             continue;
         }
@@ -46,11 +116,11 @@ pub fn aba<'a>(
         }
     }
     for i in (0..n).rev() {
-        if data.held_root[i] {
+        if h.root(i) {
             continue;
         }
-        let parent_needs = model.parents[i].filter(|&p| !data.held_root[p]);
-        let args = (model, &mut *data, i, qd[i], tau[i], held.contains(i));
+        let args = (model, &mut *data, i, qd[i], tau[i], h.held(i));
+        let parent_needs = model.parents[i].filter(|&p| !h.root(p));
         match model.axes[i] {
             Axis::X => joint_backward::<0>(args, parent_needs),
             Axis::Y => joint_backward::<1>(args, parent_needs),
@@ -58,15 +128,13 @@ pub fn aba<'a>(
         }
     }
     for i in 0..n {
-        let root = data.held_root[i];
-        let args = (model, &mut *data, i, qd[i], held.contains(i), root);
+        let args = (model, &mut *data, i, qd[i], h.held(i), h.root(i));
         match model.axes[i] {
             Axis::X => joint_forward::<0>(args),
             Axis::Y => joint_forward::<1>(args),
             Axis::Z => joint_forward::<2>(args),
         }
     }
-    &data.qdd
 }
 
 /// One joint of the first pass, about axis `K`: `v = X v_parent + S q̇`, the link's own

@@ -71,7 +71,8 @@ pub struct Data {
     abi0: Vec<SymAbi>,
     sc: Vec<(f64, f64)>,
     chol: nalgebra::DMatrix<f64>,
-    /// ABA's held joints whose ancestors are all held (at rest with the ground).
+    /// ABA's held joints whose ancestors are all held (at rest with the ground), for a tree of
+    /// more than 64 joints.
     held_root: Vec<bool>,
 }
 

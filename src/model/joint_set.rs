@@ -69,11 +69,7 @@ impl JointMask {
 
     /// The set as the algorithms take it.
     pub fn as_set(&self) -> JointSet<'_> {
-        JointSet {
-            prefix: 0,
-            words: &self.words,
-            except: None,
-        }
+        JointSet::of_words(&self.words)
     }
 }
 
@@ -91,17 +87,39 @@ impl FromIterator<usize> for JointMask {
 /// held joints): `Copy`, allocation-free and of any size. Its members are the indices
 /// `0..prefix` ([`JointSet::first`]) and those of a borrowed [`JointMask`]
 /// ([`JointMask::as_set`]), less at most one index left out ([`JointSet::without`]: a ground
-/// joint freed while the foot tips).
+/// joint freed while the foot tips). The members below 64 are also folded into one word, so that
+/// [`JointSet::contains`] costs a shift there (ABA asks it once per joint).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct JointSet<'a> {
+    /// The members below 64, one bit each (the prefix, the mask's first word, less `except`).
+    low: u64,
     prefix: usize,
     words: &'a [u64],
     except: Option<usize>,
 }
 
+/// The members below 64 of `0..prefix` ∪ `words`, less `except`.
+const fn low_word(prefix: usize, words: &[u64], except: Option<usize>) -> u64 {
+    let p = if prefix >= 64 {
+        u64::MAX
+    } else {
+        (1u64 << prefix) - 1
+    };
+    let w = match words.first() {
+        Some(w) => *w,
+        None => 0,
+    };
+    let x = match except {
+        Some(e) if e < 64 => 1u64 << e,
+        _ => 0,
+    };
+    (p | w) & !x
+}
+
 impl JointSet<'static> {
     /// The empty set.
     pub const EMPTY: JointSet<'static> = JointSet {
+        low: 0,
         prefix: 0,
         words: &[],
         except: None,
@@ -110,6 +128,7 @@ impl JointSet<'static> {
     /// Joints with indices `0..n` (any n).
     pub fn first(n: usize) -> JointSet<'static> {
         JointSet {
+            low: low_word(n, &[], None),
             prefix: n,
             words: &[],
             except: None,
@@ -118,33 +137,59 @@ impl JointSet<'static> {
 }
 
 impl<'a> JointSet<'a> {
+    /// The set of a mask's words.
+    fn of_words(words: &'a [u64]) -> JointSet<'a> {
+        JointSet {
+            low: low_word(0, words, None),
+            prefix: 0,
+            words,
+            except: None,
+        }
+    }
+
     /// The same set without joint `i` (a set leaves out one index at most: a second call
     /// replaces the first).
     pub fn without(self, i: usize) -> JointSet<'a> {
         JointSet {
+            low: low_word(self.prefix, self.words, Some(i)),
             except: Some(i),
             ..self
         }
     }
 
+    /// The members below 64, one bit each (bit i: index i).
+    #[inline(always)]
+    pub fn low_word(self) -> u64 {
+        self.low
+    }
+
     /// Membership.
     #[inline(always)]
     pub fn contains(self, i: usize) -> bool {
+        if i < 64 {
+            (self.low >> i) & 1 == 1
+        } else {
+            self.contains_high(i)
+        }
+    }
+
+    /// Membership of an index ≥ 64.
+    #[inline(never)]
+    fn contains_high(self, i: usize) -> bool {
         (i < self.prefix
             || self
                 .words
-                .get(i >> 6)
-                .is_some_and(|w| (w >> (i & 63)) & 1 == 1))
+                .get(i / 64)
+                .is_some_and(|w| (w >> (i % 64)) & 1 == 1))
             && self.except != Some(i)
     }
 
     /// Number of members.
     pub fn len(self) -> usize {
-        let mut n = self.prefix;
-        for (k, &w) in self.words.iter().enumerate() {
-            // Bits below the prefix are counted already.
-            let lo = 64 * k;
-            let w = match self.prefix.checked_sub(lo) {
+        let mut n = self.low.count_ones() as usize + self.prefix.saturating_sub(64);
+        // The mask's bits from 64 on that the prefix does not cover.
+        for (k, &w) in self.words.iter().enumerate().skip(1) {
+            let w = match self.prefix.checked_sub(64 * k) {
                 Some(s) if s >= 64 => 0,
                 Some(s) => w & (u64::MAX << s),
                 None => w,
@@ -153,11 +198,12 @@ impl<'a> JointSet<'a> {
         }
         match self.except {
             Some(e)
-                if JointSet {
-                    except: None,
-                    ..self
-                }
-                .contains(e) =>
+                if e >= 64
+                    && JointSet {
+                        except: None,
+                        ..self
+                    }
+                    .contains(e) =>
             {
                 n - 1
             }
@@ -194,6 +240,20 @@ mod tests {
         assert_eq!(f.len(), 100);
         assert_eq!(f.without(99).len(), 99);
         assert!(JointSet::EMPTY.is_empty() && !JointSet::EMPTY.contains(0));
+        let g = f.without(3);
+        assert!(!g.contains(3) && g.contains(2) && g.contains(70) && g.len() == 99);
+        let g = g.without(80);
+        assert!(
+            g.contains(3) && !g.contains(80) && g.len() == 99,
+            "a second call replaces"
+        );
+        let low: JointMask = (0..6).collect();
+        let t = low.as_set().without(1);
+        assert_eq!(
+            (0..70).filter(|&i| t.contains(i)).collect::<Vec<_>>(),
+            [0, 2, 3, 4, 5]
+        );
+        assert_eq!(t.len(), 5);
         let mut r = m.clone();
         r.remove(200);
         r.remove(70);
