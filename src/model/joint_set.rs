@@ -87,8 +87,9 @@ impl FromIterator<usize> for JointMask {
 /// held joints): `Copy`, allocation-free and of any size. Its members are the indices
 /// `0..prefix` ([`JointSet::first`]) and those of a borrowed [`JointMask`]
 /// ([`JointMask::as_set`]), less at most one index left out ([`JointSet::without`]: a ground
-/// joint freed while the foot tips). The members below 64 are also folded into one word, so that
-/// [`JointSet::contains`] costs a shift there (ABA asks it once per joint).
+/// joint freed while the foot tips). The members below 64 are also folded into one word
+/// ([`JointSet::low_word`]): [`JointSet::contains`] costs a shift there, and ABA keeps that word
+/// in a register for a tree of at most 64 joints.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct JointSet<'a> {
     /// The members below 64, one bit each (the prefix, the mask's first word, less `except`).
