@@ -2,7 +2,7 @@
 //! from it, scaled to a body mass and stature.
 
 use super::joint_table::{JointSpec, leg_joints, upper_joints};
-use super::{Actuator, Joint, Link, Model, PAPER_NJ, Role, Shape, shift_shape};
+use super::{Actuator, Joint, Link, Model, PAPER_NJ, Role, Shape, paper_roles, shift_shape};
 use crate::error::{Error, Result};
 use crate::spatial::{Inertia, M3, Se3, V3};
 use serde::{Deserialize, Serialize};
@@ -614,7 +614,33 @@ pub fn build_humanoid(
             },
         });
     }
-    Model::from_parts(joints, links)
+    let mut roles = paper_roles();
+    roles.mirror = mirror_by_name(&links);
+    Model::from_parts(joints, links)?.with_roles(roles)
+}
+
+/// Each link's mirror link by the body's naming (`*_r` ↔ `*_l`, the rest to themselves), `None`
+/// for the fictitious links (`fict…`, no counterpart); `None` overall when a link has no mirror.
+fn mirror_by_name(links: &[Link]) -> Option<Vec<Option<usize>>> {
+    let mirror_name = |n: &str| {
+        if let Some(b) = n.strip_suffix("_r") {
+            format!("{b}_l")
+        } else if let Some(b) = n.strip_suffix("_l") {
+            format!("{b}_r")
+        } else {
+            n.to_string()
+        }
+    };
+    links
+        .iter()
+        .map(|l| {
+            if l.name.starts_with("fict") {
+                return Some(None);
+            }
+            let name = mirror_name(&l.name);
+            links.iter().position(|k| k.name == name).map(Some)
+        })
+        .collect()
 }
 
 /// The paper's humanoid with the built-in body table, 75 kg, 1.75 m, ideal-torque actuators.
