@@ -395,3 +395,18 @@ fn mimic_on_a_fixed_joint_is_ignored() {
     assert_eq!(imp.merged.len(), 1);
     assert_eq!(imp.link_frames["a_tip"].in_body.r, M3::IDENTITY);
 }
+
+/// Found by the `urdf` fuzz target (hour-long run, 2026-12-23): a robot named `&lt;l` in the input
+/// was exported as `<robot name="<l">`, which does not parse. Names are escaped now.
+#[test]
+fn export_escapes_names_as_xml() {
+    let m = paper_humanoid().with_actuators(|_| Actuator::None).unwrap();
+    let text = to_urdf(&m, "<l & \"q\" 'r'>");
+    assert!(text.contains("<robot name=\"&lt;l &amp; &quot;q&quot; &apos;r&apos;&gt;\">"));
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    assert_eq!(
+        doc.root_element().attribute("name"),
+        Some("<l & \"q\" 'r'>")
+    );
+    import(&text, "h.urdf", &opts()).unwrap();
+}

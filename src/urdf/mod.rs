@@ -47,7 +47,26 @@ pub(crate) fn from_rpy(r: [f64; 3]) -> M3 {
     out
 }
 
-/// The model as a URDF document.
+/// `s` escaped for an XML attribute value in double quotes (`&`, `<`, `>`, `"`, `'`).
+fn xml_attr(s: &str) -> std::borrow::Cow<'_, str> {
+    if !s.contains(['&', '<', '>', '"', '\'']) {
+        return s.into();
+    }
+    let mut o = String::with_capacity(s.len() + 8);
+    for c in s.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            '\'' => o.push_str("&apos;"),
+            c => o.push(c),
+        }
+    }
+    o.into()
+}
+
+/// The model as a URDF document (names escaped as XML attribute values).
 pub fn to_urdf(model: &Model, robot_name: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "<?xml version=\"1.0\"?>");
@@ -56,10 +75,10 @@ pub fn to_urdf(model: &Model, robot_name: &str) -> String {
         "<!-- halfstep {}: the paper's 54-DOF humanoid; joint jNN is the paper's joint NN. -->",
         env!("CARGO_PKG_VERSION")
     );
-    let _ = writeln!(s, "<robot name=\"{robot_name}\">");
+    let _ = writeln!(s, "<robot name=\"{}\">", xml_attr(robot_name));
     let _ = writeln!(s, "  <link name=\"ground\"/>");
     for (i, l) in model.links.iter().enumerate() {
-        let _ = writeln!(s, "  <link name=\"{}\">", link_name(model, i));
+        let _ = writeln!(s, "  <link name=\"{}\">", xml_attr(&link_name(model, i)));
         if !model.massless[i] {
             let inr = &l.inertia;
             let c = inr.com_m;
@@ -92,9 +111,13 @@ pub fn to_urdf(model: &Model, robot_name: &str) -> String {
         // take as unbounded (a revolute joint's limits must be finite numbers).
         let continuous = j.limits_rad == (f64::NEG_INFINITY, f64::INFINITY);
         let ty = if continuous { "continuous" } else { "revolute" };
-        let _ = writeln!(s, "  <joint name=\"{}\" type=\"{ty}\">", j.name);
-        let _ = writeln!(s, "    <parent link=\"{parent}\"/>");
-        let _ = writeln!(s, "    <child link=\"{}\"/>", link_name(model, i));
+        let _ = writeln!(s, "  <joint name=\"{}\" type=\"{ty}\">", xml_attr(&j.name));
+        let _ = writeln!(s, "    <parent link=\"{}\"/>", xml_attr(&parent));
+        let _ = writeln!(
+            s,
+            "    <child link=\"{}\"/>",
+            xml_attr(&link_name(model, i))
+        );
         let _ = writeln!(
             s,
             "    <origin xyz=\"{:e} {:e} {:e}\" rpy=\"{:e} {:e} {:e}\"/>",
