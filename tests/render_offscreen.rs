@@ -358,7 +358,7 @@ fn bad_sizes_and_paths_are_errors_not_panics() {
         ));
         let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"));
         assert!(matches!(
-            o.render_png(&scene, &cam, 10, 10, &dir),
+            o.render_png(&scene, &cam, 10, 10, dir),
             Err(Error::Io { .. })
         ));
         // Still usable afterwards.
