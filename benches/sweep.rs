@@ -4,7 +4,8 @@
 //! and then on two, back to back (a fresh reference cache each time: the one reference solve is
 //! inside the timing). Plain timing, not criterion: one 1,000-run sweep takes seconds.
 //!
-//! `cargo bench --bench sweep`; `HALFSTEP_SWEEP_REPS` (default 1) repeats the pair,
+//! `cargo bench --bench sweep` (with `-- --test`, as CI runs it: a 25 × 2 grid, once);
+//! `HALFSTEP_SWEEP_REPS` (default 1) repeats the pair,
 //! `HALFSTEP_SWEEP_RUNS_PER_GAIN` (default 40: 25 × 40 = 1,000 runs) shrinks it.
 
 use halfstep::scenario::Scenario;
@@ -31,8 +32,10 @@ fn cpu_s() -> Option<f64> {
 }
 
 fn main() {
-    // `cargo bench` passes `--bench`; `cargo test --benches` passes nothing: run a tiny sweep.
-    let quick = !std::env::args().any(|a| a == "--bench");
+    // `cargo bench` passes `--bench`; `cargo test --benches` passes nothing and `cargo bench --
+    // --test` (criterion's "run each benchmark once", what CI runs) adds `--test`: a tiny sweep.
+    let args: Vec<String> = std::env::args().collect();
+    let quick = !args.iter().any(|a| a == "--bench") || args.iter().any(|a| a == "--test");
     let n = if quick {
         2
     } else {

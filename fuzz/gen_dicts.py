@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes fuzz/dict/<target>.dict (libFuzzer dictionaries) from the seed corpora: the keys,
 section names and keywords of each format, plus values that probe the edges (nan, inf, huge
-numbers). Run from fuzz/: python3 gen_dicts.py. The output is committed."""
+numbers). Runs from any folder (`fuzz/gen_dicts.py`, or `python3 gen_dicts.py` in fuzz/). The
+output is committed (CI reruns it and fails when the dictionaries it writes differ)."""
 import os, re
 
 EDGE = ["nan", "inf", "-inf", "+inf", "1e308", "-1e308", "1e-320", "-0.0", "0", "-1",
@@ -60,6 +61,7 @@ def write(t, words):
         for x in words:
             out.write('"%s"\n' % x.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\x0A"))
 
+os.chdir(os.path.dirname(os.path.abspath(__file__)))  # runs from any folder: paths are fuzz/'s
 os.makedirs("dict", exist_ok=True)
 sc = toml_words(seeds("scenario"))
 write("scenario", sc)

@@ -15,8 +15,9 @@ halfstep's world puts it, with zero velocity and zero spatial acceleration), com
 Mimic joints are independent joints in Pinocchio's model (buildModelFromUrdf's default); they
 are set to halfstep's locked value (their offset) with zero velocity and acceleration.
 
-Needs Pinocchio (`pip install pin`) and example-robot-data (`pip install example-robot-data`:
-Talos, Unitree G1); no robot file is copied into the repository. Usage:
+Needs Pinocchio (`pip install pin`) and example-robot-data (`pip install example-robot-data`, or
+its robots folder named by HALFSTEP_ROBOTS_DIR: Talos, Unitree G1); no robot file is copied into
+the repository. Usage:
 
     cargo build --release --no-default-features --bin halfstep
     python scripts/check_urdf_pinocchio.py [--halfstep target/release/halfstep] [--trials 20]
@@ -36,7 +37,11 @@ import pinocchio as pin
 
 
 def erd_robots():
-    """The example-robot-data folder (`.../share/example-robot-data/robots`)."""
+    """The example-robot-data folder (`.../share/example-robot-data/robots`): $HALFSTEP_ROBOTS_DIR
+    where set (as tests/robots.rs reads it: CI unpacks only the URDF/SRDF files there), else the
+    installed package's."""
+    if os.environ.get("HALFSTEP_ROBOTS_DIR"):
+        return os.environ["HALFSTEP_ROBOTS_DIR"]
     try:
         import example_robot_data as erd  # noqa: F401  (pip package of the same name)
 

@@ -9,12 +9,22 @@
 //! The ```` ```sh ```` blocks and the backticked commands of the prose (cargo, scripts, fuzz
 //! targets) are checked without being run: tests/doc_examples/sh.rs.
 //!
+//! And every documented command runs in CI (tests/doc_examples/ci_run.rs): the fast test
+//! `every_documented_command_runs_in_ci` gives each one its place (this test, CI's doc-run
+//! step, another CI step, a synopsis, or "not run in CI" with the reason); the ignored test
+//! `documented_commands_run_in_their_ci_form` is CI's doc-run step (`.ci/run`: `cargo test
+//! --release --test doc_examples -- --ignored`), which runs the long ones (the benchmarks, the
+//! scripts, the Ray sweep, the fuzz lines, the workbench) in their CI form and checks what they
+//! print. `HALFSTEP_DOC_RUN_ONLY=TEXT` runs only the commands containing TEXT.
+//!
 //! Also here: the scenario reference of docs/guide/formats.md against the scenario's own types
 //! (`Scenario::leaf_paths`), both ways.
 //!
 //! Only with the `gui` feature: the examples include `screenshot`, `figures` and `animate`.
 #![cfg(feature = "gui")]
 
+#[path = "doc_examples/ci_run.rs"]
+mod ci_run;
 #[path = "doc_examples/sh.rs"]
 mod sh;
 #[path = "doc_examples/sh_words.rs"]
@@ -555,4 +565,366 @@ fn scenario_reference_matches_the_scenario_types() {
         stale.is_empty(),
         "docs/guide/formats.md lists paths the scenario does not have: {stale:?}"
     );
+}
+
+/// Every documented command: the console lines, the sh-block lines (with the folder their
+/// block `cd`-ed to) and the prose spans, each with its context (its line, or its paragraph).
+fn documented_commands() -> Vec<ci_run::Shown> {
+    let mut out = Vec::new();
+    for f in doc_files() {
+        let text = std::fs::read_to_string(&f).unwrap();
+        let name = f.strip_prefix(root()).unwrap().display().to_string();
+        out.extend(commands_of_page(&text, &name));
+    }
+    out
+}
+
+fn commands_of_page(text: &str, name: &str) -> Vec<ci_run::Shown> {
+    use ci_run::{Kind, Shown};
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::new();
+    for b in blocks_of(text, name) {
+        for ex in b.examples {
+            out.push(Shown {
+                file: name.to_string(),
+                line: b.line,
+                kind: if b.run {
+                    Kind::Console
+                } else {
+                    Kind::ConsoleNoRun
+                },
+                context: ex.command.clone(),
+                text: ex.command,
+                cwd: String::new(),
+                expect: ex.expect,
+            });
+        }
+    }
+    let (sh_lines, _) = sh::sh_lines_of(text, name);
+    let mut cwd = (0, String::new());
+    for l in sh_lines {
+        if cwd.0 != l.block {
+            cwd = (l.block, String::new());
+        }
+        let here = cwd.1.clone();
+        if let Ok(cmds) = sh::commands_of(&l.text)
+            && let [c] = cmds.as_slice()
+            && let [cd, dir] = c.as_slice()
+            && cd == "cd"
+        {
+            cwd.1 = Path::new(&cwd.1).join(dir).display().to_string();
+        }
+        out.push(Shown {
+            file: name.to_string(),
+            line: l.line,
+            kind: Kind::Sh,
+            context: l.text.clone(),
+            text: l.text,
+            cwd: here,
+            expect: Vec::new(),
+        });
+    }
+    for l in sh::prose_spans(text, name) {
+        // Its paragraph: the lines around it up to a blank line.
+        let i = l.line - 1;
+        let start = (0..=i).rev().find(|&k| lines[k].trim().is_empty()).map_or(0, |k| k + 1);
+        let end = (i..lines.len())
+            .find(|&k| lines[k].trim().is_empty())
+            .unwrap_or(lines.len());
+        out.push(Shown {
+            file: name.to_string(),
+            line: l.line,
+            kind: Kind::Prose,
+            context: lines[start..end].join("\n"),
+            text: l.text,
+            cwd: String::new(),
+            expect: Vec::new(),
+        });
+    }
+    out
+}
+
+/// Every command the README and the guide show has its place in CI, and `.ci/run` runs the
+/// doc-run step: nothing shown is left out silently.
+#[test]
+fn every_documented_command_runs_in_ci() {
+    let checker = sh::Checker::new(&root(), Path::new(env!("CARGO_BIN_EXE_halfstep")));
+    let ctx = ci_run::Ctx::new(&root(), &checker);
+    let shown = documented_commands();
+    let plans = ci_run::plan_all(&shown, &ctx);
+    let mut failures = ci_run::plan_failures(&shown, &plans);
+    let ci = std::fs::read_to_string(root().join(".ci/run")).unwrap();
+    if !ci.lines().any(|l| {
+        !l.trim_start().starts_with('#')
+            && l.contains("cargo test --release --test doc_examples")
+            && l.contains("--ignored")
+    }) {
+        failures.push(
+            ".ci/run does not run the doc-run step (`cargo test --release --test doc_examples \
+             -- --ignored`)"
+                .into(),
+        );
+    }
+    let runs = ci_run::distinct_runs(&shown, &plans);
+    let mut count = std::collections::BTreeMap::new();
+    for p in plans.iter().flatten() {
+        let k = match p {
+            ci_run::Plan::DocTest => "run by this test (console)",
+            ci_run::Plan::Run(_) => "run by CI's doc-run step",
+            ci_run::Plan::CiStep(_) => "a step of CI",
+            ci_run::Plan::Named(_) => "a script's name (its lines run)",
+            ci_run::Plan::Synopsis(_) => "a synopsis",
+            ci_run::Plan::NotRun(_) => "not run in CI",
+            ci_run::Plan::Setup => "cd / export",
+        };
+        *count.entry(k).or_insert(0) += 1;
+    }
+    eprintln!(
+        "doc commands: {} shown: {count:?}; {} distinct runs in CI's doc-run step:",
+        shown.len(),
+        runs.len()
+    );
+    for (r, at) in &runs {
+        let form = if r.form.is_empty() {
+            "as written".to_string()
+        } else {
+            r.form.join("; ")
+        };
+        eprintln!("  {}  [{form}]  ({})", r.command, at.join(", "));
+    }
+    for (s, p) in shown.iter().zip(&plans) {
+        if let Ok(ci_run::Plan::NotRun(why)) = p {
+            eprintln!("  not run in CI: {}: `{}`: {why}", s.here(), s.text.trim());
+        }
+    }
+    // The issue's long commands are all among the runs (an extraction that loses them fails).
+    for kind in [
+        "cargo bench -- --test",
+        "cargo bench --no-default-features --bench walk -- --test",
+        "scripts/bench_workbench_frames.sh",
+        "--address auto",
+        "fuzz run",
+        "fuzz cmin",
+        "fuzz tmin",
+        "cargo run --release",
+        "scripts/walk_findings.sh",
+    ] {
+        if !runs.iter().any(|(r, _)| r.command.contains(kind)) {
+            failures.push(format!("no documented command with `{kind}` runs in CI"));
+        }
+    }
+    assert!(runs.len() >= 25, "only {} distinct runs", runs.len());
+    assert!(
+        failures.is_empty(),
+        "{} documented command(s) without their place in CI:\n\n{}",
+        failures.len(),
+        failures.join("\n\n")
+    );
+}
+
+/// CI's doc-run step (`.ci/run`): every documented command that is not a `console` example
+/// runs here in its CI form (tests/doc_examples/ci_run.rs), and what it prints is checked.
+#[test]
+#[ignore = "CI's doc-run step (.ci/run): runs the long documented commands in their CI form \
+            (minutes; needs Xvfb, lavapipe, Python with halfstep, Ray, Optuna, Pinocchio, \
+            matplotlib, and for the fuzz lines nightly + cargo-fuzz)"]
+fn documented_commands_run_in_their_ci_form() {
+    let start = Instant::now();
+    let bin = Path::new(env!("CARGO_BIN_EXE_halfstep"));
+    let checker = sh::Checker::new(&root(), bin);
+    let ctx = ci_run::Ctx::new(&root(), &checker);
+    let shown = documented_commands();
+    let plans = ci_run::plan_all(&shown, &ctx);
+    let mut failures = ci_run::plan_failures(&shown, &plans);
+    let runs = ci_run::distinct_runs(&shown, &plans);
+    let only = std::env::var("HALFSTEP_DOC_RUN_ONLY").ok();
+    let fuzz_ok = ci_run::fuzz_toolchain();
+    let (mut ran, mut skipped) = (0, Vec::new());
+    for (k, (r, at)) in runs.iter().enumerate() {
+        if only.as_ref().is_some_and(|o| !r.command.contains(o.as_str())) {
+            continue;
+        }
+        if r.fuzz && !fuzz_ok {
+            // As fuzz/ci.sh: without nightly Rust the libFuzzer targets cannot build.
+            eprintln!(
+                "doc run: SKIPPED (no nightly toolchain or cargo-fuzz, as fuzz/ci.sh): `{}` ({})",
+                r.command,
+                at.join(", ")
+            );
+            skipped.push(r.command.clone());
+            continue;
+        }
+        let t0 = Instant::now();
+        let result = ci_run::run_one(r, &root(), bin, k);
+        let secs = t0.elapsed().as_secs_f64();
+        ran += 1;
+        match result {
+            Ok(_) => eprintln!(
+                "doc run: ok in {secs:.1} s: `{}` ({})",
+                r.command,
+                at.join(", ")
+            ),
+            Err(why) => {
+                eprintln!(
+                    "doc run: FAILED in {secs:.1} s: `{}` ({})",
+                    r.command,
+                    at.join(", ")
+                );
+                failures.push(format!("{}: `{}`: {why}", at.join(", "), r.command));
+            }
+        }
+    }
+    eprintln!(
+        "doc run: {ran} of {} distinct runs in {:.0} s ({} skipped{})",
+        runs.len(),
+        start.elapsed().as_secs_f64(),
+        skipped.len(),
+        only.map_or(String::new(), |o| format!(", only those with {o:?}"))
+    );
+    assert!(
+        failures.is_empty(),
+        "{} documented command(s) failed in their CI form:\n\n{}",
+        failures.len(),
+        failures.join("\n\n")
+    );
+}
+
+/// The CI forms are those the conventions describe, and a command no rule knows, a changed
+/// target or a "not run" without its word in the docs fails.
+#[test]
+fn ci_forms_follow_the_conventions() {
+    let checker = sh::Checker::new(&root(), Path::new(env!("CARGO_BIN_EXE_halfstep")));
+    let ctx = ci_run::Ctx::new(&root(), &checker);
+    let md = "```sh\ncargo bench                # all\ncargo bench --bench walk -- walk\n\
+              cargo run --release\nscripts/bench_workbench_frames.sh 200 drag\n\
+              python examples/ray_sweep.py --param a=1:2:2 -o f.jsonl --address auto\n\
+              cd fuzz\ncargo +nightly fuzz run fis -- -dict=dict/fis.dict -max_total_time=600\n\
+              cargo +nightly fuzz run fis corpus/fis\ncargo +nightly fuzz cmin fis\n\
+              cargo +nightly fuzz tmin fis artifacts/fis/crash-…\n```\n\n\
+              ```console,no-run\n$ halfstep\n$ halfstep sweep --param a=1 -o g.jsonl\n```\n\n\
+              Run `cargo test --release --test walk`, `cargo bench --bench NAME`,\n\
+              `halfstep run --csv` and `scripts/check_pinocchio.py`, not\n\
+              `scripts/bench_vs_pinocchio.sh` (not run in CI).\n\n\
+              `scripts/bench_vs_pinocchio.sh` is fast.\n";
+    let shown = commands_of_page(md, "x.md");
+    let plans = ci_run::plan_all(&shown, &ctx);
+    let got: Vec<(usize, String)> = shown
+        .iter()
+        .zip(&plans)
+        .map(|(s, p)| {
+            let p = match p {
+                Ok(ci_run::Plan::Run(r)) => format!("run {:?}: {}", r.dir, r.command),
+                Ok(ci_run::Plan::CiStep(l)) => format!("ci {}", l.split(": ").next().unwrap()),
+                Ok(other) => format!("{other:?}"),
+                Err(e) => format!("Err {e}"),
+            };
+            (s.line, p)
+        })
+        .collect();
+    let xvfb = ci_run::XVFB;
+    let canary = format!("artifacts/fis/{}", ci_run::PLANTED);
+    let want = [
+        (14, format!("run Scratch: {xvfb} halfstep")),
+        (14, "run Scratch: halfstep sweep --param a=1 -o g.jsonl".into()),
+        (2, "run Root: cargo bench -- --test".into()),
+        (3, "run Root: cargo bench --bench walk -- walk --test".into()),
+        (4, format!("run Root: {xvfb} cargo run --release")),
+        (5, "run Root: scripts/bench_workbench_frames.sh 200 drag".into()),
+        (
+            6,
+            "run Scratch: python examples/ray_sweep.py --param a=1:2:2 -o f.jsonl --address auto"
+                .into(),
+        ),
+        (7, "Setup".into()),
+        (
+            8,
+            "run Fuzz: cargo +nightly fuzz run fis -- -dict=dict/fis.dict -max_total_time=10".into(),
+        ),
+        (9, "run Fuzz: cargo +nightly fuzz run fis corpus/fis -- -max_total_time=10".into()),
+        (10, "run Fuzz: cargo +nightly fuzz cmin fis".into()),
+        (11, format!("run Fuzz: cargo +nightly fuzz tmin fis {canary}")),
+        (19, "ci .ci/run:".into()),
+        (19, "Synopsis(\"a synopsis: it has placeholders\")".into()),
+        (20, "Synopsis(\"a prose `halfstep` span is a synopsis, checked against `--help`\")".into()),
+        (20, "run Scratch: scripts/check_pinocchio.py".into()),
+        (21, format!("NotRun({:?})", ci_run::NOT_RUN[0].1)),
+        (23, format!("NotRun({:?})", ci_run::NOT_RUN[0].1)),
+    ];
+    let got_ci: Vec<(usize, String)> = got
+        .iter()
+        .map(|(l, p)| (*l, if p.starts_with("ci ") { "ci .ci/run:".into() } else { p.clone() }))
+        .collect();
+    assert_eq!(got_ci, want.to_vec());
+    let fails = ci_run::plan_failures(&shown, &plans);
+    // The second mention of bench_vs_pinocchio.sh does not say "not run in CI".
+    assert_eq!(fails.len(), 1, "{fails:?}");
+    assert!(fails[0].starts_with("x.md:23: "), "{fails:?}");
+    // The checks: every bench of `cargo bench`, the Ray sweep's lines, the planted crash.
+    let Ok(ci_run::Plan::Run(all)) = &plans[2] else {
+        panic!("{:?}", plans[2])
+    };
+    for b in ["walk", "dynamics", "render", "workbench", "sweep"] {
+        assert!(
+            all.checks
+                .contains(&ci_run::Check::Prints(format!("Running benches/{b}.rs"))),
+            "{:?}",
+            all.checks
+        );
+    }
+    let Ok(ci_run::Plan::Run(ray)) = &plans[6] else {
+        panic!()
+    };
+    assert!(ray.ray);
+    assert!(ray.checks.contains(&ci_run::Check::SameLines {
+        cli: "halfstep sweep '--param' 'a=1:2:2' -o f.jsonl.halfstep-sweep.jsonl".into(),
+        ours: "f.jsonl".into(),
+        theirs: "f.jsonl.halfstep-sweep.jsonl".into(),
+    }));
+    let Ok(ci_run::Plan::Run(tmin)) = &plans[11] else {
+        panic!()
+    };
+    assert!(tmin.plant.is_some() && tmin.env.contains(&("HALFSTEP_FUZZ_CANARY".into(), "1".into())));
+    // A command no rule knows, a placeholder in a block, fuzz outside fuzz/: failures.
+    for bad in [
+        "make all",
+        "cargo bench --bench NAME",
+        "cargo +nightly fuzz run fis",
+        "cargo doc",
+        "cargo install nothing-ci-installs",
+    ] {
+        let md = format!("```sh\n{bad}\n```\n");
+        let shown = commands_of_page(&md, "y.md");
+        let plans = ci_run::plan_all(&shown, &ctx);
+        assert_eq!(ci_run::plan_failures(&shown, &plans).len(), 1, "{bad}: {plans:?}");
+    }
+    // The checks fail on output that does not show what they ask.
+    let dir = std::env::temp_dir();
+    assert!(ci_run::verdict(all, true, "Running benches/walk.rs", &dir).is_some());
+    assert!(ci_run::verdict(all, false, "", &dir).is_some());
+    let Ok(ci_run::Plan::Run(wb)) = &plans_of("```sh\ncargo run --release\n```\n", &ctx)[0] else {
+        panic!()
+    };
+    assert!(ci_run::verdict(wb, true, "halfstep: 40 frames, median 9 ms", &dir).is_none());
+    assert!(ci_run::verdict(wb, true, "no display", &dir).is_some());
+    assert!(ci_run::verdict(tmin, true, "", &dir).is_some());
+    assert!(
+        ci_run::verdict(
+            &plans_run("```console,no-run\n$ halfstep sweep -o nowhere-written.jsonl\n```\n", &ctx),
+            true,
+            "",
+            &dir
+        )
+        .is_some()
+    );
+}
+
+fn plans_of(md: &str, ctx: &ci_run::Ctx) -> Vec<Result<ci_run::Plan, String>> {
+    ci_run::plan_all(&commands_of_page(md, "z.md"), ctx)
+}
+
+fn plans_run(md: &str, ctx: &ci_run::Ctx) -> ci_run::Run {
+    match plans_of(md, ctx).remove(0) {
+        Ok(ci_run::Plan::Run(r)) => r,
+        other => panic!("{other:?}"),
+    }
 }

@@ -4,6 +4,7 @@
 #![no_main]
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    halfstep_fuzz::canary(data);
     let outcome = halfstep_fuzz::dynamics_cmd::run(data);
     halfstep_fuzz::checks::dynamics::judge(data, outcome);
 });

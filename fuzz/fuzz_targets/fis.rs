@@ -2,4 +2,7 @@
 //! `tests/fuzz_corpus.rs`); a failed check panics, which libFuzzer reports as a crash.
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| halfstep_fuzz::checks::fis::check(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    halfstep_fuzz::canary(data);
+    halfstep_fuzz::checks::fis::check(data)
+});

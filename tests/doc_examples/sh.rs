@@ -30,7 +30,7 @@ pub struct Checker {
     root: PathBuf,
     bin: PathBuf,
     /// `[[bench]]` names (and benches/*.rs) with their required features.
-    benches: BTreeMap<String, Vec<String>>,
+    pub benches: BTreeMap<String, Vec<String>>,
     tests: BTreeSet<String>,
     examples: BTreeSet<String>,
     bins: BTreeSet<String>,
@@ -43,7 +43,7 @@ pub struct Checker {
 
 /// `T`, `ARGS`, `WORK/T`, `dict/T.dict`, `…`: a word with a part in capitals (or an ellipsis)
 /// stands for a value in prose.
-fn placeholder(w: &str) -> bool {
+pub fn placeholder(w: &str) -> bool {
     w.contains('…')
         || w.split(['/', '.', '=', ',']).any(|p| {
             p.chars().any(|c| c.is_ascii_uppercase()) && !p.chars().any(|c| c.is_ascii_lowercase())
@@ -70,7 +70,7 @@ fn mentions(text: &str, flag: &str) -> bool {
     })
 }
 
-fn sh_quote(w: &str) -> String {
+pub fn sh_quote(w: &str) -> String {
     format!("'{}'", w.replace('\'', r"'\''"))
 }
 
@@ -245,6 +245,24 @@ impl Checker {
                 "export" if args.iter().all(|a| is_name(a.split('=').next().unwrap())) => {}
                 "cd" => *cwd = self.cd(cwd, args)?,
                 "pip" | "pip3" if args.first().is_some_and(|a| a == "install") => {}
+                "mdbook" if args.first().is_some_and(|a| a == "build") => {
+                    let dir = args.get(1).map_or(".", String::as_str);
+                    if !cwd.join(dir).join("book.toml").is_file() {
+                        return Err(format!("`mdbook build {dir}`: no book.toml there"));
+                    }
+                }
+                // `pytest PATH…`, `sbatch [FLAGS] SCRIPT`: the paths exist.
+                "pytest" | "sbatch" => {
+                    let paths: Vec<_> = args.iter().filter(|a| !a.starts_with('-')).collect();
+                    if paths.is_empty() {
+                        return Err(format!("`{first}` without a path is not checked"));
+                    }
+                    for p in paths.iter().take(if first == "sbatch" { 1 } else { usize::MAX }) {
+                        if !cwd.join(p).exists() {
+                            return Err(format!("`{p}` does not exist"));
+                        }
+                    }
+                }
                 "cargo" => self.cargo(args, l.prose, cwd, env, &here, checks)?,
                 "halfstep" | "target/release/halfstep" => {
                     self.repo_paths(args, l.prose)?;
@@ -335,7 +353,12 @@ impl Checker {
         Ok(())
     }
 
-    fn enabled_features(&self, default: bool, all: bool, named: &[String]) -> BTreeSet<String> {
+    pub fn enabled_features(
+        &self,
+        default: bool,
+        all: bool,
+        named: &[String],
+    ) -> BTreeSet<String> {
         let mut on = BTreeSet::new();
         let mut todo: Vec<String> = named.to_vec();
         if default {
@@ -636,7 +659,7 @@ fn spelled(path: &[String]) -> String {
         .join(" ")
 }
 
-fn is_name(k: &str) -> bool {
+pub fn is_name(k: &str) -> bool {
     !k.is_empty()
         && !k.starts_with(|c: char| c.is_ascii_digit())
         && k.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')

@@ -72,12 +72,14 @@ pub fn sh_lines_of(text: &str, file: &str) -> (Vec<ShLine>, Vec<String>) {
 }
 
 /// Whether a backticked span of the prose is a command to check: `halfstep …`, `cargo …`,
-/// `python X.py …`, `bash X.sh`, `scripts/X.sh …`. Other spans (names, paths, `pip install`,
+/// `mdbook …`, `pytest …`, `sbatch …`, `python X.py …`, `bash X.sh`, `scripts/X.sh …`. Other spans (names, paths, `pip install`,
 /// `bash -n`) are left alone.
 fn is_command_span(s: &str) -> bool {
     let mut w = s.split_whitespace();
     match w.next() {
-        Some("halfstep" | "target/release/halfstep" | "cargo") => true,
+        Some("halfstep" | "target/release/halfstep" | "cargo" | "mdbook" | "pytest" | "sbatch") => {
+            true
+        }
         Some("python" | "python3") => w.next().is_some_and(|s| s.ends_with(".py")),
         Some("bash" | "sh") => w.next().is_some_and(|s| s.ends_with(".sh")),
         Some(p) => p.contains('/') && (p.ends_with(".sh") || p.ends_with(".py")),
@@ -230,7 +232,8 @@ fn word(cs: &mut std::iter::Peekable<std::str::Chars>) -> Result<String, String>
                     None => return Err("an unclosed \"".into()),
                 }
             },
-            '\\' => w.extend(cs.next()),
+            // A backslash-newline continues the line; any other backslash quotes its char.
+            '\\' => w.extend(cs.next().filter(|c| *c != '\n')),
             '`' => return subst(),
             '$' if cs.peek() == Some(&'(') => return subst(),
             _ => w.push(c),
