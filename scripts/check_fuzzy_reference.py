@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """Compare halfstep's fuzzy engine with pyfuzzylite and scikit-fuzzy (not a shipped test).
 
-Usage: python scripts/check_fuzzy_reference.py [path/to/halfstep]
-Needs numpy, pyfuzzylite (7.x) and scikit-fuzzy (with scipy, packaging, networkx).
+Usage: python scripts/check_fuzzy_reference.py [path/to/halfstep]   (default: the release build)
+Needs numpy, pyfuzzylite (7.x) and scikit-fuzzy (with scipy, packaging, networkx). Exits 1 when
+halfstep and the skfuzzy-built sets with MATLAB's defuzzification differ by more than 1e-12 on
+any system (there the definitions agree); the other columns are reported, not judged. FAST=1
+skips the 4000-point fuzzylite column (pure Python, about 3 of the 4 minutes; CI runs that).
 
 halfstep is run as a black box: `fis surface --n N --csv` for its outputs on an N x N
 grid over the first two inputs, and `fis convert` to produce the .fll pyfuzzylite reads.
@@ -40,7 +43,11 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 BIN = sys.argv[1] if len(sys.argv) > 1 else os.path.join(
-    os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "debug", "halfstep")
+    os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "release", "halfstep")
+
+# Where the definitions agree (skfuzzy's sets, MATLAB's defuzzification) halfstep must match to
+# round-off: the script exits 1 above this (measured 1.2e-15).
+TOL_MATLAB = 1e-12
 
 import fuzzylite as fl  # noqa: E402
 
@@ -302,6 +309,9 @@ def main():
     print(f"\nlargest |difference| vs fuzzylite on the same grid (excluding bisector): {w_same:.3e}")
     print(f"largest |difference| vs skfuzzy sets + MATLAB defuzz (all systems): {max(v[4] for v in worst.values()):.3e}")
     print(f"bisector vs fuzzylite (different algorithm): {worst['prod/max/min/probor bisector'][0]:.3e}")
+    skm = max(v[4] for v in worst.values())
+    if skm > TOL_MATLAB:
+        sys.exit(f"FAIL: halfstep and the skfuzzy sets + MATLAB defuzz differ by {skm:.3e} > {TOL_MATLAB:g}")
 
 
 if __name__ == "__main__":

@@ -206,7 +206,7 @@ def synthetic_urdf(path, rng):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     here = os.path.dirname(os.path.abspath(__file__))
-    ap.add_argument("--halfstep", default=os.path.join(here, "..", "target", "release", "halfstep"))
+    ap.add_argument("--halfstep", default=os.path.join(os.path.dirname(here), "target", "release", "halfstep"))
     ap.add_argument("--trials", type=int, default=20)
     ap.add_argument("--tol", type=float, default=1e-8)
     ap.add_argument("--seed", type=int, default=23)

@@ -15,7 +15,7 @@
 //! `documented_commands_run_in_their_ci_form` is CI's doc-run step (`.ci/run`: `cargo test
 //! --release --test doc_examples -- --ignored`), which runs the long ones (the benchmarks, the
 //! scripts, the Ray sweep, the fuzz lines, the workbench) in their CI form and checks what they
-//! print. `HALFSTEP_DOC_RUN_ONLY=TEXT` runs only the commands containing TEXT.
+//! print. `HALFSTEP_DOC_RUN_ONLY=A|B` runs only the commands containing A or B.
 //!
 //! Also here: the scenario reference of docs/guide/formats.md against the scenario's own types
 //! (`Scenario::leaf_paths`), both ways.
@@ -627,7 +627,10 @@ fn commands_of_page(text: &str, name: &str) -> Vec<ci_run::Shown> {
     for l in sh::prose_spans(text, name) {
         // Its paragraph: the lines around it up to a blank line.
         let i = l.line - 1;
-        let start = (0..=i).rev().find(|&k| lines[k].trim().is_empty()).map_or(0, |k| k + 1);
+        let start = (0..=i)
+            .rev()
+            .find(|&k| lines[k].trim().is_empty())
+            .map_or(0, |k| k + 1);
         let end = (i..lines.len())
             .find(|&k| lines[k].trim().is_empty())
             .unwrap_or(lines.len());
@@ -741,7 +744,10 @@ fn documented_commands_run_in_their_ci_form() {
     let fuzz_ok = ci_run::fuzz_toolchain();
     let (mut ran, mut skipped) = (0, Vec::new());
     for (k, (r, at)) in runs.iter().enumerate() {
-        if only.as_ref().is_some_and(|o| !r.command.contains(o.as_str())) {
+        if only
+            .as_ref()
+            .is_some_and(|o| !o.split('|').any(|o| r.command.contains(o)))
+        {
             continue;
         }
         if r.fuzz && !fuzz_ok {
@@ -825,11 +831,20 @@ fn ci_forms_follow_the_conventions() {
     let canary = format!("artifacts/fis/{}", ci_run::PLANTED);
     let want = [
         (14, format!("run Scratch: {xvfb} halfstep")),
-        (14, "run Scratch: halfstep sweep --param a=1 -o g.jsonl".into()),
+        (
+            14,
+            "run Scratch: halfstep sweep --param a=1 -o g.jsonl".into(),
+        ),
         (2, "run Root: cargo bench -- --test".into()),
-        (3, "run Root: cargo bench --bench walk -- walk --test".into()),
+        (
+            3,
+            "run Root: cargo bench --bench walk -- walk --test".into(),
+        ),
         (4, format!("run Root: {xvfb} cargo run --release")),
-        (5, "run Root: scripts/bench_workbench_frames.sh 200 drag".into()),
+        (
+            5,
+            "run Root: scripts/bench_workbench_frames.sh 200 drag".into(),
+        ),
         (
             6,
             "run Scratch: python examples/ray_sweep.py --param a=1:2:2 -o f.jsonl --address auto"
@@ -838,21 +853,40 @@ fn ci_forms_follow_the_conventions() {
         (7, "Setup".into()),
         (
             8,
-            "run Fuzz: cargo +nightly fuzz run fis -- -dict=dict/fis.dict -max_total_time=10".into(),
+            "run Fuzz: cargo +nightly fuzz run fis -- -dict=dict/fis.dict -max_total_time=10"
+                .into(),
         ),
-        (9, "run Fuzz: cargo +nightly fuzz run fis corpus/fis -- -max_total_time=10".into()),
+        (
+            9,
+            "run Fuzz: cargo +nightly fuzz run fis corpus/fis -- -max_total_time=10".into(),
+        ),
         (10, "run Fuzz: cargo +nightly fuzz cmin fis".into()),
-        (11, format!("run Fuzz: cargo +nightly fuzz tmin fis {canary}")),
+        (
+            11,
+            format!("run Fuzz: cargo +nightly fuzz tmin fis {canary}"),
+        ),
         (19, "ci .ci/run:".into()),
         (19, "Synopsis(\"a synopsis: it has placeholders\")".into()),
-        (20, "Synopsis(\"a prose `halfstep` span is a synopsis, checked against `--help`\")".into()),
+        (
+            20,
+            "Synopsis(\"a prose `halfstep` span is a synopsis, checked against `--help`\")".into(),
+        ),
         (20, "run Scratch: scripts/check_pinocchio.py".into()),
         (21, format!("NotRun({:?})", ci_run::NOT_RUN[0].1)),
         (23, format!("NotRun({:?})", ci_run::NOT_RUN[0].1)),
     ];
     let got_ci: Vec<(usize, String)> = got
         .iter()
-        .map(|(l, p)| (*l, if p.starts_with("ci ") { "ci .ci/run:".into() } else { p.clone() }))
+        .map(|(l, p)| {
+            (
+                *l,
+                if p.starts_with("ci ") {
+                    "ci .ci/run:".into()
+                } else {
+                    p.clone()
+                },
+            )
+        })
         .collect();
     assert_eq!(got_ci, want.to_vec());
     let fails = ci_run::plan_failures(&shown, &plans);
@@ -883,7 +917,19 @@ fn ci_forms_follow_the_conventions() {
     let Ok(ci_run::Plan::Run(tmin)) = &plans[11] else {
         panic!()
     };
-    assert!(tmin.plant.is_some() && tmin.env.contains(&("HALFSTEP_FUZZ_CANARY".into(), "1".into())));
+    // A cargo line with feature flags builds beside the GUI build, not over it.
+    let core = plans_run(
+        "```sh\ncargo test --release --no-default-features\n```\n",
+        &ctx,
+    );
+    assert!(core.keep_bin && core.dir == ci_run::Dir::Root, "{core:?}");
+    assert!(!all.keep_bin);
+    assert!(
+        tmin.plant.is_some()
+            && tmin
+                .env
+                .contains(&("HALFSTEP_FUZZ_CANARY".into(), "1".into()))
+    );
     // A command no rule knows, a placeholder in a block, fuzz outside fuzz/: failures.
     for bad in [
         "make all",
@@ -895,7 +941,11 @@ fn ci_forms_follow_the_conventions() {
         let md = format!("```sh\n{bad}\n```\n");
         let shown = commands_of_page(&md, "y.md");
         let plans = ci_run::plan_all(&shown, &ctx);
-        assert_eq!(ci_run::plan_failures(&shown, &plans).len(), 1, "{bad}: {plans:?}");
+        assert_eq!(
+            ci_run::plan_failures(&shown, &plans).len(),
+            1,
+            "{bad}: {plans:?}"
+        );
     }
     // The checks fail on output that does not show what they ask.
     let dir = std::env::temp_dir();
@@ -909,7 +959,10 @@ fn ci_forms_follow_the_conventions() {
     assert!(ci_run::verdict(tmin, true, "", &dir).is_some());
     assert!(
         ci_run::verdict(
-            &plans_run("```console,no-run\n$ halfstep sweep -o nowhere-written.jsonl\n```\n", &ctx),
+            &plans_run(
+                "```console,no-run\n$ halfstep sweep -o nowhere-written.jsonl\n```\n",
+                &ctx
+            ),
             true,
             "",
             &dir

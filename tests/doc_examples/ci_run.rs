@@ -57,6 +57,16 @@ pub const NOT_RUN: &[(&str, &str)] = &[
     ),
 ];
 
+/// Scripts run with a switch of their own in CI: (script, variable, value, what it changes).
+pub const CI_ENV: &[(&str, &str, &str, &str)] = &[(
+    "scripts/check_fuzzy_reference.py",
+    "FAST",
+    "1",
+    "its own switch: the 4000-point fuzzylite column (pure Python, 3 of its 4 minutes) is \
+     skipped; the agreement with scikit-fuzzy + MATLAB's defuzzification it exits 1 on is still \
+     computed on every system",
+)];
+
 /// How a command is shown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
@@ -137,6 +147,8 @@ pub struct Run {
     pub plant: Option<(String, Vec<u8>)>,
     /// Repository folders put back as they were after the run.
     pub restore: Vec<String>,
+    /// Put the built binary back afterwards (a cargo line with feature flags replaces it).
+    pub keep_bin: bool,
     pub timeout_s: u64,
 }
 
@@ -152,6 +164,7 @@ impl Run {
             fuzz: false,
             plant: None,
             restore: Vec::new(),
+            keep_bin: false,
             timeout_s: 900,
         }
     }
@@ -296,7 +309,7 @@ pub fn plan(s: &Shown, ctx: &Ctx) -> Result<Plan, String> {
     {
         return Ok(Plan::NotRun(why));
     }
-    let (env, words) = split_env(first);
+    let (_, words) = split_env(first);
     let Some(head) = words.first().map(String::as_str) else {
         return Ok(Plan::Setup);
     };
@@ -327,14 +340,19 @@ pub fn plan(s: &Shown, ctx: &Ctx) -> Result<Plan, String> {
     match head {
         "cd" | "export" if cmds.len() == 1 => Ok(Plan::Setup),
         "halfstep" | "target/release/halfstep" => Ok(Plan::Run(halfstep_run(s, &cmds, words))),
-        "cargo" => cargo_plan(s, ctx, env, words),
+        "cargo" if cmds.len() > 1 => {
+            Err("one cargo command per line (its CI form changes it)".into())
+        }
+        "cargo" => cargo_plan(s, ctx, words),
         "mdbook" | "pytest" => ctx
             .ci_step(words)
             .map(Plan::CiStep)
             .ok_or_else(|| format!("`{head}`: no line of .ci/run runs it")),
         _ => match script_of(words) {
             Some((path, args)) => script_plan(s, ctx, &cmds, words, path, args),
-            None => Err(format!("`{head}`: no rule gives it a CI form (tests/doc_examples/ci_run.rs)")),
+            None => Err(format!(
+                "`{head}`: no rule gives it a CI form (tests/doc_examples/ci_run.rs)"
+            )),
         },
     }
 }
@@ -347,7 +365,8 @@ fn halfstep_run(s: &Shown, cmds: &[Vec<String>], words: &[String]) -> Run {
     }
     let mut r = Run::new(text, Dir::Scratch);
     r.checks.extend(s.expect.iter().cloned().map(Check::Prints));
-    r.checks.extend(outputs(cmds).into_iter().map(Check::Writes));
+    r.checks
+        .extend(outputs(cmds).into_iter().map(Check::Writes));
     r
 }
 
@@ -372,7 +391,7 @@ const FEATURE_FLAGS: [&str; 4] = [
     "-F",
 ];
 
-fn cargo_plan(s: &Shown, ctx: &Ctx, env: &[String], words: &[String]) -> Result<Plan, String> {
+fn cargo_plan(s: &Shown, ctx: &Ctx, words: &[String]) -> Result<Plan, String> {
     let mut i = 1;
     if words.get(1).is_some_and(|w| w.starts_with('+')) {
         i = 2;
@@ -413,6 +432,7 @@ fn cargo_plan(s: &Shown, ctx: &Ctx, env: &[String], words: &[String]) -> Result<
         "test" | "build" => {
             let mut r = Run::new(text, Dir::Root);
             r.timeout_s = 3600;
+            keep_bin(&mut r, features);
             Ok(Plan::Run(r))
         }
         "bench" => {
@@ -458,9 +478,11 @@ fn cargo_plan(s: &Shown, ctx: &Ctx, env: &[String], words: &[String]) -> Result<
                 named.into_iter().cloned().collect()
             };
             for b in benches {
-                r.checks.push(Check::Prints(format!("Running benches/{b}.rs")));
+                r.checks
+                    .push(Check::Prints(format!("Running benches/{b}.rs")));
             }
             r.timeout_s = 3600;
+            keep_bin(&mut r, features);
             Ok(Plan::Run(r))
         }
         "run" => {
@@ -471,21 +493,29 @@ fn cargo_plan(s: &Shown, ctx: &Ctx, env: &[String], words: &[String]) -> Result<
                 workbench(&text, Dir::Root)
             };
             r.timeout_s = 3600;
+            keep_bin(&mut r, features);
             Ok(Plan::Run(r))
         }
-        "fuzz" => fuzz_plan(s, ctx, env, words, &words[i + 1..]),
+        "fuzz" => fuzz_plan(s, ctx, words, &words[i + 1..]),
         other => Err(format!("`cargo {other}`: no rule gives it a CI form")),
     }
 }
 
+/// A cargo line with feature flags (`--no-default-features`) rebuilds `target/release/halfstep`
+/// with those features (the binary's path does not depend on them): the GUI build the other
+/// commands run is put back after it.
+fn keep_bin(r: &mut Run, features: bool) {
+    if features {
+        r.keep_bin = true;
+        r.form.push(
+            "the GUI build of target/release/halfstep, which it replaces, is put back after it"
+                .into(),
+        );
+    }
+}
+
 /// `cargo [+nightly] fuzz SUB TARGET …`, from `fuzz/`.
-fn fuzz_plan(
-    s: &Shown,
-    ctx: &Ctx,
-    env: &[String],
-    words: &[String],
-    args: &[String],
-) -> Result<Plan, String> {
+fn fuzz_plan(s: &Shown, ctx: &Ctx, words: &[String], args: &[String]) -> Result<Plan, String> {
     let Some(sub) = args.first().map(String::as_str) else {
         return Err("`cargo fuzz` without a subcommand".into());
     };
@@ -507,7 +537,6 @@ fn fuzz_plan(
     r.fuzz = true;
     r.timeout_s = 3600;
     r.restore = vec!["fuzz/corpus".into(), "fuzz/artifacts".into()];
-    let _ = env;
     match sub {
         "run" => {
             let limit = format!("-max_total_time={FUZZ_SECONDS}");
@@ -550,7 +579,10 @@ fn fuzz_plan(
         }
         other => return Err(format!("`cargo fuzz {other}`: no rule gives it a CI form")),
     }
-    r.checks.push(Check::Lacks("ERROR: libFuzzer".into()));
+    if sub != "tmin" {
+        // (tmin's output shows the planted crash: libFuzzer's "ERROR: … deadly signal")
+        r.checks.push(Check::Lacks("ERROR: libFuzzer".into()));
+    }
     r.command = text;
     Ok(Plan::Run(r))
 }
@@ -578,7 +610,8 @@ fn script_plan(
     }
     let src = std::fs::read_to_string(ctx.root.join(path))
         .map_err(|_| format!("`{path}`: no such script"))?;
-    let mut r = Run::new(strip_comment(&s.text), dir_of_script(&src));
+    let mut r = Run::new(strip_comment(&s.text), dir_of_script(path, &src));
+    ci_env(&mut r, path);
     let outs = outputs(cmds);
     if words
         .windows(2)
@@ -605,10 +638,7 @@ fn script_plan(
             }
             k += 1;
         }
-        let ours = outs
-            .first()
-            .ok_or("a Ray sweep without `-o`")?
-            .to_string();
+        let ours = outs.first().ok_or("a Ray sweep without `-o`")?.to_string();
         r.checks.push(Check::SameLines {
             cli: cli.join(" "),
             theirs: format!("{ours}.halfstep-sweep.jsonl"),
@@ -619,10 +649,20 @@ fn script_plan(
     Ok(Plan::Run(r))
 }
 
+/// A script's CI switch ([`CI_ENV`]), if it has one.
+fn ci_env(r: &mut Run, path: &str) {
+    for (script, var, value, what) in CI_ENV {
+        if *script == path {
+            r.env.push((var.to_string(), value.to_string()));
+            r.form.push(format!("{var}={value}: {what}"));
+        }
+    }
+}
+
 /// A shell script with a line that runs `cargo` runs from the repository's root (in a copy,
 /// cargo would rebuild everything); any other script in a scratch folder.
-fn dir_of_script(src: &str) -> Dir {
-    if src.lines().any(|l| l.trim_start().starts_with("cargo ")) {
+fn dir_of_script(path: &str, src: &str) -> Dir {
+    if path.ends_with(".sh") && src.lines().any(|l| l.trim_start().starts_with("cargo ")) {
         Dir::Root
     } else {
         Dir::Scratch
@@ -634,9 +674,7 @@ fn dir_of_script(src: &str) -> Dir {
 pub fn plan_all(shown: &[Shown], ctx: &Ctx) -> Vec<Result<Plan, String>> {
     let mut plans: Vec<_> = shown.iter().map(|s| plan(s, ctx)).collect();
     let runs_script = |p: &Plan, s: &Shown, path: &str| -> bool {
-        let mentions = || {
-            commands_of(&s.text).is_ok_and(|c| c.iter().flatten().any(|w| w == path))
-        };
+        let mentions = || commands_of(&s.text).is_ok_and(|c| c.iter().flatten().any(|w| w == path));
         matches!(p, Plan::Run(_) | Plan::CiStep(_) | Plan::NotRun(_)) && mentions()
     };
     for i in 0..plans.len() {
@@ -649,15 +687,14 @@ pub fn plan_all(shown: &[Shown], ctx: &Ctx) -> Vec<Result<Plan, String>> {
             .zip(&plans)
             .find(|(s, p)| p.as_ref().is_ok_and(|p| runs_script(p, s, &path)));
         plans[i] = Ok(match other {
-            Some((s, Ok(Plan::NotRun(why)))) => {
-                let _ = s;
-                Plan::NotRun(why)
-            }
+            Some((_, Ok(Plan::NotRun(why)))) => Plan::NotRun(why),
             Some((s, _)) => Plan::Named(format!("{path}: run by {}", s.here())),
             None => {
                 let s = &shown[i];
                 let src = std::fs::read_to_string(ctx.root.join(&path)).unwrap_or_default();
-                Plan::Run(Run::new(strip_comment(&s.text), dir_of_script(&src)))
+                let mut r = Run::new(strip_comment(&s.text), dir_of_script(&path, &src));
+                ci_env(&mut r, &path);
+                Plan::Run(r)
             }
         });
     }
@@ -744,10 +781,17 @@ pub fn verdict(r: &Run, ok: bool, output: &str, dir: &Path) -> Option<String> {
                     ));
                 }
             }
-            Check::Minimised { dir: d, planted_len } => {
+            Check::Minimised {
+                dir: d,
+                planted_len,
+            } => {
                 let found = std::fs::read_dir(dir.join(d)).ok().and_then(|rd| {
                     rd.filter_map(|e| e.ok())
-                        .filter(|e| e.file_name().to_string_lossy().starts_with("minimized-from-"))
+                        .filter(|e| {
+                            e.file_name()
+                                .to_string_lossy()
+                                .starts_with("minimized-from-")
+                        })
                         .filter_map(|e| std::fs::read(e.path()).ok())
                         .find(|b| b.len() < *planted_len && contains(b, CANARY.as_bytes()))
                 });
@@ -774,7 +818,10 @@ pub fn snapshot(root: &Path) -> BTreeMap<PathBuf, (u64, u64)> {
     use std::hash::{Hash, Hasher};
     fn skip(rel: &Path) -> bool {
         let s = rel.to_string_lossy();
-        let name = rel.file_name().map(|n| n.to_string_lossy()).unwrap_or_default();
+        let name = rel
+            .file_name()
+            .map(|n| n.to_string_lossy())
+            .unwrap_or_default();
         name == ".git"
             || name == "target"
             || name == "__pycache__"
@@ -868,7 +915,10 @@ impl Scratch {
             }
             std::os::unix::fs::symlink(e.path(), d.join(&name)).unwrap();
         }
-        for e in std::fs::read_dir(root.join("docs/figures")).unwrap().flatten() {
+        for e in std::fs::read_dir(root.join("docs/figures"))
+            .unwrap()
+            .flatten()
+        {
             let p = e.path();
             if p.extension()
                 .is_some_and(|x| x == "jsonl" || x == "json" || x == "csv" || x == "toml")
@@ -896,11 +946,10 @@ pub fn sh(
     timeout: Duration,
 ) -> (bool, String) {
     use std::os::unix::process::CommandExt;
-    let out_file = std::env::temp_dir().join(format!(
-        "halfstep-ci-doc-{}-{}.out",
-        std::process::id(),
-        dir.display().to_string().len() + command.len()
-    ));
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let out_file =
+        std::env::temp_dir().join(format!("halfstep-ci-doc-{}-{n}.out", std::process::id()));
     let out = std::fs::File::create(&out_file).unwrap();
     let mut child = Command::new("sh")
         .arg("-c")
@@ -969,6 +1018,11 @@ pub fn run_one(r: &Run, root: &Path, bin: &Path, tag: usize) -> Result<String, S
         std::fs::set_permissions(&x, std::fs::Permissions::from_mode(0o700)).unwrap();
         env.push(("XDG_RUNTIME_DIR".into(), x.display().to_string()));
     }
+    let saved_bin = r.keep_bin.then(|| {
+        let keep = scratch.0.join("halfstep-gui-build");
+        std::fs::copy(bin, &keep).unwrap();
+        keep
+    });
     // The fuzz lines use fuzz/ci.sh's build: its HALFSTEP_FUZZ_TARGET_DIR where set.
     if r.fuzz
         && let Ok(t) = std::env::var("HALFSTEP_FUZZ_TARGET_DIR")
@@ -998,7 +1052,6 @@ pub fn run_one(r: &Run, root: &Path, bin: &Path, tag: usize) -> Result<String, S
         std::fs::create_dir_all(p.parent().unwrap()).unwrap();
         std::fs::write(p, body).unwrap();
     }
-    let mut ray_log = String::new();
     if r.ray {
         let (ok, out) = sh(
             "ray start --head --node-ip-address=127.0.0.1 --num-cpus=2 \
@@ -1010,7 +1063,6 @@ pub fn run_one(r: &Run, root: &Path, bin: &Path, tag: usize) -> Result<String, S
         if !ok {
             return Err(format!("`ray start --head` failed:\n{}", tail(&out, 30)));
         }
-        ray_log = out;
     }
     let (mut ok, mut output) = sh(&r.command, &dir, &env, Duration::from_secs(r.timeout_s));
     if r.ray {
@@ -1032,10 +1084,17 @@ pub fn run_one(r: &Run, root: &Path, bin: &Path, tag: usize) -> Result<String, S
             copy_tree(k, p);
         }
     }
+    if let Some(keep) = &saved_bin {
+        // A fresh file, not the hard link cargo may have left to its other build.
+        let _ = std::fs::remove_file(bin);
+        std::fs::copy(keep, bin).unwrap();
+    }
     let changed = changes(&before, &snapshot(root));
-    drop(ray_log);
     match why {
-        Some(w) => Err(format!("{w}; output (last 40 lines):\n{}", tail(&output, 40))),
+        Some(w) => Err(format!(
+            "{w}; output (last 40 lines):\n{}",
+            tail(&output, 40)
+        )),
         None if !changed.is_empty() => Err(format!(
             "it changed the repository's files: {}",
             changed.join(", ")

@@ -257,7 +257,10 @@ impl Checker {
                     if paths.is_empty() {
                         return Err(format!("`{first}` without a path is not checked"));
                     }
-                    for p in paths.iter().take(if first == "sbatch" { 1 } else { usize::MAX }) {
+                    for p in paths
+                        .iter()
+                        .take(if first == "sbatch" { 1 } else { usize::MAX })
+                    {
                         if !cwd.join(p).exists() {
                             return Err(format!("`{p}` does not exist"));
                         }
@@ -353,12 +356,7 @@ impl Checker {
         Ok(())
     }
 
-    pub fn enabled_features(
-        &self,
-        default: bool,
-        all: bool,
-        named: &[String],
-    ) -> BTreeSet<String> {
+    pub fn enabled_features(&self, default: bool, all: bool, named: &[String]) -> BTreeSet<String> {
         let mut on = BTreeSet::new();
         let mut todo: Vec<String> = named.to_vec();
         if default {

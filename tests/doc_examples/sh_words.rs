@@ -72,8 +72,8 @@ pub fn sh_lines_of(text: &str, file: &str) -> (Vec<ShLine>, Vec<String>) {
 }
 
 /// Whether a backticked span of the prose is a command to check: `halfstep …`, `cargo …`,
-/// `mdbook …`, `pytest …`, `sbatch …`, `python X.py …`, `bash X.sh`, `scripts/X.sh …`. Other spans (names, paths, `pip install`,
-/// `bash -n`) are left alone.
+/// `mdbook …`, `pytest …`, `sbatch …`, `python X.py …`, `bash X.sh`, `scripts/X.sh …`. Other
+/// spans (names, paths, `pip install`, `bash -n`) are left alone.
 fn is_command_span(s: &str) -> bool {
     let mut w = s.split_whitespace();
     match w.next() {
