@@ -18,18 +18,26 @@ XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 chmod 700 "$XDG_RUNTIME_DIR"
 export XDG_RUNTIME_DIR
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
+failed=0
 for tab in $tabs; do
   cfg="$(mktemp -d)"
   if [ "$tab" = drag ]; then
     n="${1:-200}"
     out=$(HALFSTEP_CONFIG_DIR="$cfg" HALFSTEP_SMOKE_FRAMES="$n" HALFSTEP_SMOKE_DRAG=1 \
       HALFSTEP_SMOKE_TAB=fuzzy xvfb-run -a -s "-screen 0 1280x800x24" "$bin" 2>&1 || true)
-    echo "drag: $(echo "$out" | grep "frames, median" || echo "no result")"
-    echo "drag: $(echo "$out" | grep "halfstep: drag:" || echo "no latency line")"
+    res=$(echo "$out" | grep "frames, median" || true)
+    lat=$(echo "$out" | grep "halfstep: drag:" || true)
+    echo "drag: ${res:-no result}"
+    echo "drag: ${lat:-no latency line}"
+    { [ -n "$res" ] && [ -n "$lat" ]; } || failed=1
   else
     line=$(HALFSTEP_CONFIG_DIR="$cfg" HALFSTEP_SMOKE_FRAMES="$frames" HALFSTEP_SMOKE_TAB="$tab" \
       xvfb-run -a -s "-screen 0 1280x800x24" "$bin" 2>&1 | grep "frames, median" || true)
     echo "$tab: ${line:-no result}"
+    [ -n "$line" ] || failed=1
   fi
   rm -rf "$cfg"
 done
+# A tab or the drag without its result line (the window did not open, a tab name is unknown):
+# exit 1, so that a run that measured nothing does not pass for one that did.
+exit "$failed"

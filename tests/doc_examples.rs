@@ -462,7 +462,7 @@ fn sh_checker_refuses_what_it_should() {
         "scripts/nope.sh",
         "python3 examples/ray_sweep.py --no-such-flag",
         "python3 scripts/design_gait.py scenarios/nope.toml",
-        "scripts/design_gait.py",
+        "examples/heatmap.py",
         "make all",
         "cd nowhere",
         "halfstep $(echo run)",
@@ -914,6 +914,22 @@ fn ci_forms_follow_the_conventions() {
         ours: "f.jsonl".into(),
         theirs: "f.jsonl.halfstep-sweep.jsonl".into(),
     }));
+    let tmp = std::env::temp_dir().join(format!("halfstep-ci-forms-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    std::fs::write(tmp.join("f.jsonl"), "{\"index\":1}\n{\"index\":0}\n").unwrap();
+    std::fs::write(
+        tmp.join("f.jsonl.halfstep-sweep.jsonl"),
+        "{\"index\":0}\n{\"index\":1}\n",
+    )
+    .unwrap();
+    assert_eq!(ci_run::verdict(ray, true, "", &tmp), None);
+    std::fs::write(
+        tmp.join("f.jsonl.halfstep-sweep.jsonl"),
+        "{\"index\":0}\n{\"index\":2}\n",
+    )
+    .unwrap();
+    assert!(ci_run::verdict(ray, true, "", &tmp).is_some());
+    std::fs::remove_dir_all(&tmp).unwrap();
     let Ok(ci_run::Plan::Run(tmin)) = &plans[11] else {
         panic!()
     };
