@@ -16,7 +16,8 @@
 //! (it paints 40 frames, prints their statistics and quits); a libFuzzer run gets
 //! `-max_total_time=10` (in place of its own, or added); `cargo fuzz tmin` minimises a planted
 //! crash (`fuzz/src/lib.rs`'s canary, `HALFSTEP_FUZZ_CANARY=1`); a line with `--address auto`
-//! runs against a local Ray head started on loopback for it. Everything else runs as written.
+//! runs against a local Ray head started on loopback for it; a script with a CI switch of its
+//! own ([`CI_ENV`]) gets it. Everything else runs as written.
 //! What is checked: the exit status, each `# expect:`, every file a `-o FILE` names is written,
 //! the benchmarks a `cargo bench` line selects all run, the workbench prints its frame
 //! statistics, the Ray sweep's lines are those of `halfstep sweep` with the same arguments (what
