@@ -33,7 +33,6 @@ mod sh_words;
 use halfstep::scenario::Scenario;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// Longest one documented command may take before it counts as failed.
@@ -187,7 +186,7 @@ impl Drop for Scratch {
 }
 
 /// Runs `command` with `sh -c` in `dir`, the built binary first on the PATH; (exit ok,
-/// stdout + stderr).
+/// stdout + stderr). The runner is CI's doc-run step's ([`ci_run::sh`]).
 fn shell(command: &str, dir: &Path) -> (bool, String) {
     let bin = Path::new(env!("CARGO_BIN_EXE_halfstep"));
     let path = format!(
@@ -195,39 +194,7 @@ fn shell(command: &str, dir: &Path) -> (bool, String) {
         bin.parent().unwrap().display(),
         std::env::var("PATH").unwrap_or_default()
     );
-    let out_file = dir.join(".doc-example-output");
-    let out = std::fs::File::create(&out_file).unwrap();
-    let mut child = Command::new("sh")
-        .arg("-c")
-        .arg(command)
-        .current_dir(dir)
-        .env("PATH", path)
-        .stdin(Stdio::null())
-        .stdout(out.try_clone().unwrap())
-        .stderr(out)
-        .spawn()
-        .expect("run sh");
-    let start = Instant::now();
-    let status = loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            break Some(s);
-        }
-        if start.elapsed() > COMMAND_TIMEOUT {
-            let _ = child.kill();
-            let _ = child.wait();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    };
-    let text = std::fs::read_to_string(&out_file).unwrap_or_default();
-    let _ = std::fs::remove_file(&out_file);
-    match status {
-        Some(s) => (s.success(), text),
-        None => (
-            false,
-            format!("{text}\n<timed out after {COMMAND_TIMEOUT:?}>"),
-        ),
-    }
+    ci_run::sh(command, dir, &[("PATH".into(), path)], COMMAND_TIMEOUT)
 }
 
 /// What is wrong with one example's result, if anything.

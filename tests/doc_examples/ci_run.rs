@@ -949,8 +949,8 @@ pub fn sh(
     use std::os::unix::process::CommandExt;
     static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let out_file =
-        std::env::temp_dir().join(format!("halfstep-ci-doc-{}-{n}.out", std::process::id()));
+    let out_file = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("halfstep-ci-doc-{}-{n}.out", std::process::id()));
     let out = std::fs::File::create(&out_file).unwrap();
     let mut child = Command::new("sh")
         .arg("-c")
