@@ -259,9 +259,7 @@ impl Simulation {
     /// measurement.
     pub(super) fn check_fall(&mut self, t1: f64) {
         let w = &self.scenario.walk;
-        let head = self.data.o_m_i[self.model.head].p;
-        let pelvis = self.data.o_m_i[self.model.pelvis].p;
-        let d = head - pelvis;
+        let d = self.trunk_line();
         let tilt = (d.z / d.norm()).clamp(-1.0, 1.0).acos().to_degrees();
         let z0 = self.reference.com[0].z;
         let why = if tilt > w.fall_trunk_tilt_deg {
@@ -283,11 +281,16 @@ impl Simulation {
         }
     }
 
-    /// The trunk's lean now (frames of the last ZMP measurement): the pelvis-to-head line's
-    /// angle from the vertical toward world +x and +y, deg.
+    /// The pelvis-to-head line now (frames of the last ZMP measurement; step frame), m: what
+    /// the fall test's tilt and the touch-down's lean are measured on.
+    fn trunk_line(&self) -> crate::spatial::V3 {
+        self.data.o_m_i[self.model.head].p - self.data.o_m_i[self.model.pelvis].p
+    }
+
+    /// The trunk's lean now: the pelvis-to-head line's angle from the vertical toward world +x
+    /// and +y, deg.
     fn trunk_lean_deg(&self) -> [f64; 2] {
-        let d = self.data.o_m_i[self.model.head].p - self.data.o_m_i[self.model.pelvis].p;
-        let d = self.st.frame.vector(d);
+        let d = self.st.frame.vector(self.trunk_line());
         [d.x.atan2(d.z).to_degrees(), d.y.atan2(d.z).to_degrees()]
     }
 
