@@ -11,6 +11,7 @@ use crate::model::Model;
 use crate::spatial::{Force, M3, Motion, Se3, SymAbi, V3};
 
 mod aba;
+mod closed;
 mod com;
 mod crba;
 mod fk;
@@ -21,6 +22,7 @@ mod rnea;
 mod zmp;
 
 pub use aba::aba;
+pub use closed::{ClosedLoop, add_link_wrench_torques, forward_dynamics_closed};
 pub use com::{center_of_mass, center_of_mass_velocity, com_velocity_from_data, energy};
 pub use crba::{crba, forward_dynamics_crba};
 pub use fk::{forward_kinematics, forward_kinematics_va, standing_height_m};
