@@ -161,6 +161,13 @@ impl Imported {
 }
 
 /// The model axis e_k, the sign and R (R e_k = sign · a) of a unit URDF axis `a`.
+/// Every number of a rigid inertia is finite.
+fn inertia_finite(i: &Inertia) -> bool {
+    i.mass_kg.is_finite()
+        && i.com_m.is_finite()
+        && i.i_com.m.iter().flatten().all(|x| x.is_finite())
+}
+
 pub(crate) fn axis_frame(a: V3) -> (Axis, f64, M3) {
     let arr = a.to_array();
     let k = (0..3)
@@ -456,15 +463,28 @@ pub fn import(text: &str, file: &str, opts: &ImportOptions) -> Result<Imported> 
         let inr = links[l].inertia.transformed(&x);
         let geo = link_geometry(links[l].node, &links[l].name, opts, &at)?;
         let geo = geo.into_iter().map(|g| g.transformed(&x));
-        match body {
+        let merged_into = match body {
             Some(i) => {
                 inertia[i] = inertia[i].plus(&inr);
                 geometry[i].extend(geo);
+                inertia[i]
             }
             None => {
                 root_inertia = root_inertia.plus(&inr);
                 root_geometry.extend(geo);
+                root_inertia
             }
+        };
+        // Finite values can still overflow once placed and summed (a CoM of 1e308 m squared in
+        // the parallel-axis term; found by the urdf fuzz target).
+        if !inertia_finite(&inr) || !inertia_finite(&merged_into) {
+            return Err(Error::input(
+                at(links[l].node),
+                format!(
+                    "link `{}`: its mass properties are not finite once placed in its body (a CoM, inertia or offset too large)",
+                    links[l].name
+                ),
+            ));
         }
         link_frames.insert(links[l].name.clone(), LinkFrame { body, in_body: x });
     }

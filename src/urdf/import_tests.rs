@@ -410,3 +410,20 @@ fn export_escapes_names_as_xml() {
     );
     import(&text, "h.urdf", &opts()).unwrap();
 }
+
+/// Found by the `urdf` fuzz target (hour-long run, 2026-12-23, after 791,000 inputs): a link
+/// with a finite but huge CoM offset (1e308 m) merged by a fixed joint gave its body a
+/// non-finite inertia (the parallel-axis term overflows). Refused now, naming the link's line.
+#[test]
+fn a_merged_link_whose_inertia_overflows_is_refused() {
+    let text = r#"<robot name="r">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <link name="a"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <link name="tip"><inertial><origin xyz="0 1e308 0"/><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="f" type="fixed"><parent link="a"/><child link="tip"/></joint>
+</robot>"#;
+    let e = import(text, "h.urdf", &opts()).unwrap_err().to_string();
+    assert!(e.starts_with("h.urdf:4"), "{e}");
+    assert!(e.contains("link `tip`") && e.contains("not finite"), "{e}");
+}
