@@ -126,6 +126,14 @@ pub struct WalkMetrics {
     /// Per step begun: `capture_step`'s re-planned offset of the ZMP path (x, y in the step
     /// frame, `gait::ZmpOffset`), mm (null: none, e.g. the first step or another controller).
     pub zmp_offset_mm: Vec<Option<[f64; 2]>>,
+    /// Per step begun: how long its double-support phase held both soles, s (null: none).
+    /// Absent when no step had one asked for (`walk.double_support.duration_s` = 0).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub double_support_s: Vec<Option<f64>>,
+    /// Per step begun: how its double support ended, or why there was none. Absent with the
+    /// previous key.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub double_support_note: Vec<Option<String>>,
 }
 
 /// The walk metrics of a recording (None for a single half-step).
@@ -146,6 +154,10 @@ pub fn walk_metrics(rec: &Recording, recovered_mm: f64) -> Option<WalkMetrics> {
         _ => (None, None),
     };
     let diverged = matches!(rec.end, Balance::Diverged { .. });
+    let any_ds = rec
+        .steps
+        .iter()
+        .any(|s| s.double_support_s.is_some() || s.double_support_note.is_some());
     let errs: Vec<f64> = done
         .iter()
         .map(|s| s.capture_point_error_at_touchdown_mm.unwrap_or(f64::NAN))
@@ -202,6 +214,19 @@ pub fn walk_metrics(rec: &Recording, recovered_mm: f64) -> Option<WalkMetrics> {
         trunk_steer_mm: rec.steps.iter().map(|s| s.trunk_steer_mm).collect(),
         trunk_steer_fraction: rec.steps.iter().map(|s| s.trunk_steer_fraction).collect(),
         zmp_offset_mm: rec.steps.iter().map(|s| s.zmp_offset_mm).collect(),
+        double_support_s: if any_ds {
+            rec.steps.iter().map(|s| s.double_support_s).collect()
+        } else {
+            Vec::new()
+        },
+        double_support_note: if any_ds {
+            rec.steps
+                .iter()
+                .map(|s| s.double_support_note.clone())
+                .collect()
+        } else {
+            Vec::new()
+        },
     })
 }
 

@@ -218,6 +218,101 @@ pub struct Walk {
     pub recovered_mm: f64,
     /// The `capture_step` controller.
     pub capture_step: CaptureStep,
+    /// A double-support phase after each heel strike (off by default: the paper's half-step and
+    /// the walks measured before it have none).
+    #[serde(skip_serializing_if = "DoubleSupport::is_default")]
+    pub double_support: DoubleSupport,
+}
+
+/// A double-support phase after each heel strike of a walk (issue 19, ARCHITECTURE.md "Walking
+/// on"): both soles on the ground, the trailing one welded (closed-chain dynamics), the ZMP moved
+/// onto the landing sole, the trunk brought back toward the periodic gait; then the trailing foot
+/// is released and the next single support is planned from the state reached.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DoubleSupport {
+    /// Its duration, s (0: none, the support changes at the impact; at most 1 s).
+    pub duration_s: f64,
+    /// The fraction of the trunk's (and the pelvis orientation's) error from the periodic gait
+    /// that the phase removes, 0–1.
+    pub trunk_fraction: f64,
+    /// The joint PD that tracks the phase's reference on every free joint, V/rad.
+    pub kp_v_per_rad: f64,
+    /// Its damping, V·s/rad.
+    pub kd_v_s_per_rad: f64,
+    /// Its output's clamp, ± V.
+    pub max_v: f64,
+    /// Baumgarte rate of the weld's drift correction, 1/s.
+    pub baumgarte_per_s: f64,
+    /// Whether each sole's share of the reaction is checked (vertical force > 0, centre of
+    /// pressure inside the sole; else the phase ends early). `false` makes the weld bilateral:
+    /// an idealised experiment, not a physical contact.
+    pub check_soles: bool,
+    /// The duration the rigid impact stands for, s: the old support sole stays on the ground
+    /// when the pull a two-sole impact asks of it is less than its load before the impact over
+    /// this time (its load, a finite force, acts through a real impact of finite duration).
+    pub impact_s: f64,
+}
+
+impl Default for DoubleSupport {
+    fn default() -> Self {
+        DoubleSupport {
+            duration_s: 0.0,
+            trunk_fraction: 1.0,
+            kp_v_per_rad: 300.0,
+            kd_v_s_per_rad: 10.0,
+            max_v: 12.0,
+            baumgarte_per_s: 20.0,
+            check_soles: true,
+            impact_s: 0.01,
+        }
+    }
+}
+
+impl DoubleSupport {
+    fn is_default(&self) -> bool {
+        *self == DoubleSupport::default()
+    }
+
+    fn validate(&self) -> Result<()> {
+        let f = |n: &str| format!("walk.double_support.{n}");
+        if !(self.duration_s.is_finite() && (0.0..=1.0).contains(&self.duration_s)) {
+            return Err(Error::input(
+                f("duration_s"),
+                format!("expected 0 <= duration <= 1 s, got {}", self.duration_s),
+            ));
+        }
+        if self.duration_s > 0.0 && self.duration_s < 0.01 {
+            return Err(Error::input(
+                f("duration_s"),
+                format!(
+                    "{} s is shorter than the phase can be sampled (at least 0.01 s, or 0: none)",
+                    self.duration_s
+                ),
+            ));
+        }
+        if !(self.trunk_fraction.is_finite() && (0.0..=1.0).contains(&self.trunk_fraction)) {
+            return Err(Error::input(
+                f("trunk_fraction"),
+                format!("expected 0 <= fraction <= 1, got {}", self.trunk_fraction),
+            ));
+        }
+        for (v, n) in [
+            (self.kp_v_per_rad, "kp_v_per_rad"),
+            (self.kd_v_s_per_rad, "kd_v_s_per_rad"),
+            (self.max_v, "max_v"),
+            (self.baumgarte_per_s, "baumgarte_per_s"),
+            (self.impact_s, "impact_s"),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::input(
+                    f(n),
+                    format!("expected a number >= 0, got {v}"),
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 impl Default for Walk {
@@ -229,6 +324,7 @@ impl Default for Walk {
             fall_com_height_fraction: 0.7,
             recovered_mm: 20.0,
             capture_step: CaptureStep::default(),
+            double_support: DoubleSupport::default(),
         }
     }
 }
@@ -252,6 +348,7 @@ impl Walk {
         nonneg(self.blend_s, "blend_s")?;
         nonneg(self.friction, "friction")?;
         nonneg(self.recovered_mm, "recovered_mm")?;
+        self.double_support.validate()?;
         if !(self.fall_trunk_tilt_deg > 0.0 && self.fall_trunk_tilt_deg <= 90.0) {
             return Err(Error::input(
                 "walk.fall_trunk_tilt_deg",

@@ -167,6 +167,26 @@ fn bad_walk_input_names_the_field() {
             "walk.capture_step.swing_max_v",
         ),
         ("walk.friction", ParamValue::Float(-1.0), "walk.friction"),
+        (
+            "walk.double_support.duration_s",
+            ParamValue::Float(2.0),
+            "walk.double_support.duration_s",
+        ),
+        (
+            "walk.double_support.duration_s",
+            ParamValue::Float(0.005),
+            "shorter than the phase can be sampled",
+        ),
+        (
+            "walk.double_support.trunk_fraction",
+            ParamValue::Float(1.5),
+            "walk.double_support.trunk_fraction",
+        ),
+        (
+            "walk.double_support.kp_v_per_rad",
+            ParamValue::Float(-1.0),
+            "walk.double_support.kp_v_per_rad",
+        ),
     ] {
         let e = sc.with_values(&[(path, &value)]).unwrap_err().to_string();
         assert!(e.contains(want), "{path}: {e}");

@@ -308,9 +308,11 @@ mod tests {
         let ab = d.a[link];
         let acc_lin = x.r.mul_v(ab.lin);
         let acc_ang = x.r.mul_v(ab.ang);
-        for (r, val) in [acc_lin.x, acc_lin.y, acc_lin.z, acc_ang.x, acc_ang.y, acc_ang.z]
-            .into_iter()
-            .enumerate()
+        for (r, val) in [
+            acc_lin.x, acc_lin.y, acc_lin.z, acc_ang.x, acc_ang.y, acc_ang.z,
+        ]
+        .into_iter()
+        .enumerate()
         {
             rhs[nf + r] = -val;
         }
@@ -350,7 +352,7 @@ mod tests {
         let mut d = Data::new(&m);
         forward_kinematics(&m, &mut d, &q);
         let mut target = d.o_m_i[link];
-        target.p = target.p + V3::new(0.001, 0.0, 0.0);
+        target.p += V3::new(0.001, 0.0, 0.0);
         let mut cl = ClosedLoop::new(&m, held, link, target, 10.0);
         // Torques that hold the tree still in the unconstrained sense: gravity compensation.
         rnea(&m, &mut d, &q, &v, &vec![0.0; n]);

@@ -13,6 +13,7 @@
 //! t = …" and goes on until the foot has tipped 20° ("fell") or the half-step ends. A non-finite
 //! or runaway state stops the run with "diverged at t = …".
 
+mod double_support;
 mod local;
 mod recording;
 mod resume;
@@ -169,6 +170,8 @@ struct State {
     fell: Option<Fall>,
     /// The capture_step controller's re-planning state.
     capture: Option<CaptureStepState>,
+    /// A double-support phase in progress (`walk.double_support`).
+    ds: Option<double_support::DsState>,
 }
 
 /// A cheap copy of a simulation at a sample, to fork from: the state, and what the next sample
@@ -426,6 +429,7 @@ impl Simulation {
                 frame: crate::walk::Frame::IDENTITY,
                 fell: None,
                 capture: (controller == Controller::CaptureStep).then(CaptureStepState::new),
+                ds: None,
             },
             recording,
             n,

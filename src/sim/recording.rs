@@ -113,6 +113,12 @@ pub struct StepInfo {
     /// A `capture_step` re-plan's constant offset of the ZMP path (x, y in the step frame;
     /// `gait::ZmpOffset`), mm; None where there is none.
     pub zmp_offset_mm: Option<[f64; 2]>,
+    /// The double-support phase that began this step (`walk.double_support`): how long both
+    /// soles were held, s; None where there was none.
+    pub double_support_s: Option<f64>,
+    /// How that phase ended (its planned end, or why the trailing sole was released early), or
+    /// why there was none although one was asked for.
+    pub double_support_note: Option<String>,
 }
 
 impl StepInfo {
@@ -139,6 +145,8 @@ impl StepInfo {
             trunk_steer_mm: None,
             trunk_steer_fraction: None,
             zmp_offset_mm: (!r.zmp_offset.is_zero()).then(|| r.zmp_offset.p_m.map(|x| 1e3 * x)),
+            double_support_s: None,
+            double_support_note: None,
         }
     }
 }

@@ -13,7 +13,8 @@
 //! `tests/resume_equivalence.rs` checks the whole recording bit for bit against a full run.
 //!
 //! Not resumed (run from sample 0): an edit outside `control`, a change of the gain layout
-//! (joint lists), and the `capture_step` controller (its swing-leg term is not replayed).
+//! (joint lists), the `capture_step` controller (its swing-leg term is not replayed), and a walk
+//! with a double-support phase (its joint PD is not replayed).
 
 use super::step::{push_gains, regulate};
 use super::*;
@@ -174,6 +175,7 @@ impl Simulation {
         let fresh = || Simulation::with_reference(sc, model, reference, controller).map(Box::new);
         let from = |sim, first_changed| Ok(Resume::From { sim, first_changed });
         if controller == Controller::CaptureStep
+            || (sc.timing.steps > 1 && sc.walk.double_support.duration_s > 0.0)
             || !control_only(prev.scenario, sc)
             || gain_names(sc) != prev.recording.gain_names
         {

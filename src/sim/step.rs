@@ -15,7 +15,14 @@ fn held(model: &Model, b: Balance) -> JointSet<'_> {
 
 impl Simulation {
     /// Joint torques at time `s` into the sample for input `u + s·slope` at velocity `v`.
-    fn torques(model: &Model, u: &[f64], slope: &[f64], s: f64, v: &[f64], tau: &mut [f64]) {
+    pub(super) fn torques(
+        model: &Model,
+        u: &[f64],
+        slope: &[f64],
+        s: f64,
+        v: &[f64],
+        tau: &mut [f64],
+    ) {
         let n = tau.len();
         let (u, slope, v) = (&u[..n], &slope[..n], &v[..n]);
         let (gain, damping) = (&model.gain[..n], &model.damping_nms[..n]);
@@ -27,6 +34,9 @@ impl Simulation {
     /// The ZMP (and the CoM, into `self.com`) at the current state under `self.u`: ABA, then the
     /// ground reaction from the link accelerations it found.
     pub(super) fn measure_zmp(&mut self) -> Result<[f64; 2]> {
+        if self.in_double_support() {
+            return self.ds_measure_zmp();
+        }
         let held = held(&self.model, self.st.balance);
         Self::torques(
             &self.model,
@@ -79,6 +89,9 @@ impl Simulation {
     }
 
     fn sample_with(&mut self, w: &mut Scratch) -> Result<()> {
+        if self.in_double_support() && (self.ds_sample(w)? || self.st.stopped) {
+            return Ok(());
+        }
         let i = self.st.i;
         let li = i - self.st.step_start;
         let t = self.time();
@@ -266,7 +279,7 @@ impl Simulation {
         Ok(())
     }
 
-    fn record(
+    pub(super) fn record(
         &mut self,
         t: f64,
         q_ref: &[f64],
@@ -301,11 +314,16 @@ impl Simulation {
             self.com_vel,
             self.st.step_ref.omega,
         ));
-        rec.capture_point_ref
-            .push(self.st.step_ref.capture_point[li]);
+        let ds = self.ds_record_extras();
+        let rec = &mut self.recording;
+        rec.capture_point_ref.push(match ds {
+            Some((xi, _)) => xi,
+            None => self.st.step_ref.capture_point[li],
+        });
         rec.step_of.push(self.st.step as u16);
-        let support = match self.st.balance {
-            Balance::Kept => self.sole,
+        let support = match (ds, self.st.balance) {
+            (Some((_, poly)), _) => poly,
+            (None, Balance::Kept) => self.sole,
             _ => dynamics::support_polygon(&self.model, &self.data, &self.model.support_foot),
         };
         rec.support.push(support);
@@ -316,13 +334,25 @@ impl Simulation {
     /// One integrator step of length h starting `s0` seconds into the sample: the corrections are
     /// held over the sample, u_ref (a known feed-forward) is interpolated linearly to the next
     /// sample's value.
-    fn integrate(&mut self, h: f64, s0: f64) {
+    pub(super) fn integrate(&mut self, h: f64, s0: f64) {
         let held = held(&self.model, self.st.balance);
         let m = &self.model;
         match self.scenario.integrator.method {
             Method::SemiImplicitEuler => {
                 Self::torques(m, &self.u, &self.u_slope, s0, &self.st.v, &mut self.tau);
-                let a = dynamics::aba(m, &mut self.data, &self.st.q, &self.st.v, &self.tau, held);
+                let a = match self.st.ds.as_mut() {
+                    Some(ds) => Self::ds_accel(
+                        m,
+                        &mut self.data,
+                        ds.weld_mut(),
+                        &self.st.q,
+                        &self.st.v,
+                        &self.tau,
+                    ),
+                    None => {
+                        dynamics::aba(m, &mut self.data, &self.st.q, &self.st.v, &self.tau, held)
+                    }
+                };
                 for ((q, v), a) in self.st.q.iter_mut().zip(&mut self.st.v).zip(a) {
                     *v += h * a;
                     *q += h * *v;
@@ -355,8 +385,24 @@ impl Simulation {
                         &self.tmp_v,
                         &mut self.tau,
                     );
-                    let a =
-                        dynamics::aba(m, &mut self.data, &self.tmp_q, &self.tmp_v, &self.tau, held);
+                    let a = match self.st.ds.as_mut() {
+                        Some(ds) => Self::ds_accel(
+                            m,
+                            &mut self.data,
+                            ds.weld_mut(),
+                            &self.tmp_q,
+                            &self.tmp_v,
+                            &self.tau,
+                        ),
+                        None => dynamics::aba(
+                            m,
+                            &mut self.data,
+                            &self.tmp_q,
+                            &self.tmp_v,
+                            &self.tau,
+                            held,
+                        ),
+                    };
                     let (aq, av, tv, a) =
                         (&mut acc_q[..n], &mut acc_v[..n], &self.tmp_v[..n], &a[..n]);
                     for j in 0..n {

@@ -342,12 +342,16 @@ impl Simulation {
         }
         self.record_touchdown();
         let reroot = self.reroot.as_ref().expect("built");
+        let hold = self.scenario.walk.double_support.duration_s > 0.0;
+        // The old support sole's load just before the impact (the last measurement), N.
+        let pre_load_n = self.data.root_wrench.f.z;
         let ex = match walk::support_exchange(
             &self.model,
             &self.base_model,
             reroot,
             &self.st.q,
             &self.st.v,
+            hold,
         ) {
             Ok(ex) => ex,
             Err(e) => {
@@ -355,6 +359,34 @@ impl Simulation {
                 return Ok(());
             }
         };
+        // A double support needs the ground to push the old support sole up in the impact;
+        // where it would pull, that sole lifts off: the one-sole impact stands.
+        let mut ds_note = None;
+        let allowed_pull = pre_load_n.max(0.0) * self.scenario.walk.double_support.impact_s;
+        let ex = match (hold, ex.checks.trailing_normal_impulse_ns) {
+            (true, Some(fz)) if !(fz > -allowed_pull) => {
+                ds_note = Some(format!(
+                    "no double support: a two-sole impact would pull the old support sole down by {:.2} N·s, more than its load of {pre_load_n:.0} N over the impact's {:.3} s; it lifts off",
+                    -fz, self.scenario.walk.double_support.impact_s
+                ));
+                match walk::support_exchange(
+                    &self.model,
+                    &self.base_model,
+                    reroot,
+                    &self.st.q,
+                    &self.st.v,
+                    false,
+                ) {
+                    Ok(ex) => ex,
+                    Err(e) => {
+                        self.fall_now(t, format!("the support exchange failed: {e}"));
+                        return Ok(());
+                    }
+                }
+            }
+            _ => ex,
+        };
+        let hold = hold && ds_note.is_none();
         let frame = self.st.frame;
         {
             let s = self.recording.steps.last_mut().expect("a step");
@@ -380,13 +412,49 @@ impl Simulation {
             );
             return Ok(());
         }
+        // The next step: the base model (not pivoted), its frame; its summary begins here (a
+        // double-support phase belongs to it).
+        self.model = self.base_model.clone();
+        self.data = Data::new(&self.model);
+        self.st.q = ex.next.q;
+        self.st.v = ex.next.v;
+        self.st.pivot = None;
+        self.st.balance = Balance::Kept;
+        self.st.touchdown = None;
+        self.st.step += 1;
+        // The step's samples count from here (a double support's too; `begin_step` sets it again
+        // at the single support's start).
+        self.st.step_start = i;
+        self.st.frame = frame.compose(&ex.next.to_old);
+        let info = StepInfo::starting(&self.reference, self.recording.len(), self.st.frame);
+        self.recording.steps.push(info);
+        let mut note = ds_note;
+        if hold {
+            match self.begin_double_support(i) {
+                Ok(()) => return Ok(()),
+                Err(e) => note = Some(format!("no double support: {e}")),
+            }
+        }
+        self.recording
+            .steps
+            .last_mut()
+            .expect("a step")
+            .double_support_note = note;
+        self.begin_step(i)
+    }
+
+    /// The single support of the step begun at the last heel strike, from the state now (just
+    /// after the impact, or at the end of its double support) at sample `i`: its reference
+    /// re-planned from this state, fresh regulators, the ZMP sensor restarted.
+    pub(super) fn begin_step(&mut self, i: usize) -> Result<()> {
+        let t = self.time();
         let blend = self.scenario.walk.blend_s;
         // The next step's reference: re-solved from the actual state; where the semi-inverse
         // solve cannot absorb the state's error (its trunk falls over: the CoM is off and the
         // ZMP path is fixed), the nominal half-step (the first step's reference, valid in every
         // step frame of the mirror-symmetric body) and the regulators take the difference.
         let sc = &self.scenario;
-        let (q0, v0) = (&ex.next.q, &ex.next.v);
+        let (q0, v0) = (&self.st.q, &self.st.v);
         let cs = &sc.walk.capture_step;
         let landing = if self.controller == Controller::CaptureStep && cs.step_adjust {
             walk::Landing::FollowCapturePoint {
@@ -437,14 +505,7 @@ impl Simulation {
                 ),
             },
         };
-        // The next step: the base model (not pivoted), its frame, fresh regulators.
         let sc = &self.scenario;
-        self.model = self.base_model.clone();
-        self.data = Data::new(&self.model);
-        self.st.q = ex.next.q;
-        self.st.v = ex.next.v;
-        self.st.pivot = None;
-        self.st.balance = Balance::Kept;
         self.st.zmp_reg = ZmpRegulator::new(&sc.control)?;
         self.st.local = match self.controller.local() {
             None => LocalRegulator::Off,
@@ -452,21 +513,21 @@ impl Simulation {
             Some(LocalKind::Fuzzy) => LocalRegulator::Fuzzy(Box::new(FuzzyLocal::new(sc, None)?)),
         };
         self.st.zone = ZoneTest::new(&sc.control);
-        self.st.touchdown = None;
-        self.st.step += 1;
         self.st.step_start = i;
-        self.st.frame = frame.compose(&ex.next.to_old);
         if self.st.capture.is_some() {
             self.st.capture = Some(CaptureStepState::new());
         }
-        let mut info = StepInfo::starting(&next_ref, self.recording.len(), self.st.frame);
+        let last = self.recording.steps.last_mut().expect("a step");
+        let mut info = StepInfo::starting(&next_ref, last.start_sample, self.st.frame);
         info.reference_note = note;
+        info.double_support_s = last.double_support_s;
+        info.double_support_note = last.double_support_note.take();
         let shift = next_ref.zmp_shift;
         if shift.duration_s > 0.0 {
             info.trunk_steer_mm = Some(1e3 * shift.max_abs_m());
             info.trunk_steer_fraction = Some(shift.fraction);
         }
-        self.recording.steps.push(info);
+        *last = info;
         self.st.step_ref = next_ref;
         self.u
             .copy_from_slice(self.st.step_ref.row(&self.st.step_ref.u, 0));

@@ -9,9 +9,11 @@
 //! the old one is released at rest. Then the tree is re-rooted at the landing sole
 //! ([`Reroot`]), and the next half-step runs in the new step frame.
 
+mod double_support;
 mod replan;
 mod reroot;
 
+pub use double_support::{DoubleSupportPlan, DoubleSupportRef, double_support_reference};
 pub use replan::{Landing, replan_legs};
 pub(crate) use replan::{Newton, ik5};
 pub use reroot::{Frame, Relabelled, Reroot};
@@ -35,8 +37,13 @@ pub struct ImpactChecks {
     /// The old support sole's lowest vertical velocity just after a one-sole impact, m/s
     /// (≥ 0: it lifts off).
     pub trailing_min_vz_m_s: f64,
-    /// Both soles took the impact (the old one would have moved into the ground).
+    /// Both soles took the impact (the old one would have moved into the ground, or a
+    /// double-support phase follows).
     pub double_support: bool,
+    /// Where both soles took the impact: the vertical impulse on the old support sole, N·s
+    /// (> 0: the ground pushes it up too).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trailing_normal_impulse_ns: Option<f64>,
     /// Kinetic energy lost in the impact, J (≥ 0).
     pub energy_lost_j: f64,
 }
@@ -69,12 +76,15 @@ fn sole_points(model: &Model, data: &Data, links: &[usize]) -> Vec<(usize, V3)> 
 
 /// The support exchange at the swing sole's touch-down. `old` is the model the step ran on (it
 /// may be re-pivoted while the foot tipped), `new` the base model the next step runs on.
+/// `hold_trailing`: both soles take the impact whatever the old one's velocity would be (a
+/// double-support phase follows).
 pub fn support_exchange(
     old: &Model,
     new: &Model,
     reroot: &Reroot,
     q: &[f64],
     v: &[f64],
+    hold_trailing: bool,
 ) -> Result<Exchange> {
     let mut d = Data::new(old);
     dynamics::forward_kinematics(old, &mut d, q);
@@ -101,13 +111,18 @@ pub fn support_exchange(
         .iter()
         .map(|(l, p)| dynamics::point_velocity(old, &d, *l, *p, r.base_vel_m_s, &r.v).z)
         .fold(f64::INFINITY, f64::min);
-    let double_support = min_vz < -1e-6;
+    let double_support = min_vz < -1e-6 || hold_trailing;
+    let mut trailing_fz = None;
     if double_support {
         // Both soles stop: the base and the ground and toe joints of the old support foot too
         // (its held joints, `Roles::held`).
         cs.push(Constraint::Base);
         cs.push(Constraint::Joints(old.roles.held.iter().collect()));
         r = dynamics::impact(old, &mut d, q, v, &cs)?;
+        // The base rows follow the landing link's 6 and its toe joints' rows.
+        if hold_trailing {
+            trailing_fz = Some(r.impulse[6 + toe_joints.len() + 2]);
+        }
     }
     let imp = &r.impulse;
     let (fx, fy, fz) = (imp[0], imp[1], imp[2]);
@@ -129,6 +144,7 @@ pub fn support_exchange(
         impulse_cop_margin_m: hull.signed_distance(cop),
         trailing_min_vz_m_s: min_vz,
         double_support,
+        trailing_normal_impulse_ns: trailing_fz,
         energy_lost_j: -r.delta_ke_j,
     };
     let mut vv = r.v.clone();
