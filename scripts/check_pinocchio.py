@@ -12,6 +12,10 @@ Compared per random state (q uniform in +-0.6 rad clipped to the URDF limits, v 
   tau from halfstep's RNEA); CoM; root wrench (ground reaction, world frame, about the world origin);
   ZMP (p_x = -n_y/f_z, p_y = n_x/f_z). Also |aba(rnea(a)) - a| inside Pinocchio and inside halfstep,
   and cond(M) for a few states.
+Weld: the closed-chain forward dynamics of a double support (`weld` input of `halfstep dynamics`:
+  toes_l welded, joints 1-6 held) against pin.forwardDynamics with the constraint rows J (the link's
+  LOCAL velocity, the held joints) and gamma (its LOCAL acceleration at ddq = 0); compared: the
+  accelerations (--rtol-aba, as ABA's) and the weld's wrench in the world (--rtol).
 Impact (unless --no-impact): the rigid plastic impact map (`impact` input of `halfstep dynamics`) against
   pin.impulseDynamics (r = 0, no damping) on the same URDF with a JointModelTranslation root (the
   free-floating tree of halfstep's impact: 3 world translations before joint 1, nu = (v_base, qdot)).
@@ -35,10 +39,12 @@ import numpy as np
 import pinocchio as pin
 
 
-def run_dyn(binary, q, v, a=None, tau=None, impact=None):
+def run_dyn(binary, q, v, a=None, tau=None, impact=None, weld=None):
     state = {"q": list(map(float, q)), "v": list(map(float, v))}
     if impact is not None:
         state["impact"] = impact
+    if weld is not None:
+        state["weld"] = weld
     if a is not None:
         state["a"] = list(map(float, a))
     else:
@@ -149,6 +155,46 @@ def check_impact(args, binary, urdf, qs, rng, upd, failures):
             count += 1
     for kind, ss in over.items():
         print(f"impact kind {kind}: {len(ss)} of {len(qs)} states over --rtol-impact" + (f" (states {ss[:10]})" if ss else ""))
+    return count
+
+
+def check_weld(args, binary, model, data, qs, rng, upd, failures):
+    """Closed-chain forward dynamics (the `weld` input of halfstep dynamics, the double support of
+    issue 19) against pin.forwardDynamics with constraint rows: the welded link's LOCAL spatial
+    velocity (6 rows: halfstep's toes_l, the trailing toes of a double support) and the held joints
+    1-6 (one row each), gamma = the link's LOCAL spatial acceleration at ddq = 0 (gravity excluded).
+    Pinocchio solves M ddq = tau - b + J^T lambda, J ddq = -gamma; compared: ddq and the weld's
+    wrench in the world (lambda's first 6 rows, a LOCAL force at the joint frame). Returns the count."""
+    hs_model = json.loads(subprocess.run([binary, "model", "--json"], check=True, capture_output=True,
+                                         text=True).stdout)
+    links = [j["link"] for j in hs_model["joints"]]
+    toes = links.index("toes_l")
+    jid = toes + 1  # Pinocchio joint k + 1 is halfstep joint k (checked in main)
+    held = list(range(6))
+    nq = model.nv
+    count = 0
+    for s, q in enumerate(qs):
+        v = rng.uniform(-1, 1, nq)
+        v[held] = 0.0
+        tau = rng.uniform(-1, 1, nq) * 20.0
+        pin.forwardKinematics(model, data, q, v, np.zeros(nq))
+        gamma_w = np.array(data.a[jid].vector).copy()
+        pin.computeJointJacobians(model, data, q)
+        Jw = pin.getJointJacobian(model, data, jid, pin.ReferenceFrame.LOCAL)
+        H = np.zeros((len(held), nq))
+        for i, j in enumerate(held):
+            H[i, j] = 1.0
+        J = np.vstack([Jw, H])
+        gamma = np.concatenate([gamma_w, np.zeros(len(held))])
+        ddq = pin.forwardDynamics(model, data, q, v, tau, J, gamma, 0.0).copy()
+        lam = np.array(data.lambda_c).copy()
+        pin.forwardKinematics(model, data, q)
+        fw = data.oMi[jid].act(pin.Force(lam[:6]))
+        hs = run_dyn(binary, q, v, tau=tau, weld={"link": toes, "held": held})["weld"]
+        upd("weld_a", hs["a"], ddq)
+        upd("weld_wrench", np.concatenate([hs["wrench"]["force"], hs["wrench"]["torque"]]),
+            np.concatenate([np.array(fw.linear), np.array(fw.angular)]))
+        count += 1
     return count
 
 
@@ -275,8 +321,16 @@ def main():
         n_impacts = check_impact(args, binary, urdf, qs, np.random.default_rng([args.seed, 19]), upd, failures)
         keys = keys + impact_keys
 
+    # The closed chain of a double support, on the same configurations.
+    weld_keys = ["weld_a", "weld_wrench"]
+    worst.update({k: [0.0, 0.0] for k in weld_keys})
+    n_welds = check_weld(args, binary, model, data, qs, np.random.default_rng([args.seed, 23]), upd, failures)
+    keys = keys + weld_keys
+    print(f"weld: {n_welds} closed-chain solves (toes_l welded, joints 1-6 held)")
+
     # Summary.
     thr = {k: args.rtol for k in keys}
+    thr["weld_a"] = args.rtol_aba
     thr["a_aba"] = thr["aba_rnea_pin"] = thr["aba_rnea_halfstep"] = args.rtol_aba
     for k in impact_keys:
         thr[k] = args.rtol_impact

@@ -90,6 +90,41 @@ fn dynamics_bad_input_names_the_field() {
     );
 }
 
+/// `weld`: the closed-chain forward dynamics of a welded link. Standing still under the
+/// gravity-compensating torques the weld carries nothing and nothing accelerates; the weld's
+/// bad input names its field.
+#[test]
+fn dynamics_weld_at_rest_and_its_bad_input() {
+    let zeros = vec![0.0; 54];
+    let state = serde_json::json!({"q": zeros, "v": zeros, "a": zeros}).to_string();
+    let tau = json(&halfstep(&["dynamics"], Some(&state)))["tau"].clone();
+    let held: Vec<usize> = (0..6).collect();
+    let toes = 26; // toes_l, moved by joint 27
+    let s = serde_json::json!({"q": zeros, "v": zeros, "tau": tau,
+        "weld": {"link": toes, "held": held}})
+    .to_string();
+    let v = json(&halfstep(&["dynamics"], Some(&s)));
+    for a in v["weld"]["a"].as_array().unwrap() {
+        assert!(a.as_f64().unwrap().abs() < 1e-8, "{a}");
+    }
+    for f in v["weld"]["wrench"]["force"].as_array().unwrap() {
+        assert!(f.as_f64().unwrap().abs() < 1e-6, "{f}");
+    }
+    let bad = |weld: serde_json::Value, want: &str| {
+        let s = serde_json::json!({"q": zeros, "v": zeros, "tau": zeros, "weld": weld}).to_string();
+        assert_bad(&halfstep(&["dynamics"], Some(&s)), want);
+    };
+    bad(serde_json::json!({"link": 99, "held": []}), "field `weld.link`");
+    bad(serde_json::json!({"link": 3, "held": [70]}), "field `weld.held`[0]");
+    bad(serde_json::json!({"link": 3}), "field `weld.held`");
+    bad(serde_json::json!({"link": 3, "held": [], "x": 1}), "field `weld.x`");
+    // A weld whose every joint is held has no free chain: refused, not a NaN.
+    bad(
+        serde_json::json!({"link": 2, "held": [0, 1, 2, 3, 4, 5]}),
+        "field `weld`",
+    );
+}
+
 #[test]
 fn model_json_lists_54_joints_and_the_mass() {
     let v = json(&halfstep(&["model", "--json"], None));

@@ -91,10 +91,10 @@ pub fn dynamics_cmd() -> CliResult {
     }
     if let Some(obj) = v.as_object() {
         for k in obj.keys() {
-            if !["q", "v", "a", "tau", "impact"].contains(&k.as_str()) {
+            if !["q", "v", "a", "tau", "impact", "weld"].contains(&k.as_str()) {
                 // Escaped: a key may hold control characters (found by the fuzz target `dynamics`).
                 bail!(
-                    "field `{}`: unknown (expected q, v, a or tau, and optionally impact)",
+                    "field `{}`: unknown (expected q, v, a or tau, and optionally impact or weld)",
                     k.escape_debug()
                 );
             }
@@ -155,10 +155,24 @@ pub fn dynamics_cmd() -> CliResult {
             "delta_ke": r.delta_ke_j,
         });
     }
+    if let Some(spec) = v.get("weld") {
+        let (link, held) = read_weld(&m, spec)?;
+        dynamics::forward_kinematics(&m, &mut d, &q);
+        let target = d.o_m_i[link];
+        let mut cl = dynamics::ClosedLoop::new(&m, held.as_set(), link, target, 0.0);
+        let qdd = dynamics::forward_dynamics_closed(&m, &mut d, &mut cl, &q, &qd, &tau)
+            .context("field `weld`")?
+            .to_vec();
+        let w = cl.wrench_world;
+        out["weld"] = json!({
+            "a": qdd,
+            "wrench": {"force": w.f.to_array(), "torque": w.n.to_array()},
+        });
+    }
     // Finite inputs so large that the dynamics overflow (|v| ~ 1e200 squares past f64) would
     // print `null`: an error naming the largest input instead (issue 21). `zmp` is null by
     // design where there is no vertical force.
-    let overflow = ["tau", "a", "com", "root_wrench", "impact"]
+    let overflow = ["tau", "a", "com", "root_wrench", "impact", "weld"]
         .iter()
         .filter_map(|k| out.get(*k))
         .any(|o| o.to_string().contains("null"));
@@ -189,6 +203,44 @@ fn read_fixed<const N: usize>(spec: &Value, key: &str) -> CliResult<Option<[f64;
             .with_context(|| format!("field `impact.{key}`: expected finite numbers, got {e}"))?;
     }
     Ok(Some(out))
+}
+
+/// `weld: {link, held}`: the link welded where it is (closed-chain forward dynamics of `tau`,
+/// `dynamics::forward_dynamics_closed`, no drift correction) with the joints `held` (indices) at
+/// rest.
+fn read_weld(m: &Model, spec: &Value) -> anyhow::Result<(usize, dynamics::JointMask)> {
+    let Some(obj) = spec.as_object() else {
+        bail!("field `weld`: expected an object {{link, held}}");
+    };
+    for k in obj.keys() {
+        if k != "link" && k != "held" {
+            bail!(
+                "field `weld.{}`: unknown (expected link, held)",
+                k.escape_debug()
+            );
+        }
+    }
+    let link = obj
+        .get("link")
+        .and_then(Value::as_u64)
+        .context("field `weld.link`: missing or not a link index")? as usize;
+    if link >= m.nv() {
+        bail!("field `weld.link`: {link} is not a link index (0..{})", m.nv());
+    }
+    let mut held = dynamics::JointMask::new();
+    for (i, h) in obj
+        .get("held")
+        .and_then(Value::as_array)
+        .context("field `weld.held`: missing (an array of joint indices)")?
+        .iter()
+        .enumerate()
+    {
+        match h.as_u64() {
+            Some(j) if (j as usize) < m.nv() => held.insert(j as usize),
+            _ => bail!("field `weld.held`[{i}]: expected a joint index (0..{}), got {h}", m.nv()),
+        }
+    }
+    Ok((link, held))
 }
 
 /// `impact: {link, point (world, m), kind: "link" | "point", base_vel (world, m/s, default 0)}`:

@@ -411,7 +411,7 @@ fn export_escapes_names_as_xml() {
     import(&text, "h.urdf", &opts()).unwrap();
 }
 
-/// Found by the `urdf` fuzz target (hour-long run, 2026-12-23, after 791,000 inputs): a link
+/// Found by the `urdf` fuzz target (a run meant for an hour, 2026-12-23, after 174 s and 791,475 inputs): a link
 /// with a finite but huge CoM offset (1e308 m) merged by a fixed joint gave its body a
 /// non-finite inertia (the parallel-axis term overflows). Refused now, naming the link's line.
 #[test]

@@ -1,4 +1,4 @@
-//! The JSON state of `halfstep dynamics` (stdin: `q`, `v`, `a` or `tau`, optional `impact`),
+//! The JSON state of `halfstep dynamics` (stdin: `q`, `v`, `a` or `tau`, optional `impact` and `weld`),
 //! read by the binary's `src/cli/core.rs`. The reader is in the binary, not the library: the
 //! libFuzzer target runs that very file in-process (`fuzz/src/dynamics_cmd.rs`), the stable
 //! test runs the built binary; both hand the outcome to [`judge`].
@@ -35,7 +35,7 @@ pub fn judge(input: &[u8], outcome: Result<String, String>) {
             assert_eq!(len("tau"), Some(54), "{out}");
             assert_eq!(len("a"), Some(54), "{out}");
             assert_eq!(len("com"), Some(3), "{out}");
-            for k in ["tau", "a", "com", "root_wrench", "impact"] {
+            for k in ["tau", "a", "com", "root_wrench", "impact", "weld"] {
                 let Some(o) = v.get(k) else { continue };
                 let s = o.to_string();
                 assert!(
