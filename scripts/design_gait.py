@@ -9,7 +9,7 @@ strike ahead, ground clearance). The semi-inverse solver in halfstep then correc
 ZMP error with the trunk, which therefore stays small. The output is the `[gait]` TOML block with
 joint keyframes in degrees; halfstep splines them (C2) at run time.
 
-Usage: scripts/design_gait.py [path/to/halfstep] [--walk]   (needs numpy; uses `halfstep dynamics` for CoM)
+Usage: scripts/design_gait.py [path/to/halfstep] [--walk [--ds=T] [--step=L]]   (needs numpy; uses `halfstep dynamics` for CoM)
 
 --walk (issue 19, scenarios/walk-*.toml): a half-step that repeats itself across an instantaneous
 support exchange, mirrored. The paper's half-step runs from toe-off to heel strike and leaves the
@@ -19,14 +19,22 @@ to one step length ahead (+-STEP_L), and the CoM's boundary values make the gait
 the mirror: x from c0 - STEP_L/2 to c0 + STEP_L/2 (c0 the ZMP path's midpoint; the LIP solution
 is then antisymmetric, so its end velocity equals its start velocity), y from the midline back to
 the midline (hip_w/2; its end velocity is minus its start velocity, which the mirror undoes).
+
+--ds=T (with --walk; scenarios/walk-ds-pid.toml): the same for a walk with a double support of T s
+after each heel strike: the single support's CoM covers STEP_L less what the double support carries
+it (its speed times T), and starts and ends nearer its support foot by half the lateral distance
+the double support carries it.
 """
 import json, subprocess, sys
 import numpy as np
 
 ARGS = [a for a in sys.argv[1:] if not a.startswith("--")]
 WALK = "--walk" in sys.argv
+# --ds=T (with --walk): a double support of T s follows each heel strike (walk.double_support).
+DS = float(next((a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("--ds=")), "0"))
 EXE = ARGS[0] if ARGS else "target/release/halfstep"
-STEP_L = 0.30       # --walk: ankle-to-ankle step length, m
+STEP_L = float(next((a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("--step=")), "0.30"))
+# --walk: ankle-to-ankle step length, m (--step=L; default 0.30)
 H = 1.75
 T = 0.50            # single-support duration, s (normal gait: 0.4-0.5 s)
 NK = 11             # keyframes
@@ -76,7 +84,10 @@ def newton(f, x0, iters=50):
         for k in range(len(x)):
             d = np.zeros(len(x)); d[k] = 1e-7
             J[:, k] = (f(x + d) - r) / 1e-7
-        x = x - np.linalg.lstsq(J, r, rcond=None)[0]
+        # A damped step (at most 0.2 rad a joint): a full Newton step can jump by whole turns.
+        x = x - np.clip(np.linalg.lstsq(J, r, rcond=None)[0], -0.2, 0.2)
+    if np.max(np.abs(f(x))) > 1e-8:
+        sys.exit(f"design_gait: the leg IK does not converge (residual {np.max(np.abs(f(x))):.2e})")
     return x
 
 def ik_support(hip_target, guess):
@@ -137,8 +148,19 @@ px = np.array([zmp_ref(t)[0] for t in tf])
 z_com = 0.99
 if WALK:
     c0 = (ZMP_X0 + ZMP_X1) / 2
-    cx = lipm_path(px, tf, z_com, c0 - STEP_L / 2, c0 + STEP_L / 2)
-    cy = lipm_path(np.full_like(tf, ZMP_Y), tf, z_com, hip_w / 2, hip_w / 2)
+    # With a double support of DS s the CoM advances by about v DS in it (v its speed at the
+    # exchange), so the single support covers STEP_L - v DS; laterally it moves toward the new
+    # support by |v_y| DS, so the single support starts and ends |v_y| DS / 2 nearer its support
+    # foot than the midline. A fixed point in v (DS = 0: the instantaneous exchange's gait).
+    dx, dy = STEP_L, 0.0
+    for _ in range(30):
+        cx = lipm_path(px, tf, z_com, c0 - dx / 2, c0 + dx / 2)
+        cy = lipm_path(np.full_like(tf, ZMP_Y), tf, z_com, hip_w / 2 - dy, hip_w / 2 - dy)
+        vx, vy = (cx[1] - cx[0]) / (tf[1] - tf[0]), (cy[1] - cy[0]) / (tf[1] - tf[0])
+        dx, dy = STEP_L - vx * DS, abs(vy) * DS / 2
+    if DS > 0:
+        print(f"# double support {DS} s: single support covers {dx:.4f} m in x, lateral offset {dy:.4f} m "
+              f"(v_x {vx:.3f}, v_y {vy:.3f} m/s at its start)", file=sys.stderr)
 else:
     cx = lipm_path(px, tf, z_com, ZMP_X0 - 0.075, ZMP_X1 + 0.075)
     cy = lipm_path(np.full_like(tf, ZMP_Y), tf, z_com, 0.045, 0.045)

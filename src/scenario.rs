@@ -234,7 +234,8 @@ pub struct DoubleSupport {
     /// Its duration, s (0: none, the support changes at the impact; at most 1 s).
     pub duration_s: f64,
     /// The fraction of the trunk's (and the pelvis orientation's) error from the periodic gait
-    /// that the phase removes, 0–1.
+    /// that the phase removes, 0–1 (default 0: the joints off the legs let their velocity fade
+    /// out; measured, 1 swings the phase's ZMP reference 0.2–0.3 m out of the soles in 0.1 s).
     pub trunk_fraction: f64,
     /// The joint PD that tracks the phase's reference on every free joint, V/rad.
     pub kp_v_per_rad: f64,
@@ -244,6 +245,11 @@ pub struct DoubleSupport {
     pub max_v: f64,
     /// Baumgarte rate of the weld's drift correction, 1/s.
     pub baumgarte_per_s: f64,
+    /// The trailing foot rolls over its toes (the toes welded, the toe pitch free: its heel can
+    /// rise); `false` (the default): the whole trailing foot is welded flat (measured: on the
+    /// toes alone the support polygon at the heel strike has the ZMP at its edge, and the phase
+    /// ends within 1 ms).
+    pub roll_over_toes: bool,
     /// Whether each sole's share of the reaction is checked (vertical force > 0, centre of
     /// pressure inside the sole; else the phase ends early). `false` makes the weld bilateral:
     /// an idealised experiment, not a physical contact.
@@ -258,11 +264,12 @@ impl Default for DoubleSupport {
     fn default() -> Self {
         DoubleSupport {
             duration_s: 0.0,
-            trunk_fraction: 1.0,
+            trunk_fraction: 0.0,
             kp_v_per_rad: 300.0,
             kd_v_s_per_rad: 10.0,
             max_v: 12.0,
             baumgarte_per_s: 20.0,
+            roll_over_toes: false,
             check_soles: true,
             impact_s: 0.01,
         }

@@ -114,10 +114,19 @@ fn dynamics_weld_at_rest_and_its_bad_input() {
         let s = serde_json::json!({"q": zeros, "v": zeros, "tau": zeros, "weld": weld}).to_string();
         assert_bad(&halfstep(&["dynamics"], Some(&s)), want);
     };
-    bad(serde_json::json!({"link": 99, "held": []}), "field `weld.link`");
-    bad(serde_json::json!({"link": 3, "held": [70]}), "field `weld.held`[0]");
+    bad(
+        serde_json::json!({"link": 99, "held": []}),
+        "field `weld.link`",
+    );
+    bad(
+        serde_json::json!({"link": 3, "held": [70]}),
+        "field `weld.held`[0]",
+    );
     bad(serde_json::json!({"link": 3}), "field `weld.held`");
-    bad(serde_json::json!({"link": 3, "held": [], "x": 1}), "field `weld.x`");
+    bad(
+        serde_json::json!({"link": 3, "held": [], "x": 1}),
+        "field `weld.x`",
+    );
     // A weld whose every joint is held has no free chain: refused, not a NaN.
     bad(
         serde_json::json!({"link": 2, "held": [0, 1, 2, 3, 4, 5]}),

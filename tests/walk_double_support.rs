@@ -1,6 +1,6 @@
 //! The double-support phase of a walk (issue 19, `walk.double_support`): both soles held after
-//! each heel strike, the trailing toes welded (closed-chain dynamics), the ZMP that of both
-//! soles' summed reaction.
+//! each heel strike, the trailing foot welded (closed-chain dynamics), the ZMP that of both
+//! soles' summed reaction, each sole's share checked.
 
 use halfstep::dynamics::{Data, forward_kinematics};
 use halfstep::gait;
@@ -9,106 +9,139 @@ use halfstep::sim::{Controller, Simulation};
 use std::path::Path;
 use std::sync::Arc;
 
-fn walk(steps: usize, duration_s: f64, check_soles: bool) -> Scenario {
-    let mut sc = Scenario::load(Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/walk-pid.toml"
-    )))
-    .unwrap();
-    for v in sc.perturbation.offsets_deg.values_mut() {
-        *v = 0.0;
+fn scenario(file: &str, steps: usize, perturbed_deg: f64) -> Scenario {
+    let mut sc = Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(file)).unwrap();
+    // The walk findings' pattern − + − + (outward) at `perturbed_deg`.
+    for (j, sign) in [("9", -1.0), ("15", 1.0), ("16", -1.0), ("22", 1.0)] {
+        sc.perturbation
+            .offsets_deg
+            .insert(j.into(), sign * perturbed_deg);
     }
     sc.timing.steps = steps;
-    sc.walk.double_support.duration_s = duration_s;
-    sc.walk.double_support.check_soles = check_soles;
     sc
 }
 
-fn run(sc: &Scenario) -> Simulation {
+fn run(sc: &Scenario, c: Controller) -> Simulation {
     let model = sc.build_model().unwrap();
     let r = Arc::new(gait::reference(sc, &model).unwrap());
-    let mut sim = Simulation::with_reference(sc, model, r, Controller::Pid).unwrap();
+    let mut sim = Simulation::with_reference(sc, model, r, c).unwrap();
     sim.run().unwrap();
     sim
 }
 
-/// With the weld bilateral (the soles not checked), the unperturbed walk's second step begins
-/// with 0.1 s of double support that runs to its end: the simulated ZMP follows the phase's
-/// reference (to 15 mm in the first 10 ms, 4 mm after), the trailing toes stay where they were welded (to
-/// 0.1 mm) and the CoM moves on continuously.
+/// On the gait designed for it (`scenarios/walk-ds-pid.toml`), the unperturbed `capture_step`
+/// walk goes 8 of 8 half-steps with every double support held to its planned end (0.1 s, the
+/// soles checked), its trunk's lean steady (within 10° of the vertical at every heel strike),
+/// and in the second step's phase the simulated ZMP on the reference's (within 2 mm), the
+/// trailing foot where it was welded (0.1 mm), the CoM continuous.
 #[test]
-fn a_bilateral_double_support_tracks_its_reference() {
-    let sc = walk(2, 0.1, false);
-    let sim = run(&sc);
+fn the_designed_gait_walks_on_with_every_double_support_held() {
+    let sc = scenario("scenarios/walk-ds-pid.toml", 8, 0.0);
+    let sim = run(&sc, Controller::CaptureStep);
     let rec = &sim.recording;
-    let s2 = &rec.steps[1];
+    assert!(rec.fall.is_none(), "{:?}", rec.fall);
     assert_eq!(
-        s2.double_support_s,
-        Some(0.1),
-        "{:?}",
-        s2.double_support_note
+        rec.steps.iter().filter(|s| s.touchdown_s.is_some()).count(),
+        8
     );
-    assert_eq!(
-        s2.double_support_note.as_deref(),
-        Some("held to its planned end")
-    );
-    let start = s2.start_sample;
+    for (k, s) in rec.steps.iter().enumerate().skip(1) {
+        assert_eq!(
+            s.double_support_s,
+            Some(0.1),
+            "step {}: {:?}",
+            k + 1,
+            s.double_support_note
+        );
+        assert_eq!(
+            s.double_support_note.as_deref(),
+            Some("held to its planned end")
+        );
+        let lean = s.trunk_lean_at_touchdown_deg.unwrap();
+        assert!(lean[0].abs() < 10.0, "step {}: lean {lean:?}", k + 1);
+    }
+    let start = rec.steps[1].start_sample;
     let model = sim.model();
-    let toes = model.swing_foot[1];
+    let foot = model.swing_foot[0];
     let mut d = Data::new(model);
     let nv = rec.nv;
-    let toes_at = |d: &mut Data, i: usize| {
+    let foot_at = |d: &mut Data, i: usize| {
         forward_kinematics(model, d, &rec.q[i * nv..(i + 1) * nv]);
-        d.o_m_i[toes].p
+        d.o_m_i[foot].p
     };
-    let p0 = toes_at(&mut d, start);
-    let (mut first, mut after): (f64, f64) = (0.0, 0.0);
+    let p0 = foot_at(&mut d, start);
+    let mut worst: f64 = 0.0;
     for i in start..start + 100 {
         let (z, zr) = (rec.zmp[i], rec.zmp_ref[i]);
-        let e = (z[0] - zr[0]).hypot(z[1] - zr[1]);
-        if i < start + 10 {
-            first = first.max(e);
-        } else {
-            after = after.max(e);
-        }
-        let p = toes_at(&mut d, i);
+        worst = worst.max((z[0] - zr[0]).hypot(z[1] - zr[1]));
+        let p = foot_at(&mut d, i);
         assert!(
             (p - p0).norm() < 1e-4,
-            "sample {i}: toes moved {:?}",
+            "sample {i}: the foot moved {:?}",
             p - p0
         );
         if i > start {
-            let (c, cp) = (rec.com[i], rec.com[i - 1]);
-            assert!((c - cp).norm() < 2e-3, "sample {i}: the CoM jumped");
+            assert!(
+                (rec.com[i] - rec.com[i - 1]).norm() < 2e-3,
+                "sample {i}: the CoM jumped"
+            );
         }
     }
-    // Measured (2026-12-23): 10.7 mm at the third sample, then under 4 mm and 1.1 mm at the end:
-    // the joint PD takes up the post-impact state's velocity mismatch with the reference (the
-    // trailing knee 0.2 rad/s) in the first milliseconds.
-    assert!(
-        first < 15e-3,
-        "ZMP off its reference by {first} m in the first 10 ms"
-    );
-    assert!(
-        after < 4e-3,
-        "ZMP off its reference by {after} m after 10 ms"
-    );
+    assert!(worst < 2e-3, "ZMP off its reference by {worst} m");
 }
 
-/// With the soles checked (the default), the phase ends within its first samples on this gait
-/// and says why: at its heel strike the ZMP lies near the trailing toes with the landing sole
-/// barely loaded, and a small load's centre of pressure reaches a sole's edge at once (the
-/// finding of issue 19's double support; the guide's findings page).
+/// On the walk scenario's gait (made for an instantaneous exchange, 0.30 m steps) there is no
+/// double support to have: the pelvis moving on puts the flat trailing foot out of the leg's
+/// reach within the phase, and the note says when; rolling over the toes instead, the phase ends
+/// before its planned end (measured: at 91 ms, the landing sole's centre of pressure at its
+/// edge) and the walk falls in its second step.
 #[test]
-fn the_checked_soles_end_the_phase_early_on_this_gait_and_say_why() {
-    let sc = walk(2, 0.1, true);
-    let sim = run(&sc);
+fn the_walk_scenarios_gait_has_no_room_for_one() {
+    let mut sc = scenario("scenarios/walk-pid.toml", 3, 0.0);
+    sc.walk.double_support.duration_s = 0.1;
+    let sim = run(&sc, Controller::Pid);
+    let note = sim.recording.steps[1].double_support_note.clone().unwrap();
+    assert!(
+        note.starts_with("no double support: at t = 0.0")
+            && note.contains("cannot carry the pelvis"),
+        "{note}"
+    );
+    sc.walk.double_support.roll_over_toes = true;
+    let sim = run(&sc, Controller::CaptureStep);
     let s2 = &sim.recording.steps[1];
-    let held = s2.double_support_s.expect("a double support began");
-    assert!(held < 0.01, "held {held} s");
+    assert!(
+        s2.double_support_s.unwrap() < 0.1,
+        "{:?}",
+        s2.double_support_s
+    );
     let why = s2.double_support_note.as_deref().unwrap();
     assert!(
         why.contains("centre of pressure") || why.contains("unloaded"),
         "{why}"
+    );
+    assert_eq!(sim.recording.fall.as_ref().map(|f| f.step), Some(2));
+}
+
+/// Perturbed (3°, the outward pattern − + − +), the designed gait's phases end early — a sole's
+/// centre of pressure reaches its edge or the trailing sole unloads — and `capture_step` falls
+/// within 8 half-steps: the phase's reference does not adapt to the perturbed state (the finding
+/// of issue 19; the guide's findings page).
+#[test]
+fn perturbed_the_double_supports_end_early_and_the_walk_falls() {
+    let sc = scenario("scenarios/walk-ds-pid.toml", 8, 3.0);
+    let sim = run(&sc, Controller::CaptureStep);
+    let rec = &sim.recording;
+    assert!(rec.fall.is_some());
+    let early = rec.steps.iter().skip(1).any(|s| {
+        s.double_support_note
+            .as_deref()
+            .is_some_and(|n| n.contains("centre of pressure") || n.contains("unloaded"))
+    });
+    assert!(
+        early,
+        "{:?}",
+        rec.steps
+            .iter()
+            .map(|s| &s.double_support_note)
+            .collect::<Vec<_>>()
     );
 }

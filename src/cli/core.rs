@@ -225,7 +225,10 @@ fn read_weld(m: &Model, spec: &Value) -> anyhow::Result<(usize, dynamics::JointM
         .and_then(Value::as_u64)
         .context("field `weld.link`: missing or not a link index")? as usize;
     if link >= m.nv() {
-        bail!("field `weld.link`: {link} is not a link index (0..{})", m.nv());
+        bail!(
+            "field `weld.link`: {link} is not a link index (0..{})",
+            m.nv()
+        );
     }
     let mut held = dynamics::JointMask::new();
     for (i, h) in obj
@@ -237,7 +240,10 @@ fn read_weld(m: &Model, spec: &Value) -> anyhow::Result<(usize, dynamics::JointM
     {
         match h.as_u64() {
             Some(j) if (j as usize) < m.nv() => held.insert(j as usize),
-            _ => bail!("field `weld.held`[{i}]: expected a joint index (0..{}), got {h}", m.nv()),
+            _ => bail!(
+                "field `weld.held`[{i}]: expected a joint index (0..{}), got {h}",
+                m.nv()
+            ),
         }
     }
     Ok((link, held))

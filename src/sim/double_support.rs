@@ -42,6 +42,7 @@ impl Simulation {
         let plan = DoubleSupportPlan {
             duration_s: w.duration_s,
             trunk_fraction: w.trunk_fraction,
+            roll_over_toes: w.roll_over_toes,
         };
         let r = walk::double_support_reference(
             &self.base_model,
@@ -62,6 +63,10 @@ impl Simulation {
             .take_while(|&j| j != foot)
         {
             held.insert(j);
+        }
+        if !w.roll_over_toes {
+            // The whole foot welded flat: its toe pitch held too.
+            held.insert(toes);
         }
         for j in held.iter() {
             self.st.v[j] = 0.0;

@@ -432,7 +432,14 @@ impl Simulation {
         if hold {
             match self.begin_double_support(i) {
                 Ok(()) => return Ok(()),
-                Err(e) => note = Some(format!("no double support: {e}")),
+                Err(e) => {
+                    let e = e.to_string();
+                    note = Some(if e.starts_with("double support") {
+                        format!("no {e}")
+                    } else {
+                        format!("no double support: {e}")
+                    });
+                }
             }
         }
         self.recording

@@ -130,15 +130,16 @@ fn centre(model: &Model, d: &Data, links: &[usize]) -> V3 {
 }
 
 /// The IK of both legs' main chains: the pelvis at `pelvis` and the welded link at `weld`.
-/// `unknowns`' last is the trailing toe joint, whose change costs [`TOE_WEIGHT`]⁻² more in the
-/// least-norm step (the heel rises only as far as the legs need).
+/// With `toe_last`, `unknowns`' last is the trailing toe joint, whose change costs
+/// [`TOE_WEIGHT`]⁻² more in the least-norm step (the heel rises only as far as the legs need).
 fn legs_ik(
     model: &Model,
     d: &mut Data,
     q: &mut [f64],
     unknowns: &[usize],
+    toe_last: bool,
     goals: [(usize, &Se3); 2],
-) -> Result<()> {
+) -> std::result::Result<(), String> {
     let nu = unknowns.len();
     for _ in 0..30 {
         dynamics::forward_kinematics(model, d, q);
@@ -167,7 +168,11 @@ fn legs_ik(
                     continue;
                 }
                 let o = &d.o_m_i[j];
-                let sc = if c + 1 == nu { TOE_WEIGHT } else { 1.0 };
+                let sc = if toe_last && c + 1 == nu {
+                    TOE_WEIGHT
+                } else {
+                    1.0
+                };
                 let w = o.r.col(model.axes[j].index()) * sc;
                 let lin = w.cross(pl - o.p);
                 for k in 0..3 {
@@ -179,9 +184,13 @@ fn legs_ik(
         let step = jac
             .svd(true, true)
             .solve(&e, 1e-12)
-            .map_err(|m| Error::input("double support", format!("leg IK: {m}")))?;
+            .map_err(|m| format!("leg IK: {m}"))?;
         for (c, &j) in unknowns.iter().enumerate() {
-            let sc = if c + 1 == nu { TOE_WEIGHT } else { 1.0 };
+            let sc = if toe_last && c + 1 == nu {
+                TOE_WEIGHT
+            } else {
+                1.0
+            };
             q[j] += (sc * step[c]).clamp(-0.2, 0.2);
         }
     }
@@ -190,17 +199,17 @@ fn legs_ik(
         .iter()
         .any(|(link, x)| (d.o_m_i[*link].p - x.p).norm() > 1e-6);
     if bad {
-        return Err(Error::input(
-            "double support",
-            "the legs cannot carry the pelvis on its path with the trailing foot on the ground",
-        ));
+        return Err(
+            "the legs cannot carry the pelvis on its path with the trailing foot on the ground"
+                .into(),
+        );
     }
     Ok(())
 }
 
 /// How far inside each sole the load split keeps its centre of pressure, m (at most a third of
 /// the sole's smaller half size).
-const SPLIT_MARGIN_M: f64 = 0.02;
+const SPLIT_MARGIN_M: f64 = 0.005;
 
 /// `p` moved into the polygon shrunk by `margin` (toward `centre` from the boundary's nearest
 /// point when it is not that far inside).
@@ -221,7 +230,11 @@ fn into_sole(poly: &Polygon, p: [f64; 2], centre: [f64; 2], margin: f64) -> [f64
 
 /// The load split of a ZMP `p` between the trailing and the landing sole: the trailing share s
 /// and its centre of pressure, with both centres of pressure inside their soles (less
-/// [`SPLIT_MARGIN_M`]) and s c_t + (1 − s) c_l = p where p allows it (alternating projections).
+/// [`SPLIT_MARGIN_M`]) and s c_t + (1 − s) c_l = p. For each s on a grid of 0.01, alternating
+/// projections at that s (c_l = the landing sole's point nearest (p − s c_t)/(1 − s), c_t the
+/// trailing sole's nearest (p − (1 − s) c_l)/s) find whether the split is feasible; the middle of
+/// the feasible interval of s is taken (the most room either way, and it moves continuously with
+/// p). Where no s is feasible (p outside both soles' hull), the s with the smallest residual.
 fn split(
     p: [f64; 2],
     trailing: &Polygon,
@@ -229,18 +242,28 @@ fn split(
     ct0: [f64; 2],
     cl0: [f64; 2],
 ) -> (f64, [f64; 2]) {
-    let (mut ct, mut cl) = (
-        into_sole(trailing, p, ct0, SPLIT_MARGIN_M),
-        into_sole(landing, p, cl0, SPLIT_MARGIN_M),
-    );
-    let mut s = 0.5;
-    for _ in 0..50 {
-        // s: p's projection on the segment from cl to ct.
-        let (ex, ey) = (ct[0] - cl[0], ct[1] - cl[1]);
-        let e2 = (ex * ex + ey * ey).max(1e-12);
-        s = (((p[0] - cl[0]) * ex + (p[1] - cl[1]) * ey) / e2).clamp(0.0, 1.0);
-        let nct = if s > 1e-6 {
-            into_sole(
+    let solve = |s: f64| -> (f64, [f64; 2]) {
+        if s <= 1e-9 {
+            let cl = into_sole(landing, p, cl0, SPLIT_MARGIN_M);
+            return ((cl[0] - p[0]).hypot(cl[1] - p[1]), ct0);
+        }
+        if s >= 1.0 - 1e-9 {
+            let ct = into_sole(trailing, p, ct0, SPLIT_MARGIN_M);
+            return ((ct[0] - p[0]).hypot(ct[1] - p[1]), ct);
+        }
+        let mut ct = into_sole(trailing, p, ct0, SPLIT_MARGIN_M);
+        let mut cl = cl0;
+        for _ in 0..30 {
+            cl = into_sole(
+                landing,
+                [
+                    (p[0] - s * ct[0]) / (1.0 - s),
+                    (p[1] - s * ct[1]) / (1.0 - s),
+                ],
+                cl0,
+                SPLIT_MARGIN_M,
+            );
+            ct = into_sole(
                 trailing,
                 [
                     (p[0] - (1.0 - s) * cl[0]) / s,
@@ -248,38 +271,86 @@ fn split(
                 ],
                 ct0,
                 SPLIT_MARGIN_M,
-            )
-        } else {
-            ct
-        };
-        let ncl = if s < 1.0 - 1e-6 {
-            into_sole(
-                landing,
-                [
-                    (p[0] - s * nct[0]) / (1.0 - s),
-                    (p[1] - s * nct[1]) / (1.0 - s),
-                ],
-                cl0,
-                SPLIT_MARGIN_M,
-            )
-        } else {
-            cl
-        };
-        let moved = (nct[0] - ct[0]).abs()
-            + (nct[1] - ct[1]).abs()
-            + (ncl[0] - cl[0]).abs()
-            + (ncl[1] - cl[1]).abs();
-        ct = nct;
-        cl = ncl;
-        if moved < 1e-9 {
-            break;
+            );
+        }
+        let r = [
+            s * ct[0] + (1.0 - s) * cl[0] - p[0],
+            s * ct[1] + (1.0 - s) * cl[1] - p[1],
+        ];
+        (r[0].hypot(r[1]), ct)
+    };
+    let mut feasible: Option<(f64, f64)> = None;
+    let mut best = (f64::INFINITY, 0.0);
+    for k in 0..=100 {
+        let s = k as f64 / 100.0;
+        let (r, _) = solve(s);
+        if r < 1e-6 {
+            feasible = Some(match feasible {
+                None => (s, s),
+                Some((lo, _)) => (lo, s),
+            });
+        }
+        if r < best.0 {
+            best = (r, s);
         }
     }
-    (s, ct)
+    let s = match feasible {
+        Some((lo, hi)) => 0.5 * (lo + hi),
+        None => best.1,
+    };
+    (s, solve(s).1)
 }
+
+/// The ramp of the trailing toe's path from rest at the phase's start, s.
+const TOE_RAMP_S: f64 = 0.03;
 
 /// The scale of the trailing toe joint's column in the legs' IK.
 const TOE_WEIGHT: f64 = 0.2;
+
+/// The ZMP path of the phase at τ on one axis: smoothstep from `base[0]` to `base[1]` plus the
+/// bumps `k[0] b1 + k[1] b2`.
+fn zmp_path(base: [f64; 2], k: [f64; 2], tau: f64) -> f64 {
+    let t = tau.clamp(0.0, 1.0);
+    let b1 = 16.0 * t * t * (1.0 - t) * (1.0 - t);
+    base[0] + (base[1] - base[0]) * smoothstep(t) + k[0] * b1 + k[1] * b1 * (2.0 * t - 1.0)
+}
+
+/// The LIP c̈ = ω²(c − p) from `x0` = (c_x, c_y, ċ_x, ċ_y) under [`zmp_path`] per axis (RK4 at
+/// dt/4), sampled at `len` samples of `dt`.
+fn lip_run(
+    x0: [f64; 4],
+    om: f64,
+    tt: f64,
+    dt: f64,
+    len: usize,
+    base: [[f64; 2]; 2],
+    k: [[f64; 2]; 2],
+) -> Vec<[f64; 4]> {
+    let mut out = vec![x0; len];
+    let mut x = x0;
+    let h = dt / 4.0;
+    let f = |t: f64, x: [f64; 4]| {
+        let (px, py) = (
+            zmp_path(base[0], k[0], t / tt),
+            zmp_path(base[1], k[1], t / tt),
+        );
+        [x[2], x[3], om * om * (x[0] - px), om * om * (x[1] - py)]
+    };
+    for (i, c) in out.iter_mut().enumerate().skip(1) {
+        for s in 0..4 {
+            let t = (i - 1) as f64 * dt + s as f64 * h;
+            let k1 = f(t, x);
+            let k2 = f(t + h / 2.0, std::array::from_fn(|m| x[m] + h / 2.0 * k1[m]));
+            let k3 = f(t + h / 2.0, std::array::from_fn(|m| x[m] + h / 2.0 * k2[m]));
+            let k4 = f(t + h, std::array::from_fn(|m| x[m] + h * k3[m]));
+            x = std::array::from_fn(|m| {
+                x[m] + h / 6.0 * (k1[m] + 2.0 * k2[m] + 2.0 * k3[m] + k4[m])
+            });
+        }
+        *c = x;
+    }
+    out
+}
 
 /// The settings of one double-support phase.
 #[derive(Clone, Copy, Debug)]
@@ -289,6 +360,9 @@ pub struct DoubleSupportPlan {
     /// Fraction of the trunk's and pelvis orientation's error from the nominal half-step's first
     /// sample that the phase removes (0: none, 1: all).
     pub trunk_fraction: f64,
+    /// The trailing foot rolls over its toes (the toes welded, the toe pitch free); else the
+    /// whole foot is welded flat.
+    pub roll_over_toes: bool,
 }
 
 /// The reference of a double-support phase from the post-impact state `(q0, v0)` on `model`
@@ -316,8 +390,19 @@ pub fn double_support_reference(
     // The trailing foot rolls over its toes (toe-off): the toes are welded, the toe link's own
     // joint (its pitch) is free, so the heel can rise as the pelvis moves on; the trailing sole
     // is the toes'.
-    let weld_link = model.swing_foot[1];
-    unknowns.push(weld_link);
+    let weld_link = if plan.roll_over_toes {
+        model.swing_foot[1]
+    } else {
+        model.swing_foot[0]
+    };
+    if plan.roll_over_toes {
+        unknowns.push(weld_link);
+    }
+    let sole_links: &[usize] = if plan.roll_over_toes {
+        &model.swing_foot[1..]
+    } else {
+        &model.swing_foot
+    };
     let held = model.roles.held.as_set();
     let pelvis = model.pelvis;
     let mut d = Data::new(model);
@@ -326,14 +411,14 @@ pub fn double_support_reference(
     let x_p0 = d.o_m_i[pelvis];
     let w_p0 = x_p0.r.mul_v(d.v[pelvis].ang);
     let v_p0 = x_p0.r.mul_v(d.v[pelvis].lin);
-    let trailing_sole = hull(model, &d, &[weld_link]);
+    let trailing_sole = hull(model, &d, sole_links);
     let landing_sole = hull(model, &d, &model.support_foot);
     let polygon = {
         let mut pts: Vec<[f64; 2]> = trailing_sole.points().to_vec();
         pts.extend_from_slice(landing_sole.points());
         Polygon::convex_hull(&mut pts)
     };
-    let c_t = centre(model, &d, &[weld_link]);
+    let c_t = centre(model, &d, sole_links);
     let c_l = centre(model, &d, &model.support_foot);
     let (c0, cd0) = dynamics::center_of_mass_velocity(model, &mut d, q0, v0);
     // The nominal first sample.
@@ -343,34 +428,21 @@ pub fn double_support_reference(
     let r_pn = d.o_m_i[pelvis].r;
     let p_end = nominal.zmp_ref[0];
     let om = nominal.omega;
-    // The CoM on the LIP (RK4 at dt/4), the pelvis's orientation by its angular velocity profile.
-    let p_path = |t: f64| -> [f64; 2] {
-        let s = smoothstep((t / tt).clamp(0.0, 1.0));
-        [c0.x + (p_end[0] - c0.x) * s, c0.y + (p_end[1] - c0.y) * s]
-    };
-    let mut com = vec![[0.0; 4]; len];
-    {
-        let mut x = [c0.x, c0.y, cd0.x, cd0.y];
-        com[0] = x;
-        let h = dt / 4.0;
-        let f = |t: f64, x: [f64; 4]| {
-            let p = p_path(t);
-            [x[2], x[3], om * om * (x[0] - p[0]), om * om * (x[1] - p[1])]
-        };
-        for (i, c) in com.iter_mut().enumerate().skip(1) {
-            for k in 0..4 {
-                let t = (i - 1) as f64 * dt + k as f64 * h;
-                let k1 = f(t, x);
-                let k2 = f(t + h / 2.0, std::array::from_fn(|m| x[m] + h / 2.0 * k1[m]));
-                let k3 = f(t + h / 2.0, std::array::from_fn(|m| x[m] + h / 2.0 * k2[m]));
-                let k4 = f(t + h, std::array::from_fn(|m| x[m] + h * k3[m]));
-                x = std::array::from_fn(|m| {
-                    x[m] + h / 6.0 * (k1[m] + 2.0 * k2[m] + 2.0 * k3[m] + k4[m])
-                });
-            }
-            *c = x;
-        }
-    }
+    // The CoM on the LIP from its actual state under the ZMP path. Meeting the nominal half-step's
+    // first (c, ċ) as well (two bumps of the path per axis, solved as a 2×2 linear system) was
+    // tried and dropped: over 0.1 s the LIP hardly answers the ZMP (ω²T² ≈ 0.1), and the bumps
+    // needed came to 0.9 m, far outside the soles; the next single support's re-plan takes the
+    // CoM's state as it is.
+    let p_base = [[c0.x, p_end[0]], [c0.y, p_end[1]]];
+    let com = lip_run(
+        [c0.x, c0.y, cd0.x, cd0.y],
+        om,
+        tt,
+        dt,
+        len,
+        p_base,
+        [[0.0; 2]; 2],
+    );
     // Orientation: ω(t) = ω0 (1 − smoothstep) + θ b(τ)/T, θ the fraction of the error left by
     // the fading ω alone (∫ ω0 (1 − smoothstep) dt = ω0 T / 2).
     let r_free = rot_vec(w_p0 * (tt / 2.0)).mul(&x_p0.r);
@@ -380,51 +452,88 @@ pub fn double_support_reference(
         let bump = 30.0 * s * s * (1.0 - s) * (1.0 - s);
         w_p0 * (1.0 - smoothstep(s)) + theta * (bump / tt)
     };
-    let mut q = vec![0.0; len * nv];
-    let mut cur = q0.to_vec();
-    let mut r_p = x_p0.r;
-    let mut tmp = Data::new(model);
-    for i in 0..len {
-        let t = i as f64 * dt;
-        let s = t / tt;
-        if i > 0 {
-            // The midpoint rule for the orientation over [t − dt, t].
-            let w = omega_at(t - dt / 2.0);
-            r_p = rot_vec(w * dt).mul(&r_p);
-        }
-        let vz = v_p0.z * tt * (s - s * s * s + 0.5 * s * s * s * s);
-        // The pelvis keeps its own initial velocity and takes the LIP CoM's acceleration.
-        let pos = V3::new(
-            x_p0.p.x + v_p0.x * t + (com[i][0] - c0.x - cd0.x * t),
-            x_p0.p.y + v_p0.y * t + (com[i][1] - c0.y - cd0.y * t),
-            x_p0.p.z + vz,
-        );
-        for j in 0..nv {
-            if held.contains(j) || unknowns.contains(&j) {
-                continue;
+    // Two passes: the first leaves the toe pitch to the least-norm IK (the heel rises as the legs
+    // need); the second prescribes that toe path ramped in from rest over TOE_RAMP_S (the
+    // post-impact state has the whole trailing foot at rest, so a toe rate at once would be a
+    // jump in the reference's velocity) and solves the 12 leg joints for the 12 conditions.
+    let toe = weld_link;
+    let legs: Vec<usize> = unknowns.iter().copied().filter(|&j| j != toe).collect();
+    let pass = |toe_path: Option<&[f64]>| -> Result<Vec<f64>> {
+        let mut q = vec![0.0; len * nv];
+        let mut cur = q0.to_vec();
+        let mut r_p = x_p0.r;
+        let mut tmp = Data::new(model);
+        for i in 0..len {
+            let t = i as f64 * dt;
+            let s = t / tt;
+            if i > 0 {
+                // The midpoint rule for the orientation over [t − dt, t].
+                let w = omega_at(t - dt / 2.0);
+                r_p = rot_vec(w * dt).mul(&r_p);
             }
-            // Its velocity fades out (q0 + v0 T / 2 with no correction), then the fraction of
-            // the way to the nominal first sample.
-            let free = q0[j] + 0.5 * v0[j] * tt;
-            let (x1, d1) = (
-                free + plan.trunk_fraction * (qn[j] - free),
-                plan.trunk_fraction * vn[j],
+            let vz = v_p0.z * tt * (s - s * s * s + 0.5 * s * s * s * s);
+            // The pelvis keeps its own initial velocity and takes the LIP CoM's acceleration.
+            let pos = V3::new(
+                x_p0.p.x + v_p0.x * t + (com[i][0] - c0.x - cd0.x * t),
+                x_p0.p.y + v_p0.y * t + (com[i][1] - c0.y - cd0.y * t),
+                x_p0.p.z + vz,
             );
-            cur[j] = quintic(q0[j], v0[j] * tt, x1, d1 * tt, s);
+            for j in 0..nv {
+                if held.contains(j) || unknowns.contains(&j) {
+                    continue;
+                }
+                // Its velocity fades out (q0 + v0 T / 2 with no correction), then the fraction
+                // of the way to the nominal first sample.
+                let free = q0[j] + 0.5 * v0[j] * tt;
+                let (x1, d1) = (
+                    free + plan.trunk_fraction * (qn[j] - free),
+                    plan.trunk_fraction * vn[j],
+                );
+                cur[j] = quintic(q0[j], v0[j] * tt, x1, d1 * tt, s);
+            }
+            if i > 0 {
+                let goal_p = Se3 { r: r_p, p: pos };
+                let ik = match toe_path {
+                    None => legs_ik(
+                        model,
+                        &mut tmp,
+                        &mut cur,
+                        &unknowns,
+                        plan.roll_over_toes,
+                        [(pelvis, &goal_p), (weld_link, &weld)],
+                    ),
+                    Some(path) => {
+                        cur[toe] = path[i];
+                        legs_ik(
+                            model,
+                            &mut tmp,
+                            &mut cur,
+                            &legs,
+                            false,
+                            [(pelvis, &goal_p), (weld_link, &weld)],
+                        )
+                    }
+                };
+                ik.map_err(|e| Error::input("double support", format!("at t = {t:.3} s: {e}")))?;
+            }
+            q[i * nv..(i + 1) * nv].copy_from_slice(&cur);
         }
-        if i > 0 {
-            let goal_p = Se3 { r: r_p, p: pos };
-            legs_ik(
-                model,
-                &mut tmp,
-                &mut cur,
-                &unknowns,
-                [(pelvis, &goal_p), (weld_link, &weld)],
-            )
-            .map_err(|e| Error::input("double support", format!("at t = {t:.3} s: {e}")))?;
-        }
-        q[i * nv..(i + 1) * nv].copy_from_slice(&cur);
-    }
+        Ok(q)
+    };
+    let q = if plan.roll_over_toes {
+        let first = pass(None)?;
+        let th0 = q0[toe];
+        let toe_path: Vec<f64> = (0..len)
+            .map(|i| {
+                let r = smoothstep((i as f64 * dt / TOE_RAMP_S).min(1.0));
+                th0 + (first[i * nv + toe] - th0) * r
+            })
+            .collect();
+        pass(Some(&toe_path))?
+    } else {
+        // The whole trailing foot welded: the 12 leg joints for the 12 conditions, one pass.
+        pass(None)?
+    };
     // Derivatives (second order), the first velocity the actual one.
     let mut v = vec![0.0; len * nv];
     let mut a = vec![0.0; len * nv];
@@ -483,7 +592,10 @@ pub fn double_support_reference(
             [c_t.x, c_t.y],
             [c_l.x, c_l.y],
         );
-        let s = s_nat * (1.0 - smoothstep(i as f64 / steps as f64));
+        // The split's own share (it reaches 0 where the ZMP is on the landing sole), ramped out
+        // over the phase's last fifth so that the release needs no jump.
+        let tau_i = i as f64 / steps as f64;
+        let s = s_nat * (1.0 - smoothstep(((tau_i - 0.8) / 0.2).clamp(0.0, 1.0)));
         share[i] = s;
         // The trailing sole's wrench: share s of the force with its centre of pressure at cp_t,
         // s of the yaw moment about it.
