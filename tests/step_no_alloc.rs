@@ -92,3 +92,44 @@ fn a_capture_step_sample_does_not_allocate() {
     assert_eq!(sim.recording.steps.len(), 1, "still in the first step");
     assert_eq!(n, 0, "capture_step: {n} allocations in 200 samples");
 }
+
+/// A double support's samples too (`scenarios/walk-ds-pid.toml`, its second step's phase: the
+/// closed-chain solve reuses its workspace, the recording was reserved for the phases).
+#[test]
+fn a_double_support_sample_does_not_allocate() {
+    let mut sc = Scenario::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/walk-ds-pid.toml"
+    )))
+    .unwrap();
+    for v in sc.perturbation.offsets_deg.values_mut() {
+        *v = 0.0;
+    }
+    let model = sc.build_model().unwrap();
+    let reference = std::sync::Arc::new(halfstep::gait::reference(&sc, &model).unwrap());
+    let mut sim = Simulation::with_reference(
+        &sc,
+        model,
+        reference,
+        halfstep::sim::Controller::CaptureStep,
+    )
+    .unwrap();
+    while sim.recording.steps.len() < 2 {
+        sim.step().unwrap();
+    }
+    for _ in 0..3 {
+        sim.step().unwrap();
+    }
+    let n = allocations(|| {
+        for _ in 0..80 {
+            sim.step().unwrap();
+        }
+    });
+    let s2 = &sim.recording.steps[1];
+    assert!(
+        s2.double_support_s.is_none(),
+        "the phase ended: {:?}",
+        s2.double_support_note
+    );
+    assert_eq!(n, 0, "double support: {n} allocations in 80 samples");
+}

@@ -365,7 +365,13 @@ impl Simulation {
         let gain_names = gain_names(sc);
         // A walk reserves up to 8 half-steps (a 1000-step walk would reserve gigabytes up front;
         // past 8 the recording grows by doubling).
-        let cap = (n + 1) * sc.timing.steps.min(8);
+        // Each later step's double support adds its samples.
+        let ds = if sc.timing.steps > 1 && sc.walk.double_support.duration_s > 0.0 {
+            (sc.walk.double_support.duration_s / sc.timing.sample_s).ceil() as usize + 1
+        } else {
+            0
+        };
+        let cap = (n + 1 + ds) * sc.timing.steps.min(8);
         let recording = Recording {
             dt: sc.timing.sample_s,
             samples: n,
