@@ -13,19 +13,20 @@
 //! - **the pelvis's orientation**: its angular velocity fades out, and a bump ∫b = 1 turns it by
 //!   `trunk_fraction` of its error from the nominal half-step's first sample;
 //! - **every joint but the legs' main chains** (trunk, arms, head, the knees' extra axes) moves
-//!   by a quintic from its actual (q, q̇, 0) to `trunk_fraction` of the way to the nominal
-//!   half-step's first sample (q, q̇, 0): the trunk is brought back toward the periodic gait
-//!   with the whole support polygon's room;
-//! - **both legs' main chains** (hip yaw, roll, pitch, knee, ankle pitch, roll) and the trailing
-//!   toe pitch (13 unknowns) by Newton on the pelvis pose and the welded toes' pose (analytic
-//!   world Jacobians, least-norm step with the toe joint's change weighted up: the heel rises
-//!   only as far as the legs need). The trailing foot rolls over its toes: the toes are welded,
-//!   the toe pitch is free;
+//!   by a quintic from its actual (q, q̇, 0) to its coasting end with the velocity faded out
+//!   (q0 + q̇0 T / 2, 0), plus `trunk_fraction` of the way to the nominal half-step's first
+//!   sample (q, q̇) (default 0: with 1 the phase's ZMP swings 0.2–0.3 m out of the soles);
+//! - **both legs' main chains** (hip yaw, roll, pitch, knee, ankle pitch, roll: 12 unknowns) by
+//!   Newton on the pelvis pose and the welded foot's pose (analytic world Jacobians). The
+//!   trailing foot is welded flat (its toe joints held), or with `roll_over_toes` only its toes
+//!   are welded and its toe pitch is free (13 unknowns: a least-norm pass with the toe's change
+//!   weighted up, then that toe path ramped in from rest over [`TOE_RAMP_S`] and the 12 leg joints
+//!   solved again, so that the reference starts at the post-impact velocities);
 //! - q̇, q̈ by finite differences (second order), the torques by inverse dynamics with the load
-//!   split between the soles: the trailing sole carries the share s = (1 − β)(1 − smoothstep(τ))
-//!   of the total reaction at its centre (β: where the ZMP lies on the segment from the trailing
-//!   to the landing sole's centre), the landing sole the rest; s = 0 at the end, so the release
-//!   needs no jump. u = (τ + b q̇) / k as in the single support's reference.
+//!   split between the soles ([`split`]: the trailing share s, both centres of pressure 5 mm
+//!   inside their soles, the middle of the feasible interval of s), s ramped to 0 over the
+//!   phase's last fifth so that the release needs no jump. u = (τ + b q̇) / k as in the single
+//!   support's reference.
 
 use super::sole_points;
 use crate::dynamics::{self, Data, Polygon};
