@@ -196,26 +196,9 @@ impl Simulation {
             self.u[j] = w.u_ref[j] + w.du_loc[j];
         }
         self.record(t, &w.q_ref, &w.u_ref, r.zmp[li], &w.du_zmp, &w.du_loc);
-        let dt = self.scenario.timing.sample_s;
-        let (u_next, u_now) = (r.row(&r.u, li + 1), r.row(&r.u, li));
-        for ((s, a), b) in self.u_slope.iter_mut().zip(u_next).zip(u_now) {
-            *s = (a - b) / dt;
-        }
-        let sub = self.scenario.timing.substeps;
-        let h = dt / sub as f64;
-        for k in 0..sub {
-            self.integrate(h, k as f64 * h);
-        }
-        self.s_meas = dt;
-        self.st.i += 1;
-        let t1 = self.time();
-        let finite = self.st.q.iter().all(|x| x.abs() < DIVERGED_ANGLE_RAD)
-            && self.st.v.iter().all(|x| x.abs() < DIVERGED_SPEED_RAD_S);
-        if !finite {
-            self.st.balance = Balance::Diverged { at_s: t1 };
-            self.st.stopped = true;
+        let Some(t1) = self.advance(r.row(&r.u, li), r.row(&r.u, li + 1)) else {
             return Ok(true);
-        }
+        };
         match self.ds_measure_zmp() {
             Ok(z) => self.st.zmp_meas = z,
             Err(_) => {

@@ -143,27 +143,9 @@ impl Simulation {
             self.st.stopped |= self.st.touchdown.is_some();
             return Ok(());
         }
-        let sub = self.scenario.timing.substeps;
-        let h = self.scenario.timing.sample_s / sub as f64;
-        let (u_next, u_now) = (r.row(&r.u, li + 1), r.row(&r.u, li));
-        let dt = self.scenario.timing.sample_s;
-        for ((s, a), b) in self.u_slope.iter_mut().zip(u_next).zip(u_now) {
-            // The slope of the (nominal) feed-forward over the sample.
-            *s = (a - b) / dt;
-        }
-        for k in 0..sub {
-            self.integrate(h, k as f64 * h);
-        }
-        self.s_meas = self.scenario.timing.sample_s;
-        self.st.i += 1;
-        let t1 = self.time();
-        let finite = self.st.q.iter().all(|x| x.abs() < DIVERGED_ANGLE_RAD)
-            && self.st.v.iter().all(|x| x.abs() < DIVERGED_SPEED_RAD_S);
-        if !finite {
-            self.st.balance = Balance::Diverged { at_s: t1 };
-            self.st.stopped = true;
+        let Some(t1) = self.advance(r.row(&r.u, li), r.row(&r.u, li + 1)) else {
             return Ok(());
-        }
+        };
         self.update_balance(t1)?;
         self.st.zmp_sensed = self.st.sensor.measure(self.st.zmp_meas);
         if self.scenario.timing.steps > 1 && !self.st.stopped {
@@ -192,6 +174,33 @@ impl Simulation {
             }
         }
         Ok(())
+    }
+
+    /// Integrates the current sample to the next (the feed-forward `u_now` → `u_next` linear over
+    /// it, the corrections held; `timing.substeps` integrator steps) and moves to it: its time,
+    /// or None when the state ran away (the run is then diverged and stopped).
+    pub(super) fn advance(&mut self, u_now: &[f64], u_next: &[f64]) -> Option<f64> {
+        let dt = self.scenario.timing.sample_s;
+        for ((s, a), b) in self.u_slope.iter_mut().zip(u_next).zip(u_now) {
+            // The slope of the (nominal) feed-forward over the sample.
+            *s = (a - b) / dt;
+        }
+        let sub = self.scenario.timing.substeps;
+        let h = dt / sub as f64;
+        for k in 0..sub {
+            self.integrate(h, k as f64 * h);
+        }
+        self.s_meas = dt;
+        self.st.i += 1;
+        let t1 = self.time();
+        let finite = self.st.q.iter().all(|x| x.abs() < DIVERGED_ANGLE_RAD)
+            && self.st.v.iter().all(|x| x.abs() < DIVERGED_SPEED_RAD_S);
+        if !finite {
+            self.st.balance = Balance::Diverged { at_s: t1 };
+            self.st.stopped = true;
+            return None;
+        }
+        Some(t1)
     }
 
     /// Walking on: the step reached its planned end with the swing sole within

@@ -308,12 +308,9 @@ const TOE_RAMP_S: f64 = 0.03;
 /// The scale of the trailing toe joint's column in the legs' IK.
 const TOE_WEIGHT: f64 = 0.2;
 
-/// The ZMP path of the phase at τ on one axis: smoothstep from `base[0]` to `base[1]` plus the
-/// bumps `k[0] b1 + k[1] b2`.
-fn zmp_path(base: [f64; 2], k: [f64; 2], tau: f64) -> f64 {
-    let t = tau.clamp(0.0, 1.0);
-    let b1 = 16.0 * t * t * (1.0 - t) * (1.0 - t);
-    base[0] + (base[1] - base[0]) * smoothstep(t) + k[0] * b1 + k[1] * b1 * (2.0 * t - 1.0)
+/// The ZMP path of the phase at τ on one axis: a smoothstep from `base[0]` to `base[1]`.
+fn zmp_path(base: [f64; 2], tau: f64) -> f64 {
+    base[0] + (base[1] - base[0]) * smoothstep(tau.clamp(0.0, 1.0))
 }
 
 /// The LIP c̈ = ω²(c − p) from `x0` = (c_x, c_y, ċ_x, ċ_y) under [`zmp_path`] per axis (RK4 at
@@ -325,16 +322,12 @@ fn lip_run(
     dt: f64,
     len: usize,
     base: [[f64; 2]; 2],
-    k: [[f64; 2]; 2],
 ) -> Vec<[f64; 4]> {
     let mut out = vec![x0; len];
     let mut x = x0;
     let h = dt / 4.0;
     let f = |t: f64, x: [f64; 4]| {
-        let (px, py) = (
-            zmp_path(base[0], k[0], t / tt),
-            zmp_path(base[1], k[1], t / tt),
-        );
+        let (px, py) = (zmp_path(base[0], t / tt), zmp_path(base[1], t / tt));
         [x[2], x[3], om * om * (x[0] - px), om * om * (x[1] - py)]
     };
     for (i, c) in out.iter_mut().enumerate().skip(1) {
@@ -435,15 +428,7 @@ pub fn double_support_reference(
     // needed came to 0.9 m, far outside the soles; the next single support's re-plan takes the
     // CoM's state as it is.
     let p_base = [[c0.x, p_end[0]], [c0.y, p_end[1]]];
-    let com = lip_run(
-        [c0.x, c0.y, cd0.x, cd0.y],
-        om,
-        tt,
-        dt,
-        len,
-        p_base,
-        [[0.0; 2]; 2],
-    );
+    let com = lip_run([c0.x, c0.y, cd0.x, cd0.y], om, tt, dt, len, p_base);
     // Orientation: ω(t) = ω0 (1 − smoothstep) + θ b(τ)/T, θ the fraction of the error left by
     // the fading ω alone (∫ ω0 (1 − smoothstep) dt = ω0 T / 2).
     let r_free = rot_vec(w_p0 * (tt / 2.0)).mul(&x_p0.r);
