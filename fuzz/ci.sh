@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The fuzz step of CI (issue 21): build every libFuzzer target (cargo-fuzz, nightly, ASan) and
-# run each for HALFSTEP_FUZZ_SECONDS (default 15) from its committed corpus. A crash, a failed
+# run each for HALFSTEP_FUZZ_SECONDS (default 30: issue 21's 30-60 s) from its committed corpus. A crash, a failed
 # check, a leak, a timeout (-timeout=10 s per input) or an out-of-memory (2 GiB) fails the
 # step; the input is left in fuzz/artifacts/<target>/. New inputs go to a scratch folder
 # (HALFSTEP_FUZZ_WORK, default fuzz/target/corpus-work), never into the committed corpus.
@@ -8,7 +8,7 @@
 # and regression inputs still replay on stable in `cargo test` (tests/fuzz_corpus.rs).
 set -euo pipefail
 cd "$(dirname "$0")"
-SECS="${HALFSTEP_FUZZ_SECONDS:-15}"
+SECS="${HALFSTEP_FUZZ_SECONDS:-30}"
 TARGET_DIR="${HALFSTEP_FUZZ_TARGET_DIR:-$PWD/target}"
 WORK="${HALFSTEP_FUZZ_WORK:-$TARGET_DIR/corpus-work}"
 if ! cargo +nightly --version >/dev/null 2>&1; then
