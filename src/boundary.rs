@@ -179,15 +179,18 @@ pub fn check_amplitudes(a: &[f64], what: &str) -> Result<()> {
 pub fn perturbed(sc: &Scenario, signs: [f64; 4], amplitude_deg: f64) -> Scenario {
     let pattern = pattern_joints(&crate::model::paper_roles())
         .expect("the paper body's roles name both legs (tested)");
-    perturbed_at(sc, pattern, signs, amplitude_deg)
+    perturbed_at(sc, pattern, signs, amplitude_deg, &|k| k.parse().ok())
 }
 
-/// [`perturbed`] with the pattern's joint numbers given (a model's [`pattern_joints`]).
+/// [`perturbed`] with the pattern's joint numbers given (a model's [`pattern_joints`]) and
+/// `number_of` resolving an offset's key to its joint number (a robot's keys may be joint names:
+/// `Model::joint_key`). The pattern's joints are written under their numbers.
 pub fn perturbed_at(
     sc: &Scenario,
     pattern: [usize; 4],
     signs: [f64; 4],
     amplitude_deg: f64,
+    number_of: &dyn Fn(&str) -> Option<usize>,
 ) -> Scenario {
     let offs = &sc.perturbation.offsets_deg;
     let largest = offs.values().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -201,10 +204,14 @@ pub fn perturbed_at(
         *v *= scale;
     }
     for (j, s) in pattern.iter().zip(signs) {
-        let share = match offs.get(&j.to_string()) {
-            Some(v) if largest > 0.0 => v.abs() / largest,
+        let given = offs.iter().find(|(k, _)| number_of(k) == Some(*j));
+        let share = match given {
+            Some((_, v)) if largest > 0.0 => v.abs() / largest,
             _ => 1.0,
         };
+        if let Some((k, _)) = given {
+            out.perturbation.offsets_deg.remove(k);
+        }
         out.perturbation
             .offsets_deg
             .insert(j.to_string(), s * amplitude_deg * share);
@@ -283,7 +290,7 @@ pub fn boundary_with_progress(
         .map(|s| {
             amplitudes_deg
                 .iter()
-                .map(|&a| perturbed_at(sc, pattern, *s, a))
+                .map(|&a| perturbed_at(sc, pattern, *s, a, &|k| model.joint_key(k).map(|i| i + 1)))
                 .collect()
         })
         .collect();

@@ -38,7 +38,7 @@ pub fn run_one(
 /// The metrics of a finished run of `sc` on `model` (those of [`run_one`]; a caller that steps
 /// the simulation itself, e.g. to check for signals, gets the same object).
 pub fn run_metrics(sc: &Scenario, model: &Model, sim: &Simulation) -> Metrics {
-    let perturbed = sc.perturbation.joint_indices();
+    let perturbed = sc.perturbation.joint_indices(model);
     let mut m = metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed);
     m.walk = metrics::walk_metrics(&sim.recording, sc.walk.recovered_mm);
     if let Some(w) = &m.walk {

@@ -175,11 +175,20 @@ impl Prescription {
         let g = &sc.gait;
         let mut joints = Vec::new();
         for (k, v) in &g.joints_deg {
-            let num: usize = k
-                .parse()
-                .map_err(|_| Error::input("gait.joints_deg", format!("bad key {k}")))?;
+            let j = model.joint_key(k).ok_or_else(|| {
+                Error::input(
+                    format!("gait.joints_deg.\"{k}\""),
+                    "names no joint of the model",
+                )
+            })?;
+            if joints.iter().any(|(i, _)| *i == j) {
+                return Err(Error::input(
+                    format!("gait.joints_deg.\"{k}\""),
+                    format!("joint {} is given twice (by number and by name)", j + 1),
+                ));
+            }
             let rad: Vec<f64> = v.iter().map(|d| d.to_radians()).collect();
-            joints.push((num - 1, Spline::new(&g.times_s, &rad)));
+            joints.push((j, Spline::new(&g.times_s, &rad)));
         }
         let p = Prescription::with_joints(sc, model, joints);
         p.check(sc, model)?;

@@ -16,6 +16,7 @@
 pub mod boundary;
 pub mod capture;
 pub mod control;
+pub mod design;
 pub mod dynamics;
 pub mod error;
 pub mod experiment;

@@ -150,6 +150,8 @@ enum Cmd {
     Animate(cli::animate::AnimateArgs),
     /// Check a robot's URDF (and its joint-role map): tree, masses, roles; with --sole, the tree re-rooted at that sole.
     ImportUrdf(cli::import::ImportArgs),
+    /// Design a scenario's reference gait (`[gait]`, `[zmp_reference]`) for its model's size: the built-in body or a `[model]` robot.
+    DesignGait(cli::design::DesignArgs),
     /// Many runs: a grid or Latin hypercube of parameter values, one JSON line per run.
     #[command(after_help = cli::interrupt::HELP)]
     Sweep(cli::sweep::SweepArgs),
@@ -319,6 +321,7 @@ fn run(cmd: Cmd) -> cli::CliResult {
         Cmd::Animate(a) => cli::animate::animate_cmd(&a),
         Cmd::Sweep(a) => cli::sweep::sweep_cmd(&a),
         Cmd::ImportUrdf(a) => cli::import::import_cmd(&a),
+        Cmd::DesignGait(a) => cli::design::design_cmd(&a),
         #[cfg(feature = "gui")]
         Cmd::Screenshot {
             scenario,

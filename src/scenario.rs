@@ -24,7 +24,13 @@ pub struct Scenario {
     /// Free text.
     #[serde(default)]
     pub description: String,
-    /// Body size and parameters.
+    /// A robot from its URDF and joint-role map instead of the built-in body (issue 23). Absent:
+    /// the built-in 54-joint body of `[body]` (and nothing written).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<ModelSource>,
+    /// Body size and parameters of the built-in body (ignored with `[model]`; absent: 75 kg,
+    /// 1.75 m, the de Leva table).
+    #[serde(default)]
     pub body: Body,
     /// Drive of every powered joint (joints 1–3 are never powered).
     pub actuator: Actuator,
@@ -52,6 +58,38 @@ pub struct Scenario {
     pub base_dir: Option<PathBuf>,
 }
 
+/// A robot from URDF (issue 23): the tree imported (fixed joints merged, any axis), re-rooted at
+/// the support leg's sole (`robot::reroot`), every joint but the ground contact driven by
+/// `[actuator]`. The scenario's joint numbers are then the re-rooted model's (1-based, printed by
+/// `halfstep import-urdf ROBOT --map MAP --sole SOLE`); the keys of `gait.joints_deg`,
+/// `perturbation.offsets_deg` and `control.zmp_signs` may also be the URDF's joint names.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSource {
+    /// The URDF: `package://NAME/…` (searched on `package_path`, then `ROS_PACKAGE_PATH`), or a
+    /// path relative to the scenario's folder.
+    pub urdf: String,
+    /// The joint-role map (TOML; `robot::RobotMap`), found as `urdf` is.
+    pub map: String,
+    /// The leg whose sole supports the first half-step.
+    #[serde(default)]
+    pub support: Side,
+    /// Folders searched first for `package://NAME` (relative to the scenario's folder).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub package_path: Vec<String>,
+}
+
+/// A leg of a robot's map.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    /// `[legs.right]` (the paper's support leg).
+    #[default]
+    Right,
+    /// `[legs.left]`.
+    Left,
+}
+
 /// Body size.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -63,6 +101,17 @@ pub struct Body {
     /// Body-parameter file (relative to the scenario); absent: the built-in de Leva table.
     #[serde(default)]
     pub file: Option<String>,
+}
+
+impl Default for Body {
+    /// The paper's average adult male (PAPER-NOTES), the built-in de Leva table.
+    fn default() -> Self {
+        Body {
+            mass_kg: 75.0,
+            height_m: 1.75,
+            file: None,
+        }
+    }
 }
 
 /// Half-step timing.
@@ -154,13 +203,12 @@ pub struct Perturbation {
 }
 
 impl Perturbation {
-    /// The perturbed joints as 0-based indices (paper number − 1), those that name a joint.
-    pub fn joint_indices(&self) -> Vec<usize> {
+    /// The perturbed joints of `model` as 0-based indices, those that name a joint (by number
+    /// or name), in the keys' order.
+    pub fn joint_indices(&self, model: &Model) -> Vec<usize> {
         self.offsets_deg
             .keys()
-            .filter_map(|k| k.parse::<usize>().ok())
-            .filter(|j| (1..=crate::model::PAPER_NJ).contains(j))
-            .map(|j| j - 1)
+            .filter_map(|k| model.joint_key(k))
             .collect()
     }
 }
@@ -713,14 +761,73 @@ impl Scenario {
         }
     }
 
-    /// Builds the model (body file, size, actuators).
+    /// Builds the model: the built-in body (body file, size) or the `[model]` robot re-rooted at
+    /// its support sole; the actuators of `[actuator]`. A robot's joint keys and numbers are
+    /// checked here, against its model.
     pub fn build_model(&self) -> Result<Model> {
+        if let Some(src) = &self.model {
+            return Ok(self.build_robot(src)?.0.model);
+        }
         let table = match &self.body.file {
             Some(f) => BodyTable::load(&self.resolve(f))?,
             None => BodyTable::default_table(),
         };
         let act = self.actuator;
         model::build_humanoid(&table, self.body.mass_kg, self.body.height_m, &|_| act)
+    }
+
+    /// The `[model]` robot: imported, its map read, re-rooted at the support leg's sole, driven
+    /// by `[actuator]` (not the ground joints), its joints checked against the scenario.
+    pub fn build_robot(
+        &self,
+        src: &ModelSource,
+    ) -> Result<(crate::robot::Rerooted, crate::robot::RobotMap)> {
+        let pkg: Vec<PathBuf> = src.package_path.iter().map(|p| self.resolve(p)).collect();
+        let find = |f: &str, what: &str| -> Result<PathBuf> {
+            if f.starts_with("package://") {
+                let opts = crate::urdf::ImportOptions {
+                    package_path: pkg.clone(),
+                    ros_package_path: true,
+                    base_dir: self.base_dir.clone(),
+                };
+                crate::urdf::resolve_package(f, &opts).ok_or_else(|| {
+                    Error::input(
+                        what,
+                        format!(
+                            "`{f}`: the package is not on model.package_path or ROS_PACKAGE_PATH"
+                        ),
+                    )
+                })
+            } else {
+                Ok(self.resolve(f))
+            }
+        };
+        let read = |p: &Path| {
+            std::fs::read_to_string(p).map_err(|e| Error::Io {
+                path: p.display().to_string(),
+                source: e,
+            })
+        };
+        let urdf = find(&src.urdf, "model.urdf")?;
+        let opts = crate::urdf::ImportOptions {
+            package_path: pkg.clone(),
+            ros_package_path: true,
+            base_dir: urdf.parent().map(Path::to_path_buf),
+        };
+        let imp = crate::urdf::import(&read(&urdf)?, &urdf.display().to_string(), &opts)?;
+        let map = crate::robot::RobotMap::load(&find(&src.map, "model.map")?, &imp)?;
+        let sole = match src.support {
+            Side::Right => map.right.sole_link.clone(),
+            Side::Left => map.left.sole_link.clone(),
+        };
+        let mut rr = crate::robot::reroot(&imp, &sole, Some(&map))?;
+        let act = self.actuator;
+        rr.model = rr.model.with_actuators(|j| match j.role {
+            model::Role::GroundContact => Actuator::None,
+            _ => act,
+        })?;
+        self.validate_in(Some(&JointSpace::of(&rr.model)))?;
+        Ok((rr, map))
     }
 
     /// Number of control samples in the half-step.
@@ -733,6 +840,15 @@ impl Scenario {
     /// Long on purpose (~220 lines): a flat list of checks, one per field and in the file's
     /// order, each naming its field; nothing to gain from splitting it.
     pub fn validate(&self) -> Result<()> {
+        match self.model {
+            // A robot's joints are checked against its model when it is built.
+            Some(_) => self.validate_in(None),
+            None => self.validate_in(Some(&JointSpace::paper())),
+        }
+    }
+
+    /// [`Scenario::validate`] with the joint checks against `js` (`None`: skipped).
+    fn validate_in(&self, js: Option<&JointSpace>) -> Result<()> {
         let pos = |v: f64, what: &str| -> Result<()> {
             if v.is_finite() && v > 0.0 {
                 Ok(())
@@ -774,30 +890,20 @@ impl Scenario {
         }
         self.walk.validate()?;
         self.actuator.validate("actuator")?;
+        let nv = js.map(|j| j.nv);
         let joint = |j: usize, what: &str| -> Result<()> {
-            if (1..=PAPER_NJ).contains(&j) {
-                Ok(())
-            } else {
-                Err(Error::input(
-                    what,
-                    format!("joint number {j} is not in 1..=54"),
-                ))
+            match js {
+                Some(js) => js.joint(j, what),
+                None => Ok(()),
             }
         };
-        let key = |k: &str, what: &str| -> Result<usize> {
-            let j: usize = k.parse().map_err(|_| {
-                Error::input(
-                    format!("{what}.\"{k}\""),
-                    "keys are paper joint numbers 1..=54",
-                )
-            })?;
-            joint(j, &format!("{what}.\"{k}\""))?;
-            Ok(j)
+        let key = |k: &str, what: &str| -> Result<Option<usize>> {
+            js.map(|js| js.key(k, &format!("{what}.\"{k}\"")))
+                .transpose()
         };
         let g = &self.gait;
-        // A scenario's joint numbers are the paper body's: its roles say which are held and
-        // which are trunk joints.
-        let paper = model::paper_roles();
+        // A scenario's joint numbers are its model's: the roles say which are held and which
+        // are trunk joints.
         increasing(&g.times_s, "gait.times_s")?;
         for (k, v) in &g.joints_deg {
             let j = key(k, "gait.joints_deg")?;
@@ -811,12 +917,14 @@ impl Scenario {
                     ),
                 ));
             }
-            if paper.held.contains(j - 1) {
+            if let (Some(js), Some(j)) = (js, j)
+                && js.roles.held.contains(j - 1)
+            {
                 return Err(Error::input(
                     format!("gait.joints_deg.\"{k}\""),
                     format!(
                         "joints {} are held (support foot flat) and stay at 0",
-                        number_runs(paper.held.iter(), "-")
+                        number_runs(js.roles.held.iter(), "-")
                     ),
                 ));
             }
@@ -829,16 +937,35 @@ impl Scenario {
         }
         for &c in &g.compensating {
             joint(c, "gait.compensating")?;
-            if !paper.trunk.contains(&(c - 1)) {
+            // The trunk's joints, or the support hip's roll and pitch (a robot whose trunk lacks
+            // a roll or a pitch: the whole upper body, swing leg included, turns about the hip).
+            let hip = js
+                .and_then(|js| js.roles.support.as_ref())
+                .map(|l| [l.hip_roll, l.hip_pitch]);
+            if let Some(js) = js
+                && !js.roles.trunk.contains(&(c - 1))
+                && !hip.is_some_and(|h| h.contains(&(c - 1)))
+            {
                 return Err(Error::input(
                     "gait.compensating",
                     format!(
-                        "joint {c}: compensating joints must be trunk joints {}",
-                        number_runs(paper.trunk.iter().copied(), "..=")
+                        "joint {c}: compensating joints must be trunk joints {}{}",
+                        number_runs(js.roles.trunk.iter().copied(), "..="),
+                        match hip {
+                            Some(h) => format!(
+                                " or the support hip's roll {} or pitch {}",
+                                h[0] + 1,
+                                h[1] + 1
+                            ),
+                            None => String::new(),
+                        }
                     ),
                 ));
             }
-            if g.joints_deg.contains_key(&c.to_string()) {
+            let named = js.and_then(|js| js.name(c));
+            if g.joints_deg.contains_key(&c.to_string())
+                || named.is_some_and(|n| g.joints_deg.contains_key(n))
+            {
                 return Err(Error::input(
                     "gait.compensating",
                     format!("joint {c} is also prescribed in gait.joints_deg"),
@@ -930,7 +1057,7 @@ impl Scenario {
         ] {
             for &j in list {
                 joint(j, what)?;
-                if j <= 3 {
+                if js.is_some_and(|js| js.is_ground(j)) {
                     return Err(Error::input(
                         what,
                         format!("joint {j} is an unactuated ground-contact joint"),
@@ -939,7 +1066,11 @@ impl Scenario {
             }
         }
         for k in c.zmp_signs.keys() {
-            key(k, "control.zmp_signs")?;
+            let what = format!("control.zmp_signs.\"{k}\"");
+            let j: usize = k.parse().map_err(|_| {
+                Error::input(&what, "keys are joint numbers, as in control.zmp_x_joints")
+            })?;
+            joint(j, &what)?;
         }
         for (pid, what) in [
             (&c.zmp_pid, "control.zmp_pid"),
@@ -947,11 +1078,11 @@ impl Scenario {
         ] {
             for (rows, g) in [(&pid.kp, "kp"), (&pid.ki, "ki"), (&pid.kd, "kd")] {
                 for (i, r) in rows.iter().enumerate() {
-                    schedule_ok(r, &format!("{what}.{g}[{i}]"))?;
+                    schedule_ok(r, &format!("{what}.{g}[{i}]"), nv)?;
                 }
             }
         }
-        schedule_ok(&c.fuzzy.k_fuzzy, "control.fuzzy.k_fuzzy")?;
+        schedule_ok(&c.fuzzy.k_fuzzy, "control.fuzzy.k_fuzzy", nv)?;
         for (v, w) in [
             (c.fuzzy.error_scale, "error_scale"),
             (c.fuzzy.error_change_scale, "error_change_scale"),
@@ -1007,7 +1138,7 @@ fn increasing(t: &[f64], what: &str) -> Result<()> {
     Ok(())
 }
 
-fn schedule_ok(r: &Schedule, what: &str) -> Result<()> {
+fn schedule_ok(r: &Schedule, what: &str, nv: Option<usize>) -> Result<()> {
     for (v, f) in [
         (r.min, "min"),
         (r.max, "max"),
@@ -1037,15 +1168,88 @@ fn schedule_ok(r: &Schedule, what: &str) -> Result<()> {
             format!("expected within [{}, {}]", r.min, r.max),
         ));
     }
-    for &j in &r.joints {
-        if !(1..=PAPER_NJ).contains(&j) {
-            return Err(Error::input(
-                format!("{what}.joints"),
-                format!("joint number {j} is not in 1..=54"),
-            ));
-        }
+    if let Some(nv) = nv
+        && let Some(j) = r.joints.iter().find(|&&j| !(1..=nv).contains(&j))
+    {
+        return Err(Error::input(
+            format!("{what}.joints"),
+            format!("joint number {j} is not in 1..={nv}"),
+        ));
     }
     Ok(())
+}
+
+/// What a scenario's joint checks need of its model: the joint count, the roles (held, trunk,
+/// ground) and, for a robot, the joint names its keys may use.
+pub struct JointSpace {
+    /// Number of joints.
+    pub nv: usize,
+    /// The model's roles.
+    pub roles: crate::model::Roles,
+    /// The joint names keys may use (a `[model]` robot); `None`: numbers only.
+    pub names: Option<Vec<String>>,
+}
+
+impl JointSpace {
+    /// The built-in body: joints 1..=54 by number.
+    pub fn paper() -> JointSpace {
+        JointSpace {
+            nv: PAPER_NJ,
+            roles: model::paper_roles(),
+            names: None,
+        }
+    }
+
+    /// A model's joints, by number or by name.
+    pub fn of(model: &Model) -> JointSpace {
+        JointSpace {
+            nv: model.nv(),
+            roles: model.roles.clone(),
+            names: Some(model.joints.iter().map(|j| j.name.clone()).collect()),
+        }
+    }
+
+    fn joint(&self, j: usize, what: &str) -> Result<()> {
+        if (1..=self.nv).contains(&j) {
+            Ok(())
+        } else {
+            Err(Error::input(
+                what,
+                format!("joint number {j} is not in 1..={}", self.nv),
+            ))
+        }
+    }
+
+    /// A key's joint number (1-based): a number, or a joint name where names are allowed.
+    fn key(&self, k: &str, what: &str) -> Result<usize> {
+        if let Ok(j) = k.parse::<usize>() {
+            self.joint(j, what)?;
+            return Ok(j);
+        }
+        match &self.names {
+            Some(n) => n.iter().position(|n| n == k).map(|i| i + 1).ok_or_else(|| {
+                Error::input(
+                    what,
+                    format!("no joint of the model is named `{k}` (keys are joint numbers 1..={} or names)", self.nv),
+                )
+            }),
+            None => Err(Error::input(
+                what,
+                format!("keys are paper joint numbers 1..={}", self.nv),
+            )),
+        }
+    }
+
+    fn name(&self, j: usize) -> Option<&str> {
+        self.names
+            .as_ref()?
+            .get(j.checked_sub(1)?)
+            .map(String::as_str)
+    }
+
+    fn is_ground(&self, j: usize) -> bool {
+        self.roles.ground.is_some_and(|g| g.contains(&(j - 1)))
+    }
 }
 
 #[cfg(test)]

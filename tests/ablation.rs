@@ -34,7 +34,7 @@ fn run(s: &Setup, c: Controller) -> (Recording, Metrics) {
     let mut sim =
         Simulation::with_reference(&s.sc, s.model.clone(), Arc::clone(&s.reference), c).unwrap();
     sim.run().unwrap();
-    let p = s.sc.perturbation.joint_indices();
+    let p = s.sc.perturbation.joint_indices(&s.model);
     let m = metrics::metrics(&s.model, &sim.recording, s.sc.control.zone_mm, &p);
     (std::mem::take(&mut sim.recording), m)
 }

@@ -503,6 +503,12 @@ fn scenario_reference_matches_the_scenario_types() {
     full.sensing.noise_seed = 7;
     full.walk.friction = 0.7;
     full.control.fuzzy.k_fuzzy.joints = vec![7];
+    full.model = Some(halfstep::scenario::ModelSource {
+        urdf: "package://talos_data/robots/talos_reduced_box.urdf".into(),
+        map: "talos.toml".into(),
+        support: halfstep::scenario::Side::Left,
+        package_path: vec!["robots".into()],
+    });
     scenarios.push(full);
     let mut leaves = BTreeSet::new();
     for s in &scenarios {

@@ -15,7 +15,7 @@ fn run(sc: &Scenario, local: LocalKind) -> (Simulation, Metrics) {
     let r = Arc::new(gait::reference(sc, &model).unwrap());
     let mut sim = Simulation::with_reference(sc, model.clone(), r, local).unwrap();
     sim.run().unwrap();
-    let pert = sc.perturbation.joint_indices();
+    let pert = sc.perturbation.joint_indices(&model);
     let m = metrics::metrics(&model, &sim.recording, sc.control.zone_mm, &pert);
     (sim, m)
 }

@@ -207,3 +207,153 @@ fn talos_and_g1_import_and_stand_on_their_sole() {
         29,
     );
 }
+
+/// `halfstep ARGS` with the robots folder on ROS_PACKAGE_PATH (how the robot scenarios find
+/// their `package://` URDFs).
+fn halfstep(dir: &Path, args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_halfstep"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("ROS_PACKAGE_PATH", dir)
+        .args(args)
+        .output()
+        .expect("runs halfstep")
+}
+
+fn ok_json(out: std::process::Output, what: &str) -> Value {
+    assert!(
+        out.status.success(),
+        "{what}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON")
+}
+
+/// The numbers of a TOML array line `"KEY" = [a, b, …]` or `KEY = […]` in `text`.
+fn toml_row(text: &str, key: &str) -> Vec<f64> {
+    let line = text
+        .lines()
+        .find(|l| l.split('=').next().map(str::trim) == Some(key))
+        .unwrap_or_else(|| panic!("no line {key}"));
+    let inner = line.split_once('[').unwrap().1.split_once(']').unwrap().0;
+    inner
+        .split(',')
+        .map(|x| x.trim().parse().unwrap())
+        .collect()
+}
+
+/// Issue 23 item 4: the paper's experiment on Talos and the G1, each with the gait that
+/// `halfstep design-gait` designs for its size (the scenario holds what it printed, unedited).
+#[test]
+fn the_paper_experiment_runs_on_talos_and_g1() {
+    let Some(dir) = robots_dir() else { return };
+    // Talos's support hip roll compensates (its trunk has no roll), so nine leg joints are
+    // prescribed there; the G1's waist pitch and roll compensate, as the paper's lumbar joints.
+    for (sc, joints, legs) in [
+        ("scenarios/talos-pid.toml", 35, 9),
+        ("scenarios/g1-pid.toml", 32, 10),
+    ] {
+        // The shipped gait is the design command's output (printed to 3 decimals).
+        let out = halfstep(&dir, &["design-gait", sc]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let printed = String::from_utf8(out.stdout).unwrap();
+        assert!(String::from_utf8_lossy(&out.stderr).contains(&format!("({joints} joints")));
+        let file = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(sc)).unwrap();
+        let keys: Vec<&str> = printed
+            .lines()
+            .filter(|l| l.starts_with('"'))
+            .map(|l| l.split('"').nth(1).unwrap())
+            .collect();
+        assert_eq!(keys.len(), legs, "{sc}: the prescribed leg joints");
+        for k in keys {
+            let (a, b) = (
+                toml_row(&printed, &format!("\"{k}\"")),
+                toml_row(&file, &format!("\"{k}\"")),
+            );
+            assert_eq!(a, b, "{sc}: gait.joints_deg.{k} is not the design's");
+        }
+        for k in ["x_m", "y_m"] {
+            assert_eq!(
+                toml_row(&printed, k),
+                toml_row(&file, k),
+                "{sc}: zmp_reference.{k}"
+            );
+        }
+        // The semi-inverse method meets the ZMP path with the map's compensators.
+        let r = ok_json(halfstep(&dir, &["reference", sc, "--json"]), sc);
+        let mismatch = r["max_zmp_mismatch_mm"].as_f64().unwrap();
+        assert!(mismatch < 1e-6, "{sc}: ZMP mismatch {mismatch} mm");
+        let c = ok_json(halfstep(&dir, &["compare", sc, "--json"]), sc);
+        let rms = |k: &str| c[k]["zmp_dev_rms_mm"].as_f64().unwrap();
+        // What was measured (findings page): Δu_ZMP brings the ZMP closer than u_ref alone; the
+        // paper's four keep the ZMP in the sole; and, as on the paper body, no controller keeps
+        // the capture point in the reachable region.
+        assert!(
+            rms("zmp_only") < rms("baseline"),
+            "{sc}: {} vs {}",
+            rms("zmp_only"),
+            rms("baseline")
+        );
+        for k in ["baseline", "zmp_only", "pid", "fuzzy", "capture_step"] {
+            assert!(
+                c[k]["capture_point_left_region_s"].is_number(),
+                "{sc} {k}: {}",
+                c[k]
+            );
+        }
+        for k in ["baseline", "zmp_only", "pid", "fuzzy"] {
+            assert_eq!(c[k]["balance_kept"], true, "{sc} {k}: {}", c[k]["outcome"]);
+        }
+    }
+}
+
+/// Talos's trunk has a yaw, not a roll: as the lateral compensator the semi-inverse method
+/// cannot use it (the finding the scenario's comment states); the support hip roll works.
+#[test]
+fn talos_trunk_yaw_cannot_compensate_the_lateral_zmp() {
+    let Some(dir) = robots_dir() else { return };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("scenarios/talos-pid.toml")).unwrap();
+    let map = root.join("assets/robots/talos.toml");
+    let tmp = std::env::temp_dir().join(format!("halfstep-talos-yaw-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let yaw = text
+        .replace("compensating = [17, 8]", "compensating = [17, 16]")
+        .replace(
+            "\"../assets/robots/talos.toml\"",
+            &format!("{:?}", map.display().to_string()),
+        );
+    assert_ne!(yaw, text);
+    let (a, b) = (tmp.join("yaw.toml"), tmp.join("yaw-designed.toml"));
+    std::fs::write(&a, yaw).unwrap();
+    // The hip roll is prescribed again (designed), torso_1 compensates.
+    let out = halfstep(
+        &dir,
+        &[
+            "design-gait",
+            a.to_str().unwrap(),
+            "-o",
+            b.to_str().unwrap(),
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        std::fs::read_to_string(&b)
+            .unwrap()
+            .contains("leg_right_2_joint")
+    );
+    let out = halfstep(&dir, &["reference", b.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("trunk falls over"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&tmp).ok();
+}

@@ -309,5 +309,20 @@ fn print_text(imp: &Imported, map: Option<&RobotMap>, rr: Option<&Rerooted>) {
             rr.model.nv() - 3 - support,
             rr.model.total_mass_kg
         );
+        // A `[model]` scenario's joint numbers are these.
+        let names: Vec<String> = rr
+            .model
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                let sign = match rr.joint_source[i] {
+                    JointSource::Imported { sign, .. } if sign < 0.0 => " (negated)",
+                    _ => "",
+                };
+                format!("{} {}{sign}", i + 1, j.name)
+            })
+            .collect();
+        println!("  joint numbers: {}", names.join(", "));
     }
 }

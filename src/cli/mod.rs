@@ -3,6 +3,7 @@
 pub mod animate;
 pub mod bench;
 pub mod core;
+pub mod design;
 pub mod experiment;
 #[cfg(feature = "gui")]
 pub mod figures;

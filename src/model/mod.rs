@@ -260,6 +260,14 @@ impl Model {
         Ok(m)
     }
 
+    /// The joint a scenario key names (0-based): its number (1-based), or its name.
+    pub fn joint_key(&self, key: &str) -> Option<usize> {
+        match key.parse::<usize>() {
+            Ok(n) => (1..=self.nv()).contains(&n).then(|| n - 1),
+            Err(_) => self.joints.iter().position(|j| j.name == key),
+        }
+    }
+
     /// The same model with `roles` (checked: every index within the model).
     pub fn with_roles(mut self, roles: Roles) -> Result<Model> {
         roles.check(self.nv())?;

@@ -102,6 +102,9 @@ struct Builder<'a> {
     source: Vec<JointSource>,
     link_source: Vec<Option<Option<usize>>>,
     link_frame: Vec<Se3>,
+    /// The imported joint whose subtree goes last among its siblings (the map's ZMP-x trunk
+    /// compensator): the semi-inverse method needs the upper body to be the last joints.
+    last: Option<usize>,
 }
 
 impl Builder<'_> {
@@ -163,10 +166,14 @@ impl Builder<'_> {
             );
             self.emit(parent, k);
         }
-        let kids: Vec<usize> = match body {
+        let mut kids: Vec<usize> = match body {
             Some(i) => m.children[i].clone(),
             None => (0..m.nv()).filter(|&c| m.parents[c].is_none()).collect(),
         };
+        if let Some(l) = self.last {
+            // Stable: the other subtrees keep their imported order.
+            kids.sort_by_key(|&c| c == l || m.ancestors(l).contains(&(c as u16)));
+        }
         for c in kids {
             if self.on_path[c] {
                 continue;
@@ -261,6 +268,7 @@ pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result
         source: Vec::with_capacity(n + 3),
         link_source: Vec::with_capacity(n + 3),
         link_frame: Vec::with_capacity(n + 3),
+        last: map.map(|mp| mp.zmp_x.index),
     };
     for (k, (name, axis)) in [
         ("ground_roll", Axis::X),

@@ -337,15 +337,12 @@ impl Simulation {
         }
         let mut q = reference.row(&reference.q, 0).to_vec();
         for (k, off) in &sc.perturbation.offsets_deg {
-            let j: usize = k
-                .parse()
-                .map_err(|_| Error::input("perturbation", "bad key"))?;
-            if j == 0 || j > nv {
-                return Err(Error::input(
+            let j = model.joint_key(k).map(|i| i + 1).ok_or_else(|| {
+                Error::input(
                     format!("perturbation.offsets_deg.\"{k}\""),
-                    format!("joint number {j} is not in 1..={nv}"),
-                ));
-            }
+                    format!("names no joint (numbers 1..={nv} or the model's joint names)"),
+                )
+            })?;
             q[j - 1] += off.to_radians();
             let (lo, hi) = model.joints[j - 1].limits_rad;
             if q[j - 1] < lo || q[j - 1] > hi {

@@ -10,7 +10,7 @@
 //! ([`Reroot`]), and the next half-step runs in the new step frame.
 
 mod double_support;
-mod replan;
+pub(crate) mod replan;
 mod reroot;
 
 pub use double_support::{DoubleSupportPlan, DoubleSupportRef, double_support_reference};

@@ -99,7 +99,10 @@ pub(crate) fn ik5(
 }
 
 /// A point of one link and the tilt (z axis's x, y) of another: the legs' IK tasks.
-fn point_and_tilt(point_link: usize, tilt_link: usize) -> impl Fn(&Model, &Data) -> [f64; 5] {
+pub(crate) fn point_and_tilt(
+    point_link: usize,
+    tilt_link: usize,
+) -> impl Fn(&Model, &Data) -> [f64; 5] {
     move |_, d| {
         let p = d.o_m_i[point_link].p;
         let z = d.o_m_i[tilt_link].r.col(2);

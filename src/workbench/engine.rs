@@ -108,7 +108,7 @@ pub(super) fn ablation_of(
     sc: &Scenario,
     fork: Option<&(usize, Scenario)>,
 ) -> super::app::Ablation {
-    let perturbed = sc.perturbation.joint_indices();
+    let perturbed = sc.perturbation.joint_indices(model);
     let one = |c: Controller| {
         run_controller(model, reference, sc, c, fork)
             .map(|(sim, _)| metrics::metrics(model, &sim.recording, sc.control.zone_mm, &perturbed))
@@ -128,7 +128,7 @@ impl Engine {
         error: Option<String>,
     ) -> RunResult {
         let model = self.model.clone().expect("a model");
-        let perturbed = sc.perturbation.joint_indices();
+        let perturbed = sc.perturbation.joint_indices(&model);
         let m = metrics::metrics(&model, &rec, sc.control.zone_mm, &perturbed);
         let zone = sc.control.zone_mm * 1e-3;
         let left_zone = rec.zmp.iter().zip(&rec.zmp_ref).position(|(a, r)| {

@@ -299,7 +299,7 @@ pub fn figures_cmd(
         .zip(&runs)
         .map(|(c, r)| (display_name(*c), &r.0))
         .collect();
-    let mut joints = sc.perturbation.joint_indices();
+    let mut joints = sc.perturbation.joint_indices(&model);
     joints.sort_unstable();
     let p = series::PerturbedPlot {
         runs: &named,

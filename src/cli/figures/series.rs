@@ -322,7 +322,7 @@ mod tests {
             m.effort
         );
         assert!(last > 0.0);
-        let joints = sc.perturbation.joint_indices();
+        let joints = sc.perturbation.joint_indices(&model);
         let n = rec.len() - 1;
         assert!((perturbed_norm_deg(rec, 0, &joints) - m.perturbed_error_initial_deg).abs() < 1e-9);
         assert!((perturbed_norm_deg(rec, n, &joints) - m.perturbed_error_final_deg).abs() < 1e-9);
