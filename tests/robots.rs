@@ -357,3 +357,37 @@ fn talos_trunk_yaw_cannot_compensate_the_lateral_zmp() {
     );
     std::fs::remove_dir_all(&tmp).ok();
 }
+
+/// Issue 23 item 5 (its fallback): the viewer draws an imported robot. Its meshes are not loaded;
+/// the re-rooted model gets capsules and boxes from its joints and soles, so an offscreen
+/// screenshot shows a body (before, only the ZMP markers were drawn: under 1000 dark pixels).
+#[test]
+fn the_viewer_draws_a_robot() {
+    let Some(dir) = robots_dir() else { return };
+    let tmp = std::env::temp_dir().join(format!("halfstep-robot-shot-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    for sc in ["scenarios/talos-pid.toml", "scenarios/g1-pid.toml"] {
+        let png = tmp.join("shot.png");
+        let out = halfstep(
+            &dir,
+            &["screenshot", sc, "--time", "0.2", "-o", png.to_str().unwrap()],
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        if !out.status.success() && err.contains("adapter") {
+            assert!(
+                std::env::var("HALFSTEP_REQUIRE_ADAPTER").as_deref() != Ok("1"),
+                "HALFSTEP_REQUIRE_ADAPTER=1 but: {err}"
+            );
+            eprintln!("SKIPPED (no graphics adapter): {err}");
+            return;
+        }
+        assert!(out.status.success(), "{sc}: {err}");
+        let img = image::open(&png).unwrap().to_rgb8();
+        let dark = img
+            .pixels()
+            .filter(|p| p.0.iter().map(|&c| c as u32).sum::<u32>() < 300)
+            .count();
+        assert!(dark > 10_000, "{sc}: {dark} dark pixels: no body drawn");
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+}

@@ -26,7 +26,7 @@
 use super::{LegMap, RobotMap};
 use crate::dynamics::{Data, forward_kinematics};
 use crate::error::{Error, Result};
-use crate::model::{Actuator, Joint, LegChain, Link, Model, Role, Roles};
+use crate::model::{Actuator, Joint, LegChain, Link, Model, Role, Roles, Shape};
 use crate::spatial::{Axis, Inertia, Se3, V3};
 use crate::urdf::Imported;
 use std::collections::HashMap;
@@ -345,6 +345,7 @@ pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result
             }
         }
     }
+    viewer_shapes(&joints, &mut links);
     let roles = rerooted_roles(&joints, map, sole_link, &new_index);
     let mut model = Model::from_parts(joints, links)?.with_roles(roles)?;
     model.gravity = m.gravity;
@@ -363,6 +364,69 @@ pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result
         sole_in_world,
         new_index,
     })
+}
+
+/// Shapes for the viewer (the URDF's meshes are not loaded): a foot is a 2 cm box over its sole
+/// polygon; a link with one child a capsule from its origin to the child's joint, with several a
+/// box around their joints, a leaf a capsule to twice its CoM offset; massless links and links
+/// whose children sit at their origin (inside a multi-axis joint) get none. Dynamics never read
+/// shapes.
+fn viewer_shapes(joints: &[Joint], links: &mut [Link]) {
+    for i in 0..links.len() {
+        let l = &links[i];
+        if l.shape.is_some() || l.inertia.mass_kg <= 0.0 {
+            continue;
+        }
+        let radius_m = if l.inertia.mass_kg > 3.0 { 0.045 } else { 0.03 };
+        let span = |pts: &[V3]| {
+            let (mut lo, mut hi) = (pts[0], pts[0]);
+            for p in pts {
+                lo = V3::new(lo.x.min(p.x), lo.y.min(p.y), lo.z.min(p.z));
+                hi = V3::new(hi.x.max(p.x), hi.y.max(p.y), hi.z.max(p.z));
+            }
+            (lo, hi)
+        };
+        let shape = if !l.sole_m.is_empty() {
+            let (lo, hi) = span(&l.sole_m);
+            let hi = V3::new(hi.x, hi.y, lo.z + 0.02);
+            Some(Shape::Box {
+                center_m: (lo + hi) * 0.5,
+                half_m: (hi - lo) * 0.5,
+            })
+        } else {
+            let kids: Vec<V3> = joints
+                .iter()
+                .filter(|j| j.parent == Some(i))
+                .map(|j| j.placement.p)
+                .filter(|p| p.norm() > 1e-3)
+                .collect();
+            match kids.len() {
+                0 if joints.iter().any(|j| j.parent == Some(i)) => None,
+                0 if l.inertia.com_m.norm() > 1e-3 => Some(Shape::Capsule {
+                    a_m: V3::ZERO,
+                    b_m: l.inertia.com_m * 2.0,
+                    radius_m,
+                }),
+                0 => None,
+                1 => Some(Shape::Capsule {
+                    a_m: V3::ZERO,
+                    b_m: kids[0],
+                    radius_m,
+                }),
+                _ => {
+                    let mut pts = kids;
+                    pts.push(V3::ZERO);
+                    let (lo, hi) = span(&pts);
+                    let pad = V3::new(0.03, 0.03, 0.03);
+                    Some(Shape::Box {
+                        center_m: (lo + hi) * 0.5,
+                        half_m: (hi - lo) * 0.5 + pad,
+                    })
+                }
+            }
+        };
+        links[i].shape = shape;
+    }
 }
 
 /// The re-rooted model's [`Roles`] (see [`reroot`]); `new_index` maps imported joints to new ones.
