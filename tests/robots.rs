@@ -370,7 +370,14 @@ fn the_viewer_draws_a_robot() {
         let png = tmp.join("shot.png");
         let out = halfstep(
             &dir,
-            &["screenshot", sc, "--time", "0.2", "-o", png.to_str().unwrap()],
+            &[
+                "screenshot",
+                sc,
+                "--time",
+                "0.2",
+                "-o",
+                png.to_str().unwrap(),
+            ],
         );
         let err = String::from_utf8_lossy(&out.stderr);
         if !out.status.success() && err.contains("adapter") {

@@ -816,3 +816,42 @@ fn the_help_menu_lists_the_keys_and_the_guide_has_the_same_table() {
         );
     }
 }
+
+/// Issue 23: File → Open on a robot's scenario (Talos from example-robot-data, the folder
+/// `HALFSTEP_ROBOTS_DIR` names; skipped without it unless `HALFSTEP_REQUIRE_ROBOTS=1`) simulates
+/// the robot and the tables show its own joint numbers.
+#[test]
+fn a_robot_scenario_opens_and_simulates() {
+    let Some(dir) = std::env::var_os("HALFSTEP_ROBOTS_DIR") else {
+        assert!(
+            std::env::var("HALFSTEP_REQUIRE_ROBOTS").as_deref() != Ok("1"),
+            "HALFSTEP_ROBOTS_DIR is not set (HALFSTEP_REQUIRE_ROBOTS=1)"
+        );
+        eprintln!("SKIPPED: set HALFSTEP_ROBOTS_DIR (see tests/robots.rs)");
+        return;
+    };
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    // A copy that finds the robot through its own package path (no process environment).
+    let text = std::fs::read_to_string(root.join("scenarios/talos-pid.toml")).unwrap();
+    let map = root.join("assets/robots/talos.toml");
+    let text = text.replace(
+        "\"../assets/robots/talos.toml\"",
+        &format!(
+            "{:?}\npackage_path = [{:?}]",
+            map.display().to_string(),
+            dir
+        ),
+    );
+    let tmp = std::env::temp_dir().join(format!("halfstep-ui-robot-{}.toml", std::process::id()));
+    std::fs::write(&tmp, text).unwrap();
+    let mut h = harness(App::paper());
+    let opened = h.state_mut().open(&tmp);
+    assert!(opened, "{:?}", h.state().status);
+    h.run();
+    let app = h.state();
+    assert_eq!(app.scenario.name, "talos-pid");
+    assert!(app.len() > 300, "{} samples", app.len());
+    assert!(app.other.is_some(), "both regulators simulated");
+    h.get_by_label("Table 1 kp 5,7 max");
+    std::fs::remove_file(&tmp).ok();
+}
