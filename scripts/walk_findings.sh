@@ -7,7 +7,12 @@
 #                                        (walk.capture_step.k_xi; the default 0 is off)
 #   PARAMS="walk.capture_step.zmp_offset=false ..." scripts/walk_findings.sh ...
 #                                        any other scenario paths set for every run
+#   SCENARIO=scenarios/talos-walk-pid.toml JOINTS="leg_right_6_joint leg_right_2_joint leg_left_2_joint leg_left_6_joint" \
+#     scripts/walk_findings.sh ...       another walk (a robot's: its URDF on ROS_PACKAGE_PATH) and
+#                                        the keys of its four pattern joints (the paper's 9 15 16 22)
 set -euo pipefail
+SCENARIO="${SCENARIO:-scenarios/walk-pid.toml}"
+read -r J1 J2 J3 J4 <<< "${JOINTS:-9 15 16 22}"
 BIN="${1:-target/release/halfstep}"
 OUT="${2:-$(mktemp -d)/walk_findings.jsonl}"
 rm -f "$OUT"
@@ -19,12 +24,12 @@ for amp in 0 3 5; do
     extra=()
     if [ -n "${KXI:-}" ]; then extra=(--param "walk.capture_step.k_xi=$KXI"); fi
     for p in ${PARAMS:-}; do extra+=(--param "$p"); done
-    "$BIN" sweep scenarios/walk-pid.toml -o "$part" "${extra[@]}" \
+    "$BIN" sweep "$SCENARIO" -o "$part" "${extra[@]}" \
       --controllers baseline,zmp_only,pid,fuzzy,capture_step \
-      --param "perturbation.offsets_deg.9=$(python3 -c "print($a*$amp)")" \
-      --param "perturbation.offsets_deg.15=$(python3 -c "print($b*$amp)")" \
-      --param "perturbation.offsets_deg.16=$(python3 -c "print($c*$amp)")" \
-      --param "perturbation.offsets_deg.22=$(python3 -c "print($d*$amp)")" >/dev/null
+      --param "perturbation.offsets_deg.$J1=$(python3 -c "print($a*$amp)")" \
+      --param "perturbation.offsets_deg.$J2=$(python3 -c "print($b*$amp)")" \
+      --param "perturbation.offsets_deg.$J3=$(python3 -c "print($c*$amp)")" \
+      --param "perturbation.offsets_deg.$J4=$(python3 -c "print($d*$amp)")" >/dev/null
     sed "s/^{/{\"pattern\":$k,\"amplitude_deg\":$amp,/" "$part" >> "$OUT"
     rm -f "$part"
   done

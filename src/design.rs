@@ -165,7 +165,10 @@ pub fn design_gait(
         let up = lift * (std::f64::consts::PI * s).sin().powi(2);
         if opts.walk {
             let x = -step + 2.0 * step * smooth(s);
-            (V3::new(x, ankle0.y, h_a + 0.001 + up), 0.0)
+            // 1 mm above the ground at lift-off, 3 mm below it at the end: the foot strikes
+            // the ground (moving down) just before the single support's end.
+            let z = h_a + 0.001 - 0.004 * smooth(s) + up;
+            (V3::new(x, ankle0.y, z), 0.0)
         } else {
             let (xa, xb) = (-0.26 / 0.30 * step, step);
             let x = xa + (xb - xa) * smooth(s);

@@ -361,6 +361,7 @@ fn talos_trunk_yaw_cannot_compensate_the_lateral_zmp() {
 /// Issue 23 item 5 (its fallback): the viewer draws an imported robot. Its meshes are not loaded;
 /// the re-rooted model gets capsules and boxes from its joints and soles, so an offscreen
 /// screenshot shows a body (before, only the ZMP markers were drawn: under 1000 dark pixels).
+#[cfg(feature = "gui")]
 #[test]
 fn the_viewer_draws_a_robot() {
     let Some(dir) = robots_dir() else { return };
@@ -395,6 +396,61 @@ fn the_viewer_draws_a_robot() {
             .filter(|p| p.0.iter().map(|&c| c as u32).sum::<u32>() < 300)
             .count();
         assert!(dark > 10_000, "{sc}: {dark} dark pixels: no body drawn");
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+}
+
+/// Walking on with a robot (issue 19 on issue 23's Talos): the support exchange re-roots Talos at
+/// each landing sole through its links' mirror map (by name). What was measured: unperturbed,
+/// `capture_step` walks the four half-steps and the paper's four fall at step 3 (the trunk tilts
+/// 45°); under the paper's pattern at 5° all five fall in step 2.
+#[test]
+fn talos_walks_on_with_capture_step() {
+    let Some(dir) = robots_dir() else { return };
+    let sc = "scenarios/talos-walk-pid.toml";
+    let zero = [
+        "leg_right_6_joint",
+        "leg_right_2_joint",
+        "leg_left_2_joint",
+        "leg_left_6_joint",
+    ]
+    .map(|j| format!("perturbation.offsets_deg.{j}=0"));
+    let tmp = std::env::temp_dir().join(format!("halfstep-talos-walk-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let lines = tmp.join("walk.jsonl");
+    let mut args = vec!["sweep", sc, "-o", lines.to_str().unwrap()];
+    args.extend(["--controllers", "baseline,zmp_only,pid,fuzzy,capture_step"]);
+    for z in &zero {
+        args.extend(["--param", z.as_str()]);
+    }
+    let out = halfstep(&dir, &args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&lines).unwrap();
+    let rows: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(rows.len(), 5);
+    for r in &rows {
+        let m = r.get("metrics").unwrap_or(r);
+        let c = r["controller"].as_str().unwrap();
+        if c == "capture_step" {
+            assert_eq!(m["steps_completed"], 4, "{c}: {}", m["outcome"]);
+            assert_eq!(m["fell"], false, "{c}: {}", m["outcome"]);
+        } else {
+            assert_eq!(m["fell"], true, "{c}: {}", m["outcome"]);
+            assert_eq!(m["fall_step"], 3, "{c}: {}", m["outcome"]);
+        }
+    }
+    // Perturbed (the scenario's own 5° of the paper's pattern): every controller falls in step 2.
+    for c in ["pid", "capture_step"] {
+        let r = ok_json(halfstep(&dir, &["run", sc, "--controller", c, "--json"]), c);
+        assert_eq!(r["fell"], true, "{c}: {}", r["outcome"]);
+        assert_eq!(r["fall_step"], 2, "{c}: {}", r["outcome"]);
     }
     std::fs::remove_dir_all(&tmp).ok();
 }

@@ -282,6 +282,7 @@ pub fn paper_roles() -> Roles {
         trunk: (28..=48).map(ix).collect(),
         compensators: Some([ix(28), ix(30)]),
         mirror: None,
+        mirror_tolerance_m: None,
     }
 }
 

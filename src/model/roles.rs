@@ -84,6 +84,11 @@ pub struct Roles {
     /// which has no counterpart. The support exchange's re-rooting (`walk::Reroot`) reads it.
     /// `None` when not known (an imported robot, for now).
     pub mirror: Option<Vec<Option<usize>>>,
+    /// How far a link may be from its mirror image after the support exchange's re-rooting, m
+    /// (and m/s for its velocity); `None`: 1e-6, the built-in body's exact symmetry. An imported
+    /// robot is symmetric only as far as its URDF's numbers are (the G1's shoulders differ by
+    /// 0.01 mm): its re-rooting sets 1 mm.
+    pub mirror_tolerance_m: Option<f64>,
 }
 
 impl Roles {

@@ -346,10 +346,30 @@ pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result
         }
     }
     viewer_shapes(&joints, &mut links);
-    let roles = rerooted_roles(&joints, map, sole_link, &new_index);
+    let mut roles = rerooted_roles(&joints, map, sole_link, &new_index);
+    if map.is_some() {
+        roles.mirror = mirror_by_name(&links);
+        roles.mirror_tolerance_m = Some(1e-3);
+    }
     let mut model = Model::from_parts(joints, links)?.with_roles(roles)?;
     model.gravity = m.gravity;
     model.pelvis = link_of(None).unwrap_or(0);
+    // The head-carrying link (the fall test's pelvis-to-head line): the trunk's highest link at
+    // q = 0.
+    {
+        let mut d = Data::new(&model);
+        forward_kinematics(&model, &mut d, &vec![0.0; model.nv()]);
+        if let Some(h) = model
+            .roles
+            .trunk
+            .iter()
+            .copied()
+            .filter(|&i| model.joints[i].role == Role::Trunk)
+            .max_by(|&a, &b| d.o_m_i[a].p.z.total_cmp(&d.o_m_i[b].p.z))
+        {
+            model.head = h;
+        }
+    }
     model.support_foot = [2, 2];
     if let Some(k) = swing {
         model.swing_foot = [k, k];
@@ -364,6 +384,40 @@ pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result
         sole_in_world,
         new_index,
     })
+}
+
+/// The mirror map of the links by name (`right` ↔ `left`, `Right` ↔ `Left`, `RIGHT` ↔ `LEFT`;
+/// the first such part of the name): a link whose name has no side is its own mirror; the massless ground links
+/// have none. `None` when a sided name has no counterpart or no name has a side (the map then
+/// stays unknown).
+fn mirror_by_name(links: &[Link]) -> Option<Vec<Option<usize>>> {
+    let swap = |n: &str| -> Option<String> {
+        for (a, b) in [("right", "left"), ("Right", "Left"), ("RIGHT", "LEFT")] {
+            for (x, y) in [(a, b), (b, a)] {
+                if n.contains(x) {
+                    return Some(n.replacen(x, y, 1));
+                }
+            }
+        }
+        None
+    };
+    // Names without sides (the built-in body's export says `_l`/`_r`): no map, rather than every
+    // link its own mirror.
+    if !links.iter().any(|l| swap(&l.name).is_some()) {
+        return None;
+    }
+    links
+        .iter()
+        .map(|l| {
+            if l.inertia.mass_kg <= 0.0 {
+                return Some(None);
+            }
+            match swap(&l.name) {
+                None => Some(Some(links.iter().position(|k| k.name == l.name)?)),
+                Some(m) => links.iter().position(|k| k.name == m).map(Some),
+            }
+        })
+        .collect()
 }
 
 /// Shapes for the viewer (the URDF's meshes are not loaded): a foot is a 2 cm box over its sole
@@ -467,5 +521,6 @@ fn rerooted_roles(
             .collect(),
         compensators: map.map(|mp| [new_index[mp.zmp_x.index], new_index[mp.zmp_y.index]]),
         mirror: None,
+        mirror_tolerance_m: None,
     }
 }

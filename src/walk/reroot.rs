@@ -88,6 +88,9 @@ pub struct Reroot {
     /// coordinates, `l_old = S l_new + e`) is that minus the old link's origin at q = 0 in the
     /// old model (which may be re-pivoted).
     map: Vec<Option<(usize, V3)>>,
+    /// Each link's orientation at q = 0 (the mirrored link's frame may differ from the mirror
+    /// image of its own by a constant rotation: an imported robot's gripper frames).
+    r0: Vec<M3>,
     groups: Vec<Group>,
     /// The link the ground joints carry (the support sole's root).
     root: usize,
@@ -162,7 +165,13 @@ impl Reroot {
                 "the support sole's root link does not hang from the ground joints",
             ));
         }
-        Ok(Reroot { map, groups, root })
+        let r0 = d.o_m_i.iter().map(|x| x.r).collect();
+        Ok(Reroot {
+            map,
+            r0,
+            groups,
+            root,
+        })
     }
 
     /// The state `(q, v)` of `model` (old step frame), with the base translating at `base_vel`
@@ -185,10 +194,24 @@ impl Reroot {
         let n = model.nv();
         dynamics::forward_kinematics(old, d_old, &vec![0.0; n]);
         let o_old: Vec<V3> = d_old.o_m_i.iter().map(|x| x.p).collect();
+        // The constant rotation between a link's frame and the mirror image of its mirror link's
+        // (the identity on the built-in body).
+        let c: Vec<M3> = (0..n)
+            .map(|k| match self.map[k] {
+                Some((pi, _)) => S
+                    .mul(&d_old.o_m_i[pi].r)
+                    .mul(&S)
+                    .transpose()
+                    .mul(&self.r0[k]),
+                None => M3::IDENTITY,
+            })
+            .collect();
         let map: Vec<Option<(usize, V3)>> = self
             .map
             .iter()
-            .map(|m| m.map(|(k, mo)| (k, mo - o_old[k])))
+            // In the old link's frame (world-aligned at q = 0 on the built-in body; an imported
+            // robot's link frames may be rotated there).
+            .map(|m| m.map(|(k, mo)| (k, d_old.o_m_i[k].r.transpose().mul_v(mo - o_old[k]))))
             .collect();
         dynamics::center_of_mass_velocity(old, d_old, q, v);
         let data_old = &*d_old;
@@ -203,7 +226,7 @@ impl Reroot {
         // Mirrored poses (before the heading and origin of the new frame are chosen).
         let pose = |k: usize| -> Option<(M3, V3)> {
             let (pi, e) = map[k]?;
-            let r = S.mul(&old_r[pi]).mul(&S);
+            let r = S.mul(&old_r[pi]).mul(&S).mul(&c[k]);
             let p = S.mul_v(old_r[pi].mul_v(e) + old_p[pi]);
             Some((r, p))
         };
@@ -260,7 +283,13 @@ impl Reroot {
                 verr = verr.max((vo_new - rg.mul_v(S.mul_v(vo_old))).norm());
             }
         }
-        if err > 1e-6 || verr > 1e-6 {
+        // Position (m) and velocity (m/s) tolerances: the built-in body's exact symmetry, or
+        // an imported robot's (its velocity's ten times its position's: 1 mm, 1 cm/s).
+        let (tp, tv) = match model.roles.mirror_tolerance_m {
+            None => (1e-6, 1e-6),
+            Some(t) => (t, 10.0 * t),
+        };
+        if err > tp || verr > tv {
             return Err(Error::input(
                 "model",
                 format!(
@@ -284,13 +313,19 @@ impl Reroot {
     }
 }
 
-/// Newton on the group's relative rotation: Π Rot(axis_j, q_j) = rel (every joint frame is
-/// parallel to its parent at q = 0, so the placements add no rotation).
+/// Newton on the group's relative rotation: Π P_j Rot(axis_j, q_j) = rel, P_j the rotation of
+/// joint j's placement (the identity on the built-in body; an imported robot's joint frames may be
+/// rotated).
 fn solve_group(model: &Model, joints: &[usize], rel: &M3, q: &mut [f64]) -> Result<()> {
     let rot = |q: &[f64]| -> Vec<M3> {
         joints
             .iter()
-            .map(|&j| M3::rotation(model.axes[j].unit(), q[j]))
+            .map(|&j| {
+                model.joints[j]
+                    .placement
+                    .r
+                    .mul(&M3::rotation(model.axes[j].unit(), q[j]))
+            })
             .collect()
     };
     for _ in 0..30 {
@@ -301,7 +336,8 @@ fn solve_group(model: &Model, joints: &[usize], rel: &M3, q: &mut [f64]) -> Resu
         if d.norm() < 1e-14 {
             return Ok(());
         }
-        // Columns: each axis in the child (last) frame.
+        // Columns: each axis in the child (last) frame (joint k's axis is in its own frame,
+        // after its placement's rotation).
         let mut axes = Vec::with_capacity(joints.len());
         for k in 0..joints.len() {
             let after = rs[k + 1..].iter().fold(M3::IDENTITY, |a, r| a.mul(r));

@@ -49,11 +49,12 @@ pub fn valid_text(sc: &Scenario) {
     );
 }
 
-/// The built-in body (when no body file is named) builds into a finite model, or refuses with
+/// The built-in body (when no body file and no robot is named) builds into a finite model, or refuses with
 /// one line.
 pub fn valid_model(sc: &Scenario) {
-    // Files named in the scenario are not read here (a fuzzer must not read /dev/zero).
-    if sc.body.file.is_none() {
+    // Files named in the scenario (a body file, a `[model]` robot's URDF and map) are not read
+    // here (a fuzzer must not read /dev/zero).
+    if sc.body.file.is_none() && sc.model.is_none() {
         match sc.build_model() {
             Ok(m) => {
                 let p = model_problems(&m);
