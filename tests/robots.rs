@@ -400,22 +400,14 @@ fn the_viewer_draws_a_robot() {
     std::fs::remove_dir_all(&tmp).ok();
 }
 
-/// Walking on with a robot (issue 19 on issue 23's Talos): the support exchange re-roots Talos at
-/// each landing sole through its links' mirror map (by name). What was measured: unperturbed,
-/// `capture_step` walks the four half-steps and the paper's four fall at step 3 (the trunk tilts
-/// 45°); under the paper's pattern at 5° all five fall in step 2.
-#[test]
-fn talos_walks_on_with_capture_step() {
-    let Some(dir) = robots_dir() else { return };
-    let sc = "scenarios/talos-walk-pid.toml";
-    let zero = [
-        "leg_right_6_joint",
-        "leg_right_2_joint",
-        "leg_left_2_joint",
-        "leg_left_6_joint",
-    ]
-    .map(|j| format!("perturbation.offsets_deg.{j}=0"));
-    let tmp = std::env::temp_dir().join(format!("halfstep-talos-walk-{}", std::process::id()));
+/// The five controllers' walk metrics of `sc` unperturbed (its four pattern joints at 0).
+fn unperturbed_walks(dir: &Path, sc: &str, joints: [&str; 4]) -> Vec<Value> {
+    let zero = joints.map(|j| format!("perturbation.offsets_deg.{j}=0"));
+    let tmp = std::env::temp_dir().join(format!(
+        "halfstep-walk-{}-{}",
+        std::process::id(),
+        joints[0]
+    ));
     std::fs::create_dir_all(&tmp).unwrap();
     let lines = tmp.join("walk.jsonl");
     let mut args = vec!["sweep", sc, "-o", lines.to_str().unwrap()];
@@ -423,17 +415,37 @@ fn talos_walks_on_with_capture_step() {
     for z in &zero {
         args.extend(["--param", z.as_str()]);
     }
-    let out = halfstep(&dir, &args);
+    let out = halfstep(dir, &args);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
     let text = std::fs::read_to_string(&lines).unwrap();
-    let rows: Vec<Value> = text
-        .lines()
+    std::fs::remove_dir_all(&tmp).ok();
+    text.lines()
         .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+        .collect()
+}
+
+/// Walking on with a robot (issue 19 on issue 23's Talos): the support exchange re-roots Talos at
+/// each landing sole through its links' mirror map (by name). What was measured: unperturbed,
+/// `capture_step` walks the four half-steps and the paper's four fall at step 3 (the trunk tilts
+/// 45°); under the paper's pattern at 5° the two checked here fall in step 2.
+#[test]
+fn talos_walks_on_with_capture_step() {
+    let Some(dir) = robots_dir() else { return };
+    let sc = "scenarios/talos-walk-pid.toml";
+    let rows = unperturbed_walks(
+        &dir,
+        sc,
+        [
+            "leg_right_6_joint",
+            "leg_right_2_joint",
+            "leg_left_2_joint",
+            "leg_left_6_joint",
+        ],
+    );
     assert_eq!(rows.len(), 5);
     for r in &rows {
         let m = r.get("metrics").unwrap_or(r);
@@ -446,11 +458,38 @@ fn talos_walks_on_with_capture_step() {
             assert_eq!(m["fall_step"], 3, "{c}: {}", m["outcome"]);
         }
     }
-    // Perturbed (the scenario's own 5° of the paper's pattern): every controller falls in step 2.
+    // Perturbed (the scenario's own 5° of the paper's pattern).
     for c in ["pid", "capture_step"] {
         let r = ok_json(halfstep(&dir, &["run", sc, "--controller", c, "--json"]), c);
         assert_eq!(r["fell"], true, "{c}: {}", r["outcome"]);
         assert_eq!(r["fall_step"], 2, "{c}: {}", r["outcome"]);
     }
-    std::fs::remove_dir_all(&tmp).ok();
+}
+
+/// Walking on with the G1: the mirror re-rooting is exact enough for every exchange (it failed
+/// its own check at the second one before the mirror plane left the reversed chain out).
+/// Measured: unperturbed, `capture_step` walks the four half-steps; the paper's four complete two
+/// and step 3's swing foot does not land.
+#[test]
+fn the_g1_walks_on_with_capture_step() {
+    let Some(dir) = robots_dir() else { return };
+    let rows = unperturbed_walks(
+        &dir,
+        "scenarios/g1-walk-pid.toml",
+        [
+            "right_ankle_roll_joint",
+            "right_hip_roll_joint",
+            "left_hip_roll_joint",
+            "left_ankle_roll_joint",
+        ],
+    );
+    assert_eq!(rows.len(), 5);
+    for r in &rows {
+        let m = r.get("metrics").unwrap_or(r);
+        let c = r["controller"].as_str().unwrap();
+        let out = m["outcome"].as_str().unwrap();
+        assert!(!out.contains("support exchange failed"), "{c}: {out}");
+        let done = if c == "capture_step" { 4 } else { 2 };
+        assert_eq!(m["steps_completed"], done, "{c}: {out}");
+    }
 }

@@ -122,9 +122,22 @@ impl Reroot {
         let mut d = Data::new(model);
         dynamics::forward_kinematics(model, &mut d, &vec![0.0; n]);
         let o: Vec<V3> = d.o_m_i.iter().map(|x| x.p).collect();
-        // The mirror plane: the mean of the paired links' origins.
+        // The mirror plane: the mean of the paired links' origins. An imported robot's reversed
+        // support chain has its link frames at other joints than its partners' (the frame of
+        // the joint that now moves the link: the G1's ankle roll sits 17 mm below its pitch), so
+        // its pairs would bias the plane; they are left out there (the built-in body's multi-axis
+        // joints have no offsets: its pairs are exact, and all are kept, as before).
+        let support: Vec<usize> = match (&model.roles.mirror_tolerance_m, &model.roles.support) {
+            (Some(_), Some(_)) => (0..n)
+                .filter(|&i| model.joints[i].role == crate::model::Role::SupportLeg)
+                .collect(),
+            _ => Vec::new(),
+        };
         let (mut ys, mut cnt) = (0.0, 0.0);
         for (i, k) in mirror.iter().enumerate() {
+            if support.contains(&i) || k.is_some_and(|k| support.contains(&k)) {
+                continue;
+            }
             if let Some(k) = k.filter(|&k| k != i) {
                 ys += 0.5 * (o[i].y + o[k].y);
                 cnt += 1.0;
