@@ -334,7 +334,21 @@ pub fn boundary_cmd(
             );
         }
         let w = if b.walking() { 29 } else { 22 };
-        let mut head = format!("{:<22}", "signs of 9,15,16,22");
+        // A robot's pattern joints are its own (by role); name them.
+        let label = match &sc.model {
+            Some(_) => {
+                let m = sc.build_model()?;
+                let p = halfstep::boundary::pattern_joints(&m.roles)?;
+                let names: Vec<&str> = p.iter().map(|&j| m.joints[j - 1].name.as_str()).collect();
+                println!(
+                    "the pattern's joints (the paper's 9, 15, 16, 22: support ankle roll, support hip roll, swing hip roll, swing ankle roll): {}",
+                    names.join(", ")
+                );
+                "signs of those four"
+            }
+            None => "signs of 9,15,16,22",
+        };
+        let mut head = format!("{label:<22}");
         for c in b.controllers() {
             let _ = write!(head, "{c:>w$}");
         }
