@@ -56,6 +56,10 @@ pub struct Scenario {
     /// Directory that relative paths in the scenario are resolved against (not serialised).
     #[serde(skip)]
     pub base_dir: Option<PathBuf>,
+    /// The file it was read from, for messages about a `[model]` robot's joints, which are
+    /// checked when the model is built (not serialised; `None` for a scenario made in memory).
+    #[serde(skip)]
+    pub source: Option<String>,
 }
 
 /// A robot from URDF (issue 23): the tree imported (fixed joints merged, any axis), re-rooted at
@@ -685,6 +689,7 @@ impl Scenario {
         })?;
         let mut s = Scenario::from_toml(&text, &path.display().to_string())?;
         s.base_dir = path.parent().map(Path::to_path_buf);
+        s.source = Some(path.display().to_string());
         Ok(s)
     }
 
@@ -768,6 +773,11 @@ impl Scenario {
         if let Some(src) = &self.model {
             return Ok(self.build_robot(src)?.0.model);
         }
+        self.build_body()
+    }
+
+    /// The built-in body of `[body]` with the `[actuator]` drive.
+    fn build_body(&self) -> Result<Model> {
         let table = match &self.body.file {
             Some(f) => BodyTable::load(&self.resolve(f))?,
             None => BodyTable::default_table(),
@@ -779,6 +789,19 @@ impl Scenario {
     /// The `[model]` robot: imported, its map read, re-rooted at the support leg's sole, driven
     /// by `[actuator]` (not the ground joints), its joints checked against the scenario.
     pub fn build_robot(
+        &self,
+        src: &ModelSource,
+    ) -> Result<(crate::robot::Rerooted, crate::robot::RobotMap)> {
+        self.build_robot_in(src)
+            .map_err(|e| match (e, &self.source) {
+                (Error::Input { what, msg }, Some(file)) => {
+                    Error::input(format!("{file}: {what}"), msg)
+                }
+                (e, _) => e,
+            })
+    }
+
+    fn build_robot_in(
         &self,
         src: &ModelSource,
     ) -> Result<(crate::robot::Rerooted, crate::robot::RobotMap)> {

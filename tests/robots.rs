@@ -493,3 +493,54 @@ fn the_g1_walks_on_with_capture_step() {
         assert_eq!(m["steps_completed"], done, "{c}: {out}");
     }
 }
+
+/// Bad input in a robot's scenario (issue 23): a package that does not resolve, a joint name the
+/// robot lacks, a joint number beyond it → one line naming the scenario file and the field; exit 2.
+#[test]
+fn a_robot_scenarios_bad_input_names_its_file_and_field() {
+    let Some(dir) = robots_dir() else { return };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("scenarios/talos-pid.toml")).unwrap();
+    let map = root.join("assets/robots/talos.toml");
+    let text = text.replace(
+        "\"../assets/robots/talos.toml\"",
+        &format!("{:?}", map.display().to_string()),
+    );
+    let tmp = std::env::temp_dir().join(format!("halfstep-robot-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    for (k, (from, to, field, says)) in [
+        (
+            "package://talos_data/",
+            "package://talos_datx/",
+            "model.urdf",
+            "ROS_PACKAGE_PATH",
+        ),
+        (
+            "\"leg_left_6_joint\" = -5.0",
+            "\"leg_left_7_joint\" = -5.0",
+            "perturbation.offsets_deg.\"leg_left_7_joint\"",
+            "no joint of the model is named",
+        ),
+        (
+            "compensating = [17, 8]",
+            "compensating = [17, 99]",
+            "gait.compensating",
+            "not in 1..=35",
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        assert!(text.contains(from), "{from}");
+        let f = tmp.join(format!("bad{k}.toml"));
+        std::fs::write(&f, text.replace(from, to)).unwrap();
+        let out = halfstep(&dir, &["run", f.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        for w in [f.to_str().unwrap(), field, says] {
+            assert!(err.contains(w), "{w} not in: {err}");
+        }
+    }
+    std::fs::remove_dir_all(&tmp).ok();
+}
