@@ -1017,8 +1017,17 @@ impl Scenario {
                 "expected a non-negative number",
             ));
         }
+        let mut offset_joints = Vec::new();
         for (k, v) in &self.perturbation.offsets_deg {
-            key(k, "perturbation.offsets_deg")?;
+            if let Some(j) = key(k, "perturbation.offsets_deg")? {
+                if offset_joints.contains(&j) {
+                    return Err(Error::input(
+                        format!("perturbation.offsets_deg.\"{k}\""),
+                        format!("joint {j} is given twice (by number and by name)"),
+                    ));
+                }
+                offset_joints.push(j);
+            }
             if !(v.is_finite() && v.abs() <= 45.0) {
                 return Err(Error::input(
                     format!("perturbation.offsets_deg.\"{k}\""),

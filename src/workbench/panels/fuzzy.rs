@@ -63,7 +63,7 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
         .flatten()
         .find(|r| r.kind == LocalKind::Fuzzy && !r.rec.is_empty());
     let joints: Vec<usize> = (app.scenario.control.local_joints.iter().copied())
-        .filter(|j| (1..=PAPER_NJ).contains(j))
+        .filter(|j| (1..=app.model().map_or(PAPER_NJ, |m| m.nv())).contains(j))
         .collect();
     if app.fuzzy_joint >= joints.len() {
         app.fuzzy_joint = 0;

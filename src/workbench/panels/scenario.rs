@@ -51,6 +51,8 @@ pub const MAX_STEPS: usize = 20;
 pub fn ui(ui: &mut Ui, app: &mut App) {
     let before = app.scenario.clone();
     let mut drag = false;
+    // The model's joint count (a robot's, once built; the built-in body's before).
+    let nv = app.model().map_or(PAPER_NJ, |m| m.nv());
     let sc = &mut app.scenario;
     ui.heading("Scenario");
     ui.horizontal(|ui| {
@@ -70,7 +72,7 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
         )
         .1;
     });
-    perturbation(ui, sc, &mut drag);
+    perturbation(ui, sc, nv, &mut drag);
     egui::CollapsingHeader::new("Table 1: ZMP PID (Δu per mm)")
         .default_open(true)
         .show(ui, |ui| {
@@ -89,7 +91,7 @@ pub fn ui(ui: &mut Ui, app: &mut App) {
 }
 
 /// The perturbation: an offset per joint, added and removed.
-fn perturbation(ui: &mut Ui, sc: &mut Scenario, drag: &mut bool) {
+fn perturbation(ui: &mut Ui, sc: &mut Scenario, nv: usize, drag: &mut bool) {
     egui::CollapsingHeader::new("Perturbation")
         .default_open(true)
         .show(ui, |ui| {
@@ -117,11 +119,7 @@ fn perturbation(ui: &mut Ui, sc: &mut Scenario, drag: &mut bool) {
             ui.horizontal(|ui| {
                 let id = ui.make_persistent_id("newjoint");
                 let mut j: usize = ui.data_mut(|d| *d.get_temp_mut_or(id, 7usize));
-                ui.add(
-                    egui::DragValue::new(&mut j)
-                        .range(1..=PAPER_NJ)
-                        .prefix("joint "),
-                );
+                ui.add(egui::DragValue::new(&mut j).range(1..=nv).prefix("joint "));
                 ui.data_mut(|d| d.insert_temp(id, j));
                 if ui.button("add offset").clicked() {
                     sc.perturbation
