@@ -207,8 +207,9 @@ pub fn design_gait(
     };
     // Keyframes: pelvis placed so that the CoM is on the path; each solve starts from the last.
     let mut q = q0.clone();
-    // A bent-knee start (the straight leg is singular); the reversed support chain's angles are
-    // minus the anatomical ones, so its knee bends the other way; both signs are tried.
+    // A bent-knee start (the straight leg is singular): each knee toward the side of its limits
+    // (the reversed support chain's angles are minus the anatomical ones, so its knee bends the
+    // other way).
     let bend = 2.0 * (opts.hip_height_fraction.clamp(0.5, 1.0)).acos();
     let knee_s = model.roles.support_leg()?.knee;
     let knee_w = model.roles.swing_leg()?.knee;
@@ -245,16 +246,14 @@ pub fn design_gait(
                     )
                     .is_some()
             };
-            let mut ok = solve(&mut q);
             if k == 0 && it == 0 {
                 // Each knee bends to the side its limits allow (the larger range).
-                q.iter_mut().for_each(|x| *x = 0.0);
                 for j in [knee_s, knee_w] {
                     let (lo, hi) = model.joints[j].limits_rad;
                     q[j] = if hi.abs() >= lo.abs() { bend } else { -bend };
                 }
-                ok = solve(&mut q);
             }
+            let ok = solve(&mut q);
             if !ok {
                 return Err(Error::input(
                     "design",

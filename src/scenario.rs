@@ -65,8 +65,9 @@ pub struct Scenario {
 /// A robot from URDF (issue 23): the tree imported (fixed joints merged, any axis), re-rooted at
 /// the support leg's sole (`robot::reroot`), every joint but the ground contact driven by
 /// `[actuator]`. The scenario's joint numbers are then the re-rooted model's (1-based, printed by
-/// `halfstep import-urdf ROBOT --map MAP --sole SOLE`); the keys of `gait.joints_deg`,
-/// `perturbation.offsets_deg` and `control.zmp_signs` may also be the URDF's joint names.
+/// `halfstep import-urdf ROBOT --map MAP --sole SOLE`); the keys of `gait.joints_deg` and
+/// `perturbation.offsets_deg` may also be the URDF's joint names (`control.zmp_signs` and the
+/// joint lists stay numbers).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSource {
