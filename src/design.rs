@@ -36,6 +36,9 @@ pub struct DesignOptions {
     pub hip_height_fraction: f64,
     /// Keyframes over the half-step (the paper scenario's 11).
     pub keyframes: usize,
+    /// A standing posture of the joints off the legs (joint index, rad): held through the
+    /// half-step (constant keyframes) instead of 0; an SRDF's (`Scenario::robot_posture`).
+    pub posture: Vec<(usize, f64)>,
 }
 
 impl Default for DesignOptions {
@@ -45,6 +48,7 @@ impl Default for DesignOptions {
             step_m: None,
             hip_height_fraction: 0.97,
             keyframes: 11,
+            posture: Vec::new(),
         }
     }
 }
@@ -115,7 +119,18 @@ pub fn design_gait(
     let (pelvis, ankle) = (model.pelvis, model.swing_foot[0]);
     let nv = model.nv();
     let mut d = Data::new(model);
-    let q0 = vec![0.0; nv];
+    // The posture off the legs (the legs' ten main joints are designed).
+    let legs: Vec<usize> = support.iter().chain(swing.iter()).copied().collect();
+    let posture: Vec<(usize, f64)> = opts
+        .posture
+        .iter()
+        .copied()
+        .filter(|(j, _)| *j < nv && !legs.contains(j) && !model.roles.held.contains(*j))
+        .collect();
+    let mut q0 = vec![0.0; nv];
+    for &(j, v) in &posture {
+        q0[j] = v;
+    }
     dynamics::forward_kinematics(model, &mut d, &q0);
     let hip0 = d.o_m_i[hip].p;
     let ankle0 = d.o_m_i[ankle].p;
@@ -300,6 +315,9 @@ pub fn design_gait(
     let mut joints_deg = BTreeMap::new();
     for (k, &j) in support.iter().chain(swing.iter()).enumerate() {
         joints_deg.insert(key(j), vals.iter().map(|r| r[k].to_degrees()).collect());
+    }
+    for &(j, v) in &posture {
+        joints_deg.insert(key(j), vec![v.to_degrees(); nk]);
     }
     Ok(Design {
         zmp: ZmpReference {

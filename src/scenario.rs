@@ -82,6 +82,13 @@ pub struct ModelSource {
     /// Folders searched first for `package://NAME` (relative to the scenario's folder).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub package_path: Vec<String>,
+    /// An SRDF, found as `urdf` is, whose `posture` gives `halfstep design-gait` the standing
+    /// posture of the joints off the legs (arms, head, trunk) instead of 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub srdf: Option<String>,
+    /// The SRDF's `<group_state>` to use (needs `srdf`), e.g. Talos's `half_sitting`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub posture: Option<String>,
 }
 
 /// A leg of a robot's map.
@@ -852,6 +859,57 @@ impl Scenario {
         })?;
         self.validate_in(Some(&JointSpace::of(&rr.model)))?;
         Ok((rr, map))
+    }
+
+    /// The `[model]` robot's SRDF posture (`model.srdf`, `model.posture`) on `rr`'s joints: (joint
+    /// index, angle in the re-rooted model's sign, rad) for every joint it names; empty without
+    /// one. A posture joint the robot lacks (merged, locked) is left out.
+    pub fn robot_posture(&self, rr: &crate::robot::Rerooted) -> Result<Vec<(usize, f64)>> {
+        let Some(src) = &self.model else {
+            return Ok(Vec::new());
+        };
+        let (srdf, state) = match (&src.srdf, &src.posture) {
+            (None, None) => return Ok(Vec::new()),
+            (Some(f), Some(p)) => (f, p),
+            _ => {
+                return Err(Error::input(
+                    "model.posture",
+                    "model.srdf and model.posture go together",
+                ));
+            }
+        };
+        let pkg: Vec<PathBuf> = src.package_path.iter().map(|p| self.resolve(p)).collect();
+        let path = if srdf.starts_with("package://") {
+            let opts = crate::urdf::ImportOptions {
+                package_path: pkg,
+                ros_package_path: true,
+                base_dir: self.base_dir.clone(),
+            };
+            crate::urdf::resolve_package(srdf, &opts).ok_or_else(|| {
+                Error::input(
+                    "model.srdf",
+                    format!(
+                        "`{srdf}`: the package is not on model.package_path or ROS_PACKAGE_PATH"
+                    ),
+                )
+            })?
+        } else {
+            self.resolve(srdf)
+        };
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
+            path: path.display().to_string(),
+            source: e,
+        })?;
+        let named = crate::robot::srdf_posture(&text, &path.display().to_string(), state)?;
+        let mut out = Vec::new();
+        for (name, v) in named {
+            if let Some(i) = rr.model.joints.iter().position(|j| j.name == name)
+                && let crate::robot::JointSource::Imported { sign, .. } = rr.joint_source[i]
+            {
+                out.push((i, sign * v));
+            }
+        }
+        Ok(out)
     }
 
     /// Number of control samples in the half-step.

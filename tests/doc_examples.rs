@@ -508,6 +508,8 @@ fn scenario_reference_matches_the_scenario_types() {
         map: "talos.toml".into(),
         support: halfstep::scenario::Side::Left,
         package_path: vec!["robots".into()],
+        srdf: Some("package://talos_data/srdf/talos.srdf".into()),
+        posture: Some("half_sitting".into()),
     });
     scenarios.push(full);
     let mut leaves = BTreeSet::new();

@@ -544,3 +544,76 @@ fn a_robot_scenarios_bad_input_names_its_file_and_field() {
     }
     std::fs::remove_dir_all(&tmp).ok();
 }
+
+/// An SRDF posture (issue 23 item 1): with `model.srdf` and `model.posture = "half_sitting"`,
+/// `design-gait` holds Talos's arms, head and trunk in PAL's half-sitting posture through the
+/// half-step (constant keyframes, in the URDF's angles: the arms are not on the reversed chain), and
+/// the experiment runs on it.
+#[test]
+fn an_srdf_posture_holds_the_joints_off_the_legs() {
+    let Some(dir) = robots_dir() else { return };
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("scenarios/talos-pid.toml")).unwrap();
+    let map = root.join("assets/robots/talos.toml");
+    let text = text.replace(
+        "\"../assets/robots/talos.toml\"",
+        &format!(
+            "{:?}\nsrdf = \"package://talos_data/srdf/talos.srdf\"\nposture = \"half_sitting\"",
+            map.display().to_string()
+        ),
+    );
+    let tmp = std::env::temp_dir().join(format!("halfstep-srdf-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let (a, b) = (tmp.join("hs.toml"), tmp.join("hs-designed.toml"));
+    std::fs::write(&a, text).unwrap();
+    let out = halfstep(&dir, &["design-gait", a.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let printed = String::from_utf8(out.stdout).unwrap();
+    // half_sitting: arm_left_4_joint -0.525366 rad; the compensating torso_2 is solved, not held.
+    let arm = toml_row(&printed, "\"arm_left_4_joint\"");
+    assert_eq!(arm.len(), 11);
+    assert!(
+        arm.iter()
+            .all(|v| (v - (-0.525366f64).to_degrees()).abs() < 1e-3),
+        "{arm:?}"
+    );
+    assert!(!printed.contains("\"torso_2_joint\""), "{printed}");
+    let out = halfstep(
+        &dir,
+        &[
+            "design-gait",
+            a.to_str().unwrap(),
+            "-o",
+            b.to_str().unwrap(),
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let c = ok_json(
+        halfstep(&dir, &["compare", b.to_str().unwrap(), "--json"]),
+        "compare",
+    );
+    for k in ["baseline", "zmp_only", "pid", "fuzzy"] {
+        assert_eq!(c[k]["balance_kept"], true, "{k}: {}", c[k]["outcome"]);
+    }
+    // A state the SRDF lacks: one line naming the file and the states it has.
+    let bad = std::fs::read_to_string(&a)
+        .unwrap()
+        .replace("half_sitting", "standing");
+    std::fs::write(&a, bad).unwrap();
+    let out = halfstep(&dir, &["design-gait", a.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("talos.srdf") && err.contains("half_sitting"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&tmp).ok();
+}

@@ -44,11 +44,20 @@ pub fn design_cmd(a: &DesignArgs) -> CliResult {
     {
         anyhow::bail!("--step: expected a length in (0, 2) m, got {s}");
     }
-    let model = sc.build_model()?;
+    // A robot's SRDF posture (model.srdf, model.posture) holds the joints off the legs.
+    let (model, posture) = match &sc.model {
+        Some(src) => {
+            let (rr, _) = sc.build_robot(src)?;
+            let posture = sc.robot_posture(&rr).context("model.srdf")?;
+            (rr.model, posture)
+        }
+        None => (sc.build_model()?, Vec::new()),
+    };
     let opts = DesignOptions {
         walk: a.walk,
         step_m: a.step,
         hip_height_fraction: a.hip_height,
+        posture,
         ..DesignOptions::default()
     };
     let d = design_gait(

@@ -39,6 +39,62 @@ mod reroot;
 
 pub use reroot::{JointSource, Rerooted, reroot};
 
+/// A named posture of an SRDF (`<group_state name="…">`, e.g. Talos's `half_sitting`): each
+/// single-valued `<joint name value>` in URDF angles, rad (a multi-valued one, the floating base's
+/// `root_joint`, is left out). Errors name the file, the line and what was expected.
+pub fn srdf_posture(text: &str, file: &str, state: &str) -> Result<Vec<(String, f64)>> {
+    let doc = roxmltree::Document::parse(text)
+        .map_err(|e| Error::input(format!("{file}:{}", e.pos().row), e.to_string()))?;
+    let line = |n: roxmltree::Node| format!("{file}:{}", doc.text_pos_at(n.range().start).row);
+    let gs = doc
+        .root_element()
+        .children()
+        .find(|n| n.has_tag_name("group_state") && n.attribute("name") == Some(state))
+        .ok_or_else(|| {
+            let names: Vec<&str> = doc
+                .root_element()
+                .children()
+                .filter(|n| n.has_tag_name("group_state"))
+                .filter_map(|n| n.attribute("name"))
+                .collect();
+            Error::input(
+                file,
+                format!(
+                    "no <group_state name=\"{state}\">; the file has: {}",
+                    if names.is_empty() {
+                        "none".to_string()
+                    } else {
+                        names.join(", ")
+                    }
+                ),
+            )
+        })?;
+    let mut out = Vec::new();
+    for j in gs.children().filter(|n| n.has_tag_name("joint")) {
+        let (Some(name), Some(value)) = (j.attribute("name"), j.attribute("value")) else {
+            return Err(Error::input(line(j), "<joint>: expected name and value"));
+        };
+        let vals: Vec<&str> = value.split_whitespace().collect();
+        if vals.len() != 1 {
+            continue;
+        }
+        let v: f64 = vals[0].parse().map_err(|_| {
+            Error::input(
+                line(j),
+                format!("<joint name=\"{name}\">: value `{value}` is not a number"),
+            )
+        })?;
+        if !v.is_finite() {
+            return Err(Error::input(
+                line(j),
+                format!("<joint name=\"{name}\">: value is not finite"),
+            ));
+        }
+        out.push((name.to_string(), v));
+    }
+    Ok(out)
+}
+
 use crate::dynamics::{Data, forward_kinematics};
 use crate::error::{Error, Result};
 use crate::model::Role;

@@ -256,3 +256,38 @@ fn rerooted_roles_come_from_the_map() {
     ));
     assert!(missing(imp.model.with_ground_pivot(V3::ZERO).unwrap_err()));
 }
+
+#[test]
+fn an_srdf_posture_is_read_by_name_and_its_errors_name_the_line() {
+    let srdf = r#"<robot name="r">
+  <group_state name="half_sitting" group="all">
+    <joint name="root_joint" value="0. 0. 1.0 0. 0. 0. 1." />
+    <joint name="arm_left_4_joint" value="-0.525366" />
+    <joint name="torso_2_joint" value="0.006761" />
+  </group_state>
+  <group_state name="zero" group="all"/>
+</robot>"#;
+    let p = super::srdf_posture(srdf, "r.srdf", "half_sitting").unwrap();
+    assert_eq!(
+        p,
+        vec![
+            ("arm_left_4_joint".to_string(), -0.525366),
+            ("torso_2_joint".to_string(), 0.006761)
+        ]
+    );
+    let e = super::srdf_posture(srdf, "r.srdf", "standing")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("r.srdf") && e.contains("half_sitting, zero"),
+        "{e}"
+    );
+    let bad = srdf.replace("-0.525366", "abc");
+    let e = super::srdf_posture(&bad, "r.srdf", "half_sitting")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("r.srdf:4") && e.contains("arm_left_4_joint"),
+        "{e}"
+    );
+}
