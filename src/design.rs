@@ -36,6 +36,9 @@ pub struct DesignOptions {
     pub hip_height_fraction: f64,
     /// Keyframes over the half-step (the paper scenario's 11).
     pub keyframes: usize,
+    /// Key the keyframes by joint number (the built-in body's scenarios) instead of joint name
+    /// (a robot's).
+    pub keys_by_number: bool,
     /// A standing posture of the joints off the legs (joint index, rad): held through the
     /// half-step (constant keyframes) instead of 0; an SRDF's (`Scenario::robot_posture`).
     pub posture: Vec<(usize, f64)>,
@@ -48,6 +51,7 @@ impl Default for DesignOptions {
             step_m: None,
             hip_height_fraction: 0.97,
             keyframes: 11,
+            keys_by_number: false,
             posture: Vec::new(),
         }
     }
@@ -58,8 +62,7 @@ impl Default for DesignOptions {
 pub struct Design {
     /// Keyframe times, s.
     pub times_s: Vec<f64>,
-    /// Keyframes in degrees, by scenario key (the built-in body's joint numbers, a robot's
-    /// joint names).
+    /// Keyframes in degrees, by scenario key (joint numbers or names: `keys_by_number`).
     pub joints_deg: BTreeMap<String, Vec<f64>>,
     /// The ZMP path.
     pub zmp: ZmpReference,
@@ -306,7 +309,7 @@ pub fn design_gait(
         com_m.push(com);
     }
     let key = |j: usize| -> String {
-        if model.joints.iter().all(|jt| jt.name.starts_with('j')) && nv == crate::model::PAPER_NJ {
+        if opts.keys_by_number {
             (j + 1).to_string()
         } else {
             model.joints[j].name.clone()
@@ -344,7 +347,11 @@ mod tests {
     fn the_paper_body_gets_the_shipped_gait_back() {
         let sc = crate::scenario::Scenario::paper();
         let model = sc.build_model().unwrap();
-        let d = design_gait(&model, 0.5, 0.02, &DesignOptions::default()).unwrap();
+        let opts = DesignOptions {
+            keys_by_number: true,
+            ..DesignOptions::default()
+        };
+        let d = design_gait(&model, 0.5, 0.02, &opts).unwrap();
         assert_eq!(d.joints_deg.len(), 10);
         let mut worst: f64 = 0.0;
         for (k, v) in &sc.gait.joints_deg {

@@ -691,10 +691,7 @@ impl Scenario {
 
     /// Reads a scenario file.
     pub fn load(path: &Path) -> Result<Scenario> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            source: e,
-        })?;
+        let text = read_text(path)?;
         let mut s = Scenario::from_toml(&text, &path.display().to_string())?;
         s.base_dir = path.parent().map(Path::to_path_buf);
         s.source = Some(path.display().to_string());
@@ -737,10 +734,7 @@ impl Scenario {
     /// `base_dir` the one recorded in the first line (without that line, the file's folder, as
     /// [`Scenario::load`]), so that relative paths resolve as they did before the crash.
     pub fn load_recovery(path: &Path) -> Result<Scenario> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            source: e,
-        })?;
+        let text = read_text(path)?;
         let mut s = Scenario::from_toml(&text, &path.display().to_string())?;
         s.base_dir = path.parent().map(Path::to_path_buf);
         if let Some(rest) = text
@@ -813,40 +807,15 @@ impl Scenario {
         &self,
         src: &ModelSource,
     ) -> Result<(crate::robot::Rerooted, crate::robot::RobotMap)> {
-        let pkg: Vec<PathBuf> = src.package_path.iter().map(|p| self.resolve(p)).collect();
-        let find = |f: &str, what: &str| -> Result<PathBuf> {
-            if f.starts_with("package://") {
-                let opts = crate::urdf::ImportOptions {
-                    package_path: pkg.clone(),
-                    ros_package_path: true,
-                    base_dir: self.base_dir.clone(),
-                };
-                crate::urdf::resolve_package(f, &opts).ok_or_else(|| {
-                    Error::input(
-                        what,
-                        format!(
-                            "`{f}`: the package is not on model.package_path or ROS_PACKAGE_PATH"
-                        ),
-                    )
-                })
-            } else {
-                Ok(self.resolve(f))
-            }
-        };
-        let read = |p: &Path| {
-            std::fs::read_to_string(p).map_err(|e| Error::Io {
-                path: p.display().to_string(),
-                source: e,
-            })
-        };
-        let urdf = find(&src.urdf, "model.urdf")?;
+        let urdf = self.model_file(src, &src.urdf, "model.urdf")?;
         let opts = crate::urdf::ImportOptions {
-            package_path: pkg.clone(),
+            package_path: self.package_dirs(src),
             ros_package_path: true,
             base_dir: urdf.parent().map(Path::to_path_buf),
         };
-        let imp = crate::urdf::import(&read(&urdf)?, &urdf.display().to_string(), &opts)?;
-        let map = crate::robot::RobotMap::load(&find(&src.map, "model.map")?, &imp)?;
+        let imp = crate::urdf::import(&read_text(&urdf)?, &urdf.display().to_string(), &opts)?;
+        let map =
+            crate::robot::RobotMap::load(&self.model_file(src, &src.map, "model.map")?, &imp)?;
         let sole = match src.support {
             Side::Right => map.right.sole_link.clone(),
             Side::Left => map.left.sole_link.clone(),
@@ -861,6 +830,31 @@ impl Scenario {
         Ok((rr, map))
     }
 
+    /// The `[model]`'s folders searched first for `package://NAME` (relative to the scenario).
+    fn package_dirs(&self, src: &ModelSource) -> Vec<PathBuf> {
+        src.package_path.iter().map(|p| self.resolve(p)).collect()
+    }
+
+    /// A file the `[model]` names (`what`: its field): `package://NAME/…` on
+    /// [`Scenario::package_dirs`], then `ROS_PACKAGE_PATH`; any other path relative to the
+    /// scenario's folder.
+    fn model_file(&self, src: &ModelSource, f: &str, what: &str) -> Result<PathBuf> {
+        if !f.starts_with("package://") {
+            return Ok(self.resolve(f));
+        }
+        let opts = crate::urdf::ImportOptions {
+            package_path: self.package_dirs(src),
+            ros_package_path: true,
+            base_dir: self.base_dir.clone(),
+        };
+        crate::urdf::resolve_package(f, &opts).ok_or_else(|| {
+            Error::input(
+                what,
+                format!("`{f}`: the package is not on model.package_path or ROS_PACKAGE_PATH"),
+            )
+        })
+    }
+
     /// The `[model]` robot's SRDF posture (`model.srdf`, `model.posture`) on `rr`'s joints: (joint
     /// index, angle in the re-rooted model's sign, rad) for every joint it names; empty without
     /// one. A posture joint the robot lacks (merged, locked) is left out.
@@ -868,38 +862,12 @@ impl Scenario {
         let Some(src) = &self.model else {
             return Ok(Vec::new());
         };
-        let (srdf, state) = match (&src.srdf, &src.posture) {
-            (None, None) => return Ok(Vec::new()),
-            (Some(f), Some(p)) => (f, p),
-            _ => {
-                return Err(Error::input(
-                    "model.posture",
-                    "model.srdf and model.posture go together",
-                ));
-            }
+        // `validate` refuses one without the other.
+        let (Some(srdf), Some(state)) = (&src.srdf, &src.posture) else {
+            return Ok(Vec::new());
         };
-        let pkg: Vec<PathBuf> = src.package_path.iter().map(|p| self.resolve(p)).collect();
-        let path = if srdf.starts_with("package://") {
-            let opts = crate::urdf::ImportOptions {
-                package_path: pkg,
-                ros_package_path: true,
-                base_dir: self.base_dir.clone(),
-            };
-            crate::urdf::resolve_package(srdf, &opts).ok_or_else(|| {
-                Error::input(
-                    "model.srdf",
-                    format!(
-                        "`{srdf}`: the package is not on model.package_path or ROS_PACKAGE_PATH"
-                    ),
-                )
-            })?
-        } else {
-            self.resolve(srdf)
-        };
-        let text = std::fs::read_to_string(&path).map_err(|e| Error::Io {
-            path: path.display().to_string(),
-            source: e,
-        })?;
+        let path = self.model_file(src, srdf, "model.srdf")?;
+        let text = read_text(&path)?;
         let named = crate::robot::srdf_posture(&text, &path.display().to_string(), state)?;
         let mut out = Vec::new();
         for (name, v) in named {
@@ -971,6 +939,14 @@ impl Scenario {
             ));
         }
         self.walk.validate()?;
+        if let Some(m) = &self.model
+            && m.srdf.is_some() != m.posture.is_some()
+        {
+            return Err(Error::input(
+                "model.posture",
+                "model.srdf and model.posture go together",
+            ));
+        }
         self.actuator.validate("actuator")?;
         let nv = js.map(|j| j.nv);
         let joint = |j: usize, what: &str| -> Result<()> {
@@ -1214,6 +1190,14 @@ fn number_runs(ix: impl Iterator<Item = usize>, sep: &str) -> String {
     runs.iter().map(run).collect::<Vec<_>>().join(", ")
 }
 
+/// A file's text; an error names the file.
+fn read_text(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        source: e,
+    })
+}
+
 fn increasing(t: &[f64], what: &str) -> Result<()> {
     if t.len() < 2 {
         return Err(Error::input(what, "expected at least two times"));
@@ -1272,18 +1256,18 @@ fn schedule_ok(r: &Schedule, what: &str, nv: Option<usize>) -> Result<()> {
 
 /// What a scenario's joint checks need of its model: the joint count, the roles (held, trunk,
 /// ground) and, for a robot, the joint names its keys may use.
-pub struct JointSpace {
+struct JointSpace {
     /// Number of joints.
-    pub nv: usize,
+    nv: usize,
     /// The model's roles.
-    pub roles: crate::model::Roles,
+    roles: crate::model::Roles,
     /// The joint names keys may use (a `[model]` robot); `None`: numbers only.
-    pub names: Option<Vec<String>>,
+    names: Option<Vec<String>>,
 }
 
 impl JointSpace {
     /// The built-in body: joints 1..=54 by number.
-    pub fn paper() -> JointSpace {
+    fn paper() -> JointSpace {
         JointSpace {
             nv: PAPER_NJ,
             roles: model::paper_roles(),
@@ -1292,7 +1276,7 @@ impl JointSpace {
     }
 
     /// A model's joints, by number or by name.
-    pub fn of(model: &Model) -> JointSpace {
+    fn of(model: &Model) -> JointSpace {
         JointSpace {
             nv: model.nv(),
             roles: model.roles.clone(),

@@ -228,6 +228,34 @@ fn ok_json(out: std::process::Output, what: &str) -> Value {
     serde_json::from_slice(&out.stdout).expect("JSON")
 }
 
+/// The stdout of a run that must succeed (else its stderr in the failure).
+fn ok_stdout(out: std::process::Output) -> String {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8")
+}
+
+/// A fresh scratch folder of this test process.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("halfstep-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `scenarios/talos-pid.toml`'s text with its map named by an absolute path (so that a copy
+/// anywhere finds it) and `extra` lines added to its `[model]`.
+fn talos_scenario(extra: &str) -> String {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("scenarios/talos-pid.toml")).unwrap();
+    let map = root.join("assets/robots/talos.toml");
+    let rel = "\"../assets/robots/talos.toml\"";
+    assert!(text.contains(rel));
+    text.replace(rel, &format!("{:?}{extra}", map.display().to_string()))
+}
+
 /// The numbers of a TOML array line `"KEY" = [a, b, …]` or `KEY = […]` in `text`.
 fn toml_row(text: &str, key: &str) -> Vec<f64> {
     let line = text
@@ -315,41 +343,21 @@ fn the_paper_experiment_runs_on_talos_and_g1() {
 #[test]
 fn talos_trunk_yaw_cannot_compensate_the_lateral_zmp() {
     let Some(dir) = robots_dir() else { return };
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("scenarios/talos-pid.toml")).unwrap();
-    let map = root.join("assets/robots/talos.toml");
-    let tmp = std::env::temp_dir().join(format!("halfstep-talos-yaw-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
-    let yaw = text
-        .replace("compensating = [17, 8]", "compensating = [17, 16]")
-        .replace(
-            "\"../assets/robots/talos.toml\"",
-            &format!("{:?}", map.display().to_string()),
-        );
+    let tmp = scratch("talos-yaw");
+    let text = talos_scenario("");
+    let yaw = text.replace("compensating = [17, 8]", "compensating = [17, 16]");
     assert_ne!(yaw, text);
     let (a, b) = (tmp.join("yaw.toml"), tmp.join("yaw-designed.toml"));
     std::fs::write(&a, yaw).unwrap();
     // The hip roll is prescribed again (designed), torso_1 compensates.
-    let out = halfstep(
-        &dir,
-        &[
-            "design-gait",
-            a.to_str().unwrap(),
-            "-o",
-            b.to_str().unwrap(),
-        ],
-    );
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    ok_stdout(halfstep(&dir, &["design-gait", a, "-o", b]));
     assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(
-        std::fs::read_to_string(&b)
+        std::fs::read_to_string(b)
             .unwrap()
             .contains("leg_right_2_joint")
     );
-    let out = halfstep(&dir, &["reference", b.to_str().unwrap()]);
+    let out = halfstep(&dir, &["reference", b]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
         !out.status.success() && err.contains("trunk falls over"),
@@ -365,8 +373,7 @@ fn talos_trunk_yaw_cannot_compensate_the_lateral_zmp() {
 #[test]
 fn the_viewer_draws_a_robot() {
     let Some(dir) = robots_dir() else { return };
-    let tmp = std::env::temp_dir().join(format!("halfstep-robot-shot-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
+    let tmp = scratch("robot-shot");
     for sc in ["scenarios/talos-pid.toml", "scenarios/g1-pid.toml"] {
         let png = tmp.join("shot.png");
         let out = halfstep(
@@ -403,24 +410,14 @@ fn the_viewer_draws_a_robot() {
 /// The five controllers' walk metrics of `sc` unperturbed (its four pattern joints at 0).
 fn unperturbed_walks(dir: &Path, sc: &str, joints: [&str; 4]) -> Vec<Value> {
     let zero = joints.map(|j| format!("perturbation.offsets_deg.{j}=0"));
-    let tmp = std::env::temp_dir().join(format!(
-        "halfstep-walk-{}-{}",
-        std::process::id(),
-        joints[0]
-    ));
-    std::fs::create_dir_all(&tmp).unwrap();
+    let tmp = scratch(&format!("walk-{}", joints[0]));
     let lines = tmp.join("walk.jsonl");
     let mut args = vec!["sweep", sc, "-o", lines.to_str().unwrap()];
     args.extend(["--controllers", "baseline,zmp_only,pid,fuzzy,capture_step"]);
     for z in &zero {
         args.extend(["--param", z.as_str()]);
     }
-    let out = halfstep(dir, &args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok_stdout(halfstep(dir, &args));
     let text = std::fs::read_to_string(&lines).unwrap();
     std::fs::remove_dir_all(&tmp).ok();
     text.lines()
@@ -499,15 +496,8 @@ fn the_g1_walks_on_with_capture_step() {
 #[test]
 fn a_robot_scenarios_bad_input_names_its_file_and_field() {
     let Some(dir) = robots_dir() else { return };
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("scenarios/talos-pid.toml")).unwrap();
-    let map = root.join("assets/robots/talos.toml");
-    let text = text.replace(
-        "\"../assets/robots/talos.toml\"",
-        &format!("{:?}", map.display().to_string()),
-    );
-    let tmp = std::env::temp_dir().join(format!("halfstep-robot-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
+    let text = talos_scenario("");
+    let tmp = scratch("robot-bad");
     for (k, (from, to, field, says)) in [
         (
             "package://talos_data/",
@@ -552,27 +542,14 @@ fn a_robot_scenarios_bad_input_names_its_file_and_field() {
 #[test]
 fn an_srdf_posture_holds_the_joints_off_the_legs() {
     let Some(dir) = robots_dir() else { return };
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(root.join("scenarios/talos-pid.toml")).unwrap();
-    let map = root.join("assets/robots/talos.toml");
-    let text = text.replace(
-        "\"../assets/robots/talos.toml\"",
-        &format!(
-            "{:?}\nsrdf = \"package://talos_data/srdf/talos.srdf\"\nposture = \"half_sitting\"",
-            map.display().to_string()
-        ),
+    let text = talos_scenario(
+        "\nsrdf = \"package://talos_data/srdf/talos.srdf\"\nposture = \"half_sitting\"",
     );
-    let tmp = std::env::temp_dir().join(format!("halfstep-srdf-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).unwrap();
+    let tmp = scratch("srdf");
     let (a, b) = (tmp.join("hs.toml"), tmp.join("hs-designed.toml"));
     std::fs::write(&a, text).unwrap();
-    let out = halfstep(&dir, &["design-gait", a.to_str().unwrap()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let printed = String::from_utf8(out.stdout).unwrap();
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let printed = ok_stdout(halfstep(&dir, &["design-gait", a]));
     // half_sitting: arm_left_4_joint -0.525366 rad; the compensating torso_2 is solved, not held.
     let arm = toml_row(&printed, "\"arm_left_4_joint\"");
     assert_eq!(arm.len(), 11);
@@ -582,33 +559,17 @@ fn an_srdf_posture_holds_the_joints_off_the_legs() {
         "{arm:?}"
     );
     assert!(!printed.contains("\"torso_2_joint\""), "{printed}");
-    let out = halfstep(
-        &dir,
-        &[
-            "design-gait",
-            a.to_str().unwrap(),
-            "-o",
-            b.to_str().unwrap(),
-        ],
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let c = ok_json(
-        halfstep(&dir, &["compare", b.to_str().unwrap(), "--json"]),
-        "compare",
-    );
+    ok_stdout(halfstep(&dir, &["design-gait", a, "-o", b]));
+    let c = ok_json(halfstep(&dir, &["compare", b, "--json"]), "compare");
     for k in ["baseline", "zmp_only", "pid", "fuzzy"] {
         assert_eq!(c[k]["balance_kept"], true, "{k}: {}", c[k]["outcome"]);
     }
     // A state the SRDF lacks: one line naming the file and the states it has.
-    let bad = std::fs::read_to_string(&a)
+    let bad = std::fs::read_to_string(a)
         .unwrap()
         .replace("half_sitting", "standing");
-    std::fs::write(&a, bad).unwrap();
-    let out = halfstep(&dir, &["design-gait", a.to_str().unwrap()]);
+    std::fs::write(a, bad).unwrap();
+    let out = halfstep(&dir, &["design-gait", a]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(

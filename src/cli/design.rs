@@ -57,6 +57,8 @@ pub fn design_cmd(a: &DesignArgs) -> CliResult {
         walk: a.walk,
         step_m: a.step,
         hip_height_fraction: a.hip_height,
+        // The built-in body's scenarios key joints by number, a robot's by name.
+        keys_by_number: sc.model.is_none(),
         posture,
         ..DesignOptions::default()
     };

@@ -364,7 +364,6 @@ pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result
             .trunk
             .iter()
             .copied()
-            .filter(|&i| model.joints[i].role == Role::Trunk)
             .max_by(|&a, &b| d.o_m_i[a].p.z.total_cmp(&d.o_m_i[b].p.z))
         {
             model.head = h;
@@ -387,9 +386,9 @@ pub fn reroot(imp: &Imported, sole_link: &str, map: Option<&RobotMap>) -> Result
 }
 
 /// The mirror map of the links by name (`right` ↔ `left`, `Right` ↔ `Left`, `RIGHT` ↔ `LEFT`;
-/// the first such part of the name): a link whose name has no side is its own mirror; the massless ground links
-/// have none. `None` when a sided name has no counterpart or no name has a side (the map then
-/// stays unknown).
+/// the first such part of the name): a link whose name has no side is its own mirror; the
+/// massless ground links have none. `None` when a sided name has no counterpart or no name has a
+/// side (the map then stays unknown).
 fn mirror_by_name(links: &[Link]) -> Option<Vec<Option<usize>>> {
     let swap = |n: &str| -> Option<String> {
         for (a, b) in [("right", "left"), ("Right", "Left"), ("RIGHT", "LEFT")] {

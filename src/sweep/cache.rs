@@ -8,12 +8,14 @@ use crate::scenario::Scenario;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, OnceLock};
 
-/// The parts of a scenario that the model and the reference depend on, serialised: body,
-/// actuator, gait, ZMP path, the timing's duration, sample time and substeps, and the base
-/// directory (paths in the scenario are relative to it); None when they cannot be serialised.
+/// The parts of a scenario that the model and the reference depend on, serialised: the robot
+/// (`[model]`) or the body, actuator, gait, ZMP path, the timing's duration, sample time and
+/// substeps, and the base directory (paths in the scenario are relative to it); None when they
+/// cannot be serialised.
 pub fn reference_bytes(sc: &Scenario) -> Option<Vec<u8>> {
     let t = &sc.timing;
     serde_json::to_vec(&(
+        &sc.model,
         &sc.body,
         &sc.actuator,
         &sc.gait,
@@ -102,6 +104,20 @@ mod tests {
         let mut timing = sc.clone();
         timing.timing.sample_s = 0.002;
         assert_ne!(reference_bytes(&timing), reference_bytes(&sc));
+        // A robot, and the other sole of it, are other models.
+        let mut robot = sc.clone();
+        robot.model = Some(crate::scenario::ModelSource {
+            urdf: "r.urdf".into(),
+            map: "r.toml".into(),
+            support: crate::scenario::Side::Right,
+            package_path: Vec::new(),
+            srdf: None,
+            posture: None,
+        });
+        assert_ne!(reference_bytes(&robot), reference_bytes(&sc));
+        let mut left = robot.clone();
+        left.model.as_mut().unwrap().support = crate::scenario::Side::Left;
+        assert_ne!(reference_bytes(&left), reference_bytes(&robot));
     }
 
     #[test]
