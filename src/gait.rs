@@ -407,6 +407,9 @@ pub struct Reference {
     /// The shift of the prescribed ZMP path this step's solve used (a later step steered to the
     /// periodic end state; zero otherwise). `zmp_ref` includes it.
     pub zmp_shift: ZmpShift,
+    /// The shift of the pelvis this step's solve used (a later step steered by the pelvis;
+    /// zero otherwise). `q`, `v`, `a` include it.
+    pub pelvis_shift: PelvisShift,
     /// What a steered solve leaves for the next step's (its full coefficients and Jacobian);
     /// `None` for an unsteered reference.
     pub steer_warm: Option<SteerWarm>,
@@ -464,6 +467,8 @@ struct Solver<'a> {
     tail_ok: bool,
     /// The shift of the prescribed ZMP path (zero but for a later step steered to its end state).
     shift: ZmpShift,
+    /// The shift of the pelvis (zero but for a later step steered by it).
+    pelvis_shift: PelvisShift,
 }
 
 /// Basis functions per axis of a [`ZmpShift`].
@@ -480,6 +485,18 @@ pub struct Steer {
     pub end: [f64; 4],
     /// The previous step's solve, to start from (`None`: from no shift, a fresh Jacobian).
     pub warm: Option<SteerWarm>,
+    /// What the steering moves: the ZMP path or the pelvis (`walk.trunk_steer`).
+    pub by: SteerBy,
+}
+
+/// What steers a later step's trunk to the periodic end state (`walk.trunk_steer`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SteerBy {
+    /// A shift of the ZMP path ([`ZmpShift`]): uses the sole's room.
+    #[default]
+    ZmpPath,
+    /// A horizontal shift of the pelvis by the support leg ([`PelvisShift`]; the ZMP path kept).
+    Pelvis,
 }
 
 /// A steered solve's result that the next step's solve starts from: the shift coefficients it
@@ -542,6 +559,169 @@ impl ZmpShift {
     }
 }
 
+/// A horizontal shift of the pelvis over a later step of duration T, made by the support leg's
+/// five main joints with the pelvis's height and tilt kept, the swing leg's five main joints
+/// keeping the swing foot where it was (both to first order: one joint direction per axis, from
+/// the legs' Jacobians at the step's end, so that the landing is the plan's):
+/// Δq(t) = Σ_k g_k Σ_j c_kj B_j(s), s = t / T, B_0 = s³(10 − 15s + 6s²) (the pelvis ends the step
+/// moved), B_j = s^(j+2)(1 − s)² for j = 1 … 3 (zero at the end); no jump in q, v or a at the
+/// start. The ZMP path is unchanged: the semi-inverse trunk answers the pelvis's motion (the hip
+/// strategy). Why the end value: with the ZMP path fixed, the CoM's end state is nearly fixed
+/// (the linear inverted pendulum), so the trunk's end lean is set by where the pelvis ends; a shift
+/// zero at both ends barely moves it (measured: 154 mm of pelvis travel to steer the
+/// unperturbed walk, and the reference loses ground contact). `walk.trunk_steer = "pelvis"`,
+/// issue 19.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PelvisShift {
+    /// T, s (0: no shift).
+    pub duration_s: f64,
+    /// Coefficients c_kj (k = x, y), m.
+    pub c_m: [[f64; ZMP_SHIFT_BASIS]; 2],
+    /// g_x, g_y: (joint, rad per m of pelvis travel) of the legs' main joints.
+    dirs: [Vec<(usize, f64)>; 2],
+}
+
+/// The pose of link `l` as (x, y, z, z-axis x, z-axis y) at `q`.
+fn pose5(model: &Model, d: &mut Data, q: &[f64], l: usize) -> [f64; 5] {
+    dynamics::forward_kinematics(model, d, q);
+    let o = &d.o_m_i[l];
+    let z = o.r.col(2);
+    [o.p.x, o.p.y, o.p.z, z.x, z.y]
+}
+
+/// The 5×5 Jacobian of [`pose5`] of link `l` in the joints `js` at `q` (finite differences).
+fn jac5(
+    model: &Model,
+    d: &mut Data,
+    q: &mut [f64],
+    l: usize,
+    js: &[usize; 5],
+) -> nalgebra::SMatrix<f64, 5, 5> {
+    let base = pose5(model, d, q, l);
+    let h = 1e-7;
+    let mut jac = nalgebra::SMatrix::<f64, 5, 5>::zeros();
+    for (c, &j) in js.iter().enumerate() {
+        let keep = q[j];
+        q[j] = keep + h;
+        let e = pose5(model, d, q, l);
+        q[j] = keep;
+        for r in 0..5 {
+            jac[(r, c)] = (e[r] - base[r]) / h;
+        }
+    }
+    jac
+}
+
+impl PelvisShift {
+    /// The shift's joint directions for prescription `p` on `model` at its posture of the step's
+    /// end; an error where a leg is singular there.
+    fn new(model: &Model, p: &Prescription, duration_s: f64) -> Result<PelvisShift> {
+        let (leg, swing) = (
+            model.roles.support_leg()?.main(),
+            model.roles.swing_leg()?.main(),
+        );
+        let nv = model.nv();
+        let (mut q, mut v, mut a) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+        p.fill(duration_s, &mut q, &mut v, &mut a);
+        let mut d = Data::new(model);
+        let singular = || {
+            Error::input(
+                "walk.trunk_steer",
+                "a leg cannot move the pelvis (or keep the swing foot) with height and tilt kept: singular at the step's end",
+            )
+        };
+        let ok = |g: &nalgebra::SVector<f64, 5>| g.iter().all(|x| x.is_finite() && x.abs() < 1e3);
+        let lu = jac5(model, &mut d, &mut q, model.pelvis, &leg).lu();
+        let js = jac5(model, &mut d, &mut q, model.swing_foot[0], &swing).lu();
+        let mut dirs: [Vec<(usize, f64)>; 2] = [Vec::new(), Vec::new()];
+        for (k, dir) in dirs.iter_mut().enumerate() {
+            let mut e = nalgebra::SVector::<f64, 5>::zeros();
+            e[k] = 1.0;
+            let g = lu.solve(&e).filter(ok).ok_or_else(singular)?;
+            // The swing foot carried by the pelvis's move, and the swing joints that undo it.
+            let h = 1e-6;
+            let base = pose5(model, &mut d, &q, model.swing_foot[0]);
+            let mut qp = q.clone();
+            for (&j, &x) in leg.iter().zip(g.iter()) {
+                qp[j] += h * x;
+            }
+            let moved = pose5(model, &mut d, &qp, model.swing_foot[0]);
+            let carried = nalgebra::SVector::<f64, 5>::from_fn(|r, _| (base[r] - moved[r]) / h);
+            let gs = js.solve(&carried).filter(ok).ok_or_else(singular)?;
+            *dir = leg.iter().zip(g.iter()).map(|(&j, &x)| (j, x)).collect();
+            dir.extend(swing.iter().zip(gs.iter()).map(|(&j, &x)| (j, x)));
+        }
+        Ok(PelvisShift {
+            duration_s,
+            c_m: [[0.0; ZMP_SHIFT_BASIS]; 2],
+            dirs,
+        })
+    }
+
+    /// Σ_j c_kj (B_j, B_j', B_j'') per axis k at t (m, m/s, m/s²).
+    fn eval(&self, t: f64) -> [[f64; 3]; 2] {
+        let tt = self.duration_s;
+        if tt <= 0.0 {
+            return [[0.0; 3]; 2];
+        }
+        let s = (t / tt).clamp(0.0, 1.0);
+        let mut out = [[0.0; 3]; 2];
+        for j in 0..ZMP_SHIFT_BASIS {
+            let (b, bd, bdd) = if j == 0 {
+                let s2 = s * s;
+                (
+                    s2 * s * (10.0 - 15.0 * s + 6.0 * s2),
+                    30.0 * s2 * (1.0 - s) * (1.0 - s),
+                    60.0 * s * (1.0 - s) * (1.0 - 2.0 * s),
+                )
+            } else {
+                // B = s^m (1 − s)² = s^m − 2 s^(m+1) + s^(m+2), m = j + 2.
+                let m = (j + 2) as i32;
+                let mf = m as f64;
+                (
+                    s.powi(m) - 2.0 * s.powi(m + 1) + s.powi(m + 2),
+                    mf * s.powi(m - 1) - 2.0 * (mf + 1.0) * s.powi(m) + (mf + 2.0) * s.powi(m + 1),
+                    mf * (mf - 1.0) * s.powi(m - 2) - 2.0 * (mf + 1.0) * mf * s.powi(m - 1)
+                        + (mf + 2.0) * (mf + 1.0) * s.powi(m),
+                )
+            };
+            for k in 0..2 {
+                let c = self.c_m[k][j];
+                out[k][0] += c * b;
+                out[k][1] += c * bd / tt;
+                out[k][2] += c * bdd / (tt * tt);
+            }
+        }
+        out
+    }
+
+    /// Adds the shift's joint motion at t to (q, v, a).
+    fn add(&self, t: f64, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        if self.duration_s <= 0.0 {
+            return;
+        }
+        let e = self.eval(t);
+        for k in 0..2 {
+            for &(j, g) in &self.dirs[k] {
+                q[j] += g * e[k][0];
+                v[j] += g * e[k][1];
+                a[j] += g * e[k][2];
+            }
+        }
+    }
+
+    /// The largest horizontal pelvis travel |Δp| over the step (sampled at 1 ms), m.
+    pub fn max_abs_m(&self) -> f64 {
+        let n = (self.duration_s * 1e3).ceil().max(1.0) as usize;
+        (0..=n)
+            .map(|i| {
+                let e = self.eval(i as f64 * self.duration_s / n as f64);
+                e[0][0].hypot(e[1][0])
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
 /// The split of the tree that the semi-inverse method uses: the upper body is the subtree of
 /// the first compensating joint and must be the last links (`upper..nv`), its parent link (the
 /// pelvis) below it; the rest (legs and pelvis) is prescribed. Returns (upper, pelvis).
@@ -587,9 +767,16 @@ impl<'a> Solver<'a> {
             pelvis,
             tail_ok,
             shift,
+            pelvis_shift: PelvisShift::default(),
         };
         s.tabulate(n, dt);
         Ok(s)
+    }
+
+    /// The prescribed q, v, a at t, the pelvis shift included (compensating joints untouched).
+    fn fill(&self, t: f64, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        self.p.fill(t, q, v, a);
+        self.pelvis_shift.add(t, q, v, a);
     }
 
     /// The ZMP reference the solve follows at t: the prescription's plus the shift, m.
@@ -605,6 +792,8 @@ impl<'a> Solver<'a> {
         for k in 0..=2 * n {
             let t = k as f64 * self.half_dt;
             self.p.fill(t, &mut self.q, &mut self.v, &mut self.a);
+            self.pelvis_shift
+                .add(t, &mut self.q, &mut self.v, &mut self.a);
             let w = dynamics::root_wrench_range(
                 self.model,
                 &mut self.data,
@@ -623,6 +812,8 @@ impl<'a> Solver<'a> {
     fn accel(&mut self, t: f64, qc: [f64; 2], vc: [f64; 2]) -> Result<[f64; 2]> {
         let (m, p) = (self.model, self.p);
         p.fill(t, &mut self.q, &mut self.v, &mut self.a);
+        self.pelvis_shift
+            .add(t, &mut self.q, &mut self.v, &mut self.a);
         for k in 0..2 {
             self.q[p.comp[k]] = qc[k];
             self.v[p.comp[k]] = vc[k];
@@ -834,7 +1025,12 @@ fn reference_steered(
         c_m: [[0.0; ZMP_SHIFT_BASIS]; 2],
         fraction: 1.0,
     };
+    let by = steer.by;
     let mut s = Solver::new(model, p, n, dt, true, shift)?;
+    if by == SteerBy::Pelvis {
+        s.shift.duration_s = 0.0;
+        s.pelvis_shift = PelvisShift::new(model, p, n as f64 * dt)?;
+    }
     let (nc, dtc) = if n.is_multiple_of(2) {
         (n / 2, 2.0 * dt)
     } else {
@@ -842,8 +1038,17 @@ fn reference_steered(
     };
     let set = |s: &mut Solver, c: &[f64; NC]| {
         let (x, y) = c.split_at(ZMP_SHIFT_BASIS);
-        s.shift.c_m[0].copy_from_slice(x);
-        s.shift.c_m[1].copy_from_slice(y);
+        match by {
+            SteerBy::ZmpPath => {
+                s.shift.c_m[0].copy_from_slice(x);
+                s.shift.c_m[1].copy_from_slice(y);
+            }
+            SteerBy::Pelvis => {
+                s.pelvis_shift.c_m[0].copy_from_slice(x);
+                s.pelvis_shift.c_m[1].copy_from_slice(y);
+                s.tabulate(n, dt);
+            }
+        }
     };
     let residual = |xt: [f64; 4]| std::array::from_fn::<f64, 4, _>(|k| xt[k] - end[k]);
     let norm = |r: &[f64; 4]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -906,11 +1111,24 @@ fn reference_steered(
         let y = solve4(jjt, r)
             .ok_or_else(|| Error::input("gait", "the ZMP shift has a singular Jacobian"))?;
         let dc: [f64; NC] = std::array::from_fn(|k| -(0..4).map(|i| jac[i][k] * y[i]).sum::<f64>());
-        for k in 0..NC {
-            c[k] += dc[k];
-        }
-        set(&mut s, &c);
-        let r_new = fine(&mut s, &mut traj)?;
+        let mut dc = dc;
+        let c_old = c;
+        let mut halvings = 0;
+        let r_new = loop {
+            for k in 0..NC {
+                c[k] = c_old[k] + dc[k];
+            }
+            set(&mut s, &c);
+            match fine(&mut s, &mut traj) {
+                Ok(r) => break r,
+                // A pelvis step is cut back until the trunk stands (the map is stiffer there).
+                Err(_) if by == SteerBy::Pelvis && halvings < 8 => {
+                    halvings += 1;
+                    dc = dc.map(|x| 0.5 * x);
+                }
+                Err(e) => return Err(e),
+            }
+        };
         // Broyden's rank-one update J += (Δr − J Δc) Δcᵀ / |Δc|² keeps the Jacobian near the
         // map's at no cost; one that does not halve the residual is refreshed at once.
         let dc2: f64 = dc.iter().map(|x| x * x).sum();
@@ -943,7 +1161,8 @@ fn reference_steered(
         s.shift.c_m = full.map(|row| row.map(|x| alpha * x));
         on_sole(s) && s.run(n, dt, actual, |_, _, _| {}).is_ok()
     };
-    let mut out = if on_sole(&s) {
+    // (A pelvis shift leaves the ZMP path as it is: nothing to cut.)
+    let mut out = if by == SteerBy::Pelvis || on_sole(&s) {
         record(&mut s, n, dt, Trunk::Run(&traj), iterations)?
     } else {
         let (mut lo, mut hi) = (0.0, 1.0);
@@ -1102,6 +1321,7 @@ fn record(s: &mut Solver, n: usize, dt: f64, trunk: Trunk, iterations: usize) ->
         landing_center_m: [0.0; 2],
         valid_to_s: None,
         zmp_shift: s.shift,
+        pelvis_shift: s.pelvis_shift.clone(),
         steer_warm: None,
         zmp_offset: p.zmp_offset,
     };
@@ -1111,7 +1331,7 @@ fn record(s: &mut Solver, n: usize, dt: f64, trunk: Trunk, iterations: usize) ->
     for i in 0..len {
         let t = i as f64 * dt;
         let row = i * nv..(i + 1) * nv;
-        p.fill(t, &mut q, &mut v, &mut a);
+        s.fill(t, &mut q, &mut v, &mut a);
         for k in 0..2 {
             q[comp[k]] = out.q[i * nv + comp[k]];
             v[comp[k]] = out.v[i * nv + comp[k]];
@@ -1225,6 +1445,63 @@ mod tests {
         assert!((b[0] - 2.0 * a[0]).abs() < 1e-15 && (b[1] - 2.0 * a[1]).abs() < 1e-15);
         assert!(z.max_abs_m() >= b[0].hypot(b[1]));
         assert_eq!(ZmpShift::default().eval(0.3), [0.0; 2]);
+    }
+
+    #[test]
+    fn a_pelvis_shift_starts_at_rest_ends_on_its_first_coefficient_and_its_derivatives_agree() {
+        let z = PelvisShift {
+            duration_s: 0.5,
+            c_m: [[0.01, -0.2, 0.3, 0.4], [-0.05, 0.0, 0.2, 0.1]],
+            dirs: [vec![], vec![]],
+        };
+        assert_eq!(z.eval(0.0), [[0.0; 3]; 2]);
+        let end = z.eval(0.5);
+        for k in 0..2 {
+            assert!((end[k][0] - z.c_m[k][0]).abs() < 1e-15 && end[k][1].abs() < 1e-14);
+        }
+        // Central differences of q and v at interior times give v and a.
+        let h = 1e-5;
+        for t in [0.05, 0.2, 0.31, 0.45] {
+            let (m, c, p) = (z.eval(t - h), z.eval(t), z.eval(t + h));
+            for k in 0..2 {
+                assert!(((p[k][0] - m[k][0]) / (2.0 * h) - c[k][1]).abs() < 1e-8);
+                assert!(((p[k][1] - m[k][1]) / (2.0 * h) - c[k][2]).abs() < 1e-6);
+            }
+        }
+    }
+
+    #[test]
+    fn a_pelvis_shift_moves_the_pelvis_and_keeps_the_swing_foot_at_the_step_end() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/walk-pid.toml");
+        let sc = Scenario::load(std::path::Path::new(path)).unwrap();
+        let model = sc.build_model().unwrap();
+        let p = Prescription::new(&sc, &model).unwrap();
+        let tt = sc.samples() as f64 * sc.timing.sample_s;
+        let mut z = PelvisShift::new(&model, &p, tt).unwrap();
+        let nv = model.nv();
+        let (mut q0, mut v, mut a) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+        p.fill(tt, &mut q0, &mut v, &mut a);
+        let mut d = Data::new(&model);
+        let (pel0, foot0) = (
+            pose5(&model, &mut d, &q0, model.pelvis),
+            pose5(&model, &mut d, &q0, model.swing_foot[0]),
+        );
+        for k in 0..2 {
+            z.c_m = [[0.0; ZMP_SHIFT_BASIS]; 2];
+            z.c_m[k][0] = 1e-4;
+            let mut q = q0.clone();
+            z.add(tt, &mut q, &mut v, &mut a);
+            let (pel, foot) = (
+                pose5(&model, &mut d, &q, model.pelvis),
+                pose5(&model, &mut d, &q, model.swing_foot[0]),
+            );
+            for r in 0..5 {
+                let want = if r == k { 1e-4 } else { 0.0 };
+                // First order: the error is O(c²).
+                assert!((pel[r] - pel0[r] - want).abs() < 1e-7, "pelvis {k} {r}");
+                assert!((foot[r] - foot0[r]).abs() < 1e-7, "swing foot {k} {r}");
+            }
+        }
     }
 
     #[test]

@@ -282,6 +282,28 @@ pub struct Walk {
     /// the walks measured before it have none).
     #[serde(skip_serializing_if = "DoubleSupport::is_default")]
     pub double_support: DoubleSupport,
+    /// What steers each later step's trunk to the periodic gait's end state: `"zmp_path"` (a
+    /// shift of the ZMP path inside the sole; the default) or `"pelvis"` (a horizontal shift of
+    /// the pelvis by the support leg, the ZMP path kept: `gait::PelvisShift`).
+    #[serde(skip_serializing_if = "TrunkSteer::is_default")]
+    pub trunk_steer: TrunkSteer,
+}
+
+/// What steers a later step's trunk (`walk.trunk_steer`; see `gait::SteerBy`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TrunkSteer {
+    /// A shift of the ZMP path (uses the sole's room).
+    #[default]
+    ZmpPath,
+    /// A shift of the pelvis (the hip strategy; the ZMP path kept).
+    Pelvis,
+}
+
+impl TrunkSteer {
+    fn is_default(&self) -> bool {
+        *self == TrunkSteer::default()
+    }
 }
 
 /// A double-support phase after each heel strike of a walk (issue 19, ARCHITECTURE.md "Walking
@@ -392,6 +414,7 @@ impl Default for Walk {
             recovered_mm: 20.0,
             capture_step: CaptureStep::default(),
             double_support: DoubleSupport::default(),
+            trunk_steer: TrunkSteer::default(),
         }
     }
 }

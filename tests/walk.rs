@@ -302,7 +302,13 @@ fn a_steered_trunk_ends_where_it_was_sent() {
     v0[c[1]] -= 0.05;
     let (qe, ve) = (row(&r0.q, n), row(&r0.v, n));
     let end = [qe[c[0]], qe[c[1]], ve[c[0]], ve[c[1]]];
-    let steer = |warm| Some(gait::Steer { end, warm });
+    let steer = |warm| {
+        Some(gait::Steer {
+            end,
+            warm,
+            by: gait::SteerBy::ZmpPath,
+        })
+    };
     let r =
         gait::reference_from_state(&sc, &model, &q0, &v0, sc.walk.blend_s, steer(None)).unwrap();
     assert!(r.zmp_shift.duration_s > 0.0 && r.zmp_shift.fraction == 1.0);

@@ -3,6 +3,7 @@
 //! smoothly re-planned swing leg, swing-leg tracking).
 
 use super::*;
+use crate::scenario::TrunkSteer;
 use crate::walk::{self, Newton, Reroot};
 
 /// One smooth re-planning ramp: from `t0_s` to `t1_s` (step-local times) the swing joints move
@@ -484,6 +485,10 @@ impl Simulation {
             Some(gait::Steer {
                 end: [q[c[0] - 1], q[c[1] - 1], v[c[0] - 1], v[c[1] - 1]],
                 warm: self.st.step_ref.steer_warm,
+                by: match sc.walk.trunk_steer {
+                    TrunkSteer::ZmpPath => gait::SteerBy::ZmpPath,
+                    TrunkSteer::Pelvis => gait::SteerBy::Pelvis,
+                },
             })
         };
         let replanned = walk::replan_legs(sc, &self.base_model, &self.reference, q0, v0, landing)
@@ -533,6 +538,10 @@ impl Simulation {
         if shift.duration_s > 0.0 {
             info.trunk_steer_mm = Some(1e3 * shift.max_abs_m());
             info.trunk_steer_fraction = Some(shift.fraction);
+        }
+        if next_ref.pelvis_shift.duration_s > 0.0 {
+            info.trunk_steer_mm = Some(1e3 * next_ref.pelvis_shift.max_abs_m());
+            info.trunk_steer_fraction = Some(1.0);
         }
         *last = info;
         self.st.step_ref = next_ref;

@@ -199,7 +199,7 @@ pub fn convert(old: &toml::Value, value: &ParamValue) -> std::result::Result<tom
 impl Scenario {
     /// The scenario as a TOML tree (what [`Scenario::to_toml`] writes).
     /// Fields that a file may leave out at their default and the writer skips (`timing.steps`,
-    /// `[walk]`, `[walk.double_support]`) are present in the tree, so that they have paths.
+    /// `[walk]`, `[walk.double_support]`, `walk.trunk_steer`) are present in the tree, so that they have paths.
     fn tree(&self) -> Result<toml::Value> {
         let err = |e: toml::ser::Error| Error::input("scenario", e.to_string());
         let mut t = toml::Value::try_from(self).map_err(err)?;
@@ -214,13 +214,19 @@ impl Scenario {
                     toml::Value::try_from(&self.walk).map_err(err)?,
                 );
             }
-            if let Some(w) = tbl.get_mut("walk").and_then(|v| v.as_table_mut())
-                && !w.contains_key("double_support")
-            {
-                w.insert(
-                    "double_support".into(),
-                    toml::Value::try_from(&self.walk.double_support).map_err(err)?,
-                );
+            if let Some(w) = tbl.get_mut("walk").and_then(|v| v.as_table_mut()) {
+                if !w.contains_key("double_support") {
+                    w.insert(
+                        "double_support".into(),
+                        toml::Value::try_from(&self.walk.double_support).map_err(err)?,
+                    );
+                }
+                if !w.contains_key("trunk_steer") {
+                    w.insert(
+                        "trunk_steer".into(),
+                        toml::Value::try_from(self.walk.trunk_steer).map_err(err)?,
+                    );
+                }
             }
         }
         Ok(t)
