@@ -17,7 +17,7 @@ use crate::dynamics::{self, Data, JointMask, Polygon};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::scenario::Scenario;
-use crate::spatial::{Force, M3, Motion, Se3, V3};
+use crate::spatial::{Force, Inertia, M3, Motion, Se3, V3};
 
 /// A natural cubic spline (C2) through knots.
 #[derive(Clone, Debug, PartialEq)]
@@ -148,6 +148,9 @@ pub struct Blend {
     pub dq: Vec<f64>,
     /// Δv per joint, rad/s.
     pub dv: Vec<f64>,
+    /// The joints it moves (all but the held and compensating ones), ascending, each with
+    /// whether the prescription leaves it unprescribed (then it blends from 0).
+    free: Vec<(usize, bool)>,
 }
 
 impl Blend {
@@ -286,7 +289,16 @@ impl Prescription {
     /// Prescribed q, v, a at time `t` into the given arrays (compensating joints untouched; every
     /// other joint 0).
     pub fn fill(&self, t: f64, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
+        self.fill_from(t, q, v, a, 0);
+    }
+
+    /// [`Prescription::fill`] for the joints `first..` only (the others untouched): the
+    /// semi-inverse solver's upper body, the lower body being tabulated.
+    pub fn fill_from(&self, t: f64, q: &mut [f64], v: &mut [f64], a: &mut [f64], first: usize) {
         for (j, s) in &self.joints {
+            if *j < first {
+                continue;
+            }
             let (y, dy, ddy) = s.eval(t);
             q[*j] = y;
             v[*j] = dy;
@@ -294,18 +306,20 @@ impl Prescription {
         }
         if let Some(b) = &self.blend {
             let h = b.basis(t);
-            for j in 0..q.len() {
-                if self.held.contains(j) || j == self.comp[0] || j == self.comp[1] {
-                    continue;
-                }
-                if !self.joints.iter().any(|(k, _)| *k == j) {
+            // After the blend its terms are zero (adding them would change no bit).
+            let moving = t < b.duration_s;
+            let from = b.free.partition_point(|&(j, _)| j < first);
+            for &(j, unprescribed) in &b.free[from..] {
+                if unprescribed {
                     q[j] = 0.0;
                     v[j] = 0.0;
                     a[j] = 0.0;
                 }
-                q[j] += b.dq[j] * h[0] + b.dv[j] * h[3];
-                v[j] += b.dq[j] * h[1] + b.dv[j] * h[4];
-                a[j] += b.dq[j] * h[2] + b.dv[j] * h[5];
+                if moving {
+                    q[j] += b.dq[j] * h[0] + b.dv[j] * h[3];
+                    v[j] += b.dq[j] * h[1] + b.dv[j] * h[4];
+                    a[j] += b.dq[j] * h[2] + b.dv[j] * h[5];
+                }
             }
         }
     }
@@ -320,6 +334,10 @@ impl Prescription {
             duration_s,
             dq: (0..n).map(|j| q0[j] - qn[j]).collect(),
             dv: (0..n).map(|j| v0[j] - vn[j]).collect(),
+            free: (0..n)
+                .filter(|&j| !self.held.contains(j) && j != self.comp[0] && j != self.comp[1])
+                .map(|j| (j, !self.joints.iter().any(|(k, _)| *k == j)))
+                .collect(),
         });
         self
     }
@@ -469,6 +487,97 @@ struct Solver<'a> {
     shift: ZmpShift,
     /// The shift of the pelvis (zero but for a later step steered by it).
     pelvis_shift: PelvisShift,
+    /// The upper body as few bodies as the prescription allows (see [`RigidUpper`]).
+    rigid: Option<RigidUpper>,
+}
+
+/// The upper body of a [`Solver`] as few bodies as the prescription allows (issue 20): where
+/// every upper-body joint off the chain from the first compensating joint to the second is still
+/// over the whole half-step (the paper's upper trunk, neck and arms: at 0 for all t), the second
+/// compensating joint's link and everything it carries move as one rigid body, so one composite
+/// inertia (in that link's frame, [`Inertia::plus`]) replaces their forward pass and wrenches
+/// (the paper body: 3 links instead of 27 per evaluation). The same dynamics, summed in another
+/// order: results agree to the last digits.
+#[derive(Clone)]
+struct RigidUpper {
+    /// The chain from the upper body's first link to the second compensating joint's, each with
+    /// the inertia it stands for (its own; the composite for the last).
+    bodies: Vec<(usize, Inertia)>,
+    /// Per compensating joint: whether each body lies in its subtree.
+    in_subtree: [Vec<bool>; 2],
+    /// Valid from this time on, s: 0, or the end of a later step's start blend (before it the
+    /// blended joints move).
+    from_s: f64,
+}
+
+impl RigidUpper {
+    /// The rigid upper body of prescription `p` whose first upper-body link is `upper`, if its
+    /// joints off the chain are still (not prescribed; a later step's start blend moves them
+    /// until it ends, so the rigid body holds from then on).
+    fn new(model: &Model, p: &Prescription, upper: usize) -> Option<RigidUpper> {
+        let c = p.comp;
+        let hi = c[0].max(c[1]);
+        let mut chain: Vec<usize> = model
+            .ancestors(hi)
+            .iter()
+            .map(|&a| a as usize)
+            .filter(|&a| a >= upper)
+            .collect();
+        chain.push(hi);
+        chain.sort_unstable();
+        chain.dedup();
+        if chain.first() != Some(&upper) {
+            return None;
+        }
+        let still = |j: usize| !p.joints.iter().any(|(k, _)| *k == j);
+        let from_s = p.blend.as_ref().map_or(0.0, |b| b.duration_s);
+        let nv = model.nv();
+        let rest: Vec<usize> = (upper..nv).filter(|j| !chain.contains(j)).collect();
+        if rest.is_empty()
+            || !rest
+                .iter()
+                .all(|&j| still(j) && model.ancestors(j).contains(&(hi as u16)))
+        {
+            return None;
+        }
+        // The still joints' posture (what `fill` leaves them at) and the composite about `hi`.
+        let (mut q, mut v, mut a) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+        p.fill(from_s, &mut q, &mut v, &mut a);
+        let mut d = Data::new(model);
+        dynamics::forward_kinematics(model, &mut d, &q);
+        let to_hi = d.o_m_i[hi].inverse();
+        let mut comp = model.links[hi].inertia;
+        for &l in &rest {
+            if !model.massless[l] {
+                let x = to_hi.compose(&d.o_m_i[l]);
+                comp = comp.plus(&model.links[l].inertia.transformed(&x));
+            }
+        }
+        let bodies: Vec<(usize, Inertia)> = chain
+            .iter()
+            .map(|&l| {
+                let inr = if l == hi {
+                    comp
+                } else if model.massless[l] {
+                    Inertia::ZERO
+                } else {
+                    model.links[l].inertia
+                };
+                (l, inr)
+            })
+            .collect();
+        let in_subtree = c.map(|ck| {
+            bodies
+                .iter()
+                .map(|&(l, _)| l == ck || model.ancestors(l).contains(&(ck as u16)))
+                .collect()
+        });
+        Some(RigidUpper {
+            bodies,
+            in_subtree,
+            from_s,
+        })
+    }
 }
 
 /// Basis functions per axis of a [`ZmpShift`].
@@ -768,6 +877,7 @@ impl<'a> Solver<'a> {
             tail_ok,
             shift,
             pelvis_shift: PelvisShift::default(),
+            rigid: RigidUpper::new(model, p, upper),
         };
         s.tabulate(n, dt);
         Ok(s)
@@ -811,7 +921,12 @@ impl<'a> Solver<'a> {
     /// The compensating accelerations at time t for compensating state (qc, vc).
     fn accel(&mut self, t: f64, qc: [f64; 2], vc: [f64; 2]) -> Result<[f64; 2]> {
         let (m, p) = (self.model, self.p);
-        p.fill(t, &mut self.q, &mut self.v, &mut self.a);
+        let kk = (t / self.half_dt).round() as usize;
+        let tabulated = kk < self.lower.len() && (kk as f64 * self.half_dt - t).abs() < 1e-9;
+        // A tabulated time needs the upper body's joints only (the lower body's share is in
+        // the table).
+        let first = if tabulated { self.upper } else { 0 };
+        p.fill_from(t, &mut self.q, &mut self.v, &mut self.a, first);
         self.pelvis_shift
             .add(t, &mut self.q, &mut self.v, &mut self.a);
         for k in 0..2 {
@@ -819,21 +934,30 @@ impl<'a> Solver<'a> {
             self.v[p.comp[k]] = vc[k];
             self.a[p.comp[k]] = 0.0;
         }
-        let kk = (t / self.half_dt).round() as usize;
         let w0 = match self.lower.get(kk) {
-            Some(&(w, o, v, a)) if (kk as f64 * self.half_dt - t).abs() < 1e-9 => {
+            Some(&(w, o, v, a)) if tabulated => {
                 let pl = self.pelvis;
                 self.data.o_m_i[pl] = o;
                 self.data.v[pl] = v;
                 self.data.a[pl] = a;
-                w + dynamics::root_wrench_range(
-                    m,
-                    &mut self.data,
-                    &self.q,
-                    &self.v,
-                    &self.a,
-                    self.upper..m.nv(),
-                )
+                w + match self.rigid.as_ref().filter(|r| t >= r.from_s) {
+                    Some(r) => dynamics::root_wrench_bodies(
+                        m,
+                        &mut self.data,
+                        &self.q,
+                        &self.v,
+                        &self.a,
+                        &r.bodies,
+                    ),
+                    None => dynamics::root_wrench_range(
+                        m,
+                        &mut self.data,
+                        &self.q,
+                        &self.v,
+                        &self.a,
+                        self.upper..m.nv(),
+                    ),
+                }
             }
             _ => {
                 dynamics::zmp(m, &mut self.data, &self.q, &self.v, &self.a);
@@ -847,18 +971,33 @@ impl<'a> Solver<'a> {
         // compensating joint's subtree; computed once when the two subtrees hold the same bodies.
         let mut cols = [[0.0; 2]; 2];
         let mut crb = (0.0, V3::ZERO, M3::ZERO);
+        let add = |crb: &mut (f64, V3, M3), ol: &Se3, inr: &Inertia| {
+            let cw = ol.point(inr.com_m);
+            let ic = ol.r.mul(&inr.i_com).mul(&ol.r.transpose());
+            let cx = M3::skew(cw);
+            crb.0 += inr.mass_kg;
+            crb.1 += cw * inr.mass_kg;
+            crb.2 = crb.2.add(&ic.sub(&cx.mul(&cx).scale(inr.mass_kg)));
+        };
+        // The rigid upper body holds the poses of its chain only (fine when the sample is
+        // tabulated; the other path computed every link).
+        let rigid = self.rigid.as_ref().filter(|r| tabulated && t >= r.from_s);
         for k in 0..2 {
             if k == 0 || !p.same_subtree {
                 crb = (0.0, V3::ZERO, M3::ZERO);
-                for &l in &p.subtree[k] {
-                    let inr = &m.links[l].inertia;
-                    let ol = &self.data.o_m_i[l];
-                    let cw = ol.point(inr.com_m);
-                    let ic = ol.r.mul(&inr.i_com).mul(&ol.r.transpose());
-                    let cx = M3::skew(cw);
-                    crb.0 += inr.mass_kg;
-                    crb.1 += cw * inr.mass_kg;
-                    crb.2 = crb.2.add(&ic.sub(&cx.mul(&cx).scale(inr.mass_kg)));
+                match rigid {
+                    Some(r) => {
+                        for (b, &(l, inr)) in r.bodies.iter().enumerate() {
+                            if r.in_subtree[k][b] && inr.mass_kg > 0.0 {
+                                add(&mut crb, &self.data.o_m_i[l], &inr);
+                            }
+                        }
+                    }
+                    None => {
+                        for &l in &p.subtree[k] {
+                            add(&mut crb, &self.data.o_m_i[l], &m.links[l].inertia);
+                        }
+                    }
                 }
             }
             let c = p.comp[k];
@@ -1030,6 +1169,15 @@ fn reference_steered(
     if by == SteerBy::Pelvis {
         s.shift.duration_s = 0.0;
         s.pelvis_shift = PelvisShift::new(model, p, n as f64 * dt)?;
+        let upper = s.upper;
+        if s.pelvis_shift
+            .dirs
+            .iter()
+            .flatten()
+            .any(|&(j, _)| j >= upper)
+        {
+            s.rigid = None;
+        }
     }
     let (nc, dtc) = if n.is_multiple_of(2) {
         (n / 2, 2.0 * dt)
@@ -1500,6 +1648,49 @@ mod tests {
                 // First order: the error is O(c²).
                 assert!((pel[r] - pel0[r] - want).abs() < 1e-7, "pelvis {k} {r}");
                 assert!((foot[r] - foot0[r]).abs() < 1e-7, "swing foot {k} {r}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_rigid_upper_body_gives_the_accelerations_of_the_full_forward_pass() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/walk-pid.toml");
+        let sc = Scenario::load(std::path::Path::new(path)).unwrap();
+        let model = sc.build_model().unwrap();
+        let (n, dt) = (sc.samples(), sc.timing.sample_s);
+        let nv = model.nv();
+        // The first step's prescription (still arms) and a later step's (a start blend from a
+        // disturbed state: the rigid body from the blend's end on).
+        let plain = Prescription::new(&sc, &model).unwrap();
+        let (mut q0, mut v0, mut a0) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+        plain.fill(0.0, &mut q0, &mut v0, &mut a0);
+        for (j, x) in q0.iter_mut().enumerate().skip(30) {
+            *x += 0.01 * (j as f64).sin();
+            v0[j] += 0.1 * (j as f64).cos();
+        }
+        let blended = Prescription::new(&sc, &model)
+            .unwrap()
+            .with_start(&q0, &v0, 0.2);
+        for (p, from) in [(&plain, 0.0), (&blended, 0.2)] {
+            let mut s = Solver::new(&model, p, n, dt, false, ZmpShift::default()).unwrap();
+            assert_eq!(
+                s.rigid.as_ref().map(|r| (r.bodies.len(), r.from_s)),
+                Some((3, from))
+            );
+            let rigid = s.rigid.take();
+            for i in [0, 100, 200, 250, 377, n] {
+                let t = i as f64 * dt;
+                let (qc, vc) = ([-0.05, 0.02], [0.3, -0.2]);
+                s.rigid = None;
+                let full = s.accel(t, qc, vc).unwrap();
+                s.rigid = rigid.clone();
+                let fast = s.accel(t, qc, vc).unwrap();
+                for k in 0..2 {
+                    assert!(
+                        (full[k] - fast[k]).abs() <= 1e-10 * full[k].abs().max(1.0),
+                        "t = {t}: {full:?} vs {fast:?}"
+                    );
+                }
             }
         }
     }

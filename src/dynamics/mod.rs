@@ -32,7 +32,7 @@ pub use impact::{
 };
 pub use polygon::{MAX_POLY, Polygon, lowest_sole_z_m, support_polygon};
 pub use rnea::rnea;
-pub use zmp::{root_wrench_range, zmp, zmp_after_aba, zmp_from_wrench};
+pub use zmp::{root_wrench_bodies, root_wrench_range, zmp, zmp_after_aba, zmp_from_wrench};
 
 /// The joint sets ABA's held joints come in (any number of joints; see `model::joint_set`).
 pub use crate::model::{JointMask, JointSet};

@@ -3,7 +3,7 @@
 use super::kernels::{base_acc, forward_link};
 use super::{Data, forward_kinematics};
 use crate::model::Model;
-use crate::spatial::{Force, V3, sin_cos};
+use crate::spatial::{Force, Inertia, V3, sin_cos};
 
 /// The ZMP on the ground from a ground reaction wrench (world frame, about the world origin):
 /// `p_x = −n_y/f_z`, `p_y = n_x/f_z` (all inertial terms included). `None` when `f_z ≤ 0`.
@@ -42,6 +42,34 @@ pub fn root_wrench_range(
         forward_link(model, data, i, sin_cos(q[i]), qd[i], qdd[i], &a0);
         if !model.massless[i] {
             let inertia = &model.links[i].inertia;
+            let (v, a) = (&data.v[i], &data.a[i]);
+            let f = inertia.mul_motion(a) + v.cross_force(&inertia.mul_motion(v));
+            root += data.o_m_i[i].act_force(&f);
+        }
+    }
+    root
+}
+
+/// [`root_wrench_range`] over the listed links only, each with the inertia given: a link's own,
+/// or a composite of it and the descendants rigidly attached to it over the motion (the
+/// semi-inverse solver's upper body when the arms and the upper trunk are still: their joints'
+/// q̇ = q̈ = 0, so they move with their parent link as one body). A link's parent must come
+/// before it in `links` or have valid `o_m_i`, `v`, `a` in `data`; the unlisted links' entries
+/// in `data` are left as they were.
+pub fn root_wrench_bodies(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    links: &[(usize, Inertia)],
+) -> Force {
+    let a0 = base_acc(model);
+    let mut root = Force::ZERO;
+    for (i, inertia) in links {
+        let i = *i;
+        forward_link(model, data, i, sin_cos(q[i]), qd[i], qdd[i], &a0);
+        if inertia.mass_kg > 0.0 {
             let (v, a) = (&data.v[i], &data.a[i]);
             let f = inertia.mul_motion(a) + v.cross_force(&inertia.mul_motion(v));
             root += data.o_m_i[i].act_force(&f);
