@@ -511,61 +511,56 @@ struct RigidUpper {
 }
 
 impl RigidUpper {
-    /// The rigid upper body of prescription `p` whose first upper-body link is `upper`, if its
-    /// joints off the chain are still (not prescribed; a later step's start blend moves them
-    /// until it ends, so the rigid body holds from then on).
+    /// The upper body of prescription `p` (first link `upper`) with every still subtree (no
+    /// joint in it prescribed or compensating; a later step's start blend moves them until it
+    /// ends, so this holds from then on) absorbed into the link it hangs from; None when no
+    /// subtree is still.
     fn new(model: &Model, p: &Prescription, upper: usize) -> Option<RigidUpper> {
         let c = p.comp;
-        let hi = c[0].max(c[1]);
-        let mut chain: Vec<usize> = model
-            .ancestors(hi)
-            .iter()
-            .map(|&a| a as usize)
-            .filter(|&a| a >= upper)
-            .collect();
-        chain.push(hi);
-        chain.sort_unstable();
-        chain.dedup();
-        if chain.first() != Some(&upper) {
-            return None;
-        }
-        let still = |j: usize| !p.joints.iter().any(|(k, _)| *k == j);
-        let from_s = p.blend.as_ref().map_or(0.0, |b| b.duration_s);
         let nv = model.nv();
-        let rest: Vec<usize> = (upper..nv).filter(|j| !chain.contains(j)).collect();
-        if rest.is_empty()
-            || !rest
-                .iter()
-                .all(|&j| still(j) && model.ancestors(j).contains(&(hi as u16)))
-        {
+        let still = |j: usize| j != c[0] && j != c[1] && !p.joints.iter().any(|(k, _)| *k == j);
+        // Bottom-up (children follow their parents in the numbering): a still subtree.
+        let mut still_sub = vec![false; nv];
+        for l in (upper..nv).rev() {
+            still_sub[l] = still(l) && model.children[l].iter().all(|&ch| still_sub[ch]);
+        }
+        let absorbed = |l: usize| l > upper && still_sub[l];
+        if !(upper..nv).any(absorbed) {
             return None;
         }
-        // The still joints' posture (what `fill` leaves them at) and the composite about `hi`.
+        let from_s = p.blend.as_ref().map_or(0.0, |b| b.duration_s);
+        // The still joints' posture (what `fill` leaves them at) and each body's composite.
         let (mut q, mut v, mut a) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
         p.fill(from_s, &mut q, &mut v, &mut a);
         let mut d = Data::new(model);
         dynamics::forward_kinematics(model, &mut d, &q);
-        let to_hi = d.o_m_i[hi].inverse();
-        let mut comp = model.links[hi].inertia;
-        for &l in &rest {
-            if !model.massless[l] {
-                let x = to_hi.compose(&d.o_m_i[l]);
-                comp = comp.plus(&model.links[l].inertia.transformed(&x));
-            }
-        }
-        let bodies: Vec<(usize, Inertia)> = chain
-            .iter()
-            .map(|&l| {
-                let inr = if l == hi {
-                    comp
-                } else if model.massless[l] {
+        let mut owner = vec![usize::MAX; nv];
+        let mut bodies: Vec<(usize, Inertia)> = Vec::new();
+        let mut slot = vec![usize::MAX; nv];
+        for l in upper..nv {
+            if absorbed(l) {
+                let parent = model.parents[l].expect("an absorbed link has a parent");
+                owner[l] = if absorbed(parent) {
+                    owner[parent]
+                } else {
+                    parent
+                };
+                if !model.massless[l] {
+                    let o = owner[l];
+                    let x = d.o_m_i[o].inverse().compose(&d.o_m_i[l]);
+                    let b = &mut bodies[slot[o]].1;
+                    *b = b.plus(&model.links[l].inertia.transformed(&x));
+                }
+            } else {
+                slot[l] = bodies.len();
+                let inr = if model.massless[l] {
                     Inertia::ZERO
                 } else {
                     model.links[l].inertia
                 };
-                (l, inr)
-            })
-            .collect();
+                bodies.push((l, inr));
+            }
+        }
         let in_subtree = c.map(|ck| {
             bodies
                 .iter()
