@@ -4,10 +4,16 @@
 //! time plus a fixed overhead. Each run is printed with its samples, so the times compare per
 //! sample (the robots' half-steps end at their own heel strikes).
 //!
+//! And each model's ABA with its sole held, at the reference's middle state and input (the
+//! simulation calls it five times a sample: four RK4 stages and the ZMP's), so that a sample
+//! splits into what scales with the joints (5 ABAs) and the rest (the regulators, the
+//! sensing, the recording, the balance tests): the fixed overhead the issue asks to state.
+//!
 //! The robots come from example-robot-data's folder on ROS_PACKAGE_PATH (or `HALFSTEP_ROBOTS_DIR`);
 //! without it only the paper body is timed. `cargo bench --no-default-features --bench robots`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use halfstep::dynamics::{self, Data};
 use halfstep::experiment;
 use halfstep::scenario::Scenario;
 use halfstep::sim::Controller;
@@ -45,6 +51,21 @@ fn bench(c: &mut Criterion) {
         let r = experiment::reference(sc, &model).unwrap();
         let (sim, _) = experiment::run_one(sc, &model, Arc::clone(&r), Controller::Pid).unwrap();
         eprintln!("{name}: {} samples", sim.recording.len());
+        let mid = r.len / 2;
+        let (q, v, tau) = (r.row(&r.q, mid), r.row(&r.v, mid), r.row(&r.tau, mid));
+        let mut d = Data::new(&model);
+        g.bench_function(format!("{name}: ABA, sole held"), |b| {
+            b.iter(|| {
+                black_box(dynamics::aba(
+                    &model,
+                    &mut d,
+                    q,
+                    v,
+                    tau,
+                    model.roles.held.as_set(),
+                )[0])
+            })
+        });
         g.bench_function(format!("{name}: PID half-step, reference given"), |b| {
             b.iter(|| {
                 let (sim, _) =
