@@ -56,14 +56,7 @@ fn bench(c: &mut Criterion) {
         let mut d = Data::new(&model);
         g.bench_function(format!("{name}: ABA, sole held"), |b| {
             b.iter(|| {
-                black_box(dynamics::aba(
-                    &model,
-                    &mut d,
-                    q,
-                    v,
-                    tau,
-                    model.roles.held.as_set(),
-                )[0])
+                black_box(dynamics::aba(&model, &mut d, q, v, tau, model.roles.held.as_set())[0])
             })
         });
         g.bench_function(format!("{name}: PID half-step, reference given"), |b| {

@@ -384,7 +384,16 @@ fn main() -> ExitCode {
     match run(cmd) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("halfstep: {e:#}");
+            // The error and its causes, each once (a typed error's message may already hold
+            // its cause's: `path: No such file or directory`).
+            let mut msg = e.to_string();
+            for cause in e.chain().skip(1) {
+                let c = cause.to_string();
+                if !msg.contains(&c) {
+                    msg = format!("{msg}: {c}");
+                }
+            }
+            eprintln!("halfstep: {msg}");
             // 130 (SIGINT) / 143 (SIGTERM) when a signal stopped it, whatever error it gave.
             ExitCode::from(cli::interrupt::exit_code().unwrap_or(2))
         }

@@ -697,6 +697,49 @@ pub struct Control {
     pub twins: Vec<Twin>,
 }
 
+/// `file:line: what` where `what` (a checked field's path: `control.zone_mm`,
+/// `perturbation.offsets_deg."9"`, `control.zmp_pid.kp.2.max`) is found in `text` (the
+/// scenario file), else `file: what`.
+fn located(file: &str, text: &str, what: &str) -> String {
+    match line_of(text, what) {
+        Some(l) => format!("{file}:{l}: {what}"),
+        None => format!("{file}: {what}"),
+    }
+}
+
+/// The 1-based line of `text` (a TOML file) that spells the deepest part of `path` it holds: a
+/// key, a table's header, an array's element (a field left at its default names its table's
+/// line). None when the file does not parse or holds no part of the path.
+pub(crate) fn line_of(text: &str, path: &str) -> Option<usize> {
+    use toml::de::{DeTable, DeValue};
+    let doc = DeTable::parse(text).ok()?;
+    let mut span: Option<std::ops::Range<usize>> = None;
+    let mut table = Some(doc.get_ref());
+    let mut array = None;
+    for seg in crate::sweep::segments(path) {
+        let next = match (table, array) {
+            (Some(t), _) => t
+                .iter()
+                .find(|(k, _)| k.get_ref().as_ref() == seg.as_str())
+                .map(|(k, v)| (k.span(), v.get_ref())),
+            (None, Some(a)) => seg
+                .parse::<usize>()
+                .ok()
+                .and_then(|i| <toml::de::DeArray as AsRef<[_]>>::as_ref(a).get(i))
+                .map(|v| (v.span(), v.get_ref())),
+            _ => None,
+        };
+        let Some((sp, v)) = next else { break };
+        span = Some(sp);
+        (table, array) = match v {
+            DeValue::Table(t) => (Some(t), None),
+            DeValue::Array(a) => (None, Some(a)),
+            _ => (None, None),
+        };
+    }
+    span.map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
+}
+
 /// The first line's prefix of a recovery file ([`Scenario::to_recovery_toml`]).
 const RECOVERY_HEAD: &str = "# halfstep recovery; base_dir = ";
 
@@ -706,7 +749,7 @@ impl Scenario {
         let s: Scenario =
             toml::from_str(text).map_err(|e| crate::error::toml_error(name, text, e))?;
         s.validate().map_err(|e| match e {
-            Error::Input { what, msg } => Error::input(format!("{name}: {what}"), msg),
+            Error::Input { what, msg } => Error::input(located(name, text, &what), msg),
             other => other,
         })?;
         Ok(s)
@@ -820,7 +863,8 @@ impl Scenario {
         self.build_robot_in(src)
             .map_err(|e| match (e, &self.source) {
                 (Error::Input { what, msg }, Some(file)) => {
-                    Error::input(format!("{file}: {what}"), msg)
+                    let text = std::fs::read_to_string(file).unwrap_or_default();
+                    Error::input(located(file, &text, &what), msg)
                 }
                 (e, _) => e,
             })
@@ -1387,12 +1431,40 @@ mod tests {
     fn errors_name_file_line_and_field() {
         let bad = PAPER_PID_TOML.replace("zone_mm = 5.0", "zone_mm = 0.0");
         let e = Scenario::from_toml(&bad, "x.toml").unwrap_err().to_string();
-        assert!(e.contains("x.toml") && e.contains("control.zone_mm"), "{e}");
+        let line = 1 + bad
+            .lines()
+            .position(|l| l.starts_with("zone_mm = 0.0"))
+            .unwrap();
+        assert!(
+            e.contains(&format!("x.toml:{line}: control.zone_mm")),
+            "{e}"
+        );
         let bad = PAPER_PID_TOML.replace("sample_s = ", "sampel_s = ");
         let e = Scenario::from_toml(&bad, "x.toml").unwrap_err().to_string();
         assert!(e.contains("x.toml:") && e.contains("sampel_s"), "{e}");
         let bad = PAPER_PID_TOML.replace("\"9\" = 5.0", "\"99\" = 5.0");
         let e = Scenario::from_toml(&bad, "x.toml").unwrap_err().to_string();
-        assert!(e.contains("perturbation.offsets_deg.\"99\""), "{e}");
+        let line = 1 + bad
+            .lines()
+            .position(|l| l.starts_with("\"99\" = 5.0"))
+            .unwrap();
+        assert!(
+            e.contains(&format!("x.toml:{line}: perturbation.offsets_deg.\"99\"")),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn line_of_finds_keys_headers_and_array_elements() {
+        let t =
+            "a = 1\n[b]\n# c\nc = 2\nd = [\n  1,\n  { e = 3 },\n]\n[[f]]\ng = 1\n[[f]]\ng = 2\n";
+        assert_eq!(line_of(t, "a"), Some(1));
+        assert_eq!(line_of(t, "b"), Some(2));
+        assert_eq!(line_of(t, "b.c"), Some(4));
+        assert_eq!(line_of(t, "b.d.1.e"), Some(7));
+        assert_eq!(line_of(t, "b.missing"), Some(2));
+        assert_eq!(line_of(t, "f.1.g"), Some(12));
+        assert_eq!(line_of(t, "nothing.here"), None);
+        assert_eq!(line_of("not = = toml", "a"), None);
     }
 }
