@@ -734,6 +734,12 @@ impl PelvisShift {
                 "a leg cannot move the pelvis (or keep the swing foot) with height and tilt kept: singular at the step's end",
             )
         };
+        if leg.iter().chain(&swing).any(|j| p.comp.contains(j)) {
+            return Err(Error::input(
+                "walk.trunk_steer",
+                "\"pelvis\" moves the legs' main joints, and one of them is a compensating joint (gait.compensating)",
+            ));
+        }
         let ok = |g: &nalgebra::SVector<f64, 5>| g.iter().all(|x| x.is_finite() && x.abs() < 1e3);
         let lu = jac5(model, &mut d, &mut q, model.pelvis, &leg).lu();
         let js = jac5(model, &mut d, &mut q, model.swing_foot[0], &swing).lu();
