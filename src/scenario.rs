@@ -89,6 +89,11 @@ pub struct ModelSource {
     /// The SRDF's `<group_state>` to use (needs `srdf`), e.g. Talos's `half_sitting`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub posture: Option<String>,
+    /// URDF joints locked (made fixed, merged into their parent link) at their `posture` angle,
+    /// 0 where the posture does not name them or there is none: e.g. a head or grippers the
+    /// experiment does not use (fewer joints to simulate).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub lock: Vec<String>,
 }
 
 /// A leg of a robot's map.
@@ -879,6 +884,7 @@ impl Scenario {
             package_path: self.package_dirs(src),
             ros_package_path: true,
             base_dir: urdf.parent().map(Path::to_path_buf),
+            locked: self.locked_joints(src)?,
         };
         let imp = crate::urdf::import(&read_text(&urdf)?, &urdf.display().to_string(), &opts)?;
         let map =
@@ -913,6 +919,7 @@ impl Scenario {
             package_path: self.package_dirs(src),
             ros_package_path: true,
             base_dir: self.base_dir.clone(),
+            locked: Vec::new(),
         };
         crate::urdf::resolve_package(f, &opts).ok_or_else(|| {
             Error::input(
@@ -945,6 +952,33 @@ impl Scenario {
             }
         }
         Ok(out)
+    }
+
+    /// `model.lock`'s joints with their angles (URDF sign, rad): the SRDF posture's where it
+    /// names them, else 0.
+    fn locked_joints(&self, src: &ModelSource) -> Result<Vec<(String, f64)>> {
+        if src.lock.is_empty() {
+            return Ok(Vec::new());
+        }
+        let posture = match (&src.srdf, &src.posture) {
+            (Some(srdf), Some(state)) => {
+                let path = self.model_file(src, srdf, "model.srdf")?;
+                let text = read_text(&path)?;
+                crate::robot::srdf_posture(&text, &path.display().to_string(), state)?
+            }
+            _ => Vec::new(),
+        };
+        Ok(src
+            .lock
+            .iter()
+            .map(|n| {
+                let a = posture
+                    .iter()
+                    .find(|(p, _)| p == n)
+                    .map_or(0.0, |(_, v)| *v);
+                (n.clone(), a)
+            })
+            .collect())
     }
 
     /// Number of control samples in the half-step.

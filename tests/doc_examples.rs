@@ -510,6 +510,7 @@ fn scenario_reference_matches_the_scenario_types() {
         package_path: vec!["robots".into()],
         srdf: Some("package://talos_data/srdf/talos.srdf".into()),
         posture: Some("half_sitting".into()),
+        lock: vec!["head_1_joint".into()],
     });
     scenarios.push(full);
     let mut leaves = BTreeSet::new();

@@ -578,3 +578,47 @@ fn an_srdf_posture_holds_the_joints_off_the_legs() {
     );
     std::fs::remove_dir_all(&tmp).ok();
 }
+
+/// `model.lock` (issue 23 item 1): Talos's head joints locked at the SRDF posture are merged into
+/// the torso (two joints fewer, the same mass and CoM), the experiment's result is the same, and
+/// locking a joint the map gives a role is refused with the map's line.
+#[test]
+fn locked_joints_are_merged_and_a_mapped_one_is_refused() {
+    let Some(dir) = robots_dir() else { return };
+    let srdf = "\nsrdf = \"package://talos_data/srdf/talos.srdf\"\nposture = \"half_sitting\"";
+    let tmp = scratch("lock");
+    let (free, locked, bad) = (tmp.join("f.toml"), tmp.join("l.toml"), tmp.join("b.toml"));
+    std::fs::write(&free, talos_scenario(srdf)).unwrap();
+    let lock = format!("{srdf}\nlock = [\"head_1_joint\", \"head_2_joint\"]");
+    std::fs::write(&locked, talos_scenario(&lock)).unwrap();
+    let lock_arm = format!("{srdf}\nlock = [\"arm_left_5_joint\"]");
+    std::fs::write(&bad, talos_scenario(&lock_arm)).unwrap();
+    let (free, locked, bad) = (
+        free.to_str().unwrap(),
+        locked.to_str().unwrap(),
+        bad.to_str().unwrap(),
+    );
+    let mf = ok_json(halfstep(&dir, &["model", free, "--json"]), "model");
+    let ml = ok_json(halfstep(&dir, &["model", locked, "--json"]), "model");
+    let n = |m: &Value| m["joints"].as_array().expect("joints").len();
+    assert_eq!(n(&mf), n(&ml) + 2);
+    let num = |m: &Value, k: &str| m[k].as_f64().unwrap_or_else(|| panic!("{k}: {m}"));
+    assert!((num(&mf, "total_mass_kg") - num(&ml, "total_mass_kg")).abs() < 1e-9);
+    for k in 0..3 {
+        let (a, b) = (mf["com_m"][k].as_f64(), ml["com_m"][k].as_f64());
+        assert!(
+            (a.unwrap() - b.unwrap()).abs() < 1e-9,
+            "com {k}: {a:?} {b:?}"
+        );
+    }
+    let rf = ok_json(halfstep(&dir, &["run", free, "--json"]), "run");
+    let rl = ok_json(halfstep(&dir, &["run", locked, "--json"]), "run");
+    assert_eq!(rf["outcome"], rl["outcome"]);
+    let out = halfstep(&dir, &["model", bad]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("talos.toml:") && err.contains("arm_left_5_joint") && err.contains("fixed"),
+        "{err}"
+    );
+}

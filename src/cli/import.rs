@@ -66,6 +66,7 @@ pub fn load(args: &ImportArgs) -> CliResult<Imported> {
                 }
             })
             .map(Path::to_path_buf),
+        locked: Vec::new(),
     };
     Ok(import(&text, &args.urdf.display().to_string(), &opts)?)
 }

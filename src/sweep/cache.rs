@@ -113,6 +113,7 @@ mod tests {
             package_path: Vec::new(),
             srdf: None,
             posture: None,
+            lock: Vec::new(),
         });
         assert_ne!(reference_bytes(&robot), reference_bytes(&sc));
         let mut left = robot.clone();

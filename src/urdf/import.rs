@@ -46,6 +46,10 @@ pub struct ImportOptions {
     /// The URDF's folder: relative mesh paths are resolved against it, and its ancestors are
     /// searched last for a folder named `NAME` (how example-robot-data lays its files out).
     pub base_dir: Option<PathBuf>,
+    /// Movable joints locked (made fixed and merged) at an angle: (URDF joint name, rad), e.g.
+    /// a robot's head or grippers at its SRDF posture (`model.lock`). A name the URDF lacks is
+    /// an error.
+    pub locked: Vec<(String, f64)>,
 }
 
 /// One movable joint of the imported model (same index as the model's joint).
@@ -286,6 +290,24 @@ pub fn import(text: &str, file: &str, opts: &ImportOptions) -> Result<Imported> 
         parent_joint[c] = Some(joints.len());
         seen_joint.insert(rj.name.clone(), joints.len());
         joints.push(rj);
+    }
+
+    // Locked joints: fixed at their angle (merged below as any fixed joint is).
+    for (name, angle) in &opts.locked {
+        let Some(&k) = seen_joint.get(name) else {
+            return Err(Error::input(
+                format!("{file}: locked joint `{name}`"),
+                "the URDF has no joint of that name",
+            ));
+        };
+        let j = &mut joints[k];
+        if matches!(j.kind, Kind::Movable { .. }) {
+            j.kind = Kind::Fixed;
+            j.origin = j.origin.compose(&Se3 {
+                r: M3::rotation(j.axis * (1.0 / j.axis.norm().max(1e-300)), *angle),
+                p: V3::ZERO,
+            });
+        }
     }
 
     // The root: the one link that is no joint's child.

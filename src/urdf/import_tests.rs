@@ -427,3 +427,40 @@ fn a_merged_link_whose_inertia_overflows_is_refused() {
     assert!(e.starts_with("h.urdf:4"), "{e}");
     assert!(e.contains("link `tip`") && e.contains("not finite"), "{e}");
 }
+
+#[test]
+fn a_locked_joint_is_merged_at_its_angle() {
+    let text = robot(&small("0.3 -0.5 0.8"));
+    let free = import(&text, "t.urdf", &opts()).unwrap();
+    let theta = 0.7;
+    let o = ImportOptions {
+        locked: vec![("jb".into(), theta)],
+        ..opts()
+    };
+    let locked = import(&text, "t.urdf", &o).unwrap();
+    assert_eq!(free.model.nv(), 2);
+    assert_eq!(locked.model.nv(), 1);
+    assert!(locked.merged.iter().any(|m| m.name == "jb"));
+    // Same mass and, at ja = 0.4, the same CoM as the free model at (0.4, θ).
+    let (a, b) = (
+        free.joint_index("ja").unwrap(),
+        free.joint_index("jb").unwrap(),
+    );
+    let mut q = vec![0.0; 2];
+    q[a] = 0.4;
+    q[b] = theta * free.joints[b].sign;
+    let c_free = center_of_mass(&free.model, &mut Data::new(&free.model), &q);
+    let c_locked = center_of_mass(&locked.model, &mut Data::new(&locked.model), &[0.4]);
+    assert!((free.model.total_mass_kg - locked.model.total_mass_kg).abs() < 1e-12);
+    assert!(
+        (c_free - c_locked).norm() < 1e-12,
+        "{c_free:?} {c_locked:?}"
+    );
+    // A name the URDF lacks is refused, naming the file and the joint.
+    let o = ImportOptions {
+        locked: vec![("nope".into(), 0.0)],
+        ..opts()
+    };
+    let e = import(&text, "t.urdf", &o).unwrap_err().to_string();
+    assert!(e.contains("t.urdf") && e.contains("nope"), "{e}");
+}
