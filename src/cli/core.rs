@@ -22,9 +22,15 @@ pub fn plain_model_of(scenario: Option<&Path>) -> CliResult<Model> {
         return Ok(plain_model());
     };
     let sc = halfstep::scenario::Scenario::load(path)?;
-    let m = sc
-        .build_model()
-        .with_context(|| format!("{}: the body", path.display()))?;
+    // A robot's errors name the scenario already (`Scenario::build_robot`): no second prefix.
+    let file = path.display().to_string();
+    let m = sc.build_model().map_err(|e| {
+        if e.to_string().starts_with(&file) {
+            anyhow::Error::new(e)
+        } else {
+            anyhow::Error::new(e).context(format!("{file}: the body"))
+        }
+    })?;
     Ok(m.with_actuators(|_| Actuator::None)?)
 }
 
