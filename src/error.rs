@@ -91,6 +91,22 @@ pub fn printable(s: String) -> String {
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// An error and its sources joined by ": ", each once: a source whose text the message already
+/// holds is left out (`Error::Io` displays its cause and returns it from `source()` too). What
+/// the binary prints after `halfstep: ` and the Python package's `ValueError` text.
+pub fn chain_text(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut msg = e.to_string();
+    let mut src = e.source();
+    while let Some(x) = src {
+        let c = x.to_string();
+        if !msg.contains(&c) {
+            msg = format!("{msg}: {c}");
+        }
+        src = x.source();
+    }
+    msg
+}
+
 /// Turns a TOML error into an [`Error::Input`] naming the file, the line and the field.
 pub fn toml_error(file: &str, text: &str, e: toml::de::Error) -> Error {
     let line = e

@@ -491,17 +491,17 @@ struct Solver<'a> {
     rigid: Option<RigidUpper>,
 }
 
-/// The upper body of a [`Solver`] as few bodies as the prescription allows (issue 20): where
-/// every upper-body joint off the chain from the first compensating joint to the second is still
-/// over the whole half-step (the paper's upper trunk, neck and arms: at 0 for all t), the second
-/// compensating joint's link and everything it carries move as one rigid body, so one composite
-/// inertia (in that link's frame, [`Inertia::plus`]) replaces their forward pass and wrenches
-/// (the paper body: 3 links instead of 27 per evaluation). The same dynamics, summed in another
-/// order: results agree to the last digits.
+/// The upper body of a [`Solver`] as few bodies as the prescription allows (issue 20): a still
+/// subtree (no joint in it prescribed or compensating: the paper's upper trunk, neck and arms,
+/// at 0 for all t) moves rigidly with the link it hangs from, so it is absorbed into that link's
+/// composite inertia (in the link's frame, [`Inertia::plus`]), and one forward pass over the
+/// remaining links gives the upper body's wrench (the paper body and the G1: 3 links instead of
+/// 27 per evaluation). The same dynamics, summed in another order: results agree to the last
+/// digits.
 #[derive(Clone)]
 struct RigidUpper {
-    /// The chain from the upper body's first link to the second compensating joint's, each with
-    /// the inertia it stands for (its own; the composite for the last).
+    /// The upper body's links that are not absorbed, in tree order, each with the inertia it
+    /// stands for (its own, plus its absorbed subtrees').
     bodies: Vec<(usize, Inertia)>,
     /// Per compensating joint: whether each body lies in its subtree.
     in_subtree: [Vec<bool>; 2],
@@ -653,13 +653,10 @@ impl ZmpShift {
 
     /// The largest |Δp| over the half-step (sampled at 1 ms), m.
     pub fn max_abs_m(&self) -> f64 {
-        let n = (self.duration_s * 1e3).ceil().max(1.0) as usize;
-        (0..=n)
-            .map(|i| {
-                let d = self.eval(i as f64 * self.duration_s / n as f64);
-                d[0].hypot(d[1])
-            })
-            .fold(0.0, f64::max)
+        max_over_step(self.duration_s, |t| {
+            let d = self.eval(t);
+            d[0].hypot(d[1])
+        })
     }
 }
 
@@ -743,6 +740,7 @@ impl PelvisShift {
         let ok = |g: &nalgebra::SVector<f64, 5>| g.iter().all(|x| x.is_finite() && x.abs() < 1e3);
         let lu = jac5(model, &mut d, &mut q, model.pelvis, &leg).lu();
         let js = jac5(model, &mut d, &mut q, model.swing_foot[0], &swing).lu();
+        let base = pose5(model, &mut d, &q, model.swing_foot[0]);
         let mut dirs: [Vec<(usize, f64)>; 2] = [Vec::new(), Vec::new()];
         for (k, dir) in dirs.iter_mut().enumerate() {
             let mut e = nalgebra::SVector::<f64, 5>::zeros();
@@ -750,7 +748,6 @@ impl PelvisShift {
             let g = lu.solve(&e).filter(ok).ok_or_else(singular)?;
             // The swing foot carried by the pelvis's move, and the swing joints that undo it.
             let h = 1e-6;
-            let base = pose5(model, &mut d, &q, model.swing_foot[0]);
             let mut qp = q.clone();
             for (&j, &x) in leg.iter().zip(g.iter()) {
                 qp[j] += h * x;
@@ -822,14 +819,19 @@ impl PelvisShift {
 
     /// The largest horizontal pelvis travel |Δp| over the step (sampled at 1 ms), m.
     pub fn max_abs_m(&self) -> f64 {
-        let n = (self.duration_s * 1e3).ceil().max(1.0) as usize;
-        (0..=n)
-            .map(|i| {
-                let e = self.eval(i as f64 * self.duration_s / n as f64);
-                e[0][0].hypot(e[1][0])
-            })
-            .fold(0.0, f64::max)
+        max_over_step(self.duration_s, |t| {
+            let e = self.eval(t);
+            e[0][0].hypot(e[1][0])
+        })
     }
+}
+
+/// The largest `f(t)` over a step of `duration_s`, sampled at 1 ms (both ends included).
+fn max_over_step(duration_s: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let n = (duration_s * 1e3).ceil().max(1.0) as usize;
+    (0..=n)
+        .map(|i| f(i as f64 * duration_s / n as f64))
+        .fold(0.0, f64::max)
 }
 
 /// The split of the tree that the semi-inverse method uses: the upper body is the subtree of
@@ -980,8 +982,8 @@ impl<'a> Solver<'a> {
             crb.1 += cw * inr.mass_kg;
             crb.2 = crb.2.add(&ic.sub(&cx.mul(&cx).scale(inr.mass_kg)));
         };
-        // The rigid upper body holds the poses of its chain only (fine when the sample is
-        // tabulated; the other path computed every link).
+        // The rigid upper body holds the poses of its bodies only, not of the links they
+        // absorb (and only on a tabulated sample; the other path computed every link).
         let rigid = self.rigid.as_ref().filter(|r| tabulated && t >= r.from_s);
         for k in 0..2 {
             if k == 0 || !p.same_subtree {

@@ -384,16 +384,8 @@ fn main() -> ExitCode {
     match run(cmd) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            // The error and its causes, each once (a typed error's message may already hold
-            // its cause's: `path: No such file or directory`).
-            let mut msg = e.to_string();
-            for cause in e.chain().skip(1) {
-                let c = cause.to_string();
-                if !msg.contains(&c) {
-                    msg = format!("{msg}: {c}");
-                }
-            }
-            eprintln!("halfstep: {msg}");
+            let e: &(dyn std::error::Error + 'static) = e.as_ref();
+            eprintln!("halfstep: {}", halfstep::error::chain_text(e));
             // 130 (SIGINT) / 143 (SIGTERM) when a signal stopped it, whatever error it gave.
             ExitCode::from(cli::interrupt::exit_code().unwrap_or(2))
         }

@@ -936,15 +936,8 @@ impl Scenario {
         let Some(src) = &self.model else {
             return Ok(Vec::new());
         };
-        // `validate` refuses one without the other.
-        let (Some(srdf), Some(state)) = (&src.srdf, &src.posture) else {
-            return Ok(Vec::new());
-        };
-        let path = self.model_file(src, srdf, "model.srdf")?;
-        let text = read_text(&path)?;
-        let named = crate::robot::srdf_posture(&text, &path.display().to_string(), state)?;
         let mut out = Vec::new();
-        for (name, v) in named {
+        for (name, v) in self.srdf_posture(src)? {
             if let Some(i) = rr.model.joints.iter().position(|j| j.name == name)
                 && let crate::robot::JointSource::Imported { sign, .. } = rr.joint_source[i]
             {
@@ -954,20 +947,24 @@ impl Scenario {
         Ok(out)
     }
 
+    /// The `[model]`'s SRDF posture by URDF joint name (URDF angles, rad); empty without
+    /// `model.srdf` and `model.posture` (`validate` refuses one without the other).
+    fn srdf_posture(&self, src: &ModelSource) -> Result<Vec<(String, f64)>> {
+        let (Some(srdf), Some(state)) = (&src.srdf, &src.posture) else {
+            return Ok(Vec::new());
+        };
+        let path = self.model_file(src, srdf, "model.srdf")?;
+        let text = read_text(&path)?;
+        crate::robot::srdf_posture(&text, &path.display().to_string(), state)
+    }
+
     /// `model.lock`'s joints with their angles (URDF sign, rad): the SRDF posture's where it
     /// names them, else 0.
     fn locked_joints(&self, src: &ModelSource) -> Result<Vec<(String, f64)>> {
         if src.lock.is_empty() {
             return Ok(Vec::new());
         }
-        let posture = match (&src.srdf, &src.posture) {
-            (Some(srdf), Some(state)) => {
-                let path = self.model_file(src, srdf, "model.srdf")?;
-                let text = read_text(&path)?;
-                crate::robot::srdf_posture(&text, &path.display().to_string(), state)?
-            }
-            _ => Vec::new(),
-        };
+        let posture = self.srdf_posture(src)?;
         Ok(src
             .lock
             .iter()
@@ -1461,14 +1458,16 @@ mod tests {
         assert_ne!(s.hash(), f.hash());
     }
 
+    /// The 1-based number of the first line of `text` that starts with `start`.
+    fn line_starting(text: &str, start: &str) -> usize {
+        1 + text.lines().position(|l| l.starts_with(start)).unwrap()
+    }
+
     #[test]
     fn errors_name_file_line_and_field() {
         let bad = PAPER_PID_TOML.replace("zone_mm = 5.0", "zone_mm = 0.0");
         let e = Scenario::from_toml(&bad, "x.toml").unwrap_err().to_string();
-        let line = 1 + bad
-            .lines()
-            .position(|l| l.starts_with("zone_mm = 0.0"))
-            .unwrap();
+        let line = line_starting(&bad, "zone_mm = 0.0");
         assert!(
             e.contains(&format!("x.toml:{line}: control.zone_mm")),
             "{e}"
@@ -1478,10 +1477,7 @@ mod tests {
         assert!(e.contains("x.toml:") && e.contains("sampel_s"), "{e}");
         let bad = PAPER_PID_TOML.replace("\"9\" = 5.0", "\"99\" = 5.0");
         let e = Scenario::from_toml(&bad, "x.toml").unwrap_err().to_string();
-        let line = 1 + bad
-            .lines()
-            .position(|l| l.starts_with("\"99\" = 5.0"))
-            .unwrap();
+        let line = line_starting(&bad, "\"99\" = 5.0");
         assert!(
             e.contains(&format!("x.toml:{line}: perturbation.offsets_deg.\"99\"")),
             "{e}"

@@ -18,21 +18,9 @@ mod sweep;
 
 use fis::PyFis;
 
-/// The core's error as a `ValueError` with the CLI's message: the error and its sources joined
-/// by ": ", each once (a source whose text the message already holds is left out), as the
-/// binary prints it.
-pub(crate) fn verr(e: impl std::error::Error) -> PyErr {
-    let mut s = e.to_string();
-    let mut src = e.source();
-    while let Some(x) = src {
-        let c = x.to_string();
-        if !s.contains(&c) {
-            s.push_str(": ");
-            s.push_str(&c);
-        }
-        src = x.source();
-    }
-    PyValueError::new_err(s)
+/// The core's error as a `ValueError` with the CLI's message (`halfstep::error::chain_text`).
+pub(crate) fn verr(e: impl std::error::Error + 'static) -> PyErr {
+    PyValueError::new_err(halfstep::error::chain_text(&e))
 }
 
 /// A message of these bindings' own as a `ValueError`.
